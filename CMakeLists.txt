@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(bdem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(BDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+add_compile_options(-Wall -Wextra)
+if(BDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# --- dependencies: Debian packages only (scripts/setup installs them) ---------------------------
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED)
+find_package(GTest REQUIRED)
+
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+add_library(cholmod::cholmod INTERFACE IMPORTED)
+target_include_directories(cholmod::cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+
+# --- the library: one folder per concept -----------------------------------------------------------
+add_library(bdem_core STATIC
+  model/Particles.cpp model/TrianglePacking.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
+  model/Model.cpp
+  assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp
+  solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp
+  solvers/StaticSolve.cpp
+  io/CaseFile.cpp io/ResultWriter.cpp io/Summary.cpp
+  cases/build_model.cpp cases/UcsTest.cpp cases/run_case.cpp
+)
+target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
+
+add_executable(bdem app/main.cpp app/commands.cpp)
+target_link_libraries(bdem PRIVATE bdem_core CLI11::CLI11)
+# The binary lives at build/<preset>/bdem.
+set_target_properties(bdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

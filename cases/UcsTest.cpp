@@ -1,0 +1,102 @@
+#include "cases/UcsTest.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace bdem {
+namespace {
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+// Nearest particle to (x, y); ties (to 1e-9 of the radius) go to the smaller x, then smaller id.
+int nearest(const Particles& p, double x, double y, const std::vector<int>* among = nullptr) {
+  int best = -1;
+  double bd = inf;
+  auto consider = [&](int k) {
+    const double d = std::hypot(p.x[k] - x, p.y[k] - y);
+    const double tol = 1e-9 * p.radius[k];
+    if (best < 0 || d < bd - tol || (std::abs(d - bd) <= tol && p.x[k] < p.x[best] - tol)) {
+      best = k;
+      bd = d;
+    }
+  };
+  if (among)
+    for (int k : *among)
+      consider(k);
+  else
+    for (int k = 0; k < static_cast<int>(p.size()); ++k)
+      consider(k);
+  return best;
+}
+} // namespace
+
+double triangle_measure_row_y(double d, int rows) {
+  return d / 2 + (rows / 2) * d * std::sqrt(3.0) / 2;
+}
+
+void UcsTest::apply(Model& m) const {
+  const Bounds b = disk_bounds(m.particles);
+  m.walls.clear();
+  Wall bottom{"bottom", 0, 1, b.ymin, kw_, 0, 0};
+  Wall top{"top", 0, -1, -b.ymax, kw_, 0, -U_};
+  m.walls = {bottom, top};
+  double rmin = inf;
+  for (double r : m.particles.radius)
+    rmin = std::min(rmin, r);
+  m.wall_contacts = find_wall_contacts(m.particles, m.walls, 1e-6 * rmin);
+}
+
+int UcsTest::pinned_particle(const Model& m) const {
+  std::vector<int> bottom;
+  for (const auto& c : m.wall_contacts)
+    if (m.walls[c.wall].name == "bottom") bottom.push_back(c.particle);
+  if (bottom.empty()) throw ModelError("UCS: no particle touches the bottom wall");
+  const Bounds b = disk_bounds(m.particles);
+  return nearest(m.particles, b.xmin + b.width() / 2, b.ymin, &bottom);
+}
+
+DofMap UcsTest::dofs(const Model& m) const {
+  DofMap d(m.particles.size(), rotations_have_stiffness(m.law));
+  const int pin = pinned_particle(m);
+  d.pin(pin, 0);
+  if (m.law.ks == 0 && m.law.dwr != 0) d.pin(pin, 2);
+  return d;
+}
+
+UcsPoints UcsTest::points(const Model& m) const {
+  const Particles& p = m.particles;
+  const Bounds b = disk_bounds(p);
+  UcsPoints pt{-1, -1, -1, -1};
+  for (int k = 0; k < static_cast<int>(p.size()); ++k) {
+    if (std::abs(p.y[k] - row_y_) > 0.5 * p.radius[k]) continue;
+    if (pt.A < 0 || p.x[k] < p.x[pt.A]) pt.A = k;
+    if (pt.B < 0 || p.x[k] > p.x[pt.B]) pt.B = k;
+  }
+  if (pt.A < 0 || pt.A == pt.B) throw ModelError("UCS: no measuring row at the given height");
+  pt.C = nearest(p, b.xmin + b.width() / 2, b.ymin + 0.75 * b.height());
+  pt.D = nearest(p, b.xmin + b.width() / 2, b.ymin + 0.25 * b.height());
+  if (pt.C == pt.D)
+    throw ModelError("UCS: measuring points C and D coincide; the specimen is too small");
+  return pt;
+}
+
+UcsMeasures UcsTest::measure(const Model& m, const std::vector<double>& u,
+                             const std::vector<WallReaction>& reactions) const {
+  const Particles& p = m.particles;
+  const UcsPoints pt = points(m);
+  UcsMeasures r;
+  r.strain_x = (u[3 * pt.B] - u[3 * pt.A]) / (p.x[pt.B] - p.x[pt.A]);
+  r.strain_y = (u[3 * pt.C + 1] - u[3 * pt.D + 1]) / (p.y[pt.C] - p.y[pt.D]);
+  for (std::size_t w = 0; w < m.walls.size(); ++w)
+    if (m.walls[w].name == "top") r.force = reactions[w].normal;
+  const double W = width(m), H = height(m);
+  // Eq. 29 with the sign that makes an ordinary material's lateral expansion positive.
+  r.nu = -r.strain_x / r.strain_y;
+  r.E = (r.force / W) / (U_ / H); // Eq. 30
+  r.E_internal = (r.force / W) / (-r.strain_y);
+  r.nu_plane_strain = r.nu / (1 + r.nu);                               // Eq. 31
+  r.E_plane_strain = r.E * (1 + 2 * r.nu) / ((1 + r.nu) * (1 + r.nu)); // Eq. 32
+  return r;
+}
+
+} // namespace bdem

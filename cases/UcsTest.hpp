@@ -1,0 +1,49 @@
+#pragma once
+// The uniaxial compression test of Sec. 3.1.1 (Fig. 3): bottom wall fixed, top wall moved down by
+// U; Poisson's ratio from the measuring points A, B (lateral) and C, D (axial) by Eq. 29, Young's
+// modulus by Eq. 30 and from the C-D strain, and their plane-strain readings by Eq. 31-32.
+#include "assembly/DofMap.hpp"
+#include "model/Model.hpp"
+#include "solvers/StaticSolve.hpp"
+
+namespace bdem {
+
+struct UcsPoints {
+  int A, B, C, D;
+};
+
+struct UcsMeasures {
+  double nu = 0, E = 0, E_internal = 0;
+  double nu_plane_strain = 0, E_plane_strain = 0;
+  double force = 0;                  ///< top-wall reaction, compression positive
+  double strain_x = 0, strain_y = 0; ///< from A-B and C-D
+};
+
+class UcsTest {
+public:
+  /// measure_row_y: height of the row holding A and B (triangle: row floor(rows/2)).
+  UcsTest(double displacement, double wall_kn, double measure_row_y)
+      : U_(displacement), kw_(wall_kn), row_y_(measure_row_y) {}
+
+  /// Adds the bottom (fixed) and top (moving) walls at the specimen's bounds and their contacts.
+  void apply(Model& m) const;
+  /// Unknowns: rotations unless they carry no stiffness; pins remove the rigid modes the
+  /// frictionless walls leave (x-translation, and the uniform rotation when ks = 0, dWR > 0).
+  DofMap dofs(const Model& m) const;
+  /// The bottom-row particle nearest x = W/2 (ties to the smaller x) carries the pins.
+  int pinned_particle(const Model& m) const;
+  UcsPoints points(const Model& m) const;
+  UcsMeasures measure(const Model& m, const std::vector<double>& u,
+                      const std::vector<WallReaction>& reactions) const;
+
+  double width(const Model& m) const { return disk_bounds(m.particles).width(); }
+  double height(const Model& m) const { return disk_bounds(m.particles).height(); }
+
+private:
+  double U_, kw_, row_y_;
+};
+
+/// Height of row floor(rows/2) of the triangle packing (rows counted from 0 at the bottom).
+double triangle_measure_row_y(double diameter, int rows);
+
+} // namespace bdem

@@ -1,0 +1,279 @@
+#include "io/CaseFile.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace bdem {
+namespace {
+
+enum class Kind { Integer, Number, String };
+
+struct Key {
+  Kind kind;
+  std::string help;
+  std::function<std::string(double)> check_number; ///< returns a problem, or "" when fine
+  std::vector<std::string> choices;                ///< allowed strings (empty: any)
+};
+
+std::function<std::string(double)> positive() {
+  return [](double v) { return v > 0 ? "" : "must be > 0"; };
+}
+std::function<std::string(double)> at_least(double lo) {
+  return [lo](double v) {
+    std::ostringstream s;
+    s << "must be >= " << lo;
+    return v >= lo ? std::string() : s.str();
+  };
+}
+std::function<std::string(double)> within(double lo, double hi) {
+  return [lo, hi](double v) {
+    std::ostringstream s;
+    s << "must lie in [" << lo << ", " << hi << "]";
+    return v >= lo && v <= hi ? std::string() : s.str();
+  };
+}
+
+const std::map<std::string, Key>& schema() {
+  static const std::map<std::string, Key> keys = {
+      {"packing.type", {Kind::String, "particle arrangement", {}, {"triangle"}}},
+      {"packing.N", {Kind::Integer, "disks in the bottom row (triangle)", at_least(2), {}}},
+      {"packing.rows", {Kind::Integer, "number of rows (triangle; default N)", at_least(2), {}}},
+      {"packing.diameter", {Kind::Number, "disk diameter d (m)", positive(), {}}},
+      {"packing.density", {Kind::Number, "density (kg/m^3), default 2700", positive(), {}}},
+      {"bonds.gap", {Kind::Number, "dGap (m), Eq. 12; default 0.01 d", at_least(0), {}}},
+      {"bonds.kn", {Kind::Number, "normal stiffness kn (N/m)", positive(), {}}},
+      {"bonds.ks_ratio", {Kind::Number, "shear stiffness ratio ks/kn", at_least(0), {}}},
+      {"bonds.dwr", {Kind::Number, "sub-spring spacing factor dWR, Eq. 1", within(0, 1), {}}},
+      {"bonds.shear_lever",
+       {Kind::String,
+        "lever arms of Eq. 11: mid_gap (default) or radius",
+        {},
+        {"mid_gap", "radius"}}},
+      {"walls.kn",
+       {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
+      {"test.type", {Kind::String, "loading test", {}, {"ucs"}}},
+      {"test.displacement", {Kind::Number, "top-wall displacement, downwards (m)", positive(), {}}},
+      {"solver.type", {Kind::String, "linear solver backend", {}, {"cholmod"}}},
+      {"solver.ordering",
+       {Kind::String, "fill-reducing ordering", {}, {"nested_dissection", "amd", "cholmod"}}},
+  };
+  return keys;
+}
+
+std::string where(const std::string& origin, const toml::node& n) {
+  const auto& src = n.source();
+  if (src.begin.line == 0) return "--set";
+  return origin + ":" + std::to_string(src.begin.line);
+}
+
+// Walks every leaf, so an unknown key anywhere in the file is an error, not silently ignored.
+void check_keys(const toml::table& t, const std::string& prefix, const std::string& origin) {
+  for (const auto& [k, node] : t) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = node.as_table()) {
+      check_keys(*sub, key, origin);
+      continue;
+    }
+    if (!schema().count(key)) {
+      std::string known;
+      for (const auto& [name, _] : schema())
+        known += (known.empty() ? "" : ", ") + name;
+      throw CaseError(where(origin, node) + ": unknown key '" + key + "' (known keys: " + known +
+                      ")");
+    }
+  }
+}
+
+class Reader {
+public:
+  Reader(const toml::table& t, std::string origin) : t_(t), origin_(std::move(origin)) {}
+
+  template <class T>
+  void get(const std::string& key, T& out) {
+    const toml::node* n = t_.at_path(key).node();
+    if (!n) return;
+    const Key& spec = schema().at(key);
+    const std::string at = where(origin_, *n) + ": " + key;
+    if (spec.kind == Kind::String) {
+      if constexpr (std::is_same_v<T, std::string>) {
+        const auto* s = n->as_string();
+        if (!s) throw CaseError(at + ": expected a string, got " + type_name(*n));
+        const std::string v = s->get();
+        if (!spec.choices.empty() &&
+            std::find(spec.choices.begin(), spec.choices.end(), v) == spec.choices.end()) {
+          std::string c;
+          for (const auto& x : spec.choices)
+            c += (c.empty() ? "" : ", ") + x;
+          throw CaseError(at + ": '" + v + "' is not one of: " + c);
+        }
+        out = v;
+      }
+      return;
+    }
+    double v;
+    if (spec.kind == Kind::Integer) {
+      const auto* i = n->as_integer();
+      if (!i) throw CaseError(at + ": expected an integer, got " + type_name(*n));
+      v = static_cast<double>(i->get());
+    } else {
+      if (const auto* i = n->as_integer())
+        v = static_cast<double>(i->get());
+      else if (const auto* f = n->as_floating_point())
+        v = f->get();
+      else
+        throw CaseError(at + ": expected a number, got " + type_name(*n));
+      if (!std::isfinite(v)) throw CaseError(at + ": must be a finite number, got " + fmt(v));
+    }
+    if (spec.check_number) {
+      const std::string problem = spec.check_number(v);
+      if (!problem.empty()) throw CaseError(at + ": " + problem + ", got " + fmt(v));
+    }
+    if constexpr (std::is_arithmetic_v<T>)
+      out = static_cast<T>(v);
+    else if constexpr (std::is_same_v<T, std::optional<double>>)
+      out = v;
+  }
+
+private:
+  static std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
+    }
+  }
+  const toml::table& t_;
+  std::string origin_;
+};
+
+void apply_override(toml::table& root, const std::string& kv) {
+  const auto eq = kv.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw CaseError("--set " + kv + ": expected key=value, e.g. --set bonds.ks_ratio=0.2");
+  const std::string key = kv.substr(0, eq), text = kv.substr(eq + 1);
+  if (!schema().count(key)) throw CaseError("--set: unknown key '" + key + "'");
+  // Take the value as TOML (numbers, booleans, quoted strings); a bare word is a string.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    parsed.insert_or_assign("v", text);
+  }
+  toml::table* t = &root;
+  std::string rest = key;
+  for (auto dot = rest.find('.'); dot != std::string::npos; dot = rest.find('.')) {
+    const std::string part = rest.substr(0, dot);
+    rest = rest.substr(dot + 1);
+    auto* sub = (*t)[part].as_table();
+    if (!sub) {
+      t->insert_or_assign(part, toml::table{});
+      sub = (*t)[part].as_table();
+    }
+    t = sub;
+  }
+  // Re-created nodes carry no source position, which is how messages tell them from file keys.
+  toml::node& v = *parsed.get("v");
+  v.visit([&](auto&& val) {
+    using V = std::decay_t<decltype(val)>;
+    if constexpr (toml::is_value<V>)
+      t->insert_or_assign(rest, toml::value(val.get()));
+    else
+      t->insert_or_assign(rest, text);
+  });
+}
+
+CaseConfig from_table(toml::table& root, const std::string& origin,
+                      const std::vector<std::string>& overrides) {
+  for (const auto& kv : overrides)
+    apply_override(root, kv);
+  check_keys(root, "", origin);
+  Reader r(root, origin);
+  CaseConfig c;
+  c.file = origin;
+  c.name = std::filesystem::path(origin).stem().string();
+  r.get("packing.type", c.packing.type);
+  r.get("packing.N", c.packing.N);
+  r.get("packing.rows", c.packing.rows);
+  r.get("packing.diameter", c.packing.diameter);
+  r.get("packing.density", c.packing.density);
+  r.get("bonds.gap", c.bonds.gap);
+  r.get("bonds.kn", c.bonds.kn);
+  r.get("bonds.ks_ratio", c.bonds.ks_ratio);
+  r.get("bonds.dwr", c.bonds.dwr);
+  r.get("bonds.shear_lever", c.bonds.shear_lever);
+  r.get("walls.kn", c.walls.kn);
+  r.get("test.type", c.test.type);
+  r.get("test.displacement", c.test.displacement);
+  r.get("solver.type", c.solver.type);
+  r.get("solver.ordering", c.solver.ordering);
+  if (c.packing.N > 100000 || c.rows() > 100000)
+    throw CaseError(origin + ": packing.N and packing.rows must be at most 100000");
+  return c;
+}
+
+} // namespace
+
+CaseConfig parse_case(const std::string& text, const std::string& origin,
+                      const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << origin << ":" << e.source().begin.line << ":" << e.source().begin.column
+      << ": malformed TOML: " << e.description();
+    throw CaseError(s.str());
+  }
+  return from_table(root, origin, overrides);
+}
+
+CaseConfig load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path + ": cannot open the case file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return parse_case(s.str(), path, overrides);
+}
+
+std::string case_keys_help() {
+  std::ostringstream s;
+  for (const auto& [key, spec] : schema()) {
+    s << "  " << key;
+    for (std::size_t k = key.size(); k < 20; ++k)
+      s << ' ';
+    s << spec.help;
+    if (!spec.choices.empty()) {
+      s << " [";
+      for (std::size_t k = 0; k < spec.choices.size(); ++k)
+        s << (k ? "|" : "") << spec.choices[k];
+      s << "]";
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+} // namespace bdem

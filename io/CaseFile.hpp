@@ -1,0 +1,71 @@
+#pragma once
+// Case files: TOML, every key known and checked. A case names its parts (packing, bonds, walls,
+// test, solver); `--set key=value` overrides any key before checking, with the same rules.
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace bdem {
+
+/// Bad input: the message names the file (or the --set), the key, and what is wrong.
+struct CaseError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct PackingConfig {
+  std::string type = "triangle";
+  int N = 20;
+  int rows = 0; ///< 0: same as N
+  double diameter = 20;
+  double density = 2700;
+};
+
+struct BondsConfig {
+  std::optional<double> gap; ///< dGap (m); default 0.01 * diameter
+  double kn = 1e9;
+  double ks_ratio = 0;
+  double dwr = 0;
+  std::string shear_lever = "mid_gap"; ///< or "radius" (Eq. 11's literal lever arms)
+};
+
+struct WallsConfig {
+  std::optional<double> kn; ///< default: bonds.kn
+};
+
+struct TestConfig {
+  std::string type = "ucs";
+  double displacement = 0.01; ///< top-wall displacement, downwards (m)
+};
+
+struct SolverConfig {
+  std::string type = "cholmod";
+  std::string ordering = "nested_dissection";
+};
+
+struct CaseConfig {
+  std::string file; ///< as given
+  std::string name; ///< file stem
+  PackingConfig packing;
+  BondsConfig bonds;
+  WallsConfig walls;
+  TestConfig test;
+  SolverConfig solver;
+
+  double dgap() const { return bonds.gap.value_or(0.01 * packing.diameter); }
+  double wall_kn() const { return walls.kn.value_or(bonds.kn); }
+  int rows() const { return packing.rows > 0 ? packing.rows : packing.N; }
+};
+
+/// Reads and checks a case file; `overrides` are "key=value" strings (TOML values; a bare word is
+/// taken as a string).
+CaseConfig load_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// The same from TOML text (for tests and generated cases); `origin` names it in messages.
+CaseConfig parse_case(const std::string& toml_text, const std::string& origin,
+                      const std::vector<std::string>& overrides = {});
+
+/// Every key a case file may hold, with a one-line description (for --help and docs).
+std::string case_keys_help();
+
+} // namespace bdem

@@ -1,0 +1,35 @@
+#pragma once
+// Results of a static solve as HDF5 (for scripts) plus an XDMF description of the same file (so
+// ParaView opens the particles with their displacement). Both are written under a temporary name
+// in the output folder and renamed into place, so a failed run never leaves a half-written file
+// under the final name.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "model/Model.hpp"
+
+namespace bdem {
+
+struct StaticOutput {
+  const Model* model = nullptr;
+  std::vector<double> displacement;   ///< 3n: ux, uy, theta per particle
+  std::vector<BondForce> bond_forces; ///< per bond: normal, shear, moment
+  /// Written as attributes of the root group ("parameters" in the file's vocabulary).
+  std::map<std::string, double> numeric_parameters;
+  std::map<std::string, std::string> text_parameters;
+};
+
+/// Writes DIR/result.h5 and DIR/result.xdmf. Layout of result.h5:
+///   /particles/position      n x 2 (x, y)
+///   /particles/radius        n
+///   /bonds/pairs             m x 2, 0-based particle ids (int64)
+///   /solution/displacement   n x 3 (ux, uy, theta)
+///   /solution/bond_force     m x 3 (normal, shear, moment)
+/// Throws std::runtime_error naming the file on any HDF5 or I/O failure.
+void write_static_result(const std::string& dir, const StaticOutput& out);
+
+/// Rename `tmp` to `final` atomically (same folder); throws with both names on failure.
+void commit_file(const std::string& tmp, const std::string& final_path);
+
+} // namespace bdem

@@ -1,0 +1,33 @@
+#include "io/Summary.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <unistd.h>
+
+#include "io/ResultWriter.hpp"
+
+namespace bdem {
+
+void write_json_atomic(const std::string& path, const nlohmann::json& j) {
+  const std::filesystem::path final_path(path);
+  std::error_code ec;
+  if (final_path.has_parent_path())
+    std::filesystem::create_directories(final_path.parent_path(), ec);
+  const std::string tmp = (final_path.parent_path() / ("." + final_path.filename().string() +
+                                                       ".tmp-" + std::to_string(::getpid())))
+                              .string();
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error(path + ": cannot write (temporary " + tmp + ")");
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error(path + ": write failed");
+    }
+  }
+  commit_file(tmp, path);
+}
+
+} // namespace bdem

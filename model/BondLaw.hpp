@@ -1,0 +1,77 @@
+#pragma once
+// The bond law of Sec. 2.1, in one place for both solvers. A bond's deformation is a linear map B
+// of the six DOFs (ux, uy, theta of i, then of j), its forces are D times that deformation, and its
+// nodal forces are B^T times the forces. The implicit solver assembles K = B^T D B; the explicit
+// solver applies B to velocities * dt (Eq. 3-11) and B^T to the integrated forces. One B, so the
+// static answer and the dynamic one are answers to the same model.
+#include <Eigen/Core>
+
+namespace bdem {
+
+/// Lever arms of the shear spring's rotation terms in Eq. 11.
+enum class ShearLever {
+  MidGap, ///< Ri + g/2, Rj + g/2: contact point mid-gap; a rigid rotation of the pair gives no
+          ///< shear
+  Radius, ///< Ri, Rj: Eq. 11 literally; a rigid rotation gives shear = gap * rotation
+};
+
+struct BondLawParams {
+  double kn = 1e9; ///< normal stiffness (N/m per unit thickness), split into two kn/2 sub-springs
+  double ks = 0;   ///< shear stiffness, ks = r * kn
+  double dwr = 0;  ///< Eq. 1: sub-spring spacing d_b = dwr * min(Ri, Rj)
+  ShearLever lever = ShearLever::MidGap;
+};
+
+/// What the law needs to know about one bond's geometry.
+struct BondFrame {
+  double nx, ny; ///< unit normal i -> j (Eq. 7-8); the tangent is t = (-ny, nx)
+  double li, lj; ///< shear lever arms
+  double db;     ///< sub-spring spacing (Eq. 1)
+};
+
+/// Relative displacement measures (or their rates, when fed velocities).
+struct BondStrain {
+  double normal;   ///< (uj - ui) . n, extension positive (Eq. 6)
+  double shear;    ///< (uj - ui) . t - li*theta_i - lj*theta_j (Eq. 11)
+  double rotation; ///< theta_j - theta_i (Eq. 2)
+};
+
+/// Bond forces: normal (tension positive), shear, and moment carried by the sub-spring pair.
+struct BondForce {
+  double normal, shear, moment;
+};
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+class BondLaw {
+public:
+  explicit BondLaw(const BondLawParams& p) : p_(p) {}
+  const BondLawParams& params() const { return p_; }
+
+  BondFrame frame(double nx, double ny, double ri, double rj, double gap) const;
+
+  /// Rows of B: d(normal, shear, rotation)/d(ux_i, uy_i, th_i, ux_j, uy_j, th_j).
+  static Eigen::Matrix<double, 3, 6> kinematics(const BondFrame& f);
+  static BondStrain strain(const BondFrame& f, const double qi[3], const double qj[3]);
+
+  /// Eq. 4, 5, 10: normal kn, shear ks, bending kn*d_b^2/4 (two kn/2 sub-springs at +-d_b/2).
+  BondForce force(const BondFrame& f, const BondStrain& s) const;
+  double bending_stiffness(const BondFrame& f) const { return 0.25 * p_.kn * f.db * f.db; }
+
+  /// Forces of the two sub-springs (Eq. 9 integrated): normal/2 +- moment/d_b.
+  static void sub_spring_forces(const BondFrame& f, const BondForce& F, double& plus,
+                                double& minus);
+
+  /// B^T F: the generalised forces the bond exerts *against* the DOFs (internal force vector); the
+  /// force acting on the particles is its negative.
+  static void internal_forces(const BondFrame& f, const BondForce& F, double gi[3], double gj[3]);
+
+  /// K_b = B^T D B (symmetric, positive semi-definite, rank 3 when kn, ks and d_b are non-zero).
+  Matrix6 stiffness(const BondFrame& f) const;
+
+private:
+  BondLawParams p_;
+};
+
+} // namespace bdem

@@ -1,0 +1,89 @@
+#include "model/Bonds.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace bdem {
+
+Bonds find_bonds(const Particles& p, double dgap) {
+  Bonds b;
+  const std::size_t n = p.size();
+  if (n < 2) return b;
+  const Bounds box = disk_bounds(p);
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  const double cell = 2 * rmax + std::max(dgap, 0.0);
+  if (!(cell > 0)) throw std::invalid_argument("find_bonds: radii must be positive");
+  const auto nxc = static_cast<long>(std::floor(box.width() / cell)) + 1;
+  const auto nyc = static_cast<long>(std::floor(box.height() / cell)) + 1;
+  auto cell_of = [&](std::size_t k, long& cx, long& cy) {
+    cx = std::min(nxc - 1, static_cast<long>((p.x[k] - box.xmin) / cell));
+    cy = std::min(nyc - 1, static_cast<long>((p.y[k] - box.ymin) / cell));
+  };
+  // Counting sort of particles into cells (CSR): start[c] .. start[c+1] lists the ids in cell c.
+  std::vector<long> start(static_cast<std::size_t>(nxc * nyc + 1), 0);
+  std::vector<long> cell_id(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    long cx, cy;
+    cell_of(k, cx, cy);
+    cell_id[k] = cy * nxc + cx;
+    ++start[cell_id[k] + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c)
+    start[c] += start[c - 1];
+  std::vector<std::int32_t> members(n);
+  {
+    std::vector<long> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+      members[fill[cell_id[k]]++] = static_cast<std::int32_t>(k);
+  }
+  b.i.reserve(3 * n);
+  b.j.reserve(3 * n);
+  std::vector<std::int32_t> found;
+  for (std::size_t a = 0; a < n; ++a) {
+    long cx, cy;
+    cell_of(a, cx, cy);
+    found.clear();
+    for (long yy = std::max(0L, cy - 1); yy <= std::min(nyc - 1, cy + 1); ++yy)
+      for (long xx = std::max(0L, cx - 1); xx <= std::min(nxc - 1, cx + 1); ++xx) {
+        const long c = yy * nxc + xx;
+        for (long m = start[c]; m < start[c + 1]; ++m) {
+          const auto q = members[m];
+          if (static_cast<std::size_t>(q) <= a) continue;
+          const double dx = p.x[q] - p.x[a], dy = p.y[q] - p.y[a];
+          const double l = std::sqrt(dx * dx + dy * dy);
+          if (l - p.radius[a] - p.radius[q] < dgap) found.push_back(q);
+        }
+      }
+    std::sort(found.begin(), found.end());
+    for (auto q : found) {
+      const double dx = p.x[q] - p.x[a], dy = p.y[q] - p.y[a];
+      const double l = std::sqrt(dx * dx + dy * dy);
+      if (!(l > 0))
+        throw std::invalid_argument("find_bonds: particles " + std::to_string(a) + " and " +
+                                    std::to_string(q) + " have the same centre");
+      b.i.push_back(static_cast<std::int32_t>(a));
+      b.j.push_back(q);
+      b.nx.push_back(dx / l);
+      b.ny.push_back(dy / l);
+      b.length.push_back(l);
+      b.gap.push_back(l - p.radius[a] - p.radius[q]);
+    }
+  }
+  return b;
+}
+
+double contact_number(std::size_t particles, std::size_t bonds) {
+  return particles ? 2.0 * static_cast<double>(bonds) / static_cast<double>(particles) : 0.0;
+}
+
+std::vector<int> bond_degree(std::size_t particles, const Bonds& b) {
+  std::vector<int> deg(particles, 0);
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    ++deg[b.i[k]];
+    ++deg[b.j[k]];
+  }
+  return deg;
+}
+
+} // namespace bdem

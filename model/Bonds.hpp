@@ -1,0 +1,30 @@
+#pragma once
+// Bonds as contiguous arrays, sorted by (i, j) with i < j, each with its reference geometry.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "model/Particles.hpp"
+
+namespace bdem {
+
+struct Bonds {
+  std::vector<std::int32_t> i, j; ///< particle ids, i < j
+  std::vector<double> nx, ny;     ///< unit normal from i to j in the reference configuration
+  std::vector<double> length;     ///< centre distance |xj - xi|
+  std::vector<double> gap;        ///< length - Ri - Rj (may be slightly negative for overlaps)
+
+  std::size_t size() const { return i.size(); }
+};
+
+/// Eq. 12: a bond wherever |xj - xi| - Ri - Rj < dgap. A uniform cell grid of side 2*Rmax + dgap
+/// makes this O(n) for any packing whose radii are of similar size.
+Bonds find_bonds(const Particles& p, double dgap);
+
+/// Average contact number as the paper defines it: 2 * bonds / particles (no boundary weighting).
+double contact_number(std::size_t particles, std::size_t bonds);
+
+/// Number of bonds incident on each particle.
+std::vector<int> bond_degree(std::size_t particles, const Bonds& b);
+
+} // namespace bdem

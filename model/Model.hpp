@@ -1,0 +1,34 @@
+#pragma once
+// A bonded particle model assembled from named parts: a packing (particles), bonds with their law,
+// and walls. The solvers take this and nothing else.
+#include <vector>
+
+#include "model/BondLaw.hpp"
+#include "model/Bonds.hpp"
+#include "model/Particles.hpp"
+#include "model/Walls.hpp"
+
+namespace bdem {
+
+struct Model {
+  Particles particles;
+  Bonds bonds;
+  BondLawParams law;
+  std::vector<Wall> walls;
+  std::vector<WallContact> wall_contacts;
+
+  BondFrame frame(std::size_t b) const {
+    return BondLaw(law).frame(bonds.nx[b], bonds.ny[b], particles.radius[bonds.i[b]],
+                              particles.radius[bonds.j[b]], bonds.gap[b]);
+  }
+};
+
+/// Bond forces (normal, shear, moment per bond) for displacements u (ux, uy, theta per particle).
+std::vector<BondForce> bond_forces(const Model& m, const std::vector<double>& u);
+
+/// Net generalised force on every particle (3n): external wall-spring forces minus the bonds'
+/// internal forces, evaluated from the bond law directly (not from an assembled matrix), so it is
+/// an independent check of a solve.
+std::vector<double> residual_forces(const Model& m, const std::vector<double>& u);
+
+} // namespace bdem

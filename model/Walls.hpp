@@ -1,0 +1,38 @@
+#pragma once
+// Rigid frictionless planar walls. A disk that touches a wall gets a normal spring to it; a
+// prescribed wall displacement then enters the static problem as a load.
+#include <string>
+#include <vector>
+
+#include "model/Particles.hpp"
+
+namespace bdem {
+
+struct Wall {
+  std::string name;
+  double nx = 0, ny = 1; ///< unit normal pointing into the specimen
+  double offset = 0;     ///< the wall plane is n . x = offset
+  double kn = 0;         ///< normal spring stiffness of each disk-wall contact
+  double ux = 0, uy = 0; ///< prescribed displacement
+};
+
+struct WallContact {
+  int wall;
+  int particle;
+};
+
+/// Disks whose surface lies within `tolerance` of (or beyond) a wall plane.
+std::vector<WallContact> find_wall_contacts(const Particles& p, const std::vector<Wall>& walls,
+                                            double tolerance);
+
+/// Force the specimen exerts on each wall (x, y), and its normal part, compression positive.
+struct WallReaction {
+  double fx = 0, fy = 0, normal = 0;
+};
+
+/// u holds ux, uy, theta per particle (size 3n).
+std::vector<WallReaction> wall_reactions(const std::vector<Wall>& walls,
+                                         const std::vector<WallContact>& contacts,
+                                         const std::vector<double>& u);
+
+} // namespace bdem

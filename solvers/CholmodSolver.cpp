@@ -1,0 +1,178 @@
+#include "solvers/CholmodSolver.hpp"
+
+#include <cholmod.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace bdem {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// A view of our lower-triangle CSC as a CHOLMOD matrix: no copy.
+cholmod_sparse view(const SymmetricMatrix& A) {
+  cholmod_sparse s{};
+  s.nrow = s.ncol = static_cast<size_t>(A.n);
+  s.nzmax = static_cast<size_t>(A.nnz());
+  s.p = const_cast<long*>(A.colptr.data());
+  s.i = const_cast<long*>(A.rowind.data());
+  s.x = const_cast<double*>(A.values.data());
+  s.stype = -1; // lower triangle holds the matrix
+  s.itype = CHOLMOD_LONG;
+  s.xtype = CHOLMOD_REAL;
+  s.dtype = CHOLMOD_DOUBLE;
+  s.sorted = 1;
+  s.packed = 1;
+  return s;
+}
+
+} // namespace
+
+struct CholmodSolver::Impl {
+  cholmod_common c{};
+  cholmod_factor* L = nullptr;
+  long n = -1, nnz = -1;
+  Impl() {
+    cholmod_l_start(&c);
+    c.print = 0; // we report problems ourselves
+    c.supernodal = CHOLMOD_SUPERNODAL;
+    c.final_ll = 1;
+  }
+  ~Impl() {
+    if (L) cholmod_l_free_factor(&L, &c);
+    cholmod_l_finish(&c);
+  }
+  void check(const char* what) const {
+    if (c.status == CHOLMOD_OUT_OF_MEMORY)
+      throw std::runtime_error(std::string(what) + ": CHOLMOD ran out of memory");
+    if (c.status < 0)
+      throw std::runtime_error(std::string(what) + ": CHOLMOD error " + std::to_string(c.status));
+  }
+};
+
+CholmodSolver::CholmodSolver(std::string ordering)
+    : impl_(std::make_unique<Impl>()), ordering_(std::move(ordering)) {
+  if (ordering_ != "nested_dissection" && ordering_ != "amd" && ordering_ != "cholmod")
+    throw std::invalid_argument("unknown CHOLMOD ordering '" + ordering_ +
+                                "' (expected nested_dissection, amd or cholmod)");
+}
+
+CholmodSolver::~CholmodSolver() = default;
+
+void CholmodSolver::analyse(const SymmetricMatrix& A) {
+  const auto t0 = Clock::now();
+  auto& c = impl_->c;
+  if (impl_->L) cholmod_l_free_factor(&impl_->L, &c);
+  cholmod_sparse As = view(A);
+  stats_.ordering = ordering_;
+  if (ordering_ == "cholmod") {
+    c.nmethods = 0; // CHOLMOD's default strategy on the full matrix
+    impl_->L = cholmod_l_analyze(&As, &c);
+  } else {
+    // Order the particle graph (one node per particle), then expand to the particle's unknowns.
+    const long nodes = A.nodes();
+    std::vector<long> node_of(A.n);
+    for (long p = 0; p < nodes; ++p)
+      for (long k = A.node_ptr[p]; k < A.node_ptr[p + 1]; ++k)
+        node_of[k] = p;
+    std::vector<long> gp(nodes + 1, 0), gi;
+    gi.reserve(A.nnz() / 3 + nodes);
+    for (long p = 0; p < nodes; ++p) {
+      if (A.node_ptr[p] < A.node_ptr[p + 1]) {
+        const long col = A.node_ptr[p]; // a node's first column lists all its lower neighbours
+        long last = -1;
+        for (long k = A.colptr[col]; k < A.colptr[col + 1]; ++k) {
+          const long q = node_of[A.rowind[k]];
+          if (q != last) gi.push_back(q), last = q;
+        }
+      }
+      gp[p + 1] = static_cast<long>(gi.size());
+    }
+    cholmod_sparse G{};
+    G.nrow = G.ncol = static_cast<size_t>(nodes);
+    G.nzmax = gi.size();
+    G.p = gp.data();
+    G.i = gi.data();
+    G.stype = -1;
+    G.itype = CHOLMOD_LONG;
+    G.xtype = CHOLMOD_PATTERN;
+    G.dtype = CHOLMOD_DOUBLE;
+    G.sorted = 1;
+    G.packed = 1;
+    std::vector<long> node_perm(nodes);
+    if (ordering_ == "nested_dissection")
+      cholmod_l_metis(&G, nullptr, 0, /*postorder=*/1, node_perm.data(), &c);
+    else
+      cholmod_l_amd(&G, nullptr, 0, node_perm.data(), &c);
+    impl_->check("ordering the particle graph");
+    std::vector<long> perm;
+    perm.reserve(A.n);
+    for (long p : node_perm)
+      for (long k = A.node_ptr[p]; k < A.node_ptr[p + 1]; ++k)
+        perm.push_back(k);
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_GIVEN;
+    c.postorder = 1;
+    impl_->L = cholmod_l_analyze_p(&As, perm.data(), nullptr, 0, &c);
+  }
+  impl_->check("symbolic analysis");
+  impl_->n = A.n;
+  impl_->nnz = A.nnz();
+  stats_.factor_flops = c.fl;
+  stats_.factor_nnz = c.lnz;
+  stats_.analyse_seconds = since(t0);
+}
+
+void CholmodSolver::factor(const SymmetricMatrix& A, double shift) {
+  if (!impl_->L || impl_->n != A.n || impl_->nnz != A.nnz()) analyse(A);
+  const auto t0 = Clock::now();
+  auto& c = impl_->c;
+  cholmod_sparse As = view(A);
+  double beta[2] = {shift, 0.0};
+  cholmod_l_factorize_p(&As, beta, nullptr, 0, impl_->L, &c);
+  stats_.factor_seconds = since(t0);
+  if (c.status == CHOLMOD_NOT_POSDEF) {
+    const long at = static_cast<long>(impl_->L->minor);
+    throw SingularSystem("stiffness matrix is not positive definite (CHOLMOD stopped at unknown " +
+                             std::to_string(at) + ")",
+                         at);
+  }
+  impl_->check("numeric factorisation");
+}
+
+bool CholmodSolver::suspect_singular() const {
+  // Well-posed lattices give 1e-3..1e-1 here (rotations and translations differ in scale); a
+  // mechanism that survives the factorisation leaves a round-off pivot and ~1e-17.
+  return !(rcond() > 1e-10);
+}
+
+double CholmodSolver::rcond() const {
+  return impl_->L ? cholmod_l_rcond(impl_->L, &impl_->c) : 0.0;
+}
+
+std::vector<double> CholmodSolver::solve(const std::vector<double>& b) {
+  if (!impl_->L || static_cast<long>(b.size()) != impl_->n)
+    throw std::logic_error("CholmodSolver::solve: factor a matrix of matching size first");
+  const auto t0 = Clock::now();
+  auto& c = impl_->c;
+  cholmod_dense B{};
+  B.nrow = B.d = B.nzmax = b.size();
+  B.ncol = 1;
+  B.x = const_cast<double*>(b.data());
+  B.xtype = CHOLMOD_REAL;
+  B.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* X = cholmod_l_solve(CHOLMOD_A, impl_->L, &B, &c);
+  impl_->check("solve");
+  const double* xp = static_cast<const double*>(X->x);
+  std::vector<double> x(xp, xp + b.size());
+  cholmod_l_free_dense(&X, &c);
+  stats_.solve_seconds = since(t0);
+  return x;
+}
+
+} // namespace bdem

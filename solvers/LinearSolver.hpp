@@ -1,0 +1,55 @@
+#pragma once
+// One interface for every backend of the static solve: analyse a sparsity pattern once, factor (or
+// set up) for given values, solve. A stiffness sweep calls factor() again without analyse().
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "assembly/SymmetricMatrix.hpp"
+
+namespace bdem {
+
+/// The system has (numerically) no unique solution: a mechanism. `unknown` is where the backend
+/// noticed it (-1 if it cannot say); diagnose_mechanism() finds which particles are involved.
+struct SingularSystem : std::runtime_error {
+  long unknown;
+  SingularSystem(const std::string& what, long at) : std::runtime_error(what), unknown(at) {}
+};
+
+struct SolverStats {
+  double analyse_seconds = 0, factor_seconds = 0, solve_seconds = 0;
+  double factor_nnz = 0;   ///< entries of the factor (direct solvers)
+  double factor_flops = 0; ///< floating-point operations of one numeric factorisation
+  int iterations = 0;      ///< iterative solvers
+  std::string ordering;
+};
+
+struct SolverOptions {
+  std::string type = "cholmod";
+  /// Fill-reducing ordering: "nested_dissection" (METIS on the particle graph, expanded to the
+  /// particle's unknowns), "amd" (AMD on the particle graph) or "cholmod" (CHOLMOD's own choice on
+  /// the full matrix).
+  std::string ordering = "nested_dissection";
+};
+
+class LinearSolver {
+public:
+  virtual ~LinearSolver() = default;
+  virtual std::string name() const = 0;
+  virtual void analyse(const SymmetricMatrix& A) = 0;
+  /// Numeric factorisation of A + shift * I (shift > 0 only for diagnosing mechanisms).
+  virtual void factor(const SymmetricMatrix& A, double shift = 0.0) = 0;
+  virtual std::vector<double> solve(const std::vector<double>& b) = 0;
+  /// True when the last factorisation hints at a (numerically) singular matrix that did not
+  /// stop it: a pivot at round-off level. The caller then looks for a mechanism.
+  virtual bool suspect_singular() const { return false; }
+  const SolverStats& stats() const { return stats_; }
+
+protected:
+  SolverStats stats_;
+};
+
+std::unique_ptr<LinearSolver> make_solver(const SolverOptions& options);
+
+} // namespace bdem

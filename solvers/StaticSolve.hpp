@@ -1,0 +1,32 @@
+#pragma once
+// One linear static solve of a bonded model: assemble K and the wall load, factor, solve, check.
+#include <stdexcept>
+#include <vector>
+
+#include "assembly/DofMap.hpp"
+#include "model/Model.hpp"
+#include "solvers/LinearSolver.hpp"
+
+namespace bdem {
+
+/// A model that cannot be solved as posed (mechanism, ...). The message says what and where.
+struct ModelError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct StaticResult {
+  std::vector<double> u; ///< 3n: ux, uy, theta per particle (eliminated/pinned DOFs are zero)
+  std::vector<WallReaction> reactions;
+  double residual = 0;       ///< ||K x - f|| / ||f|| of the assembled system
+  double force_residual = 0; ///< max |net force| on a free DOF from the bond law / max |f|
+  long unknowns = 0;
+  double assemble_seconds = 0;
+  SolverStats stats;
+};
+
+/// Rotations carry stiffness unless ks = 0 and dWR = 0; only then are they eliminated.
+bool rotations_have_stiffness(const BondLawParams& law);
+
+StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver);
+
+} // namespace bdem

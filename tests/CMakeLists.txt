@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+add_executable(bdem_tests
+  test_packing_bonds.cpp test_bond_law.cpp test_assembly.cpp test_mechanism.cpp test_ucs.cpp
+  test_case_file.cpp test_result_writer.cpp)
+target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The command line as a user meets it: exit status and messages of the real binary.
+add_executable(bdem_cli_tests test_cli.cpp)
+target_link_libraries(bdem_cli_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_cli_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bdem_cli_tests bdem)
+gtest_discover_tests(bdem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

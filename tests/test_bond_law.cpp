@@ -1,0 +1,126 @@
+// The bond law (Eq. 1-11) and its linearised stiffness K_b = B^T D B.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+#include "model/BondLaw.hpp"
+
+using namespace bdem;
+
+namespace {
+struct Pair {
+  double xi, yi, ri, xj, yj, rj;
+  double l() const { return std::hypot(xj - xi, yj - yi); }
+  double gap() const { return l() - ri - rj; }
+  BondFrame frame(const BondLaw& law) const {
+    return law.frame((xj - xi) / l(), (yj - yi) / l(), ri, rj, gap());
+  }
+};
+
+// A gapped, inclined pair of unequal disks: the general case.
+const Pair pair{1.0, 2.0, 0.7, 2.3, 3.1, 0.5};
+
+BondLawParams params(ShearLever lever = ShearLever::MidGap) {
+  BondLawParams p;
+  p.kn = 3e8;
+  p.ks = 0.4 * p.kn;
+  p.dwr = 0.6;
+  p.lever = lever;
+  return p;
+}
+
+// Displacement of both particles under a rigid motion: translation (tx, ty) plus rotation w
+// about the point (cx, cy).
+Vector6 rigid(const Pair& p, double tx, double ty, double w, double cx, double cy) {
+  Vector6 q;
+  q << tx - w * (p.yi - cy), ty + w * (p.xi - cx), w, tx - w * (p.yj - cy), ty + w * (p.xj - cx), w;
+  return q;
+}
+} // namespace
+
+TEST(BondLaw, StiffnessIsSymmetricPsdOfRankThree) {
+  const BondLaw law(params());
+  const Matrix6 K = law.stiffness(pair.frame(law));
+  EXPECT_LT((K - K.transpose()).norm(), 1e-12 * K.norm());
+  Eigen::SelfAdjointEigenSolver<Matrix6> es(K);
+  const auto ev = es.eigenvalues();
+  const double top = ev.maxCoeff();
+  int positive = 0;
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_GT(ev[k], -1e-10 * top);
+    if (ev[k] > 1e-10 * top) ++positive;
+  }
+  EXPECT_EQ(positive, 3);
+}
+
+TEST(BondLaw, RankDropsWhenShearOrBendingVanish) {
+  BondLawParams p = params();
+  p.ks = 0;
+  p.dwr = 0;
+  const BondLaw law(p);
+  Eigen::SelfAdjointEigenSolver<Matrix6> es(law.stiffness(pair.frame(law)));
+  int positive = 0;
+  for (int k = 0; k < 6; ++k)
+    positive += es.eigenvalues()[k] > 1e-10 * es.eigenvalues().maxCoeff();
+  EXPECT_EQ(positive, 1);
+}
+
+TEST(BondLaw, RigidMotionsGiveNoForceWithMidGapLeverArms) {
+  const BondLaw law(params());
+  const BondFrame f = pair.frame(law);
+  const Matrix6 K = law.stiffness(f);
+  for (const Vector6& q :
+       {rigid(pair, 1, 0, 0, 0, 0), rigid(pair, 0, 1, 0, 0, 0), rigid(pair, 0, 0, 1, 0, 0),
+        rigid(pair, 0, 0, 1, 5, -3), rigid(pair, 0.3, -0.2, 0.7, pair.xi, pair.yi)}) {
+    const BondStrain s = BondLaw::strain(f, q.data(), q.data() + 3);
+    EXPECT_NEAR(s.normal, 0, 1e-12);
+    EXPECT_NEAR(s.shear, 0, 1e-12);
+    EXPECT_NEAR(s.rotation, 0, 1e-12);
+    EXPECT_LT((K * q).norm(), 1e-6 * K.norm() * q.norm());
+  }
+}
+
+TEST(BondLaw, LiteralRadiusArmsGiveShearOfGapTimesRotation) {
+  const BondLaw law(params(ShearLever::Radius));
+  const BondFrame f = pair.frame(law);
+  const double w = 1e-3;
+  const Vector6 q = rigid(pair, 0.1, 0.2, w, -1, 4);
+  const BondStrain s = BondLaw::strain(f, q.data(), q.data() + 3);
+  EXPECT_NEAR(s.normal, 0, 1e-14);
+  EXPECT_NEAR(s.shear, pair.gap() * w, 1e-14);
+  // Translations alone still give nothing.
+  const Vector6 t = rigid(pair, 0.1, 0.2, 0, 0, 0);
+  EXPECT_NEAR(BondLaw::strain(f, t.data(), t.data() + 3).shear, 0, 1e-14);
+}
+
+TEST(BondLaw, UnitRelativeRotationCarriesTheBendingMoment) {
+  const BondLaw law(params());
+  const BondFrame f = pair.frame(law);
+  const double db = 0.6 * std::min(pair.ri, pair.rj); // Eq. 1
+  EXPECT_DOUBLE_EQ(f.db, db);
+  const BondForce F = law.force(f, BondStrain{0, 0, 1});
+  EXPECT_NEAR(F.moment, 3e8 * db * db / 4, 1e-6); // Eq. 4 integrated
+  EXPECT_NEAR(F.normal, 0, 0);
+  double plus, minus;
+  BondLaw::sub_spring_forces(f, F, plus, minus); // Eq. 3: +- kn db / 4 per unit rotation
+  EXPECT_NEAR(plus, 3e8 * db / 4, 1e-6);
+  EXPECT_NEAR(minus, -3e8 * db / 4, 1e-6);
+}
+
+TEST(BondLaw, StiffnessTimesDisplacementEqualsInternalForces) {
+  const BondLaw law(params());
+  const BondFrame f = pair.frame(law);
+  Vector6 q;
+  q << 0.01, -0.02, 0.003, -0.005, 0.04, -0.001;
+  const BondForce F = law.force(f, BondLaw::strain(f, q.data(), q.data() + 3));
+  Vector6 g;
+  BondLaw::internal_forces(f, F, g.data(), g.data() + 3);
+  EXPECT_LT((law.stiffness(f) * q - g).norm(), 1e-9 * g.norm());
+  // Newton's third law for the translational part; moment balance about the origin.
+  EXPECT_NEAR(g[0] + g[3], 0, 1e-6);
+  EXPECT_NEAR(g[1] + g[4], 0, 1e-6);
+  const double moment =
+      g[2] + g[5] + (pair.xi * g[1] - pair.yi * g[0]) + (pair.xj * g[4] - pair.yj * g[3]);
+  EXPECT_NEAR(moment, 0, 1e-9 * g.norm());
+}

@@ -1,0 +1,70 @@
+// Case files: defaults, overrides, and every kind of bad input named with its key and place.
+#include <gtest/gtest.h>
+
+#include "io/CaseFile.hpp"
+
+using namespace bdem;
+
+namespace {
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_case(text, "case.toml", sets);
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+} // namespace
+
+TEST(CaseFile, DefaultsAndOverrides) {
+  const CaseConfig c = parse_case("[packing]\nN = 30\n[bonds]\nkn = 2e9\n", "dir/my_case.toml",
+                                  {"bonds.ks_ratio=0.2", "solver.ordering=amd", "walls.kn=5e8"});
+  EXPECT_EQ(c.name, "my_case");
+  EXPECT_EQ(c.packing.N, 30);
+  EXPECT_EQ(c.rows(), 30);
+  EXPECT_DOUBLE_EQ(c.dgap(), 0.2);
+  EXPECT_DOUBLE_EQ(c.bonds.kn, 2e9);
+  EXPECT_DOUBLE_EQ(c.bonds.ks_ratio, 0.2);
+  EXPECT_DOUBLE_EQ(c.wall_kn(), 5e8);
+  EXPECT_EQ(c.solver.ordering, "amd");
+  EXPECT_EQ(c.bonds.shear_lever, "mid_gap");
+  // Integers are accepted for real-valued keys; the wall stiffness defaults to kn.
+  const CaseConfig d = parse_case("[bonds]\nkn = 1000000000\n", "x.toml");
+  EXPECT_DOUBLE_EQ(d.wall_kn(), 1e9);
+}
+
+TEST(CaseFile, UnknownKeyIsNamedWithItsLine) {
+  const std::string m = error_of("[packing]\nN = 20\n\n[bonds]\nknn = 1e9\n");
+  EXPECT_HAS(m, "case.toml:5");
+  EXPECT_HAS(m, "unknown key 'bonds.knn'");
+  EXPECT_HAS(error_of("[loading]\nrate = 1\n"), "unknown key 'loading.rate'");
+  EXPECT_HAS(error_of("", {"bonds.k=1"}), "unknown key 'bonds.k'");
+}
+
+TEST(CaseFile, WrongTypes) {
+  EXPECT_HAS(error_of("[packing]\nN = 2.5\n"), "packing.N: expected an integer");
+  EXPECT_HAS(error_of("[bonds]\nkn = \"stiff\"\n"), "bonds.kn: expected a number, got a string");
+  EXPECT_HAS(error_of("[packing]\ntype = 3\n"), "packing.type: expected a string");
+  EXPECT_HAS(error_of("bonds = 3\n"), "unknown key 'bonds'");
+}
+
+TEST(CaseFile, OutOfRangeValues) {
+  EXPECT_HAS(error_of("[bonds]\nkn = -1e9\n"), "case.toml:2: bonds.kn: must be > 0, got -1e+09");
+  EXPECT_HAS(error_of("[bonds]\nks_ratio = -0.1\n"), "bonds.ks_ratio: must be >= 0");
+  EXPECT_HAS(error_of("[bonds]\ndwr = 1.5\n"), "bonds.dwr: must lie in [0, 1]");
+  EXPECT_HAS(error_of("[packing]\nN = 1\n"), "packing.N: must be >= 2");
+  EXPECT_HAS(error_of("[bonds]\nkn = nan\n"), "bonds.kn: must be a finite number");
+  EXPECT_HAS(error_of("[bonds]\ngap = inf\n"), "bonds.gap: must be a finite number");
+  EXPECT_HAS(error_of("[walls]\nkn = 0\n"), "walls.kn: must be > 0");
+  EXPECT_HAS(error_of("[test]\ntype = \"brazilian\"\n"), "'brazilian' is not one of: ucs");
+  EXPECT_HAS(error_of("", {"bonds.kn=-5"}), "--set: bonds.kn: must be > 0");
+  EXPECT_HAS(error_of("", {"bonds.dwr=nan"}), "--set: bonds.dwr: must be a finite number");
+}
+
+TEST(CaseFile, MalformedToml) {
+  const std::string m = error_of("[packing]\nN = = 3\n");
+  EXPECT_HAS(m, "case.toml:2");
+  EXPECT_HAS(m, "malformed TOML");
+  EXPECT_HAS(error_of("", {"novalue"}), "expected key=value");
+}

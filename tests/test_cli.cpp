@@ -1,0 +1,141 @@
+// The `bdem` command line as a user meets it: exit status, messages, outputs on disk.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct CliRun {
+  int status;
+  std::string output; // stdout and stderr together
+};
+
+CliRun bdem(const std::string& args) {
+  const std::string cmd = std::string(BDEM_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (p && fgets(buf, sizeof buf, p))
+    out += buf;
+  const int st = p ? pclose(p) : -1;
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("bdem_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write_case(const fs::path& dir, const std::string& name, const std::string& text) {
+  const fs::path f = dir / name;
+  std::ofstream(f) << text;
+  return f;
+}
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string good = "[packing]\ntype = \"triangle\"\nN = 8\ndiameter = 20.0\n"
+                         "[bonds]\ngap = 0.2\nkn = 1e9\nks_ratio = 0.2\ndwr = 0.5\n"
+                         "[test]\ntype = \"ucs\"\ndisplacement = 0.01\n";
+#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+} // namespace
+
+TEST(Cli, ShippedCaseSolvesAndWritesItsOutputs) {
+  const fs::path out = scratch("shipped");
+  const CliRun r =
+      bdem("static " + std::string(BDEM_SOURCE_DIR) + "/cases/ucs_t20.toml --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "nu (Eq. 29)");
+  const std::string s = slurp(out / "summary.json");
+  for (const char* key : {"\"case\"", "\"particles\"", "\"bonds\"", "\"dofs\"", "\"CN\"", "\"nu\"",
+                          "\"E\"", "\"E_internal\"", "\"nu_plane_strain\"", "\"E_plane_strain\"",
+                          "\"solver\"", "\"residual\"", "\"assemble\"", "\"factor\"", "\"solve\""})
+    EXPECT_HAS(s, key);
+  EXPECT_HAS(s, "\"case\": \"ucs_t20\"");
+  EXPECT_TRUE(fs::exists(out / "result.h5"));
+  EXPECT_TRUE(fs::exists(out / "result.xdmf"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(Cli, SetOverridesAnyKey) {
+  const fs::path d = scratch("set");
+  const fs::path c = write_case(d, "c.toml", good);
+  const CliRun a = bdem("static " + c.string() + " --out " + (d / "a").string());
+  const CliRun b =
+      bdem("static " + c.string() + " --set bonds.ks_ratio=1.0 --out " + (d / "b").string());
+  ASSERT_EQ(a.status, 0) << a.output;
+  ASSERT_EQ(b.status, 0) << b.output;
+  EXPECT_HAS(slurp(d / "b" / "summary.json"), "\"ks_ratio\": 1.0");
+  EXPECT_NE(slurp(d / "a" / "summary.json"), slurp(d / "b" / "summary.json"));
+}
+
+TEST(Cli, BadInputsStopWithTheKeyAndTheFile) {
+  const fs::path d = scratch("bad");
+  struct Bad {
+    std::string name, from, to, expect;
+  } cases[] = {
+      {"unknown.toml", "kn = 1e9", "kn = 1e9\nstiffness = 3", "unknown key 'bonds.stiffness'"},
+      {"type.toml", "N = 8", "N = \"eight\"", "packing.N: expected an integer"},
+      {"negative.toml", "kn = 1e9", "kn = -1e9", "bonds.kn: must be > 0"},
+      {"dwr.toml", "dwr = 0.5", "dwr = 1.2", "bonds.dwr: must lie in [0, 1]"},
+      {"small.toml", "N = 8", "N = 1", "packing.N: must be >= 2"},
+      {"nan.toml", "ks_ratio = 0.2", "ks_ratio = nan", "bonds.ks_ratio: must be a finite number"},
+      {"malformed.toml", "[test]", "[test", "malformed TOML"},
+  };
+  for (const auto& b : cases) {
+    std::string text = good;
+    text.replace(text.find(b.from), b.from.size(), b.to);
+    const fs::path f = write_case(d, b.name, text);
+    const CliRun r = bdem("static " + f.string() + " --out " + (d / "out").string());
+    EXPECT_EQ(r.status, 2) << b.name << ": " << r.output;
+    EXPECT_HAS(r.output, b.expect);
+    EXPECT_HAS(r.output, b.name);
+  }
+  const CliRun missing = bdem("static " + (d / "nope.toml").string());
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_HAS(missing.output, "nope.toml: cannot open");
+  const CliRun set =
+      bdem("static " + write_case(d, "ok.toml", good).string() + " --set bonds.kn=-3");
+  EXPECT_EQ(set.status, 2);
+  EXPECT_HAS(set.output, "--set: bonds.kn: must be > 0");
+}
+
+TEST(Cli, FailedRunKeepsEarlierResults) {
+  const fs::path d = scratch("keep");
+  const fs::path c = write_case(d, "c.toml", good);
+  ASSERT_EQ(bdem("static " + c.string() + " --out " + (d / "o").string()).status, 0);
+  const std::string before = slurp(d / "o" / "summary.json");
+  const std::string h5_before = slurp(d / "o" / "result.h5");
+  const CliRun bad =
+      bdem("static " + c.string() + " --set bonds.kn=nan --out " + (d / "o").string());
+  EXPECT_NE(bad.status, 0);
+  EXPECT_EQ(slurp(d / "o" / "summary.json"), before);
+  EXPECT_EQ(slurp(d / "o" / "result.h5"), h5_before);
+}
+
+TEST(Cli, HelpDocumentsCommandsAndKeys) {
+  const CliRun top = bdem("--help");
+  EXPECT_EQ(top.status, 0);
+  EXPECT_HAS(top.output, "static");
+  const CliRun st = bdem("static --help");
+  EXPECT_EQ(st.status, 0);
+  for (const char* k : {"--set", "--out", "packing.N", "bonds.ks_ratio", "bonds.shear_lever",
+                        "walls.kn", "test.displacement", "solver.type"})
+    EXPECT_HAS(st.output, k);
+  EXPECT_NE(bdem("").status, 0);
+  EXPECT_NE(bdem("frobnicate").status, 0);
+}
