@@ -26,6 +26,8 @@ struct StaticOutput {
 ///   /bonds/pairs             m x 2, 0-based particle ids (int64)
 ///   /solution/displacement   n x 3 (ux, uy, theta)
 ///   /solution/bond_force     m x 3 (normal, shear, moment)
+///   /solution/displacement_xyz n x 3 (ux, uy, 0): the vector ParaView draws; its XDMF 3 reader
+///                            cannot build one from hyperslabs of /solution/displacement
 /// Throws std::runtime_error naming the file on any HDF5 or I/O failure.
 void write_static_result(const std::string& dir, const StaticOutput& out);
 

@@ -14,9 +14,11 @@ void write_json_atomic(const std::string& path, const nlohmann::json& j) {
   std::error_code ec;
   if (final_path.has_parent_path())
     std::filesystem::create_directories(final_path.parent_path(), ec);
-  const std::string tmp = (final_path.parent_path() / ("." + final_path.filename().string() +
-                                                       ".tmp-" + std::to_string(::getpid())))
-                              .string();
+  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string at -O3.
+  std::string name = final_path.filename().string();
+  name.insert(0, 1, '.');
+  name += ".tmp-" + std::to_string(::getpid());
+  const std::string tmp = (final_path.parent_path() / name).string();
   {
     std::ofstream out(tmp);
     if (!out) throw std::runtime_error(path + ": cannot write (temporary " + tmp + ")");

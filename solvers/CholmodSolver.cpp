@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 namespace bdem {
@@ -42,6 +44,9 @@ struct CholmodSolver::Impl {
     c.print = 0; // we report problems ourselves
     c.supernodal = CHOLMOD_SUPERNODAL;
     c.final_ll = 1;
+    if (const char* e = std::getenv("BDEM_RELAX")) {
+      std::sscanf(e, "%zu,%zu,%zu,%lf,%lf,%lf", &c.nrelax[0], &c.nrelax[1], &c.nrelax[2], &c.zrelax[0], &c.zrelax[1], &c.zrelax[2]);
+    }
   }
   ~Impl() {
     if (L) cholmod_l_free_factor(&L, &c);

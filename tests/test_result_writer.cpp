@@ -1,0 +1,417 @@
+// result.h5 / result.xdmf: every value read back with the HDF5 C API, and failures that leave an
+// earlier result exactly as it was.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/ResultWriter.hpp"
+
+using namespace bdem;
+namespace fs = std::filesystem;
+
+namespace {
+#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+
+/// Test-side owner of a hid_t; a failed open fails the test instead of leaking.
+class H5 {
+public:
+  H5(hid_t id, herr_t (*closer)(hid_t)) : id_(id), closer_(closer) {}
+  H5(const H5&) = delete;
+  H5& operator=(const H5&) = delete;
+  ~H5() {
+    if (id_ >= 0) closer_(id_);
+  }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+
+private:
+  hid_t id_;
+  herr_t (*closer_)(hid_t);
+};
+
+std::vector<hsize_t> dims_of(hid_t file, const char* path) {
+  H5 set(H5Dopen2(file, path, H5P_DEFAULT), H5Dclose);
+  if (!set.ok()) {
+    ADD_FAILURE() << "no dataset " << path;
+    return {};
+  }
+  H5 space(H5Dget_space(set.get()), H5Sclose);
+  std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space.get()));
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  return dims;
+}
+
+template <class T>
+std::vector<T> read_all(hid_t file, const char* path, hid_t mem_type) {
+  H5 set(H5Dopen2(file, path, H5P_DEFAULT), H5Dclose);
+  if (!set.ok()) {
+    ADD_FAILURE() << "no dataset " << path;
+    return {};
+  }
+  H5 space(H5Dget_space(set.get()), H5Sclose);
+  std::vector<T> v(H5Sget_simple_extent_npoints(space.get()));
+  if (!v.empty()) {
+    EXPECT_GE(H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0) << path;
+  }
+  return v;
+}
+
+H5T_class_t class_of(hid_t file, const char* path, std::size_t* size) {
+  H5 set(H5Dopen2(file, path, H5P_DEFAULT), H5Dclose);
+  H5 type(H5Dget_type(set.get()), H5Tclose);
+  *size = H5Tget_size(type.get());
+  return H5Tget_class(type.get());
+}
+
+double double_attr(hid_t file, const char* name) {
+  H5 attr(H5Aopen(file, name, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok()) {
+    ADD_FAILURE() << "no attribute " << name;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  double v = 0;
+  EXPECT_GE(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, &v), 0);
+  return v;
+}
+
+std::string string_attr(hid_t file, const char* name) {
+  H5 attr(H5Aopen(file, name, H5P_DEFAULT), H5Aclose);
+  if (!attr.ok()) {
+    ADD_FAILURE() << "no attribute " << name;
+    return {};
+  }
+  H5 type(H5Aget_type(attr.get()), H5Tclose);
+  EXPECT_EQ(H5Tget_class(type.get()), H5T_STRING);
+  EXPECT_TRUE(H5Tis_variable_str(type.get()) > 0);
+  EXPECT_EQ(H5Tget_cset(type.get()), H5T_CSET_UTF8);
+  H5 mem(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(mem.get(), H5T_VARIABLE);
+  H5Tset_cset(mem.get(), H5T_CSET_UTF8);
+  char* raw = nullptr;
+  EXPECT_GE(H5Aread(attr.get(), mem.get(), &raw), 0);
+  std::string s = raw ? raw : "";
+  H5free_memory(raw);
+  return s;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// 3 particles on a bent chain, bonds 0-1 and 1-2, values that would show any mix-up of columns.
+Model tiny_model() {
+  Model m;
+  m.particles.add(0.0, 0.0, 0.5, 2600);
+  m.particles.add(1.1, 0.1, 0.625, 2600);
+  m.particles.add(2.25, -0.3, 0.375, 2600);
+  m.bonds.i = {0, 1};
+  m.bonds.j = {1, 2};
+  m.bonds.nx = {0.9958932064677039, 0.9434563530497265};
+  m.bonds.ny = {0.0905357460425185, -0.3314850048828503};
+  m.bonds.length = {1.1045361017187261, 1.2196310917650468};
+  m.bonds.gap = {-0.0204638982812739, 0.2196310917650468};
+  return m;
+}
+
+StaticOutput tiny_output(const Model& m) {
+  StaticOutput out;
+  out.model = &m;
+  out.displacement = {1e-3, -2e-3, 3e-4, 4.5e-3, -5.5e-3, -6e-4, 7.25e-3, 8e-3, 0.1};
+  out.bond_forces = {{1.5e5, -2.5e4, 3.0e2}, {-4.0e5, 6.5e4, -7.0e1}};
+  out.numeric_parameters = {{"kn", 1e9}, {"ks_ratio", 0.25}, {"dwr", 1.0 / 3.0}};
+  out.text_parameters = {{"case", "ucs_hex"}, {"shear_lever", "mid_gap"}, {"note", "µ = 0.5"}};
+  return out;
+}
+
+class ResultWriter : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    base_ = fs::temp_directory_path() /
+            ("bdem_result_writer_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(base_);
+    fs::create_directories(base_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(base_, ignored);
+  }
+  fs::path base_;
+};
+
+/// Everything write_static_result should have put into result.h5 for `out`.
+void expect_file_holds(const fs::path& h5, const StaticOutput& out) {
+  H5 file(H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok()) << h5;
+  const Model& m = *out.model;
+  const hsize_t n = m.particles.size();
+  const hsize_t mb = m.bonds.size();
+
+  EXPECT_EQ(dims_of(file.get(), "/particles/position"), (std::vector<hsize_t>{n, 2}));
+  EXPECT_EQ(dims_of(file.get(), "/particles/radius"), (std::vector<hsize_t>{n}));
+  EXPECT_EQ(dims_of(file.get(), "/bonds/pairs"), (std::vector<hsize_t>{mb, 2}));
+  EXPECT_EQ(dims_of(file.get(), "/solution/displacement"), (std::vector<hsize_t>{n, 3}));
+  EXPECT_EQ(dims_of(file.get(), "/solution/bond_force"), (std::vector<hsize_t>{mb, 3}));
+  EXPECT_EQ(dims_of(file.get(), "/solution/displacement_xyz"), (std::vector<hsize_t>{n, 3}));
+
+  std::size_t size = 0;
+  EXPECT_EQ(class_of(file.get(), "/bonds/pairs", &size), H5T_INTEGER);
+  EXPECT_EQ(size, 8u);
+  EXPECT_EQ(class_of(file.get(), "/particles/position", &size), H5T_FLOAT);
+  EXPECT_EQ(size, 8u);
+
+  const auto pos = read_all<double>(file.get(), "/particles/position", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(pos.size(), 2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    EXPECT_EQ(pos[2 * k], m.particles.x[k]);
+    EXPECT_EQ(pos[2 * k + 1], m.particles.y[k]);
+  }
+  EXPECT_EQ(read_all<double>(file.get(), "/particles/radius", H5T_NATIVE_DOUBLE),
+            m.particles.radius);
+
+  const auto pairs = read_all<std::int64_t>(file.get(), "/bonds/pairs", H5T_NATIVE_INT64);
+  ASSERT_EQ(pairs.size(), 2 * mb);
+  for (std::size_t k = 0; k < mb; ++k) {
+    EXPECT_EQ(pairs[2 * k], m.bonds.i[k]);
+    EXPECT_EQ(pairs[2 * k + 1], m.bonds.j[k]);
+  }
+
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/displacement", H5T_NATIVE_DOUBLE),
+            out.displacement);
+  const auto xyz = read_all<double>(file.get(), "/solution/displacement_xyz", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(xyz.size(), 3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    EXPECT_EQ(xyz[3 * k], out.displacement[3 * k]);
+    EXPECT_EQ(xyz[3 * k + 1], out.displacement[3 * k + 1]);
+    EXPECT_EQ(xyz[3 * k + 2], 0.0);
+  }
+  const auto f = read_all<double>(file.get(), "/solution/bond_force", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(f.size(), 3 * mb);
+  for (std::size_t k = 0; k < mb; ++k) {
+    EXPECT_EQ(f[3 * k], out.bond_forces[k].normal);
+    EXPECT_EQ(f[3 * k + 1], out.bond_forces[k].shear);
+    EXPECT_EQ(f[3 * k + 2], out.bond_forces[k].moment);
+  }
+
+  for (const auto& [name, value] : out.numeric_parameters)
+    EXPECT_EQ(double_attr(file.get(), name.c_str()), value) << name;
+  for (const auto& [name, value] : out.text_parameters)
+    EXPECT_EQ(string_attr(file.get(), name.c_str()), value) << name;
+}
+
+} // namespace
+
+TEST_F(ResultWriter, WritesEveryValueAndTheXdmfDescription) {
+  const Model m = tiny_model();
+  const StaticOutput out = tiny_output(m);
+  const fs::path dir = base_ / "not" / "yet" / "there";
+
+  testing::internal::CaptureStderr();
+  write_static_result(dir.string(), out);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+
+  expect_file_holds(dir / "result.h5", out);
+  // Nothing else: no temporary left behind.
+  EXPECT_EQ(names_in(dir), (std::vector<std::string>{"result.h5", "result.xdmf"}));
+
+  const std::string x = slurp(dir / "result.xdmf");
+  EXPECT_EQ(x.find("<?xml version=\"1.0\""), 0u);
+  EXPECT_HAS(x, "<Xdmf Version=\"3.0\">");
+  EXPECT_HAS(x, "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"3\" "
+                "NodesPerElement=\"1\">");
+  // ParaView's XDMF 3 reader makes cells only from explicit connectivity.
+  EXPECT_HAS(x, "<DataItem Dimensions=\"3\" NumberType=\"Int\" Precision=\"8\" "
+                "Format=\"XML\">\n          0 1 2\n");
+  EXPECT_HAS(x, "GeometryType=\"XY\"");
+  EXPECT_HAS(x, "Dimensions=\"3 2\" NumberType=\"Float\" Precision=\"8\" "
+                "Format=\"HDF\">result.h5:/particles/position</DataItem>");
+  EXPECT_HAS(x, ">result.h5:/particles/radius<");
+  EXPECT_HAS(x, "<Attribute Name=\"displacement\" AttributeType=\"Vector\" Center=\"Node\">");
+  EXPECT_HAS(x, ">result.h5:/solution/displacement_xyz<");
+  EXPECT_HAS(x, "<Attribute Name=\"ux_uy_theta\" AttributeType=\"Matrix\" Center=\"Node\">");
+  EXPECT_HAS(x, ">result.h5:/solution/displacement<");
+  // Well formed enough: every element that opens also closes, and the document ends.
+  const auto count = [&x](const std::string& what) {
+    std::size_t c = 0;
+    for (auto at = x.find(what); at != std::string::npos; at = x.find(what, at + 1))
+      ++c;
+    return c;
+  };
+  for (const char* tag :
+       {"Xdmf", "Domain", "Grid", "Topology", "Geometry", "Attribute", "DataItem"})
+    EXPECT_EQ(count(std::string("<") + tag + " ") + count(std::string("<") + tag + ">"),
+              count(std::string("</") + tag + ">"))
+        << tag;
+  EXPECT_EQ(x.rfind("</Xdmf>\n"), x.size() - 8);
+  // The folder must stay movable: no absolute path to the heavy data.
+  EXPECT_EQ(x.find(base_.string()), std::string::npos) << x;
+}
+
+TEST_F(ResultWriter, RewritingReplacesTheOldResult) {
+  const Model m = tiny_model();
+  StaticOutput out = tiny_output(m);
+  write_static_result(base_.string(), out);
+  out.displacement[4] = -42.0;
+  out.numeric_parameters["kn"] = 2e9;
+  write_static_result(base_.string(), out);
+  expect_file_holds(base_ / "result.h5", out);
+  EXPECT_EQ(names_in(base_), (std::vector<std::string>{"result.h5", "result.xdmf"}));
+}
+
+TEST_F(ResultWriter, InconsistentOutputIsRefusedAndTheOldResultSurvives) {
+  const Model m = tiny_model();
+  const StaticOutput good = tiny_output(m);
+  write_static_result(base_.string(), good);
+  const std::string old_xdmf = slurp(base_ / "result.xdmf");
+
+  const auto error_of = [&](const StaticOutput& bad) -> std::string {
+    try {
+      write_static_result(base_.string(), bad);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "no exception";
+    return "";
+  };
+
+  StaticOutput bad = good;
+  bad.displacement.pop_back();
+  std::string msg = error_of(bad);
+  EXPECT_HAS(msg, (base_ / "result.h5").string());
+  EXPECT_HAS(msg, "displacement has 8 values, expected 3 per particle = 9");
+
+  bad = good;
+  bad.bond_forces.push_back({1, 2, 3});
+  EXPECT_HAS(error_of(bad), "bond_forces has 3 entries, expected one per bond = 2");
+
+  bad = good;
+  bad.model = nullptr;
+  EXPECT_HAS(error_of(bad), "no model given");
+
+  Model broken = tiny_model();
+  broken.bonds.j[1] = 3;
+  bad = good;
+  bad.model = &broken;
+  EXPECT_HAS(error_of(bad), "bond 1 joins particles 1 and 3, but there are 3 particles");
+
+  bad = good;
+  bad.text_parameters["kn"] = "stiff";
+  EXPECT_HAS(error_of(bad), "parameter 'kn' is given both as a number and as text");
+
+  expect_file_holds(base_ / "result.h5", good);
+  EXPECT_EQ(slurp(base_ / "result.xdmf"), old_xdmf);
+  EXPECT_EQ(names_in(base_), (std::vector<std::string>{"result.h5", "result.xdmf"}));
+}
+
+TEST_F(ResultWriter, HdfFailureIsReportedQuietlyAndTheOldResultSurvives) {
+  const Model m = tiny_model();
+  const StaticOutput good = tiny_output(m);
+  write_static_result(base_.string(), good);
+
+  // A folder where the temporary file should go makes H5Fcreate itself fail.
+  const fs::path blocker = base_ / (".result.h5.tmp-" + std::to_string(::getpid()));
+  fs::create_directory(blocker);
+  fs::create_directory(blocker / "keep");
+  StaticOutput other = good;
+  other.displacement[0] = 99;
+
+  testing::internal::CaptureStderr();
+  std::string msg;
+  try {
+    write_static_result(base_.string(), other);
+  } catch (const std::runtime_error& e) {
+    msg = e.what();
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_HAS(msg, "cannot write " + (base_ / "result.h5").string());
+  EXPECT_HAS(msg, "cannot create " + blocker.string());
+  expect_file_holds(base_ / "result.h5", good);
+
+  fs::remove_all(blocker);
+  write_static_result(base_.string(), other);
+  expect_file_holds(base_ / "result.h5", other);
+}
+
+TEST_F(ResultWriter, FailedRenameLeavesNoTemporary) {
+  const Model m = tiny_model();
+  // A non-empty folder under the final name cannot be replaced by a file.
+  fs::create_directories(base_ / "result.h5" / "occupied");
+  std::string msg;
+  try {
+    write_static_result(base_.string(), tiny_output(m));
+  } catch (const std::runtime_error& e) {
+    msg = e.what();
+  }
+  EXPECT_HAS(msg, "cannot write " + (base_ / "result.h5").string());
+  EXPECT_HAS(msg, "cannot move");
+  EXPECT_EQ(names_in(base_), (std::vector<std::string>{"result.h5"}));
+  EXPECT_TRUE(fs::is_directory(base_ / "result.h5" / "occupied"));
+}
+
+TEST_F(ResultWriter, FolderThatCannotBeCreatedIsNamed) {
+  std::ofstream(base_ / "plain_file") << "not a folder";
+  const fs::path dir = base_ / "plain_file" / "results";
+  const Model m = tiny_model();
+  std::string msg;
+  try {
+    write_static_result(dir.string(), tiny_output(m));
+  } catch (const std::runtime_error& e) {
+    msg = e.what();
+  }
+  EXPECT_HAS(msg, "cannot create output folder " + dir.string());
+  EXPECT_HAS(msg, (dir / "result.h5").string());
+}
+
+TEST_F(ResultWriter, ZeroBonds) {
+  Model m = tiny_model();
+  m.bonds = Bonds{};
+  StaticOutput out = tiny_output(m);
+  out.bond_forces.clear();
+  write_static_result(base_.string(), out);
+  expect_file_holds(base_ / "result.h5", out);
+  EXPECT_HAS(slurp(base_ / "result.xdmf"), "NumberOfElements=\"3\"");
+}
+
+TEST_F(ResultWriter, ZeroParticlesAndNoParameters) {
+  const Model m;
+  StaticOutput out;
+  out.model = &m;
+  write_static_result(base_.string(), out);
+  expect_file_holds(base_ / "result.h5", out);
+  EXPECT_HAS(
+      slurp(base_ / "result.xdmf"),
+      "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"0\" NodesPerElement=\"1\"/>");
+  EXPECT_EQ(names_in(base_), (std::vector<std::string>{"result.h5", "result.xdmf"}));
+}
+
+TEST(CommitFile, NamesBothFilesOnFailure) {
+  const fs::path missing = fs::temp_directory_path() / "bdem_no_such_file_for_commit";
+  try {
+    commit_file(missing.string(), missing.string() + ".final");
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    const std::string msg = e.what();
+    EXPECT_HAS(msg, missing.string());
+    EXPECT_HAS(msg, missing.string() + ".final");
+  }
+}
