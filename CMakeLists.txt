@@ -38,10 +38,11 @@ add_library(bdem_core STATIC
   model/Particles.cpp model/TrianglePacking.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
   model/Model.cpp
   assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp
-  solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp
+  solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
   io/CaseFile.cpp io/ResultWriter.cpp io/Summary.cpp
   cases/build_model.cpp cases/UcsTest.cpp cases/run_case.cpp
+  app/process.cpp
 )
 target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

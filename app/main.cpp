@@ -2,9 +2,11 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.hpp"
+#include "app/process.hpp"
 #include "io/CaseFile.hpp"
 
 int main(int argc, char** argv) {
+  bdem::use_huge_pages(argv);
   CLI::App app{
       "bdem - implicit static solver for 2D bonded discrete element models\n"
       "(Zhao et al., Int J Numer Anal Methods Geomech 2018). Run `bdem static CASE.toml`."};

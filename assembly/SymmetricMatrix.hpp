@@ -11,7 +11,8 @@ struct SymmetricMatrix {
   std::vector<long> colptr; ///< size n + 1
   std::vector<long> rowind; ///< sorted within each column, row >= column
   std::vector<double> values;
-  std::vector<long> node_ptr; ///< unknowns of node p are node_ptr[p] .. node_ptr[p+1]-1
+  std::vector<long> node_ptr;  ///< unknowns of node p are node_ptr[p] .. node_ptr[p+1]-1
+  std::vector<double> node_xy; ///< node (particle) positions, x y per node; for orderings
 
   long nnz() const { return colptr.empty() ? 0 : colptr.back(); }
   long nodes() const { return static_cast<long>(node_ptr.size()) - 1; }

@@ -39,6 +39,11 @@ StiffnessAssembler::StiffnessAssembler(const Model& model, const DofMap& dofs)
   }
   K_.n = dofs.size();
   K_.node_ptr = dofs.node_ptr();
+  K_.node_xy.resize(2 * n);
+  for (std::size_t p = 0; p < n; ++p) {
+    K_.node_xy[2 * p] = model.particles.x[p];
+    K_.node_xy[2 * p + 1] = model.particles.y[p];
+  }
   K_.colptr.assign(K_.n + 1, 0);
   for (std::size_t p = 0; p < n; ++p)
     for (int k = 0; k < dofs.count(p); ++k)

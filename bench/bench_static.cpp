@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/process.hpp"
 #include "assembly/assemble_stiffness.hpp"
 #include "cases/UcsTest.hpp"
 #include "model/TrianglePacking.hpp"
@@ -33,6 +35,7 @@ static double peak_rss_gb() {
 }
 
 int main(int argc, char** argv) {
+  use_huge_pages(argv);
   std::vector<double> sizes = {1e4, 1e5, 1e6};
   std::string ordering = "nested_dissection";
   for (int a = 1; a < argc; ++a) {
@@ -94,6 +97,8 @@ int main(int argc, char** argv) {
     j["factor_gflops"] = s.stats().factor_flops / 1e9;
     j["factor_gflop_per_s"] = s.stats().factor_flops / 1e9 / s.stats().factor_seconds;
     j["ordering"] = ordering;
+    const char* tun = std::getenv("GLIBC_TUNABLES");
+    j["huge_pages"] = tun && std::strstr(tun, "glibc.malloc.hugetlb=1") != nullptr;
     j["residual"] = std::sqrt(r / fn);
     j["peak_rss_gb"] = peak_rss_gb();
     std::printf("%s\n", j.dump().c_str());

@@ -1,11 +1,12 @@
 #include "solvers/CholmodSolver.hpp"
 
+#include "solvers/nested_dissection.hpp"
+
 #include <cholmod.h>
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <omp.h>
 #include <sstream>
 
 namespace bdem {
@@ -33,6 +34,20 @@ cholmod_sparse view(const SymmetricMatrix& A) {
   return s;
 }
 
+// CHOLMOD's own OpenMP loops ask for a compiled-in thread count (4), whatever the machine has; on
+// two cores they oversubscribe and spin against the BLAS threads, tripling the time of analysis
+// and factorisation here. They are serialised while CHOLMOD runs; the BLAS keeps its threads.
+class SerialOpenMP {
+public:
+  SerialOpenMP() : saved_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+  ~SerialOpenMP() { omp_set_max_active_levels(saved_); }
+  SerialOpenMP(const SerialOpenMP&) = delete;
+  SerialOpenMP& operator=(const SerialOpenMP&) = delete;
+
+private:
+  int saved_;
+};
+
 } // namespace
 
 struct CholmodSolver::Impl {
@@ -44,9 +59,6 @@ struct CholmodSolver::Impl {
     c.print = 0; // we report problems ourselves
     c.supernodal = CHOLMOD_SUPERNODAL;
     c.final_ll = 1;
-    if (const char* e = std::getenv("BDEM_RELAX")) {
-      std::sscanf(e, "%zu,%zu,%zu,%lf,%lf,%lf", &c.nrelax[0], &c.nrelax[1], &c.nrelax[2], &c.zrelax[0], &c.zrelax[1], &c.zrelax[2]);
-    }
   }
   ~Impl() {
     if (L) cholmod_l_free_factor(&L, &c);
@@ -62,14 +74,16 @@ struct CholmodSolver::Impl {
 
 CholmodSolver::CholmodSolver(std::string ordering)
     : impl_(std::make_unique<Impl>()), ordering_(std::move(ordering)) {
-  if (ordering_ != "nested_dissection" && ordering_ != "amd" && ordering_ != "cholmod")
+  if (ordering_ != "geometric" && ordering_ != "nested_dissection" && ordering_ != "amd" &&
+      ordering_ != "cholmod")
     throw std::invalid_argument("unknown CHOLMOD ordering '" + ordering_ +
-                                "' (expected nested_dissection, amd or cholmod)");
+                                "' (expected geometric, nested_dissection, amd or cholmod)");
 }
 
 CholmodSolver::~CholmodSolver() = default;
 
 void CholmodSolver::analyse(const SymmetricMatrix& A) {
+  const SerialOpenMP serial;
   const auto t0 = Clock::now();
   auto& c = impl_->c;
   if (impl_->L) cholmod_l_free_factor(&impl_->L, &c);
@@ -110,10 +124,26 @@ void CholmodSolver::analyse(const SymmetricMatrix& A) {
     G.sorted = 1;
     G.packed = 1;
     std::vector<long> node_perm(nodes);
-    if (ordering_ == "nested_dissection")
+    if (ordering_ == "geometric") {
+      if (static_cast<long>(A.node_xy.size()) != 2 * nodes)
+        throw std::invalid_argument("geometric ordering needs the particles' positions");
+      // Symmetric adjacency from the lower triangle's node graph.
+      std::vector<long> ap(nodes + 1, 0);
+      for (long p = 0; p < nodes; ++p)
+        for (long k = gp[p]; k < gp[p + 1]; ++k)
+          if (gi[k] != p) ++ap[p + 1], ++ap[gi[k] + 1];
+      for (long p = 0; p < nodes; ++p)
+        ap[p + 1] += ap[p];
+      std::vector<long> adj(ap[nodes]), fill(ap.begin(), ap.end() - 1);
+      for (long p = 0; p < nodes; ++p)
+        for (long k = gp[p]; k < gp[p + 1]; ++k)
+          if (gi[k] != p) adj[fill[p]++] = gi[k], adj[fill[gi[k]]++] = p;
+      node_perm = geometric_nested_dissection(ap, adj, A.node_xy);
+    } else if (ordering_ == "nested_dissection") {
       cholmod_l_metis(&G, nullptr, 0, /*postorder=*/1, node_perm.data(), &c);
-    else
+    } else {
       cholmod_l_amd(&G, nullptr, 0, node_perm.data(), &c);
+    }
     impl_->check("ordering the particle graph");
     std::vector<long> perm;
     perm.reserve(A.n);
@@ -135,6 +165,7 @@ void CholmodSolver::analyse(const SymmetricMatrix& A) {
 
 void CholmodSolver::factor(const SymmetricMatrix& A, double shift) {
   if (!impl_->L || impl_->n != A.n || impl_->nnz != A.nnz()) analyse(A);
+  const SerialOpenMP serial;
   const auto t0 = Clock::now();
   auto& c = impl_->c;
   cholmod_sparse As = view(A);
@@ -163,6 +194,7 @@ double CholmodSolver::rcond() const {
 std::vector<double> CholmodSolver::solve(const std::vector<double>& b) {
   if (!impl_->L || static_cast<long>(b.size()) != impl_->n)
     throw std::logic_error("CholmodSolver::solve: factor a matrix of matching size first");
+  const SerialOpenMP serial;
   const auto t0 = Clock::now();
   auto& c = impl_->c;
   cholmod_dense B{};

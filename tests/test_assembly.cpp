@@ -120,7 +120,7 @@ TEST(CholmodSolver, AllOrderingsSolveLikeADenseSolver) {
       D(K.rowind[k], c) = D(c, K.rowind[k]) = K.values[k];
   const auto f = a.wall_load();
   const Eigen::VectorXd ref = D.ldlt().solve(Eigen::Map<const Eigen::VectorXd>(f.data(), K.n));
-  for (const char* ord : {"nested_dissection", "amd", "cholmod"}) {
+  for (const char* ord : {"geometric", "nested_dissection", "amd", "cholmod"}) {
     CholmodSolver s(ord);
     s.analyse(K);
     s.factor(K);
