@@ -51,6 +51,12 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir) {
   j["nu_plane_strain"] = run.measures.nu_plane_strain;
   j["E_plane_strain"] = run.measures.E_plane_strain;
   j["top_wall_force"] = run.measures.force;
+  j["walls"] = nlohmann::json::array();
+  for (std::size_t w = 0; w < m.walls.size(); ++w)
+    j["walls"].push_back({{"name", m.walls[w].name},
+                          {"fx", r.reactions[w].fx},
+                          {"fy", r.reactions[w].fy},
+                          {"normal_force", r.reactions[w].normal}});
   j["width"] = ucs.width(m);
   j["height"] = ucs.height(m);
   j["measuring_points"] = {

@@ -61,7 +61,10 @@ const std::map<std::string, Key>& schema() {
       {"test.displacement", {Kind::Number, "top-wall displacement, downwards (m)", positive(), {}}},
       {"solver.type", {Kind::String, "linear solver backend", {}, {"cholmod"}}},
       {"solver.ordering",
-       {Kind::String, "fill-reducing ordering of the particle graph", {}, {"geometric", "nested_dissection", "amd", "cholmod"}}},
+       {Kind::String,
+        "fill-reducing ordering of the particle graph",
+        {},
+        {"geometric", "nested_dissection", "amd", "cholmod"}}},
   };
   return keys;
 }

@@ -161,6 +161,7 @@ void CholmodSolver::analyse(const SymmetricMatrix& A) {
   stats_.factor_flops = c.fl;
   stats_.factor_nnz = c.lnz;
   stats_.analyse_seconds = since(t0);
+  ++stats_.analyses;
 }
 
 void CholmodSolver::factor(const SymmetricMatrix& A, double shift) {

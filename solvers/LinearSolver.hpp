@@ -22,6 +22,7 @@ struct SolverStats {
   double factor_nnz = 0;   ///< entries of the factor (direct solvers)
   double factor_flops = 0; ///< floating-point operations of one numeric factorisation
   int iterations = 0;      ///< iterative solvers
+  int analyses = 0;        ///< symbolic analyses done so far (a value-only change reuses one)
   std::string ordering;
 };
 

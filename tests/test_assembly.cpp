@@ -4,7 +4,10 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <dlfcn.h>
+#include <filesystem>
 #include <random>
+#include <string>
 
 #include "assembly/assemble_stiffness.hpp"
 #include "model/TrianglePacking.hpp"
@@ -137,4 +140,29 @@ TEST(CholmodSolver, AllOrderingsSolveLikeADenseSolver) {
     for (long k = 0; k < K.n; ++k)
       EXPECT_NEAR(x2[k], 0.5 * x[k], 1e-9 * ref.norm());
   }
+}
+
+TEST(CholmodSolver, RunsOnOpenBlasNotTheReferenceBlas) {
+  // CHOLMOD's supernodes run in whatever libblas.so.3 resolves to; the reference BLAS is several
+  // times slower.
+  Model m = triangle_model(30, 0.01, 0.2, 0.5);
+  DofMap dofs(m.particles.size(), true);
+  StiffnessAssembler a(m, dofs);
+  a.assemble();
+  SymmetricMatrix K = a.matrix();
+  for (long c = 0; c < K.n; ++c)
+    K.values[K.colptr[c]] += 1e9; // make it definite without walls
+  CholmodSolver s;
+  s.factor(K);
+  // The library that provides dgemm_ to this process (LAPACK may pull OpenBLAS in beside a
+  // reference BLAS, so a mere mapping would prove nothing).
+  Dl_info info{};
+  void* dgemm = dlsym(RTLD_DEFAULT, "dgemm_");
+  ASSERT_NE(dgemm, nullptr);
+  ASSERT_NE(dladdr(dgemm, &info), 0);
+  std::error_code ec; // libblas.so.3 is a symlink chain through the alternatives system
+  const std::string lib =
+      std::filesystem::canonical(info.dli_fname ? info.dli_fname : "", ec).string();
+  const bool openblas = lib.find("openblas") != std::string::npos;
+  EXPECT_TRUE(openblas) << "dgemm_ comes from " << lib << ", not OpenBLAS (see scripts/setup)";
 }
