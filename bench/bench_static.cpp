@@ -1,8 +1,8 @@
 // From nothing to a solved static state: triangle packings of 1e4, 1e5, 1e6 particles (dGap 0.01 d,
 // ks/kn = 0.2), UCS walls. Prints one JSON object per size with the seconds of every phase, the
 // factor's size and flop rate, and the peak resident memory.
-//   build/release/bench/bench_static [--sizes 1e4,1e5,1e6] [--ordering
-//   nested_dissection|amd|cholmod]
+//   build/release/bench/bench_static [--sizes 1e4,1e5,1e6]
+//                                    [--ordering geometric|nested_dissection|amd|cholmod]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -37,7 +37,7 @@ static double peak_rss_gb() {
 int main(int argc, char** argv) {
   use_huge_pages(argv);
   std::vector<double> sizes = {1e4, 1e5, 1e6};
-  std::string ordering = "nested_dissection";
+  std::string ordering = "geometric";
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc) {
       sizes.clear();
@@ -47,9 +47,10 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[a], "--ordering") && a + 1 < argc) {
       ordering = argv[++a];
     } else {
-      std::fprintf(stderr,
-                   "usage: %s [--sizes 1e4,1e5,1e6] [--ordering nested_dissection|amd|cholmod]\n",
-                   argv[0]);
+      std::fprintf(
+          stderr,
+          "usage: %s [--sizes 1e4,1e5,1e6] [--ordering geometric|nested_dissection|amd|cholmod]\n",
+          argv[0]);
       return 2;
     }
   }

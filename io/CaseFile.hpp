@@ -40,7 +40,7 @@ struct TestConfig {
 
 struct SolverConfig {
   std::string type = "cholmod";
-  std::string ordering = "nested_dissection";
+  std::string ordering = "geometric";
 };
 
 struct CaseConfig {

@@ -59,6 +59,16 @@ struct CholmodSolver::Impl {
     c.print = 0; // we report problems ourselves
     c.supernodal = CHOLMOD_SUPERNODAL;
     c.final_ll = 1;
+    // Supernode amalgamation: merge a child into its parent when the merged supernode stays small
+    // (nrelax columns) or the explicit zeros it adds stay few (zrelax). Bigger supernodes than
+    // CHOLMOD's defaults (4/16/48, 0.8/0.1/0.05) give the BLAS longer dense blocks; measured on
+    // the 1e6-particle lattice: factor 16 s against 20 s (means of repeated runs), 8% more memory.
+    c.nrelax[0] = 8;
+    c.nrelax[1] = 32;
+    c.nrelax[2] = 128;
+    c.zrelax[0] = 0.8;
+    c.zrelax[1] = 0.2;
+    c.zrelax[2] = 0.08;
   }
   ~Impl() {
     if (L) cholmod_l_free_factor(&L, &c);

@@ -10,7 +10,7 @@ namespace bdem {
 
 class CholmodSolver final : public LinearSolver {
 public:
-  explicit CholmodSolver(std::string ordering = "nested_dissection");
+  explicit CholmodSolver(std::string ordering = "geometric");
   ~CholmodSolver() override;
   CholmodSolver(const CholmodSolver&) = delete;
   CholmodSolver& operator=(const CholmodSolver&) = delete;

@@ -28,10 +28,10 @@ struct SolverStats {
 
 struct SolverOptions {
   std::string type = "cholmod";
-  /// Fill-reducing ordering: "nested_dissection" (METIS on the particle graph, expanded to the
-  /// particle's unknowns), "amd" (AMD on the particle graph) or "cholmod" (CHOLMOD's own choice on
-  /// the full matrix).
-  std::string ordering = "nested_dissection";
+  /// Fill-reducing ordering of the particle graph, expanded to each particle's unknowns:
+  /// "geometric" (nested dissection by particle coordinates), "nested_dissection" (METIS), "amd";
+  /// or "cholmod" (CHOLMOD's own choice on the full matrix).
+  std::string ordering = "geometric";
 };
 
 class LinearSolver {
