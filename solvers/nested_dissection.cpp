@@ -15,22 +15,15 @@ struct Dissector {
   std::vector<std::int8_t> side; // scratch: -1 outside the current set, 0 left, 1 right
   std::vector<long> out;
 
-  // Orders `nodes` (contents are consumed) and appends to out. Explicit stack-free recursion depth
-  // is log2(n), so plain recursion is safe.
+  // Orders `nodes` (its contents are consumed) and appends them to out. The recursion is log2(n)
+  // deep.
   void order(std::vector<long>& nodes) {
     if (static_cast<long>(nodes.size()) <= leaf) {
       sort_along_longer_axis(nodes);
       out.insert(out.end(), nodes.begin(), nodes.end());
       return;
     }
-    double lo[2] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-    double hi[2] = {-lo[0], -lo[1]};
-    for (long v : nodes)
-      for (int a = 0; a < 2; ++a) {
-        lo[a] = std::min(lo[a], xy[2 * v + a]);
-        hi[a] = std::max(hi[a], xy[2 * v + a]);
-      }
-    const int axis = (hi[0] - lo[0]) >= (hi[1] - lo[1]) ? 0 : 1;
+    const int axis = longer_axis(nodes);
     const auto mid = nodes.begin() + nodes.size() / 2;
     std::nth_element(nodes.begin(), mid, nodes.end(), [&](long a, long b) {
       return xy[2 * a + axis] < xy[2 * b + axis] || (xy[2 * a + axis] == xy[2 * b + axis] && a < b);
@@ -72,8 +65,8 @@ struct Dissector {
     out.insert(out.end(), separator.begin(), separator.end());
   }
 
-  void sort_along_longer_axis(std::vector<long>& v) const {
-    if (v.size() < 2) return;
+  // 0 when the nodes' bounding box is at least as wide as it is tall, else 1.
+  int longer_axis(const std::vector<long>& v) const {
     double lo[2] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
     double hi[2] = {-lo[0], -lo[1]};
     for (long n : v)
@@ -81,7 +74,12 @@ struct Dissector {
         lo[a] = std::min(lo[a], xy[2 * n + a]);
         hi[a] = std::max(hi[a], xy[2 * n + a]);
       }
-    const int a = (hi[0] - lo[0]) >= (hi[1] - lo[1]) ? 0 : 1, b = 1 - a;
+    return (hi[0] - lo[0]) >= (hi[1] - lo[1]) ? 0 : 1;
+  }
+
+  void sort_along_longer_axis(std::vector<long>& v) const {
+    if (v.size() < 2) return;
+    const int a = longer_axis(v), b = 1 - a;
     std::sort(v.begin(), v.end(), [&](long p, long q) {
       if (xy[2 * p + a] != xy[2 * q + a]) return xy[2 * p + a] < xy[2 * q + a];
       if (xy[2 * p + b] != xy[2 * q + b]) return xy[2 * p + b] < xy[2 * q + b];
