@@ -40,16 +40,17 @@ add_library(bdem_core STATIC
   assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp
   solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
-  io/CaseFile.cpp io/ResultWriter.cpp io/Summary.cpp
-  cases/build_model.cpp cases/UcsTest.cpp cases/run_case.cpp
+  io/CaseFile.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp
+  cases/build_model.cpp cases/UcsTest.cpp cases/run_case.cpp cases/run_explicit.cpp
   app/process.cpp
+  explicit/ExplicitSolver.cpp
 )
 target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
 
-add_executable(bdem app/main.cpp app/commands.cpp)
+add_executable(bdem app/main.cpp app/commands.cpp app/Progress.cpp)
 target_link_libraries(bdem PRIVATE bdem_core CLI11::CLI11)
 # The binary lives at build/<preset>/bdem.
 set_target_properties(bdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,15 +1,115 @@
 #include "app/commands.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 
+#include "app/Progress.hpp"
 #include "cases/run_case.hpp"
+#include "cases/run_explicit.hpp"
+#include "explicit/ExplicitSolver.hpp"
 
 namespace bdem::app {
 
-int run_static(const StaticArgs& a) {
+namespace {
+
+// One error policy for every command: bad input 2, unsolvable model 3, anything else 1.
+template <class F>
+int guarded(const std::string& case_file, F&& body) {
   try {
+    return body();
+  } catch (const CaseError& e) {
+    std::cerr << "bdem: error in case: " << e.what() << "\n";
+    return 2;
+  } catch (const UnstableTimeStep& e) {
+    std::cerr << "bdem: error in case " << case_file << ": " << e.what() << "\n";
+    return 2;
+  } catch (const ModelError& e) {
+    std::cerr << "bdem: cannot solve " << case_file << ": " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "bdem: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+ExplicitRunOptions explicit_options(const ExplicitArgs& a, const std::string& out,
+                                    Progress& progress) {
+  ExplicitRunOptions o;
+  o.out_dir = out;
+  o.every = a.every;
+  o.history_every = std::max(1L, a.history_every);
+  o.progress = [&progress](const ExplicitProgress& p) {
+    char text[160];
+    std::snprintf(text, sizeof text, "t %.4g s  %s  unbalanced %.2e", p.time,
+                  p.loading ? "loading" : "holding", p.unbalanced_ratio);
+    progress.update(p.step, p.max_steps, text);
+  };
+  return o;
+}
+
+void print_explicit(const ExplicitRun& r) {
+  std::printf("  explicit: %ld steps of dt %.4g s (stability limit %.4g s), %s\n", r.steps, r.dt,
+              r.critical_dt,
+              r.converged ? "static tolerance reached"
+                          : "STOPPED BY explicit.max_steps before reaching the tolerance");
+  std::printf("  nu (Eq. 29)         %.6f\n", r.measures.nu);
+  std::printf("  E (Eq. 30)          %.6e Pa\n", r.measures.E);
+  std::printf("  E_internal (C-D)    %.6e Pa\n", r.measures.E_internal);
+  std::printf("  seconds %.3f\n", r.seconds);
+}
+
+} // namespace
+
+int run_explicit(const ExplicitArgs& a) {
+  return guarded(a.case_file, [&] {
+    const CaseConfig c = load_case(a.case_file, a.overrides);
+    const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
+    Progress progress(a.quiet);
+    const ExplicitRun r = run_explicit_case(c, explicit_options(a, out, progress));
+    progress.done();
+    std::printf("case %s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
+                r.model.particles.size(), r.model.bonds.size(), r.summary["CN"].get<double>());
+    print_explicit(r);
+    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+    return r.converged ? 0 : 4;
+  });
+}
+
+int run_crosscheck(const ExplicitArgs& a) {
+  return guarded(a.case_file, [&] {
+    const CaseConfig c = load_case(a.case_file, a.overrides);
+    const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
+    Progress progress(a.quiet);
+    const Crosscheck x = run_crosscheck(c, explicit_options(a, out, progress));
+    progress.done();
+    const auto& j = x.summary["crosscheck"];
+    std::printf("case %s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
+                x.static_run.model.particles.size(), x.static_run.model.bonds.size(),
+                x.summary["CN"].get<double>());
+    std::printf("                 static          explicit\n");
+    std::printf("  nu (Eq. 29)    %-15.6f %-15.6f\n", j["nu_static"].get<double>(),
+                j["nu_explicit"].get<double>());
+    std::printf("  E (Eq. 30)     %-15.6e %-15.6e\n", j["E_static"].get<double>(),
+                j["E_explicit"].get<double>());
+    std::printf("  seconds        %-15.4f %-15.4f (explicit / static = %.0f)\n",
+                j["seconds_static"].get<double>(), j["seconds_explicit"].get<double>(),
+                j["speedup"].get<double>());
+    std::printf("  ||u_explicit - u_static|| / ||u_static|| = %.3e, %ld explicit steps%s\n",
+                x.u_rel_l2, x.explicit_run.steps,
+                x.explicit_run.converged ? "" : " (STOPPED BY explicit.max_steps)");
+    std::printf("  %s (tolerances: nu %.3g, E %.3g relative, u %.3g)\n",
+                x.agrees ? "AGREE" : "DISAGREE", j["tolerance"]["nu"].get<double>(),
+                j["tolerance"]["E_relative"].get<double>(),
+                j["tolerance"]["u_rel_l2"].get<double>());
+    std::printf("  written: %s/summary.json\n", out.c_str());
+    return x.agrees ? 0 : 5;
+  });
+}
+
+int run_static(const StaticArgs& a) {
+  return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
     const StaticRun run = run_static_case(c, out);
@@ -31,16 +131,7 @@ int run_static(const StaticArgs& a) {
                 s["solve"].get<double>(), s["total"].get<double>());
     std::printf("  written: %s/summary.json, result.h5, result.xdmf\n", out.c_str());
     return 0;
-  } catch (const CaseError& e) {
-    std::cerr << "bdem: error in case: " << e.what() << "\n";
-    return 2;
-  } catch (const ModelError& e) {
-    std::cerr << "bdem: cannot solve " << a.case_file << ": " << e.what() << "\n";
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "bdem: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 } // namespace bdem::app

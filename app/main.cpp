@@ -9,7 +9,8 @@ int main(int argc, char** argv) {
   bdem::use_huge_pages(argv);
   CLI::App app{
       "bdem - implicit static solver for 2D bonded discrete element models\n"
-      "(Zhao et al., Int J Numer Anal Methods Geomech 2018). Run `bdem static CASE.toml`."};
+      "(Zhao et al., Int J Numer Anal Methods Geomech 2018).\n"
+      "Run `bdem static CASE.toml`, `bdem explicit CASE.toml` or `bdem crosscheck CASE.toml`."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "bdem 0.1.0");
 
@@ -27,11 +28,46 @@ int main(int argc, char** argv) {
              "\nExit status: 0 solved; 2 bad case file or option; 3 model cannot be solved "
              "(mechanism); 1 other failure.");
 
+  bdem::app::ExplicitArgs e;
+  auto* ex = app.add_subcommand(
+      "explicit",
+      "Run the same case with the explicit damped dynamic solver: load quasi-statically, "
+      "then relax to static equilibrium");
+  auto* cc = app.add_subcommand(
+      "crosscheck", "Solve the case both ways (static and explicit) and compare nu, E and the "
+                    "displacement field; non-zero exit if they disagree");
+  for (auto* sub : {ex, cc}) {
+    sub->add_option("case", e.case_file, "TOML case file")->required();
+    sub->add_option("--set", e.overrides, "Override a case key (repeatable), as for `static`");
+    sub->add_option("--out", e.out_dir, "Output folder (default out/<case name>)");
+    sub->add_flag("--quiet", e.quiet, "No progress output");
+  }
+  ex->add_option("--every", e.every,
+                 "Write a frame to result.h5 every K steps (default: first and last only)")
+      ->check(CLI::NonNegativeNumber);
+  ex->add_option("--history-every", e.history_every,
+                 "Write a row of history.csv every K steps (default 10)")
+      ->check(CLI::PositiveNumber);
+  const std::string exit_codes =
+      "\nExit status: 0 done; 2 bad case file or option (or a time step above the stability "
+      "limit); 3 model cannot be solved; 4 explicit run stopped by explicit.max_steps before "
+      "static equilibrium; 5 crosscheck disagrees beyond its tolerances; 1 other failure.";
+  ex->footer(
+      "Outputs: summary.json, history.csv (step, time, wall_force, wall_displacement, nu, E, "
+      "unbalanced_ratio, kinetic_energy), result.h5 + result.xdmf (frames)." +
+      exit_codes);
+  cc->footer("Tolerances: |nu_explicit - nu_static| <= 0.002, |E_explicit/E_static - 1| <= 0.005, "
+             "||u_explicit - u_static|| / ||u_static|| <= 0.01, and the explicit run must reach "
+             "its static tolerance. Writes summary.json with a crosscheck section." +
+             exit_codes);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (st->parsed()) return bdem::app::run_static(s);
+  if (ex->parsed()) return bdem::app::run_explicit(e);
+  if (cc->parsed()) return bdem::app::run_crosscheck(e);
   return 0;
 }

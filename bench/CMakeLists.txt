@@ -1,3 +1,5 @@
 # Benchmarks print JSON; they are built but never run as tests.
 add_executable(bench_static bench_static.cpp)
 target_link_libraries(bench_static PRIVATE bdem_core)
+add_executable(bench_explicit bench_explicit.cpp)
+target_link_libraries(bench_explicit PRIVATE bdem_core)

@@ -80,19 +80,24 @@ UcsPoints UcsTest::points(const Model& m) const {
   return pt;
 }
 
-UcsMeasures UcsTest::measure(const Model& m, const std::vector<double>& u,
-                             const std::vector<WallReaction>& reactions) const {
+int UcsTest::top_wall(const Model& m) const {
+  for (std::size_t w = 0; w < m.walls.size(); ++w)
+    if (m.walls[w].name == "top") return static_cast<int>(w);
+  throw ModelError("UCS: the model has no top wall");
+}
+
+UcsMeasures UcsTest::measure_at(const Model& m, const std::vector<double>& u,
+                                const std::vector<WallReaction>& reactions, double U) const {
   const Particles& p = m.particles;
   const UcsPoints pt = points(m);
   UcsMeasures r;
   r.strain_x = (u[3 * pt.B] - u[3 * pt.A]) / (p.x[pt.B] - p.x[pt.A]);
   r.strain_y = (u[3 * pt.C + 1] - u[3 * pt.D + 1]) / (p.y[pt.C] - p.y[pt.D]);
-  for (std::size_t w = 0; w < m.walls.size(); ++w)
-    if (m.walls[w].name == "top") r.force = reactions[w].normal;
+  r.force = reactions[top_wall(m)].normal;
   const double W = width(m), H = height(m);
   // Eq. 29 with the sign that makes an ordinary material's lateral expansion positive.
   r.nu = -r.strain_x / r.strain_y;
-  r.E = (r.force / W) / (U_ / H); // Eq. 30
+  r.E = U > 0 ? (r.force / W) / (U / H) : 0.0; // Eq. 30
   r.E_internal = (r.force / W) / (-r.strain_y);
   r.nu_plane_strain = r.nu / (1 + r.nu);                               // Eq. 31
   r.E_plane_strain = r.E * (1 + 2 * r.nu) / ((1 + r.nu) * (1 + r.nu)); // Eq. 32

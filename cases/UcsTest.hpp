@@ -34,7 +34,14 @@ public:
   int pinned_particle(const Model& m) const;
   UcsPoints points(const Model& m) const;
   UcsMeasures measure(const Model& m, const std::vector<double>& u,
-                      const std::vector<WallReaction>& reactions) const;
+                      const std::vector<WallReaction>& reactions) const {
+    return measure_at(m, u, reactions, U_);
+  }
+  /// The same while the top wall has moved down by U (explicit loading, Eq. 29-30 at time t).
+  UcsMeasures measure_at(const Model& m, const std::vector<double>& u,
+                         const std::vector<WallReaction>& reactions, double U) const;
+  double displacement() const { return U_; }
+  int top_wall(const Model& m) const;
 
   double width(const Model& m) const { return disk_bounds(m.particles).width(); }
   double height(const Model& m) const { return disk_bounds(m.particles).height(); }

@@ -19,6 +19,19 @@ struct StaticRun {
   nlohmann::json summary;
 };
 
+/// The parts both solvers share: the model with the test's walls, the test, and its unknowns
+/// (the pins that remove rigid modes hold the same DOFs in both).
+struct PreparedUcs {
+  Model model;
+  UcsTest ucs;
+  DofMap dofs;
+  double packing_seconds = 0, bonds_seconds = 0;
+};
+PreparedUcs prepare_ucs(const CaseConfig& c);
+
+/// Summary fields every run reports: the model, the parameters and the UCS reading.
+nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const UcsMeasures& m);
+
 /// Solves the case; writes outputs into out_dir unless it is empty.
 StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir);
 

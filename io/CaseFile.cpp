@@ -39,6 +39,21 @@ std::function<std::string(double)> within(double lo, double hi) {
   };
 }
 
+std::function<std::string(double)> within_open(double lo, double hi) { // [lo, hi)
+  return [lo, hi](double v) {
+    std::ostringstream s;
+    s << "must lie in [" << lo << ", " << hi << ")";
+    return v >= lo && v < hi ? std::string() : s.str();
+  };
+}
+std::function<std::string(double)> within_left_open(double lo, double hi) { // (lo, hi]
+  return [lo, hi](double v) {
+    std::ostringstream s;
+    s << "must lie in (" << lo << ", " << hi << "]";
+    return v > lo && v <= hi ? std::string() : s.str();
+  };
+}
+
 const std::map<std::string, Key>& schema() {
   static const std::map<std::string, Key> keys = {
       {"packing.type", {Kind::String, "particle arrangement", {}, {"triangle"}}},
@@ -59,7 +74,24 @@ const std::map<std::string, Key>& schema() {
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
       {"test.type", {Kind::String, "loading test", {}, {"ucs"}}},
       {"test.displacement", {Kind::Number, "top-wall displacement, downwards (m)", positive(), {}}},
+      {"test.velocity",
+       {Kind::Number, "explicit runs: top-wall speed (m/s), default 0.001", positive(), {}}},
       {"solver.type", {Kind::String, "linear solver backend", {}, {"cholmod"}}},
+      {"explicit.damping",
+       {Kind::Number, "Cundall local damping, default 0.5", within_open(0, 1), {}}},
+      {"explicit.safety",
+       {Kind::Number,
+        "time step as a fraction of the stability limit, default 0.8",
+        within_left_open(0, 1),
+        {}}},
+      {"explicit.dt",
+       {Kind::Number, "time step (s); refused above the stability limit", positive(), {}}},
+      {"explicit.tolerance",
+       {Kind::Number,
+        "static when unbalanced-force ratio and KE/energy < this, default 1e-6",
+        positive(),
+        {}}},
+      {"explicit.max_steps", {Kind::Integer, "step cap, default 2000000", at_least(1), {}}},
       {"solver.ordering",
        {Kind::String,
         "fill-reducing ordering of the particle graph",
@@ -230,6 +262,12 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("walls.kn", c.walls.kn);
   r.get("test.type", c.test.type);
   r.get("test.displacement", c.test.displacement);
+  r.get("test.velocity", c.test.velocity);
+  r.get("explicit.damping", c.explicit_.damping);
+  r.get("explicit.safety", c.explicit_.safety);
+  r.get("explicit.dt", c.explicit_.dt);
+  r.get("explicit.tolerance", c.explicit_.tolerance);
+  r.get("explicit.max_steps", c.explicit_.max_steps);
   r.get("solver.type", c.solver.type);
   r.get("solver.ordering", c.solver.ordering);
   if (c.packing.N > 100000 || c.rows() > 100000)

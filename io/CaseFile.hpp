@@ -36,6 +36,15 @@ struct WallsConfig {
 struct TestConfig {
   std::string type = "ucs";
   double displacement = 0.01; ///< top-wall displacement, downwards (m)
+  double velocity = 0.001;    ///< explicit runs: top-wall speed until displacement (m/s)
+};
+
+struct ExplicitConfig {
+  double damping = 0.5;     ///< Cundall local damping
+  double safety = 0.8;      ///< fraction of the stability limit taken as dt
+  std::optional<double> dt; ///< user time step (refused above the limit)
+  double tolerance = 1e-6;  ///< static when unbalanced-force ratio and KE/energy fall below it
+  long max_steps = 2000000; ///< stop here if not static by then (reported)
 };
 
 struct SolverConfig {
@@ -51,6 +60,7 @@ struct CaseConfig {
   WallsConfig walls;
   TestConfig test;
   SolverConfig solver;
+  ExplicitConfig explicit_;
 
   double dgap() const { return bonds.gap.value_or(0.01 * packing.diameter); }
   double wall_kn() const { return walls.kn.value_or(bonds.kn); }

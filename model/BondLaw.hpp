@@ -49,14 +49,27 @@ public:
   explicit BondLaw(const BondLawParams& p) : p_(p) {}
   const BondLawParams& params() const { return p_; }
 
-  BondFrame frame(double nx, double ny, double ri, double rj, double gap) const;
+  BondFrame frame(double nx, double ny, double ri, double rj, double gap) const {
+    BondFrame f{nx, ny, ri, rj, p_.dwr * (ri < rj ? ri : rj)};
+    if (p_.lever == ShearLever::MidGap) {
+      f.li += 0.5 * gap;
+      f.lj += 0.5 * gap;
+    }
+    return f;
+  }
 
   /// Rows of B: d(normal, shear, rotation)/d(ux_i, uy_i, th_i, ux_j, uy_j, th_j).
   static Eigen::Matrix<double, 3, 6> kinematics(const BondFrame& f);
-  static BondStrain strain(const BondFrame& f, const double qi[3], const double qj[3]);
+  static BondStrain strain(const BondFrame& f, const double qi[3], const double qj[3]) {
+    const double dx = qj[0] - qi[0], dy = qj[1] - qi[1];
+    return {dx * f.nx + dy * f.ny, -dx * f.ny + dy * f.nx - f.li * qi[2] - f.lj * qj[2],
+            qj[2] - qi[2]};
+  }
 
   /// Eq. 4, 5, 10: normal kn, shear ks, bending kn*d_b^2/4 (two kn/2 sub-springs at +-d_b/2).
-  BondForce force(const BondFrame& f, const BondStrain& s) const;
+  BondForce force(const BondFrame& f, const BondStrain& s) const {
+    return {p_.kn * s.normal, p_.ks * s.shear, bending_stiffness(f) * s.rotation};
+  }
   double bending_stiffness(const BondFrame& f) const { return 0.25 * p_.kn * f.db * f.db; }
 
   /// Forces of the two sub-springs (Eq. 9 integrated): normal/2 +- moment/d_b.
@@ -65,7 +78,16 @@ public:
 
   /// B^T F: the generalised forces the bond exerts *against* the DOFs (internal force vector); the
   /// force acting on the particles is its negative.
-  static void internal_forces(const BondFrame& f, const BondForce& F, double gi[3], double gj[3]);
+  static void internal_forces(const BondFrame& f, const BondForce& F, double gi[3], double gj[3]) {
+    const double fx = F.normal * f.nx - F.shear * f.ny; // along n and t, acting on j's DOFs
+    const double fy = F.normal * f.ny + F.shear * f.nx;
+    gi[0] = -fx;
+    gi[1] = -fy;
+    gi[2] = -f.li * F.shear - F.moment;
+    gj[0] = fx;
+    gj[1] = fy;
+    gj[2] = -f.lj * F.shear + F.moment;
+  }
 
   /// K_b = B^T D B (symmetric, positive semi-definite, rank 3 when kn, ks and d_b are non-zero).
   Matrix6 stiffness(const BondFrame& f) const;

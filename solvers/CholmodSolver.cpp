@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <dlfcn.h>
 #include <omp.h>
 #include <sstream>
 
@@ -46,6 +47,34 @@ public:
 
 private:
   int saved_;
+};
+
+// OpenBLAS's threads help only on big dense blocks: below ~1e11 flops per factorisation (3e5
+// particles here) their wake-ups cost more than they save (T100: factor 0.05 s on one thread
+// against 0.12 s on two; 1e6 particles: 16 s on two against 25 s on one). Looked up at run time,
+// so any other BLAS behind libblas.so.3 still works, with its own threading.
+class BlasThreads {
+public:
+  explicit BlasThreads(double flops) {
+    using Get = int (*)();
+    using Set = void (*)(int);
+    get_ = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+    set_ = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+    if (get_ && set_ && flops < 1e11) {
+      saved_ = get_();
+      set_(1);
+    }
+  }
+  ~BlasThreads() {
+    if (saved_ > 0) set_(saved_);
+  }
+  BlasThreads(const BlasThreads&) = delete;
+  BlasThreads& operator=(const BlasThreads&) = delete;
+
+private:
+  int (*get_)() = nullptr;
+  void (*set_)(int) = nullptr;
+  int saved_ = 0;
 };
 
 } // namespace
@@ -177,6 +206,7 @@ void CholmodSolver::analyse(const SymmetricMatrix& A) {
 void CholmodSolver::factor(const SymmetricMatrix& A, double shift) {
   if (!impl_->L || impl_->n != A.n || impl_->nnz != A.nnz()) analyse(A);
   const SerialOpenMP serial;
+  const BlasThreads blas(stats_.factor_flops);
   const auto t0 = Clock::now();
   auto& c = impl_->c;
   cholmod_sparse As = view(A);
@@ -206,6 +236,7 @@ std::vector<double> CholmodSolver::solve(const std::vector<double>& b) {
   if (!impl_->L || static_cast<long>(b.size()) != impl_->n)
     throw std::logic_error("CholmodSolver::solve: factor a matrix of matching size first");
   const SerialOpenMP serial;
+  const BlasThreads blas(stats_.factor_flops);
   const auto t0 = Clock::now();
   auto& c = impl_->c;
   cholmod_dense B{};

@@ -60,6 +60,11 @@ TEST(CaseFile, OutOfRangeValues) {
   EXPECT_HAS(error_of("[test]\ntype = \"brazilian\"\n"), "'brazilian' is not one of: ucs");
   EXPECT_HAS(error_of("", {"bonds.kn=-5"}), "--set: bonds.kn: must be > 0");
   EXPECT_HAS(error_of("", {"bonds.dwr=nan"}), "--set: bonds.dwr: must be a finite number");
+  EXPECT_HAS(error_of("[explicit]\ndamping = 1.0\n"), "explicit.damping: must lie in [0, 1)");
+  EXPECT_HAS(error_of("[explicit]\nsafety = 0\n"), "explicit.safety: must lie in (0, 1]");
+  EXPECT_HAS(error_of("[explicit]\ndt = -1\n"), "explicit.dt: must be > 0");
+  EXPECT_HAS(error_of("[explicit]\nmax_steps = 0\n"), "explicit.max_steps: must be >= 1");
+  EXPECT_HAS(error_of("[test]\nvelocity = 0\n"), "test.velocity: must be > 0");
 }
 
 TEST(CaseFile, MalformedToml) {

@@ -133,9 +133,67 @@ TEST(Cli, HelpDocumentsCommandsAndKeys) {
   EXPECT_HAS(top.output, "static");
   const CliRun st = bdem("static --help");
   EXPECT_EQ(st.status, 0);
-  for (const char* k : {"--set", "--out", "packing.N", "bonds.ks_ratio", "bonds.shear_lever",
-                        "walls.kn", "test.displacement", "solver.type"})
+  for (const char* k :
+       {"--set", "--out", "packing.N", "bonds.ks_ratio", "bonds.shear_lever", "walls.kn",
+        "test.displacement", "solver.type", "explicit.damping", "explicit.dt", "test.velocity"})
     EXPECT_HAS(st.output, k);
+  for (const char* sub : {"explicit", "crosscheck"}) {
+    const CliRun h = bdem(std::string(sub) + " --help");
+    EXPECT_EQ(h.status, 0);
+    EXPECT_HAS(h.output, "--quiet");
+    EXPECT_HAS(h.output, "Exit status");
+  }
   EXPECT_NE(bdem("").status, 0);
   EXPECT_NE(bdem("frobnicate").status, 0);
+}
+
+TEST(Cli, ExplicitRunWritesHistoryAndFrames) {
+  const fs::path d = scratch("explicit");
+  const fs::path c = write_case(d, "c.toml", good);
+  const CliRun r =
+      bdem("explicit " + c.string() + " --every 100 --quiet --out " + (d / "o").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "static tolerance reached");
+  const std::string s = slurp(d / "o" / "summary.json");
+  EXPECT_HAS(s, "\"converged\": true");
+  EXPECT_HAS(s, "\"stopped_by\": \"tolerance\"");
+  const std::string h = slurp(d / "o" / "history.csv");
+  EXPECT_EQ(
+      h.rfind("step,time,wall_force,wall_displacement,nu,E,unbalanced_ratio,kinetic_energy", 0),
+      0u);
+  EXPECT_HAS(slurp(d / "o" / "result.xdmf"), "Temporal");
+  EXPECT_TRUE(fs::exists(d / "o" / "result.h5"));
+}
+
+TEST(Cli, TimeStepAboveTheLimitIsRefusedWithTheLimit) {
+  const fs::path d = scratch("dt");
+  const fs::path c = write_case(d, "c.toml", good);
+  const CliRun r =
+      bdem("explicit " + c.string() + " --set explicit.dt=10 --quiet --out " + (d / "o").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_HAS(r.output, "above the stability limit");
+  EXPECT_FALSE(fs::exists(d / "o" / "summary.json"));
+}
+
+TEST(Cli, StepCapIsSaidClearly) {
+  const fs::path d = scratch("cap");
+  const fs::path c = write_case(d, "c.toml", good);
+  const CliRun r = bdem("explicit " + c.string() + " --set explicit.max_steps=20 --quiet --out " +
+                        (d / "o").string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_HAS(r.output, "STOPPED BY explicit.max_steps");
+  EXPECT_HAS(slurp(d / "o" / "summary.json"), "\"stopped_by\": \"max_steps\"");
+}
+
+TEST(Cli, CrosscheckAgreesOnTheShippedCase) {
+  const fs::path out = scratch("crosscheck");
+  const CliRun r = bdem("crosscheck " + std::string(BDEM_SOURCE_DIR) +
+                        "/cases/ucs_t20.toml --quiet --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "AGREE");
+  const std::string s = slurp(out / "summary.json");
+  for (const char* key :
+       {"\"crosscheck\"", "\"nu_static\"", "\"nu_explicit\"", "\"E_static\"", "\"E_explicit\"",
+        "\"u_rel_l2\"", "\"steps\"", "\"seconds_static\"", "\"seconds_explicit\"", "\"speedup\""})
+    EXPECT_HAS(s, key);
 }

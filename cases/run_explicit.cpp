@@ -1,0 +1,161 @@
+#include "cases/run_explicit.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "explicit/ExplicitSolver.hpp"
+#include "io/FrameWriter.hpp"
+#include "io/History.hpp"
+#include "io/Summary.hpp"
+
+namespace bdem {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+} // namespace
+
+ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) {
+  const auto t_start = Clock::now();
+  PreparedUcs prep = prepare_ucs(c);
+  const Model& m = prep.model;
+  ExplicitParams p;
+  p.damping = c.explicit_.damping;
+  p.safety = c.explicit_.safety;
+  p.dt = c.explicit_.dt;
+  ExplicitSolver s(m, prep.dofs, p);
+  const int top = prep.ucs.top_wall(m);
+  const double U = c.test.displacement, v = c.test.velocity, tol = c.explicit_.tolerance;
+  const long max_steps = c.explicit_.max_steps;
+  const bool write = !o.out_dir.empty();
+  const std::filesystem::path dir(o.out_dir);
+  std::unique_ptr<FrameWriter> frames;
+  std::unique_ptr<HistoryCsv> history;
+  if (write) {
+    frames = std::make_unique<FrameWriter>(o.out_dir, m);
+    history = std::make_unique<HistoryCsv>(
+        (dir / "history.csv").string(),
+        std::vector<std::string>{"step", "time", "wall_force", "wall_displacement", "nu", "E",
+                                 "unbalanced_ratio", "kinetic_energy"});
+    frames->write_frame(0, 0.0, s.displacement(), s.velocity(), s.bond_forces());
+  }
+  auto wall_disp = [&](double t) { return std::min(v * t, U); };
+  auto record = [&] {
+    const auto u = s.displacement();
+    const double Ut = wall_disp(s.time());
+    const UcsMeasures me = prep.ucs.measure_at(m, u, s.wall_reactions(), Ut);
+    history->row({static_cast<double>(s.steps()), s.time(), me.force, Ut,
+                  std::isfinite(me.nu) ? me.nu : 0.0, me.E, s.unbalanced_ratio(),
+                  s.kinetic_energy()});
+  };
+  ExplicitRun run;
+  const long report = std::max(1L, std::min(max_steps / 200, 2000L));
+  while (s.steps() < max_steps) {
+    // The wall is where it must be at the end of this step.
+    const double Ut = wall_disp(s.time() + s.dt());
+    s.set_wall_displacement(top, 0.0, -Ut);
+    s.step();
+    const bool loading = v * s.time() < U;
+    if (write && s.steps() % o.history_every == 0) record();
+    if (write && o.every > 0 && s.steps() % o.every == 0)
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+    if (o.progress && s.steps() % report == 0)
+      o.progress(
+          {s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(), loading});
+    if (!loading && s.unbalanced_ratio() < tol &&
+        s.kinetic_energy() < tol * (s.bond_energy() + s.wall_energy())) {
+      run.converged = true;
+      break;
+    }
+  }
+  run.u = s.displacement();
+  run.measures = prep.ucs.measure(m, run.u, s.wall_reactions());
+  run.steps = s.steps();
+  run.dt = s.dt();
+  run.critical_dt = s.critical_dt();
+  nlohmann::json j = describe_run(c, prep, run.measures);
+  j["solver"] = "explicit";
+  j["steps"] = run.steps;
+  j["time"] = s.time();
+  j["dt"] = run.dt;
+  j["critical_dt"] = run.critical_dt;
+  j["converged"] = run.converged;
+  j["stopped_by"] = run.converged ? "tolerance" : "max_steps";
+  j["unbalanced_ratio"] = s.unbalanced_ratio();
+  j["kinetic_energy"] = s.kinetic_energy();
+  j["explicit"] = {{"damping", p.damping},
+                   {"safety", p.safety},
+                   {"tolerance", tol},
+                   {"max_steps", max_steps},
+                   {"velocity", v}};
+  run.seconds = since(t_start);
+  j["seconds"] = {{"total", run.seconds}};
+  if (write) {
+    if (s.steps() % o.history_every != 0) record();
+    if (o.every <= 0 || s.steps() % o.every != 0)
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+    std::map<std::string, double> num;
+    std::map<std::string, std::string> text;
+    for (const auto& [k, val] : j["parameters"].items()) {
+      if (val.is_number())
+        num[k] = val.get<double>();
+      else
+        text[k] = val.get<std::string>();
+    }
+    text["case"] = c.name;
+    num["dt"] = run.dt;
+    frames->finish(num, text);
+    history->finish();
+    j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}};
+    write_json_atomic((dir / "summary.json").string(), j);
+  }
+  run.summary = std::move(j);
+  run.model = std::move(prep.model);
+  return run;
+}
+
+Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
+                          const CrosscheckTolerance& tol) {
+  Crosscheck x;
+  ExplicitRunOptions eo = o;
+  eo.out_dir.clear(); // the cross-check writes its own summary
+  x.static_run = run_static_case(c, "");
+  x.explicit_run = run_explicit_case(c, eo);
+  const auto& us = x.static_run.result.u;
+  const auto& ue = x.explicit_run.u;
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < us.size() / 3; ++k)
+    for (int a = 0; a < 2; ++a) {
+      const double d = ue[3 * k + a] - us[3 * k + a];
+      num += d * d;
+      den += us[3 * k + a] * us[3 * k + a];
+    }
+  x.u_rel_l2 = den > 0 ? std::sqrt(num / den) : 0.0;
+  const auto& ms = x.static_run.measures;
+  const auto& me = x.explicit_run.measures;
+  x.agrees = x.explicit_run.converged && std::abs(me.nu - ms.nu) <= tol.nu &&
+             std::abs(me.E / ms.E - 1) <= tol.E_relative && x.u_rel_l2 <= tol.u_rel_l2;
+  nlohmann::json j = x.static_run.summary;
+  const double ts = j["seconds"]["total"].get<double>(), te = x.explicit_run.seconds;
+  j["crosscheck"] = {
+      {"nu_static", ms.nu},
+      {"nu_explicit", me.nu},
+      {"E_static", ms.E},
+      {"E_explicit", me.E},
+      {"u_rel_l2", x.u_rel_l2},
+      {"steps", x.explicit_run.steps},
+      {"converged", x.explicit_run.converged},
+      {"seconds_static", ts},
+      {"seconds_explicit", te},
+      {"speedup", ts > 0 ? te / ts : 0.0},
+      {"tolerance", {{"nu", tol.nu}, {"E_relative", tol.E_relative}, {"u_rel_l2", tol.u_rel_l2}}},
+      {"agrees", x.agrees}};
+  if (!o.out_dir.empty())
+    write_json_atomic((std::filesystem::path(o.out_dir) / "summary.json").string(), j);
+  x.summary = std::move(j);
+  return x;
+}
+
+} // namespace bdem

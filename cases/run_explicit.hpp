@@ -1,0 +1,55 @@
+#pragma once
+// The UCS run by the explicit damped solver: the top wall moves at test.velocity until
+// test.displacement, then holds, and the run stops at static equilibrium (unbalanced-force ratio
+// and kinetic energy over stored energy below explicit.tolerance) or at explicit.max_steps, which
+// the result says. And the cross-check of that against the static solve of the same model.
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cases/run_case.hpp"
+
+namespace bdem {
+
+struct ExplicitProgress {
+  long step, max_steps;
+  double time, wall_displacement, unbalanced_ratio, kinetic_energy;
+  bool loading; ///< the wall is still moving
+};
+
+struct ExplicitRunOptions {
+  std::string out_dir;     ///< empty: write nothing
+  long every = 0;          ///< a frame every `every` steps (0: first and last only)
+  long history_every = 10; ///< a history row every this many steps
+  std::function<void(const ExplicitProgress&)> progress; ///< called now and then
+};
+
+struct ExplicitRun {
+  Model model;
+  std::vector<double> u; ///< 3n at the end
+  UcsMeasures measures;
+  long steps = 0;
+  bool converged = false; ///< reached the static tolerance (else stopped by max_steps)
+  double dt = 0, critical_dt = 0, seconds = 0;
+  nlohmann::json summary;
+};
+
+ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o);
+
+/// Agreement the cross-check demands (documented in docs/explicit.md).
+struct CrosscheckTolerance {
+  double nu = 0.002, E_relative = 0.005, u_rel_l2 = 0.01;
+};
+
+struct Crosscheck {
+  StaticRun static_run;
+  ExplicitRun explicit_run;
+  double u_rel_l2 = 0;
+  bool agrees = false;
+  nlohmann::json summary;
+};
+
+Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
+                          const CrosscheckTolerance& tol = {});
+
+} // namespace bdem

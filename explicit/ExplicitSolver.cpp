@@ -1,0 +1,316 @@
+#include "explicit/ExplicitSolver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+#include <sstream>
+
+#include "assembly/assemble_stiffness.hpp"
+
+namespace bdem {
+namespace {
+
+// Gershgorin's bound on lambda_max(M^-1 K): max over rows of sum |K_rc| / M_r.
+double gershgorin_bound(const SymmetricMatrix& K, const std::vector<double>& mass_of_unknown) {
+  std::vector<double> row(K.n, 0.0);
+  for (long c = 0; c < K.n; ++c)
+    for (long k = K.colptr[c]; k < K.colptr[c + 1]; ++k) {
+      const double a = std::abs(K.values[k]);
+      row[K.rowind[k]] += a;
+      if (K.rowind[k] != c) row[c] += a;
+    }
+  double lam = 0;
+  for (long r = 0; r < K.n; ++r)
+    lam = std::max(lam, row[r] / mass_of_unknown[r]);
+  return lam;
+}
+
+// Deterministic parallel sum and max: static schedule, per-thread partials combined in thread
+// order, so a given thread count always adds in the same order.
+struct Partials {
+  std::vector<double> sum, sum2, max;
+  explicit Partials(int threads) : sum(threads, 0.0), sum2(threads, 0.0), max(threads, 0.0) {}
+  static double add(const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v)
+      s += x;
+    return s;
+  }
+  double total() const { return add(sum); }
+  double total2() const { return add(sum2); }
+  double maximum() const { return *std::max_element(max.begin(), max.end()); }
+};
+
+} // namespace
+
+ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p)
+    : model_(model), params_(p), walls_(model.walls), n_(model.particles.size()),
+      m_(model.bonds.size()), kn_(model.law.kn), ks_(model.law.ks) {
+  if (!(p.damping >= 0 && p.damping < 1))
+    throw std::invalid_argument("explicit.damping must lie in [0, 1)");
+  if (!(p.safety > 0 && p.safety <= 1))
+    throw std::invalid_argument("explicit.safety must lie in (0, 1]");
+  const Particles& P = model.particles;
+  x0_ = P.x;
+  y0_ = P.y;
+  for (auto* v : {&ux_, &uy_, &th_, &vx_, &vy_, &w_})
+    v->assign(n_, 0.0);
+  inv_m_.resize(n_);
+  inv_i_.resize(n_);
+  free_.resize(n_);
+  for (std::size_t k = 0; k < n_; ++k) {
+    inv_m_[k] = 1 / P.mass[k];
+    inv_i_[k] = 1 / P.inertia[k];
+    free_[k] = static_cast<std::uint8_t>(free.active(k, 0) | free.active(k, 1) << 1 |
+                                         free.active(k, 2) << 2);
+  }
+  const Bonds& B = model.bonds;
+  const BondLaw law(model.law);
+  bi_ = B.i;
+  bj_ = B.j;
+  li_.resize(m_);
+  lj_.resize(m_);
+  db_.resize(m_);
+  for (std::size_t b = 0; b < m_; ++b) {
+    const BondFrame f = model.frame(b);
+    li_[b] = f.li;
+    lj_[b] = f.lj;
+    db_[b] = f.db; // sub-spring spacing; the law turns it into the bending stiffness
+  }
+  for (auto* v : {&fn_, &fs_, &mo_, &fx_, &fy_, &mi_, &mj_})
+    v->assign(m_, 0.0);
+  inc_ptr_.assign(n_ + 1, 0);
+  for (std::size_t b = 0; b < m_; ++b)
+    ++inc_ptr_[bi_[b] + 1], ++inc_ptr_[bj_[b] + 1];
+  for (std::size_t k = 0; k < n_; ++k)
+    inc_ptr_[k + 1] += inc_ptr_[k];
+  inc_.resize(inc_ptr_[n_]);
+  {
+    std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+    for (std::size_t b = 0; b < m_; ++b) {
+      inc_[fill[bi_[b]]++] = 2 * static_cast<long>(b);
+      inc_[fill[bj_[b]]++] = 2 * static_cast<long>(b) + 1;
+    }
+  }
+  for (const auto& c : model.wall_contacts) {
+    wall_particle_.push_back(c.particle);
+    wall_id_.push_back(c.wall);
+  }
+  if (!wall_particle_.empty()) {
+    ext_x_.assign(n_, 0.0);
+    ext_y_.assign(n_, 0.0);
+  }
+  // Stability limit from the assembled stiffness of the same unknowns.
+  StiffnessAssembler a(model, free);
+  a.assemble();
+  std::vector<double> mass(free.size());
+  for (std::size_t k = 0; k < n_; ++k)
+    for (int c = 0; c < 3; ++c)
+      if (free.active(k, c)) mass[free.index(k, c)] = c < 2 ? P.mass[k] : P.inertia[k];
+  const double lam = gershgorin_bound(a.matrix(), mass);
+  dt_crit_ = lam > 0 ? 2 / std::sqrt(lam) : INFINITY;
+  if (p.dt) {
+    if (!(*p.dt > 0) || !std::isfinite(*p.dt))
+      throw UnstableTimeStep("explicit.dt must be a positive finite number");
+    if (*p.dt > dt_crit_) {
+      std::ostringstream s;
+      s << "explicit.dt = " << *p.dt << " s is above the stability limit " << dt_crit_
+        << " s of this model (2/sqrt(lambda_max(M^-1 K)), Gershgorin bound); use at most that, "
+           "or leave explicit.dt out to take explicit.safety times it";
+      throw UnstableTimeStep(s.str());
+    }
+    dt_ = *p.dt;
+  } else {
+    if (!std::isfinite(dt_crit_))
+      throw UnstableTimeStep("the model has no stiffness: no time step");
+    dt_ = p.safety * dt_crit_;
+  }
+}
+
+void ExplicitSolver::set_wall_displacement(std::size_t wall, double ux, double uy) {
+  walls_.at(wall).ux = ux;
+  walls_.at(wall).uy = uy;
+}
+
+void ExplicitSolver::step() {
+  const double dt = dt_, alpha = params_.damping;
+  // Wall springs act on few particles: add them up first, serially.
+  for (int p : wall_particle_)
+    ext_x_[p] = ext_y_[p] = 0.0;
+  double wall_energy_n = 0;
+  for (std::size_t c = 0; c < wall_particle_.size(); ++c) {
+    const Wall& w = walls_[wall_id_[c]];
+    const int p = wall_particle_[c];
+    const double comp = w.nx * (w.ux - ux_[p]) + w.ny * (w.uy - uy_[p]);
+    ext_x_[p] += w.kn * comp * w.nx;
+    ext_y_[p] += w.kn * comp * w.ny;
+    wall_energy_n += 0.5 * w.kn * comp * comp;
+  }
+  const bool has_ext = !ext_x_.empty();
+  const int threads = omp_get_max_threads();
+  Partials part(threads);
+  // Waking threads costs more than small models' whole step.
+#pragma omp parallel if (n_ > 4096)
+  {
+    const int t = omp_get_thread_num();
+    double ke = 0, fmax = 0;
+#pragma omp for schedule(static)
+    for (long p = 0; p < static_cast<long>(n_); ++p) {
+      double f[3] = {has_ext ? ext_x_[p] : 0.0, has_ext ? ext_y_[p] : 0.0, 0.0};
+      for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
+        const long b = inc_[e] >> 1;
+        if ((inc_[e] & 1) == 0) {
+          f[0] += fx_[b];
+          f[1] += fy_[b];
+          f[2] += mi_[b];
+        } else {
+          f[0] -= fx_[b];
+          f[1] -= fy_[b];
+          f[2] += mj_[b];
+        }
+      }
+      double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
+      double* u[3] = {&ux_[p], &uy_[p], &th_[p]};
+      const double inv[3] = {inv_m_[p], inv_m_[p], inv_i_[p]};
+      for (int c = 0; c < 3; ++c) {
+        if (!((free_[p] >> c) & 1)) continue;
+        if (c < 2) fmax = std::max(fmax, std::abs(f[c]));
+        const double vold = *v[c];
+        // Cundall's local damping: a force share alpha*|f| always against the motion.
+        const double fd = f[c] - alpha * std::abs(f[c]) * (vold > 0 ? 1.0 : vold < 0 ? -1.0 : 0.0);
+        const double vnew = vold + dt * fd * inv[c];
+        ke += 0.5 * vold * vnew / inv[c];
+        *v[c] = vnew;
+        *u[c] += dt * vnew;
+      }
+    }
+    part.sum[t] = ke;
+    part.max[t] = fmax;
+  }
+  kinetic_ = part.total();
+  const double fmax = part.maximum();
+  potential_ = wall_energy_n + bond_pass();
+  unbalanced_ = mean_bond_force_ > 0 ? fmax / mean_bond_force_ : (fmax > 0 ? INFINITY : 0.0);
+  time_ += dt;
+  ++steps_;
+}
+
+// Bond forces from u(n+1), v(n+1/2): increments along the mid-step normal (exact for a rigid
+// rotation: the chord of each particle's arc is normal to the bisector), directions at n+1.
+// Returns the bonds' elastic energy before the update (at step n): kn, ks and the bending
+// stiffness kn d_b^2 / 4 of Eq. 4.
+void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
+                                           const std::vector<double>& v_half) {
+  if (u_next.size() != 3 * n_ || v_half.size() != 3 * n_)
+    throw std::invalid_argument("advance_kinematically: expected 3n values");
+  for (std::size_t k = 0; k < n_; ++k) {
+    ux_[k] = u_next[3 * k];
+    uy_[k] = u_next[3 * k + 1];
+    th_[k] = u_next[3 * k + 2];
+    vx_[k] = v_half[3 * k];
+    vy_[k] = v_half[3 * k + 1];
+    w_[k] = v_half[3 * k + 2];
+  }
+  potential_ = bond_pass();
+  time_ += dt_;
+  ++steps_;
+}
+
+double ExplicitSolver::bond_pass() {
+  const double dt = dt_;
+  const BondLaw law(model_.law);
+  const int threads = omp_get_max_threads();
+  Partials part(threads);
+#pragma omp parallel if (m_ > 8192)
+  {
+    const int t = omp_get_thread_num();
+    double sum = 0, energy = 0;
+#pragma omp for schedule(static)
+    for (long b = 0; b < static_cast<long>(m_); ++b) {
+      const int i = bi_[b], j = bj_[b];
+      energy += (kn_ > 0 ? 0.5 * fn_[b] * fn_[b] / kn_ : 0.0) +
+                (ks_ > 0 ? 0.5 * fs_[b] * fs_[b] / ks_ : 0.0) +
+                (db_[b] > 0 ? 2 * mo_[b] * mo_[b] / (kn_ * db_[b] * db_[b]) : 0.0);
+      const double dx = (x0_[j] + ux_[j]) - (x0_[i] + ux_[i]);
+      const double dy = (y0_[j] + uy_[j]) - (y0_[i] + uy_[i]);
+      const double qi[3] = {vx_[i], vy_[i], w_[i]}, qj[3] = {vx_[j], vy_[j], w_[j]};
+      const double mx = dx - 0.5 * dt * (qj[0] - qi[0]), my = dy - 0.5 * dt * (qj[1] - qi[1]);
+      const double lm = std::sqrt(mx * mx + my * my), l = std::sqrt(dx * dx + dy * dy);
+      const BondFrame mid{mx / lm, my / lm, li_[b], lj_[b], db_[b]};
+      const BondStrain rate = BondLaw::strain(mid, qi, qj);
+      const BondForce inc =
+          law.force(mid, BondStrain{rate.normal * dt, rate.shear * dt, rate.rotation * dt});
+      const BondForce F{fn_[b] + inc.normal, fs_[b] + inc.shear, mo_[b] + inc.moment};
+      fn_[b] = F.normal;
+      fs_[b] = F.shear;
+      mo_[b] = F.moment;
+      double gi[3], gj[3];
+      BondLaw::internal_forces(BondFrame{dx / l, dy / l, li_[b], lj_[b], db_[b]}, F, gi, gj);
+      fx_[b] = -gi[0]; // force on i; j receives its opposite
+      fy_[b] = -gi[1];
+      mi_[b] = -gi[2];
+      mj_[b] = -gj[2];
+      sum += std::sqrt(F.normal * F.normal + F.shear * F.shear);
+    }
+    part.sum[t] = sum;
+    part.sum2[t] = energy;
+  }
+  mean_bond_force_ = m_ ? part.total() / static_cast<double>(m_) : 0.0;
+  return part.total2();
+}
+
+std::vector<double> ExplicitSolver::displacement() const {
+  std::vector<double> u(3 * n_);
+  for (std::size_t k = 0; k < n_; ++k) {
+    u[3 * k] = ux_[k];
+    u[3 * k + 1] = uy_[k];
+    u[3 * k + 2] = th_[k];
+  }
+  return u;
+}
+
+std::vector<double> ExplicitSolver::velocity() const {
+  std::vector<double> v(3 * n_);
+  for (std::size_t k = 0; k < n_; ++k) {
+    v[3 * k] = vx_[k];
+    v[3 * k + 1] = vy_[k];
+    v[3 * k + 2] = w_[k];
+  }
+  return v;
+}
+
+std::vector<BondForce> ExplicitSolver::bond_forces() const {
+  std::vector<BondForce> f(m_);
+  for (std::size_t b = 0; b < m_; ++b)
+    f[b] = {fn_[b], fs_[b], mo_[b]};
+  return f;
+}
+
+std::vector<WallReaction> ExplicitSolver::wall_reactions() const {
+  return bdem::wall_reactions(walls_, model_.wall_contacts, displacement());
+}
+
+double ExplicitSolver::bond_energy() const {
+  const BondLaw law(model_.law);
+  double e = 0;
+  for (std::size_t b = 0; b < m_; ++b) {
+    if (kn_ > 0) e += 0.5 * fn_[b] * fn_[b] / kn_;
+    if (ks_ > 0) e += 0.5 * fs_[b] * fs_[b] / ks_;
+    const double kb = law.bending_stiffness(BondFrame{1, 0, 0, 0, db_[b]});
+    if (kb > 0) e += 0.5 * mo_[b] * mo_[b] / kb;
+  }
+  return e;
+}
+
+double ExplicitSolver::wall_energy() const {
+  double e = 0;
+  for (std::size_t c = 0; c < wall_particle_.size(); ++c) {
+    const Wall& w = walls_[wall_id_[c]];
+    const int p = wall_particle_[c];
+    const double comp = w.nx * (w.ux - ux_[p]) + w.ny * (w.uy - uy_[p]);
+    e += 0.5 * w.kn * comp * comp;
+  }
+  return e;
+}
+
+} // namespace bdem

@@ -1,0 +1,98 @@
+#pragma once
+// Damped explicit dynamics of the same bonded model the static solver takes: central-difference
+// (leapfrog) time integration of ux, uy, theta with the paper's incremental bond law (Eq. 3-11):
+// every step, the bond forces grow by D B v dt, B being model/BondLaw's kinematics evaluated with
+// the bond's normal at mid-step, and act along the bond's current normal. Cundall's local
+// non-viscous damping brings quasi-static loading to rest.
+//
+// Data layout for speed: particle state as structure of arrays, bonds as contiguous arrays, a
+// bond pass (forces, parallel over bonds) and a particle pass (gather and integrate, parallel over
+// particles, through a CSR of each particle's bonds): no atomics, and the same thread count gives
+// bit-identical runs.
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "assembly/DofMap.hpp"
+#include "model/Model.hpp"
+
+namespace bdem {
+
+struct ExplicitParams {
+  double damping = 0.5;     ///< Cundall local damping coefficient (paper Sec. 3.1)
+  double safety = 0.8;      ///< dt = safety * the stability limit, unless dt is given
+  std::optional<double> dt; ///< user time step; refused above the limit
+};
+
+/// A time step the model cannot take stably.
+struct UnstableTimeStep : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class ExplicitSolver {
+public:
+  /// DOFs that `free` does not list as unknowns are held at zero (the same pins as the static
+  /// solve, so the two answer the same problem). The model's walls move as set_wall_displacement
+  /// says; the model must outlive the solver.
+  ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p);
+
+  /// 2 / sqrt(lambda_max(M^-1 K)), lambda_max bounded by Gershgorin's theorem on the assembled
+  /// stiffness (walls included): a safe lower bound of the true stability limit.
+  double critical_dt() const { return dt_crit_; }
+  double dt() const { return dt_; }
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+
+  void set_wall_displacement(std::size_t wall, double ux, double uy);
+  const std::vector<Wall>& walls() const { return walls_; }
+
+  /// Advance one step: u(n) -> u(n+1), v(n-1/2) -> v(n+1/2), bond forces to n+1.
+  void step();
+  /// Advance one step along a prescribed motion instead of the equations of motion: the state
+  /// becomes u(n+1) (3n) and v(n+1/2) (3n), and the bonds respond as in step().
+  void advance_kinematically(const std::vector<double>& u_next, const std::vector<double>& v_half);
+
+  std::vector<double> displacement() const; ///< 3n at the current step
+  std::vector<double> velocity() const;     ///< 3n, at the last half step
+  std::vector<BondForce> bond_forces() const;
+  std::vector<WallReaction> wall_reactions() const;
+
+  /// 1/2 sum m v(n-1/2) v(n+1/2) at the start n of the last step.
+  double kinetic_energy() const { return kinetic_; }
+  /// Kinetic plus elastic (bonds and walls) energy at the start n of the last step: the quantity
+  /// the leapfrog conserves (exactly for a linear model, undamped).
+  double total_energy() const { return kinetic_ + potential_; }
+  /// Energy stored in the bonds: Fn^2/2kn + Fs^2/2ks + M^2/2kb.
+  double bond_energy() const;
+  double wall_energy() const;
+  /// max |net force| on a free translational DOF / mean |bond force|, at the last step.
+  double unbalanced_ratio() const { return unbalanced_; }
+
+private:
+  double bond_pass();
+  const Model& model_;
+  ExplicitParams params_;
+  std::vector<Wall> walls_;
+  std::size_t n_ = 0, m_ = 0;
+  // particles
+  std::vector<double> x0_, y0_, ux_, uy_, th_, vx_, vy_, w_;
+  std::vector<double> inv_m_, inv_i_;
+  std::vector<std::uint8_t> free_; // bit c: DOF c integrates
+  std::vector<long> inc_ptr_;      // particle -> its bonds: entries 2*b + (0 for i, 1 for j)
+  std::vector<long> inc_;
+  // bonds
+  std::vector<std::int32_t> bi_, bj_;
+  std::vector<double> li_, lj_, db_;      // lever arms and sub-spring spacing d_b (Eq. 1)
+  std::vector<double> fn_, fs_, mo_;      // bond forces
+  std::vector<double> fx_, fy_, mi_, mj_; // what each bond applies to i (j gets -fx, -fy, mj)
+  // walls
+  std::vector<int> wall_particle_, wall_id_;
+  std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)
+  double kn_, ks_;
+  double dt_crit_ = 0, dt_ = 0, time_ = 0;
+  long steps_ = 0;
+  double kinetic_ = 0, potential_ = 0, unbalanced_ = 0, mean_bond_force_ = 0;
+};
+
+} // namespace bdem

@@ -1,0 +1,47 @@
+#pragma once
+// Time series of an explicit run as one HDF5 file plus an XDMF temporal collection of it, so
+// ParaView plays the run. Frames are appended as the run goes; the files appear under their final
+// names only when finish() succeeds (written to temporaries, renamed into place), so a run that
+// fails or is killed never leaves a half-written result.h5 and keeps an earlier one.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/Model.hpp"
+
+namespace bdem {
+
+class FrameWriter {
+public:
+  /// Opens DIR/.result.h5.tmp-<pid> (creating DIR) and writes the model's fixed data:
+  ///   /particles/position n x 2, /particles/radius n, /bonds/pairs m x 2 (int64, 0-based).
+  /// The model must outlive the writer.
+  FrameWriter(const std::string& dir, const Model& model);
+  ~FrameWriter(); ///< removes the temporaries unless finish() succeeded
+  FrameWriter(const FrameWriter&) = delete;
+  FrameWriter& operator=(const FrameWriter&) = delete;
+
+  /// Appends frame k (k = 0, 1, ...) as group /frames/<k> with datasets
+  ///   displacement n x 3 (ux, uy, theta), displacement_xyz n x 3 (ux, uy, 0),
+  ///   velocity n x 3 (vx, vy, omega), bond_force m x 3 (normal, shear, moment)
+  /// and attributes step (int64) and time (double) on the group.
+  void write_frame(long step, double time, const std::vector<double>& displacement,
+                   const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces);
+
+  /// Writes /frames/step (int64) and /frames/time (double) arrays over all frames, the parameters
+  /// as attributes of "/", then the XDMF (a Temporal collection, one Grid per frame with its Time,
+  /// geometry = reference position, attributes radius, displacement (Vector from
+  /// displacement_xyz), velocity and ux_uy_theta), and renames both files to DIR/result.h5 and
+  /// DIR/result.xdmf.
+  void finish(const std::map<std::string, double>& numeric_parameters,
+              const std::map<std::string, std::string>& text_parameters);
+
+  long frames() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace bdem

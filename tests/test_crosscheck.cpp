@@ -1,0 +1,44 @@
+// The explicit damped solver against the static solve of the same model (issue acceptance).
+#include <gtest/gtest.h>
+
+#include "cases/run_explicit.hpp"
+
+using namespace bdem;
+
+namespace {
+Crosscheck crosscheck(double r, double dwr, double gap) {
+  // T20, U = 0.01 m: U/H = 2.9e-5.
+  const CaseConfig c =
+      parse_case("[packing]\nN = 20\ndiameter = 20.0\n", "crosscheck.toml",
+                 {"bonds.ks_ratio=" + std::to_string(r), "bonds.dwr=" + std::to_string(dwr),
+                  "bonds.gap=" + std::to_string(gap), "test.displacement=0.01"});
+  return run_crosscheck(c, {});
+}
+
+void expect_agreement(const Crosscheck& x, const std::string& what) {
+  EXPECT_TRUE(x.explicit_run.converged) << what;
+  EXPECT_NEAR(x.explicit_run.measures.nu, x.static_run.measures.nu, 0.002) << what;
+  EXPECT_NEAR(x.explicit_run.measures.E / x.static_run.measures.E, 1, 0.005) << what;
+  EXPECT_LE(x.u_rel_l2, 0.01) << what;
+  EXPECT_TRUE(x.agrees) << what;
+}
+} // namespace
+
+TEST(Crosscheck, T20NearestNeighbours) {
+  for (double r : {0.0, 0.2})
+    for (double dwr : {0.0, 0.5})
+      expect_agreement(crosscheck(r, dwr, 0.2),
+                       "r " + std::to_string(r) + " dwr " + std::to_string(dwr));
+}
+
+TEST(Crosscheck, T20LongRangeBonds) {
+  expect_agreement(crosscheck(0.2, 0.0, 20.2), "dGap 1.01 d");
+}
+
+TEST(Crosscheck, StepCapIsReportedNotHidden) {
+  const CaseConfig c = parse_case("[packing]\nN = 10\n", "cap.toml", {"explicit.max_steps=50"});
+  const Crosscheck x = run_crosscheck(c, {});
+  EXPECT_FALSE(x.explicit_run.converged);
+  EXPECT_FALSE(x.agrees);
+  EXPECT_EQ(x.explicit_run.summary["stopped_by"], "max_steps");
+}
