@@ -77,8 +77,10 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
     lj_[b] = f.lj;
     db_[b] = f.db; // sub-spring spacing; the law turns it into the bending stiffness
   }
-  for (auto* v : {&fn_, &fs_, &mo_, &fx_, &fy_, &mi_, &mj_})
+  for (auto* v : {&fn_, &fs_, &mo_})
     v->assign(m_, 0.0);
+  nodal_.assign(m_, Nodal{0, 0, 0, 0});
+  if (2 * m_ + 1 > UINT32_MAX) throw std::length_error("explicit solver: too many bonds");
   inc_ptr_.assign(n_ + 1, 0);
   for (std::size_t b = 0; b < m_; ++b)
     ++inc_ptr_[bi_[b] + 1], ++inc_ptr_[bj_[b] + 1];
@@ -88,8 +90,8 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   {
     std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
     for (std::size_t b = 0; b < m_; ++b) {
-      inc_[fill[bi_[b]]++] = 2 * static_cast<long>(b);
-      inc_[fill[bj_[b]]++] = 2 * static_cast<long>(b) + 1;
+      inc_[fill[bi_[b]]++] = static_cast<std::uint32_t>(2 * b);
+      inc_[fill[bj_[b]]++] = static_cast<std::uint32_t>(2 * b + 1);
     }
   }
   for (const auto& c : model.wall_contacts) {
@@ -158,15 +160,15 @@ void ExplicitSolver::step() {
     for (long p = 0; p < static_cast<long>(n_); ++p) {
       double f[3] = {has_ext ? ext_x_[p] : 0.0, has_ext ? ext_y_[p] : 0.0, 0.0};
       for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
-        const long b = inc_[e] >> 1;
+        const Nodal& g = nodal_[inc_[e] >> 1];
         if ((inc_[e] & 1) == 0) {
-          f[0] += fx_[b];
-          f[1] += fy_[b];
-          f[2] += mi_[b];
+          f[0] += g.fx;
+          f[1] += g.fy;
+          f[2] += g.mi;
         } else {
-          f[0] -= fx_[b];
-          f[1] -= fy_[b];
-          f[2] += mj_[b];
+          f[0] -= g.fx;
+          f[1] -= g.fy;
+          f[2] += g.mj;
         }
       }
       double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
@@ -246,10 +248,7 @@ double ExplicitSolver::bond_pass() {
       mo_[b] = F.moment;
       double gi[3], gj[3];
       BondLaw::internal_forces(BondFrame{dx / l, dy / l, li_[b], lj_[b], db_[b]}, F, gi, gj);
-      fx_[b] = -gi[0]; // force on i; j receives its opposite
-      fy_[b] = -gi[1];
-      mi_[b] = -gi[2];
-      mj_[b] = -gj[2];
+      nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]}; // on i; j gets -fx, -fy and its moment
       sum += std::sqrt(F.normal * F.normal + F.shear * F.shear);
     }
     part.sum[t] = sum;
@@ -259,24 +258,24 @@ double ExplicitSolver::bond_pass() {
   return part.total2();
 }
 
-std::vector<double> ExplicitSolver::displacement() const {
-  std::vector<double> u(3 * n_);
-  for (std::size_t k = 0; k < n_; ++k) {
-    u[3 * k] = ux_[k];
-    u[3 * k + 1] = uy_[k];
-    u[3 * k + 2] = th_[k];
+namespace {
+std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b,
+                               const std::vector<double>& c) {
+  std::vector<double> out(3 * a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    out[3 * k] = a[k];
+    out[3 * k + 1] = b[k];
+    out[3 * k + 2] = c[k];
   }
-  return u;
+  return out;
 }
+} // namespace
 
+std::vector<double> ExplicitSolver::displacement() const {
+  return interleave(ux_, uy_, th_);
+}
 std::vector<double> ExplicitSolver::velocity() const {
-  std::vector<double> v(3 * n_);
-  for (std::size_t k = 0; k < n_; ++k) {
-    v[3 * k] = vx_[k];
-    v[3 * k + 1] = vy_[k];
-    v[3 * k + 2] = w_[k];
-  }
-  return v;
+  return interleave(vx_, vy_, w_);
 }
 
 std::vector<BondForce> ExplicitSolver::bond_forces() const {

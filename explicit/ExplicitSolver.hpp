@@ -80,12 +80,17 @@ private:
   std::vector<double> inv_m_, inv_i_;
   std::vector<std::uint8_t> free_; // bit c: DOF c integrates
   std::vector<long> inc_ptr_;      // particle -> its bonds: entries 2*b + (0 for i, 1 for j)
-  std::vector<long> inc_;
+  std::vector<std::uint32_t> inc_;
   // bonds
   std::vector<std::int32_t> bi_, bj_;
-  std::vector<double> li_, lj_, db_;      // lever arms and sub-spring spacing d_b (Eq. 1)
-  std::vector<double> fn_, fs_, mo_;      // bond forces
-  std::vector<double> fx_, fy_, mi_, mj_; // what each bond applies to i (j gets -fx, -fy, mj)
+  std::vector<double> li_, lj_, db_; // lever arms and sub-spring spacing d_b (Eq. 1)
+  std::vector<double> fn_, fs_, mo_; // bond forces
+  /// What a bond applies to i (fx, fy, mi); j gets (-fx, -fy, mj). One 32-byte record per bond,
+  /// so the particle pass's gather touches one cache line per bond.
+  struct Nodal {
+    double fx, fy, mi, mj;
+  };
+  std::vector<Nodal> nodal_;
   // walls
   std::vector<int> wall_particle_, wall_id_;
   std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)

@@ -25,6 +25,28 @@ Model cluster(int N, double r, double dwr, double gap = 0.2,
   return m;
 }
 
+// Drives the solver along an exact rigid rotation at rate w about (cx, cy) for `steps` steps,
+// with v(n+1/2) = (u(n+1) - u(n)) / dt as the leapfrog has it. Returns the angle turned.
+double rotate_rigidly(ExplicitSolver& s, const Particles& P, double w, double cx, double cy,
+                      int steps) {
+  std::vector<double> u(3 * P.size()), v(3 * P.size());
+  const double chord = 2 * std::sin(w * s.dt() / 2) / s.dt();
+  for (int k = 1; k <= steps; ++k) {
+    const double a = w * s.dt() * k, amid = w * s.dt() * (k - 0.5);
+    for (std::size_t p = 0; p < P.size(); ++p) {
+      const double rx = P.x[p] - cx, ry = P.y[p] - cy;
+      u[3 * p] = std::cos(a) * rx - std::sin(a) * ry - rx;
+      u[3 * p + 1] = std::sin(a) * rx + std::cos(a) * ry - ry;
+      u[3 * p + 2] = a;
+      v[3 * p] = -chord * (std::sin(amid) * rx + std::cos(amid) * ry);
+      v[3 * p + 1] = chord * (std::cos(amid) * rx - std::sin(amid) * ry);
+      v[3 * p + 2] = w;
+    }
+    s.advance_kinematically(u, v);
+  }
+  return w * s.dt() * steps;
+}
+
 double max_bond_force(const ExplicitSolver& s) {
   double f = 0;
   for (const auto& b : s.bond_forces())
@@ -102,26 +124,7 @@ TEST(Explicit, RigidRotationLeavesBondsUnloaded) {
     const Model m = cluster(5, 0.4, 0.6, gap);
     const DofMap all(m.particles.size(), true);
     ExplicitSolver s(m, all, {});
-    const double w = 2e-3, cx = 37, cy = -12;
-    const auto& P = m.particles;
-    std::vector<double> u(3 * P.size()), v(3 * P.size());
-    for (int k = 1; k <= 2000; ++k) {
-      const double a = w * s.dt() * k, amid = w * s.dt() * (k - 0.5);
-      for (std::size_t p = 0; p < P.size(); ++p) {
-        const double rx = P.x[p] - cx, ry = P.y[p] - cy;
-        u[3 * p] = std::cos(a) * rx - std::sin(a) * ry - rx;
-        u[3 * p + 1] = std::sin(a) * rx + std::cos(a) * ry - ry;
-        u[3 * p + 2] = a;
-        // v(n+1/2) = (u(n+1) - u(n)) / dt, as the leapfrog has it
-        v[3 * p] =
-            -2 * std::sin(w * s.dt() / 2) * (std::sin(amid) * rx + std::cos(amid) * ry) / s.dt();
-        v[3 * p + 1] =
-            2 * std::sin(w * s.dt() / 2) * (std::cos(amid) * rx - std::sin(amid) * ry) / s.dt();
-        v[3 * p + 2] = w;
-      }
-      s.advance_kinematically(u, v);
-    }
-    const double turned = w * s.dt() * 2000;   // radians
+    const double turned = rotate_rigidly(s, m.particles, 2e-3, 37, -12, 2000); // radians
     const double resisted = 1e9 * 20 * turned; // a bond force if that turn were resisted
     EXPECT_LT(max_bond_force(s), 1e-9 * resisted) << "gap " << gap;
   }
@@ -133,26 +136,7 @@ TEST(Explicit, LiteralLeverArmsMakeRigidRotationShearGappedBonds) {
   const Model m = cluster(5, 0.4, 0.0, 20.2, ShearLever::Radius);
   const DofMap all(m.particles.size(), true);
   ExplicitSolver s(m, all, {});
-  const auto& P = m.particles;
-  const double w = 1e-3;
-  std::vector<double> u(3 * P.size()), v(3 * P.size());
-  const int steps = 100;
-  for (int k = 1; k <= steps; ++k) {
-    const double a = w * s.dt() * k, amid = w * s.dt() * (k - 0.5);
-    for (std::size_t p = 0; p < P.size(); ++p) {
-      const double rx = P.x[p], ry = P.y[p];
-      u[3 * p] = std::cos(a) * rx - std::sin(a) * ry - rx;
-      u[3 * p + 1] = std::sin(a) * rx + std::cos(a) * ry - ry;
-      u[3 * p + 2] = a;
-      v[3 * p] =
-          -2 * std::sin(w * s.dt() / 2) * (std::sin(amid) * rx + std::cos(amid) * ry) / s.dt();
-      v[3 * p + 1] =
-          2 * std::sin(w * s.dt() / 2) * (std::cos(amid) * rx - std::sin(amid) * ry) / s.dt();
-      v[3 * p + 2] = w;
-    }
-    s.advance_kinematically(u, v);
-  }
-  const double angle = w * s.dt() * steps;
+  const double angle = rotate_rigidly(s, m.particles, 1e-3, 0, 0, 100);
   const auto F = s.bond_forces();
   for (std::size_t b = 0; b < F.size(); ++b)
     EXPECT_NEAR(F[b].shear, m.law.ks * m.bonds.gap[b] * angle, 1e-6 * m.law.ks * 20 * angle) << b;

@@ -4,66 +4,21 @@
 #include <hdf5.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "io/ResultWriter.hpp"
+#include "tests/hdf5_read.hpp"
 
 using namespace bdem;
+using namespace h5read;
 namespace fs = std::filesystem;
 
 namespace {
-#define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
-
-/// Test-side owner of a hid_t; a failed open fails the test instead of leaking.
-class H5 {
-public:
-  H5(hid_t id, herr_t (*closer)(hid_t)) : id_(id), closer_(closer) {}
-  H5(const H5&) = delete;
-  H5& operator=(const H5&) = delete;
-  ~H5() {
-    if (id_ >= 0) closer_(id_);
-  }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
-private:
-  hid_t id_;
-  herr_t (*closer_)(hid_t);
-};
-
-std::vector<hsize_t> dims_of(hid_t file, const char* path) {
-  H5 set(H5Dopen2(file, path, H5P_DEFAULT), H5Dclose);
-  if (!set.ok()) {
-    ADD_FAILURE() << "no dataset " << path;
-    return {};
-  }
-  H5 space(H5Dget_space(set.get()), H5Sclose);
-  std::vector<hsize_t> dims(H5Sget_simple_extent_ndims(space.get()));
-  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
-  return dims;
-}
-
-template <class T>
-std::vector<T> read_all(hid_t file, const char* path, hid_t mem_type) {
-  H5 set(H5Dopen2(file, path, H5P_DEFAULT), H5Dclose);
-  if (!set.ok()) {
-    ADD_FAILURE() << "no dataset " << path;
-    return {};
-  }
-  H5 space(H5Dget_space(set.get()), H5Sclose);
-  std::vector<T> v(H5Sget_simple_extent_npoints(space.get()));
-  if (!v.empty()) {
-    EXPECT_GE(H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0) << path;
-  }
-  return v;
-}
 
 H5T_class_t class_of(hid_t file, const char* path, std::size_t* size) {
   H5 set(H5Dopen2(file, path, H5P_DEFAULT), H5Dclose);
@@ -83,56 +38,6 @@ double double_attr(hid_t file, const char* name) {
   return v;
 }
 
-std::string string_attr(hid_t file, const char* name) {
-  H5 attr(H5Aopen(file, name, H5P_DEFAULT), H5Aclose);
-  if (!attr.ok()) {
-    ADD_FAILURE() << "no attribute " << name;
-    return {};
-  }
-  H5 type(H5Aget_type(attr.get()), H5Tclose);
-  EXPECT_EQ(H5Tget_class(type.get()), H5T_STRING);
-  EXPECT_TRUE(H5Tis_variable_str(type.get()) > 0);
-  EXPECT_EQ(H5Tget_cset(type.get()), H5T_CSET_UTF8);
-  H5 mem(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mem.get(), H5T_VARIABLE);
-  H5Tset_cset(mem.get(), H5T_CSET_UTF8);
-  char* raw = nullptr;
-  EXPECT_GE(H5Aread(attr.get(), mem.get(), &raw), 0);
-  std::string s = raw ? raw : "";
-  H5free_memory(raw);
-  return s;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> names_in(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir))
-    names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-/// 3 particles on a bent chain, bonds 0-1 and 1-2, values that would show any mix-up of columns.
-Model tiny_model() {
-  Model m;
-  m.particles.add(0.0, 0.0, 0.5, 2600);
-  m.particles.add(1.1, 0.1, 0.625, 2600);
-  m.particles.add(2.25, -0.3, 0.375, 2600);
-  m.bonds.i = {0, 1};
-  m.bonds.j = {1, 2};
-  m.bonds.nx = {0.9958932064677039, 0.9434563530497265};
-  m.bonds.ny = {0.0905357460425185, -0.3314850048828503};
-  m.bonds.length = {1.1045361017187261, 1.2196310917650468};
-  m.bonds.gap = {-0.0204638982812739, 0.2196310917650468};
-  return m;
-}
-
 StaticOutput tiny_output(const Model& m) {
   StaticOutput out;
   out.model = &m;
@@ -143,20 +48,9 @@ StaticOutput tiny_output(const Model& m) {
   return out;
 }
 
-class ResultWriter : public ::testing::Test {
+class ResultWriter : public ScratchFolderTest {
 protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    base_ = fs::temp_directory_path() /
-            ("bdem_result_writer_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(base_);
-    fs::create_directories(base_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(base_, ignored);
-  }
-  fs::path base_;
+  ResultWriter() : ScratchFolderTest("bdem_result_writer_") {}
 };
 
 /// Everything write_static_result should have put into result.h5 for `out`.

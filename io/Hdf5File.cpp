@@ -1,0 +1,268 @@
+#include "io/Hdf5File.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "io/ResultWriter.hpp"
+
+namespace bdem {
+
+namespace fs = std::filesystem;
+
+namespace hdf5 {
+namespace {
+
+// Walked upward, entry 0 is the innermost failure (e.g. the errno of an open); the outer entries
+// only repeat which API call gave up.
+herr_t keep_innermost(unsigned n, const H5E_error2_t* err, void* data) {
+  if (n == 0 && err->desc != nullptr) *static_cast<std::string*>(data) = err->desc;
+  return 0;
+}
+
+} // namespace
+
+void fail(const std::string& what) {
+  std::string detail;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, keep_innermost, &detail);
+  H5Eclear2(H5E_DEFAULT);
+  throw std::runtime_error(detail.empty() ? what : what + " (" + detail + ")");
+}
+
+Handle::Handle(hid_t id, Closer closer, const std::string& what) : id_(id), closer_(closer) {
+  if (id_ < 0) fail(what);
+}
+
+Handle::~Handle() {
+  if (id_ >= 0) closer_(id_);
+}
+
+void Handle::close(const std::string& what) {
+  if (closer_(std::exchange(id_, H5I_INVALID_HID)) < 0) fail(what);
+}
+
+QuietErrors::QuietErrors() {
+  H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+QuietErrors::~QuietErrors() {
+  H5Eset_auto2(H5E_DEFAULT, func_, data_);
+}
+
+void create_group(hid_t parent, const std::string& path) {
+  Handle group(H5Gcreate2(parent, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+               "cannot create group " + path);
+}
+
+void write_dataset(hid_t parent, const std::string& path, hid_t file_type, hid_t mem_type,
+                   const std::vector<hsize_t>& dims, const void* values) {
+  const std::string what = "cannot write dataset " + path;
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
+               what);
+  Handle set(H5Dcreate2(parent, path.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                        H5P_DEFAULT),
+             H5Dclose, what);
+  // An empty vector's data() may be null, which H5Dwrite refuses even for an empty selection; the
+  // zero-size dataset itself is complete without a write.
+  if (H5Sget_simple_extent_npoints(space.get()) > 0 &&
+      H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0)
+    fail(what);
+}
+
+void write_scalar_attribute(hid_t object, const std::string& name, hid_t file_type, hid_t mem_type,
+                            const void* value, const std::string& kind) {
+  const std::string what = "cannot write " + kind + " '" + name + "'";
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, what);
+  Handle attr(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              H5Aclose, what);
+  if (H5Awrite(attr.get(), mem_type, value) < 0) fail(what);
+}
+
+void write_model(hid_t file, const Model& model) {
+  const Particles& p = model.particles;
+  const Bonds& b = model.bonds;
+  const hsize_t n = p.size();
+  const hsize_t m = b.size();
+
+  std::vector<double> position(2 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    position[2 * k] = p.x[k];
+    position[2 * k + 1] = p.y[k];
+  }
+  write_dataset(file, "/particles/position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 2},
+                position.data());
+  write_dataset(file, "/particles/radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n}, p.radius.data());
+
+  std::vector<std::int64_t> pairs(2 * m);
+  for (std::size_t k = 0; k < m; ++k) {
+    pairs[2 * k] = b.i[k];
+    pairs[2 * k + 1] = b.j[k];
+  }
+  write_dataset(file, "/bonds/pairs", H5T_STD_I64LE, H5T_NATIVE_INT64, {m, 2}, pairs.data());
+}
+
+void write_parameters(hid_t object, const std::map<std::string, double>& numeric,
+                      const std::map<std::string, std::string>& text, const std::string& kind) {
+  for (const auto& [name, value] : numeric)
+    write_scalar_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, kind);
+  if (text.empty()) return;
+  // Variable-length UTF-8, so h5py hands scripts a str rather than padded bytes.
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create the string type");
+  if (H5Tset_size(type.get(), H5T_VARIABLE) < 0 || H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0)
+    fail("cannot create the string type");
+  for (const auto& [name, value] : text) {
+    const char* c_str = value.c_str();
+    write_scalar_attribute(object, name, type.get(), type.get(), &c_str, kind);
+  }
+}
+
+} // namespace hdf5
+
+// --- XDMF ----------------------------------------------------------------------------------------
+
+namespace xdmf {
+namespace {
+
+/// Heavy data is referenced by bare file name: readers resolve it against the .xdmf's own folder,
+/// so a result folder can be moved or copied whole.
+void write_hdf_item(std::ostream& x, std::size_t n, const char* dims_after_n,
+                    const std::string& dataset) {
+  x << "<DataItem Dimensions=\"" << n << dims_after_n
+    << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">result.h5:" << dataset
+    << "</DataItem>";
+}
+
+} // namespace
+
+void write_polyvertex_topology(std::ostream& x, const std::string& indent, std::size_t n) {
+  x << indent << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+    << "\" NodesPerElement=\"1\"";
+  if (n == 0) {
+    // An empty inline array trips both of ParaView's readers, and there are no cells to list.
+    x << "/>\n";
+    return;
+  }
+  x << ">\n"
+    << indent << "  <DataItem Dimensions=\"" << n
+    << "\" NumberType=\"Int\" Precision=\"8\" Format=\"XML\">";
+  const std::string new_line = "\n" + indent + "    ";
+  for (std::size_t k = 0; k < n; ++k) {
+    if (k % 20 == 0)
+      x << new_line;
+    else
+      x << ' ';
+    x << k;
+  }
+  x << "\n" << indent << "  </DataItem>\n" << indent << "</Topology>\n";
+}
+
+void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n) {
+  x << indent << "<Geometry GeometryType=\"XY\">\n" << indent << "  ";
+  write_hdf_item(x, n, " 2", "/particles/position");
+  x << "\n"
+    << indent << "</Geometry>\n"
+    << indent << "<Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+    << indent << "  ";
+  write_hdf_item(x, n, "", "/particles/radius");
+  x << "\n" << indent << "</Attribute>\n";
+}
+
+void write_node_attribute(std::ostream& x, const std::string& indent, const std::string& name,
+                          const std::string& type, std::size_t n, const std::string& dataset) {
+  x << indent << "<Attribute Name=\"" << name << "\" AttributeType=\"" << type
+    << "\" Center=\"Node\">\n"
+    << indent << "  ";
+  write_hdf_item(x, n, " 3", dataset);
+  x << "\n" << indent << "</Attribute>\n";
+}
+
+} // namespace xdmf
+
+// --- checks --------------------------------------------------------------------------------------
+
+std::string validate_model(const Model& model) {
+  const Particles& p = model.particles;
+  const Bonds& b = model.bonds;
+  const std::size_t n = p.size();
+  const std::size_t m = b.size();
+  if (p.y.size() != n || p.radius.size() != n)
+    return "particle arrays differ in length (x " + std::to_string(n) + ", y " +
+           std::to_string(p.y.size()) + ", radius " + std::to_string(p.radius.size()) + ")";
+  if (b.j.size() != m)
+    return "bond arrays differ in length (i " + std::to_string(m) + ", j " +
+           std::to_string(b.j.size()) + ")";
+  for (std::size_t k = 0; k < m; ++k)
+    if (b.i[k] < 0 || b.j[k] < 0 || static_cast<std::size_t>(b.i[k]) >= n ||
+        static_cast<std::size_t>(b.j[k]) >= n)
+      return "bond " + std::to_string(k) + " joins particles " + std::to_string(b.i[k]) + " and " +
+             std::to_string(b.j[k]) + ", but there are " + std::to_string(n) + " particles";
+  return {};
+}
+
+std::string validate_parameters(const std::map<std::string, double>& numeric,
+                                const std::map<std::string, std::string>& text) {
+  for (const auto& [name, value] : numeric) {
+    if (name.empty()) return "a parameter has an empty name";
+    if (text.count(name) != 0)
+      return "parameter '" + name + "' is given both as a number and as text";
+  }
+  for (const auto& [name, value] : text) {
+    if (name.empty()) return "a parameter has an empty name";
+    // The attribute is a C string: anything after a NUL would be dropped silently.
+    if (value.find('\0') != std::string::npos)
+      return "text parameter '" + name + "' contains a NUL character";
+  }
+  return {};
+}
+
+// --- files ---------------------------------------------------------------------------------------
+
+namespace {
+
+/// Without this, a crash soon after the rename can leave the final name pointing at blocks that
+/// never reached the disk: the rename is atomic, the data behind it is not.
+void sync_file(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error("cannot sync " + path.string() + ": " + std::strerror(err));
+}
+
+} // namespace
+
+void TempFile::discard() noexcept {
+  if (path_.empty()) return;
+  std::error_code ignored;
+  fs::remove(path_, ignored);
+  path_.clear();
+}
+
+void TempFile::commit(const fs::path& final_path) {
+  sync_file(path_);
+  commit_file(path_.string(), final_path.string());
+  path_.clear();
+}
+
+fs::path temp_name(const fs::path& folder, const std::string& name) {
+  return folder / ("." + name + ".tmp-" + std::to_string(::getpid()));
+}
+
+void write_text_file(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
+  f.write(text.data(), static_cast<std::streamsize>(text.size()));
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+}
+
+} // namespace bdem
