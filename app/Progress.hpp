@@ -9,8 +9,8 @@ namespace bdem::app {
 class Progress {
 public:
   explicit Progress(bool quiet);
-  /// fraction: of the step cap; text: what to show after the bar.
-  void update(long step, long max_steps, const std::string& text);
+  /// fraction: how far the run is (0..1); eta: seconds left (< 0: unknown); text: after the bar.
+  void update(long step, double fraction, double eta, const std::string& text);
   void done();
 
 private:

@@ -1,9 +1,12 @@
 #include "app/commands.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <memory>
 
 #include "app/Progress.hpp"
 #include "cases/run_case.hpp"
@@ -40,11 +43,33 @@ ExplicitRunOptions explicit_options(const ExplicitArgs& a, const std::string& ou
   o.out_dir = out;
   o.every = a.every;
   o.history_every = std::max(1L, a.history_every);
-  o.progress = [&progress](const ExplicitProgress& p) {
+  // Loading is the first fifth of the bar; relaxing the rest, on a log scale of the unbalanced
+  // ratio from where loading ended down to the tolerance, extrapolated for the time left.
+  struct Track {
+    double log_r0 = 0, log_r = 0;
+    long step = 0;
+    std::chrono::steady_clock::time_point t;
+  };
+  auto track = std::make_shared<Track>();
+  o.progress = [&progress, track](const ExplicitProgress& p) {
     char text[160];
     std::snprintf(text, sizeof text, "t %.4g s  %s  unbalanced %.2e", p.time,
-                  p.loading ? "loading" : "holding", p.unbalanced_ratio);
-    progress.update(p.step, p.max_steps, text);
+                  p.loading ? "loading" : "relaxing", p.unbalanced_ratio);
+    const auto now = std::chrono::steady_clock::now();
+    const double lr = std::log10(std::max(p.unbalanced_ratio, 1e-300)),
+                 lt = std::log10(p.tolerance);
+    double fraction = 0.2 * p.wall_displacement / p.target_displacement, eta = -1;
+    if (!p.loading) {
+      if (track->log_r0 == 0) track->log_r0 = std::max(lr, lt + 1);
+      fraction = 0.2 + 0.8 * std::clamp((track->log_r0 - lr) / (track->log_r0 - lt), 0.0, 1.0);
+      const double dt = std::chrono::duration<double>(now - track->t).count();
+      const double slope = track->step > 0 && dt > 0 ? (track->log_r - lr) / dt : 0; // decades/s
+      if (slope > 1e-9 && std::isfinite(slope)) eta = std::max(0.0, (lr - lt) / slope);
+    }
+    track->log_r = lr;
+    track->step = p.step;
+    track->t = now;
+    progress.update(p.step, fraction, eta, text);
   };
   return o;
 }

@@ -62,8 +62,8 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     if (write && o.every > 0 && s.steps() % o.every == 0)
       frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
     if (o.progress && s.steps() % report == 0)
-      o.progress(
-          {s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(), loading});
+      o.progress({s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(),
+                  loading, U, tol});
     if (!loading && s.unbalanced_ratio() < tol &&
         s.kinetic_energy() < tol * (s.bond_energy() + s.wall_energy())) {
       run.converged = true;
