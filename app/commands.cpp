@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "app/Progress.hpp"
+#include "cases/run_analyze.hpp"
 #include "cases/run_case.hpp"
 #include "cases/run_explicit.hpp"
 #include "explicit/ExplicitSolver.hpp"
@@ -130,6 +131,36 @@ int run_crosscheck(const ExplicitArgs& a) {
                 j["tolerance"]["u_rel_l2"].get<double>());
     std::printf("  written: %s/summary.json\n", out.c_str());
     return x.agrees ? 0 : 5;
+  });
+}
+
+int run_analyze(const StaticArgs& a) {
+  return guarded(a.case_file, [&] {
+    const CaseConfig c = load_case(a.case_file, a.overrides);
+    const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
+    const auto j = run_analyze_case(c, out);
+    const auto& C = j["C"];
+    std::printf("case %s: %zu particles, %zu bonds (CN %.4f), alpha = sum l^2 / area = %.6g\n",
+                c.name.c_str(), j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),
+                j["CN"].get<double>(), j["alpha"].get<double>());
+    std::printf("  affine elasticity (Eq. 17 in 2D, Voigt xx yy xy), Pa:\n");
+    for (int r = 0; r < 3; ++r)
+      std::printf("    %13.6e %13.6e %13.6e\n", C[r][0].get<double>(), C[r][1].get<double>(),
+                  C[r][2].get<double>());
+    const auto& iso = j["isotropic"];
+    const auto& cf = j["closed_form"];
+    std::printf("  anisotropy ||C - C_iso|| / ||C|| = %.3e\n", j["anisotropy"].get<double>());
+    std::printf("                   isotropic part   closed form (r = ks/kn)\n");
+    std::printf("  nu (plane stress) %-16.6f %-16.6f (1 - r)/(3 + r)\n", iso["nu"].get<double>(),
+                cf["nu"].get<double>());
+    std::printf("  E                 %-16.6e %-16.6e alpha kn (1 + r)/(3 + r)\n",
+                iso["E"].get<double>(), cf["E"].get<double>());
+    std::printf("  nu' (plane strain) %-15.6f %-16.6f Eq. 31\n",
+                iso["nu_plane_strain"].get<double>(), cf["nu_plane_strain"].get<double>());
+    std::printf("  3D bonded network (Eq. 23): nu = (1 - r)/(4 + r) = %.6f\n",
+                cf["nu_3d_eq23"].get<double>());
+    std::printf("  written: %s/analysis.json\n", out.c_str());
+    return 0;
   });
 }
 

@@ -21,5 +21,6 @@ struct ExplicitArgs : StaticArgs {
 
 int run_explicit(const ExplicitArgs& a);
 int run_crosscheck(const ExplicitArgs& a);
+int run_analyze(const StaticArgs& a);
 
 } // namespace bdem::app

@@ -61,6 +61,14 @@ int main(int argc, char** argv) {
              "its static tolerance. Writes summary.json with a crosscheck section." +
              exit_codes);
 
+  bdem::app::StaticArgs an;
+  auto* az = app.add_subcommand("analyze", "Hyper-elastic (affine) analysis of the case's packing "
+                                           "and bonds: elasticity tensor, isotropic part, closed "
+                                           "forms (Sec. 2.2); solves nothing");
+  az->add_option("case", an.case_file, "TOML case file")->required();
+  az->add_option("--set", an.overrides, "Override a case key (repeatable), as for `static`");
+  az->add_option("--out", an.out_dir, "Output folder for analysis.json (default out/<case name>)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -69,5 +77,6 @@ int main(int argc, char** argv) {
   if (st->parsed()) return bdem::app::run_static(s);
   if (ex->parsed()) return bdem::app::run_explicit(e);
   if (cc->parsed()) return bdem::app::run_crosscheck(e);
+  if (az->parsed()) return bdem::app::run_analyze(an);
   return 0;
 }

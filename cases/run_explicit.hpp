@@ -14,7 +14,7 @@ namespace bdem {
 struct ExplicitProgress {
   long step, max_steps;
   double time, wall_displacement, unbalanced_ratio, kinetic_energy;
-  bool loading;         ///< the wall is still moving
+  bool loading; ///< the wall is still moving
   double target_displacement, tolerance;
 };
 

@@ -197,3 +197,15 @@ TEST(Cli, CrosscheckAgreesOnTheShippedCase) {
         "\"u_rel_l2\"", "\"steps\"", "\"seconds_static\"", "\"seconds_explicit\"", "\"speedup\""})
     EXPECT_HAS(s, key);
 }
+
+TEST(Cli, AnalyzeReportsTheAffineTensorBesideTheClosedForm) {
+  const fs::path d = scratch("analyze");
+  const fs::path c = write_case(d, "c.toml", good);
+  const CliRun r = bdem("analyze " + c.string() + " --out " + (d / "o").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "(1 - r)/(3 + r)");
+  const std::string s = slurp(d / "o" / "analysis.json");
+  for (const char* key : {"\"C\"", "\"isotropic\"", "\"anisotropy\"", "\"closed_form\"",
+                          "\"nu_3d_eq23\"", "\"alpha\""})
+    EXPECT_HAS(s, key);
+}
