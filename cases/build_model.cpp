@@ -25,10 +25,22 @@ BondLawParams bond_law_params(const BondsConfig& b) {
   return law;
 }
 
+void form_bonds(const CaseConfig& c, Model& m) {
+  m.bond_gap = c.dgap();
+  if (c.bonds.target_cn) {
+    try {
+      m.bond_gap = gap_for_contact_number(m.particles, *c.bonds.target_cn).gap;
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(c.file + ": " + e.what());
+    }
+  }
+  m.bonds = find_bonds(m.particles, m.bond_gap);
+}
+
 Model build_model(const CaseConfig& c) {
   Model m;
   m.particles = build_packing(c.packing, c.rows());
-  m.bonds = find_bonds(m.particles, c.dgap());
+  form_bonds(c, m);
   m.law = bond_law_params(c.bonds);
   return m;
 }

@@ -8,6 +8,8 @@ namespace bdem {
 
 Particles build_packing(const PackingConfig& p, int rows);
 BondLawParams bond_law_params(const BondsConfig& b);
+/// Bonds by Eq. 12 with bonds.gap, or with the gap that gives bonds.target_cn; sets m.bond_gap.
+void form_bonds(const CaseConfig& c, Model& m);
 Model build_model(const CaseConfig& c);
 
 } // namespace bdem

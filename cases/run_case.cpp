@@ -23,7 +23,7 @@ PreparedUcs prepare_ucs(const CaseConfig& c) {
   model.particles = build_packing(c.packing, c.rows());
   const double t_packing = since(t);
   t = Clock::now();
-  model.bonds = find_bonds(model.particles, c.dgap());
+  form_bonds(c, model);
   const double t_bonds = since(t);
   model.law = bond_law_params(c.bonds);
   UcsTest ucs(c.test.displacement, c.wall_kn(),
@@ -56,13 +56,14 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
                      {"rows", c.rows()},
                      {"diameter", c.packing.diameter},
                      {"density", c.packing.density},
-                     {"dgap", c.dgap()},
+                     {"dgap", m.bond_gap},
                      {"kn", c.bonds.kn},
                      {"ks_ratio", c.bonds.ks_ratio},
                      {"dwr", c.bonds.dwr},
                      {"shear_lever", c.bonds.shear_lever},
                      {"wall_kn", c.wall_kn()},
                      {"displacement", c.test.displacement}};
+  if (c.bonds.target_cn) j["parameters"]["target_cn"] = *c.bonds.target_cn;
   return j;
 }
 

@@ -62,6 +62,8 @@ const std::map<std::string, Key>& schema() {
       {"packing.diameter", {Kind::Number, "disk diameter d (m)", positive(), {}}},
       {"packing.density", {Kind::Number, "density (kg/m^3), default 2700", positive(), {}}},
       {"bonds.gap", {Kind::Number, "dGap (m), Eq. 12; default 0.01 d", at_least(0), {}}},
+      {"bonds.target_cn",
+       {Kind::Number, "instead of bonds.gap: the contact number CN wanted", positive(), {}}},
       {"bonds.kn", {Kind::Number, "normal stiffness kn (N/m)", positive(), {}}},
       {"bonds.ks_ratio", {Kind::Number, "shear stiffness ratio ks/kn", at_least(0), {}}},
       {"bonds.dwr", {Kind::Number, "sub-spring spacing factor dWR, Eq. 1", within(0, 1), {}}},
@@ -255,6 +257,9 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("packing.diameter", c.packing.diameter);
   r.get("packing.density", c.packing.density);
   r.get("bonds.gap", c.bonds.gap);
+  r.get("bonds.target_cn", c.bonds.target_cn);
+  if (c.bonds.gap && c.bonds.target_cn)
+    throw CaseError(origin + ": bonds.gap and bonds.target_cn both given: the one sets the other");
   r.get("bonds.kn", c.bonds.kn);
   r.get("bonds.ks_ratio", c.bonds.ks_ratio);
   r.get("bonds.dwr", c.bonds.dwr);

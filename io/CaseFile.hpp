@@ -22,7 +22,8 @@ struct PackingConfig {
 };
 
 struct BondsConfig {
-  std::optional<double> gap; ///< dGap (m); default 0.01 * diameter
+  std::optional<double> gap;       ///< dGap (m); default 0.01 * diameter
+  std::optional<double> target_cn; ///< instead of gap: the contact number wanted
   double kn = 1e9;
   double ks_ratio = 0;
   double dwr = 0;

@@ -77,6 +77,41 @@ double contact_number(std::size_t particles, std::size_t bonds) {
   return particles ? 2.0 * static_cast<double>(bonds) / static_cast<double>(particles) : 0.0;
 }
 
+GapForContactNumber gap_for_contact_number(const Particles& p, double target_cn) {
+  const std::size_t n = p.size();
+  if (n < 2) throw std::invalid_argument("bonds.target_cn: the packing has fewer than 2 particles");
+  const auto k = static_cast<std::size_t>(std::llround(target_cn * static_cast<double>(n) / 2));
+  if (k == 0) throw std::invalid_argument("bonds.target_cn: asks for no bonds at all");
+  double dmean = 0;
+  for (double r : p.radius)
+    dmean += 2 * r / static_cast<double>(n);
+  // Grow the search threshold until it holds at least k + 1 pairs (the +1 decides ties).
+  double g = 0.01 * dmean;
+  Bonds b = find_bonds(p, g);
+  for (int doubling = 0; b.size() <= k; ++doubling) {
+    if (doubling > 12)
+      throw std::invalid_argument("bonds.target_cn: " + std::to_string(target_cn) +
+                                  " needs pairs farther apart than 40 mean diameters");
+    g *= 2;
+    b = find_bonds(p, g);
+  }
+  std::vector<double> gaps = b.gap;
+  std::sort(gaps.begin(), gaps.end());
+  const double at = gaps[k - 1];
+  // The tie group of the k-th gap spans [lo, hi) in the sorted list; lattice shells come out of
+  // floating-point positions equal only to round-off, hence the tolerance.
+  const double tie = 1e-9 * dmean;
+  const auto lo =
+      static_cast<std::size_t>(std::lower_bound(gaps.begin(), gaps.end(), at - tie) - gaps.begin());
+  const auto hi =
+      static_cast<std::size_t>(std::upper_bound(gaps.begin(), gaps.end(), at + tie) - gaps.begin());
+  const double above = hi < gaps.size() ? 0.5 * (gaps[hi - 1] + gaps[hi]) : g; // takes the group
+  const double below = lo > 0 ? 0.5 * (gaps[lo - 1] + gaps[lo]) : at - 0.01 * dmean; // leaves it
+  const bool take = hi - k <= k - lo || lo == 0;
+  const std::size_t count = take ? hi : lo;
+  return {take ? above : below, contact_number(n, count)};
+}
+
 std::vector<int> bond_degree(std::size_t particles, const Bonds& b) {
   std::vector<int> deg(particles, 0);
   for (std::size_t k = 0; k < b.size(); ++k) {

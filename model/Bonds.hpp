@@ -24,6 +24,16 @@ Bonds find_bonds(const Particles& p, double dgap);
 /// Average contact number as the paper defines it: 2 * bonds / particles (no boundary weighting).
 double contact_number(std::size_t particles, std::size_t bonds);
 
+/// The dGap of Eq. 12 that gives a requested contact number: the k-th smallest pair gap,
+/// k = round(target_cn * n / 2), found by sorting the gaps of the nearby pairs, and placed midway
+/// to the next distinct gap. Exact up to ties: a group of equal gaps (a lattice shell) is taken
+/// whole or not at all, whichever lands closer to the target.
+struct GapForContactNumber {
+  double gap; ///< dGap to use
+  double cn;  ///< CN it gives
+};
+GapForContactNumber gap_for_contact_number(const Particles& p, double target_cn);
+
 /// Number of bonds incident on each particle.
 std::vector<int> bond_degree(std::size_t particles, const Bonds& b);
 

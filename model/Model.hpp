@@ -13,6 +13,7 @@ namespace bdem {
 struct Model {
   Particles particles;
   Bonds bonds;
+  double bond_gap = 0; ///< the dGap of Eq. 12 the bonds were formed with
   BondLawParams law;
   std::vector<Wall> walls;
   std::vector<WallContact> wall_contacts;

@@ -65,6 +65,7 @@ TEST(CaseFile, OutOfRangeValues) {
   EXPECT_HAS(error_of("[explicit]\ndt = -1\n"), "explicit.dt: must be > 0");
   EXPECT_HAS(error_of("[explicit]\nmax_steps = 0\n"), "explicit.max_steps: must be >= 1");
   EXPECT_HAS(error_of("[test]\nvelocity = 0\n"), "test.velocity: must be > 0");
+  EXPECT_HAS(error_of("[bonds]\ngap = 0.2\ntarget_cn = 5\n"), "bonds.gap and bonds.target_cn both given");
 }
 
 TEST(CaseFile, MalformedToml) {

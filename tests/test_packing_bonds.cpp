@@ -72,3 +72,30 @@ TEST(Bonds, CellGridFindsExactlyTheBruteForcePairs) {
     }
   EXPECT_EQ(k, b.size());
 }
+
+TEST(Bonds, TargetContactNumberFindsTheGap) {
+  TrianglePacking t;
+  t.n = t.rows = 20;
+  const Particles p = t.build();
+  // Lattice shells are ties: the target lands on a whole shell.
+  for (double cn : {5.6, 16.12}) {
+    const auto g = gap_for_contact_number(p, cn);
+    EXPECT_NEAR(g.cn, cn, 0.005);
+    EXPECT_NEAR(contact_number(p.size(), find_bonds(p, g.gap).size()), cn, 0.005);
+  }
+  // A target between shells takes the nearer one.
+  EXPECT_NEAR(gap_for_contact_number(p, 6.5).cn, 5.6, 0.005);
+  // Without ties the k-th gap is hit exactly: k = round(CN n / 2) bonds.
+  Particles q;
+  unsigned s = 3;
+  auto rnd = [&] { return (s = s * 1103515245u + 12345u) / 4294967296.0; };
+  for (int r = 0; r < 30; ++r)
+    for (int c = 0; c < 30; ++c)
+      q.add(c * 2.0 + 0.4 * rnd(), r * 2.0 + 0.4 * rnd(), 0.8 + 0.2 * rnd(), 1);
+  for (double cn : {3.0, 4.5, 6.0}) {
+    const auto g = gap_for_contact_number(q, cn);
+    const std::size_t k = static_cast<std::size_t>(std::llround(cn * q.size() / 2));
+    EXPECT_EQ(find_bonds(q, g.gap).size(), k) << cn;
+    EXPECT_NEAR(g.cn, 2.0 * k / q.size(), 1e-12);
+  }
+}
