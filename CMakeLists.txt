@@ -35,7 +35,7 @@ target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARS
 
 # --- the library: one folder per concept -----------------------------------------------------------
 add_library(bdem_core STATIC
-  model/Particles.cpp model/TrianglePacking.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
+  model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/FilePacking.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
   model/Model.cpp
   assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp
   solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp

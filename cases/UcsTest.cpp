@@ -67,7 +67,11 @@ UcsPoints UcsTest::points(const Model& m) const {
   const Particles& p = m.particles;
   const Bounds b = disk_bounds(p);
   UcsPoints pt{-1, -1, -1, -1};
-  for (int k = 0; k < static_cast<int>(p.size()); ++k) {
+  if (std::isnan(row_y_)) {
+    pt.A = nearest(p, b.xmin, b.ymin + 0.5 * b.height());
+    pt.B = nearest(p, b.xmax, b.ymin + 0.5 * b.height());
+  }
+  for (int k = 0; k < static_cast<int>(p.size()) && !std::isnan(row_y_); ++k) {
     if (std::abs(p.y[k] - row_y_) > 0.5 * p.radius[k]) continue;
     if (pt.A < 0 || p.x[k] < p.x[pt.A]) pt.A = k;
     if (pt.B < 0 || p.x[k] > p.x[pt.B]) pt.B = k;

@@ -21,7 +21,9 @@ struct UcsMeasures {
 
 class UcsTest {
 public:
-  /// measure_row_y: height of the row holding A and B (triangle: row floor(rows/2)).
+  /// measure_row_y: height of the row holding A and B (triangle: row floor(rows/2)); NaN for
+  /// packings without rows, where A and B are the disks nearest the midpoints of the left and
+  /// right sides.
   UcsTest(double displacement, double wall_kn, double measure_row_y)
       : U_(displacement), kw_(wall_kn), row_y_(measure_row_y) {}
 

@@ -1,5 +1,10 @@
 #include "cases/build_model.hpp"
 
+#include <algorithm>
+#include <string>
+
+#include "model/FilePacking.hpp"
+#include "model/RandomPacking.hpp"
 #include "model/TrianglePacking.hpp"
 
 namespace bdem {
@@ -12,6 +17,28 @@ Particles build_packing(const PackingConfig& p, int rows) {
     t.diameter = p.diameter;
     t.density = p.density;
     return t.build();
+  }
+  if (p.type == "random") {
+    RandomPacking r;
+    r.width = p.width;
+    r.height = p.height;
+    r.rmin = p.rmin;
+    r.rmax = p.rmax;
+    r.seed = static_cast<std::uint64_t>(p.seed);
+    r.density = p.density;
+    r.fraction = p.fraction;
+    try {
+      return r.build();
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(std::string("packing: ") + e.what());
+    }
+  }
+  if (p.type == "file") {
+    try {
+      return read_packing_file(p.file, p.density);
+    } catch (const PackingFileError& e) {
+      throw CaseError(e.what());
+    }
   }
   throw CaseError("packing.type: unknown packing '" + p.type + "'");
 }
@@ -35,6 +62,39 @@ void form_bonds(const CaseConfig& c, Model& m) {
     }
   }
   m.bonds = find_bonds(m.particles, m.bond_gap);
+  // Rattlers: a disk on fewer than two bonds cannot be held (it swings about its one bond, or
+  // floats). Removing one can leave a neighbour with too few, hence the repetition.
+  for (;;) {
+    const std::vector<int> deg = bond_degree(m.particles.size(), m.bonds);
+    std::vector<int> loose;
+    for (std::size_t k = 0; k < deg.size(); ++k)
+      if (deg[k] < 2) loose.push_back(static_cast<int>(k));
+    if (loose.empty()) break;
+    if (c.bonds.rattlers == "error") {
+      std::string ids;
+      for (std::size_t k = 0; k < std::min<std::size_t>(10, loose.size()); ++k)
+        ids += (k ? ", " : "") + std::to_string(loose[k]);
+      throw CaseError(c.file + ": bonds.rattlers = \"error\": " + std::to_string(loose.size()) +
+                      " particles have fewer than 2 bonds (first ids: " + ids + ")");
+    }
+    Particles kept;
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < m.particles.size(); ++k) {
+      if (next < loose.size() && loose[next] == static_cast<int>(k)) {
+        ++next;
+        continue;
+      }
+      kept.x.push_back(m.particles.x[k]);
+      kept.y.push_back(m.particles.y[k]);
+      kept.radius.push_back(m.particles.radius[k]);
+      kept.mass.push_back(m.particles.mass[k]);
+      kept.inertia.push_back(m.particles.inertia[k]);
+    }
+    if (kept.size() < 2) throw CaseError(c.file + ": no particle keeps two bonds at this dGap");
+    m.rattlers_removed += loose.size();
+    m.particles = std::move(kept);
+    m.bonds = find_bonds(m.particles, m.bond_gap);
+  }
 }
 
 Model build_model(const CaseConfig& c) {

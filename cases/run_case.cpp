@@ -1,6 +1,7 @@
 #include "cases/run_case.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "cases/build_model.hpp"
@@ -27,7 +28,8 @@ PreparedUcs prepare_ucs(const CaseConfig& c) {
   const double t_bonds = since(t);
   model.law = bond_law_params(c.bonds);
   UcsTest ucs(c.test.displacement, c.wall_kn(),
-              triangle_measure_row_y(c.packing.diameter, c.rows()));
+              c.packing.type == "triangle" ? triangle_measure_row_y(c.packing.diameter, c.rows())
+                                           : std::nan(""));
   ucs.apply(model);
   DofMap dofs = ucs.dofs(model);
   return {std::move(model), ucs, std::move(dofs), t_packing, t_bonds};
@@ -64,6 +66,7 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
                      {"wall_kn", c.wall_kn()},
                      {"displacement", c.test.displacement}};
   if (c.bonds.target_cn) j["parameters"]["target_cn"] = *c.bonds.target_cn;
+  j["rattlers_removed"] = m.rattlers_removed;
   return j;
 }
 

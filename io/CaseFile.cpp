@@ -56,7 +56,17 @@ std::function<std::string(double)> within_left_open(double lo, double hi) { // (
 
 const std::map<std::string, Key>& schema() {
   static const std::map<std::string, Key> keys = {
-      {"packing.type", {Kind::String, "particle arrangement", {}, {"triangle"}}},
+      {"packing.type", {Kind::String, "particle arrangement", {}, {"triangle", "random", "file"}}},
+      {"packing.width", {Kind::Number, "random: box width (m), default 2000", positive(), {}}},
+      {"packing.height", {Kind::Number, "random: box height (m), default 2000", positive(), {}}},
+      {"packing.rmin",
+       {Kind::Number, "random: smallest radius (m), default 5.2767", positive(), {}}},
+      {"packing.rmax",
+       {Kind::Number, "random: largest radius (m), default 10.5533", positive(), {}}},
+      {"packing.seed", {Kind::Integer, "random: seed (same seed, same packing)", at_least(0), {}}},
+      {"packing.fraction",
+       {Kind::Number, "random: solid fraction, default 0.825", within_left_open(0, 0.86), {}}},
+      {"packing.file", {Kind::String, "file: CSV (x, y, r per line) or a result.h5", {}, {}}},
       {"packing.N", {Kind::Integer, "disks in the bottom row (triangle)", at_least(2), {}}},
       {"packing.rows", {Kind::Integer, "number of rows (triangle; default N)", at_least(2), {}}},
       {"packing.diameter", {Kind::Number, "disk diameter d (m)", positive(), {}}},
@@ -72,6 +82,11 @@ const std::map<std::string, Key>& schema() {
         "lever arms of Eq. 11: mid_gap (default) or radius",
         {},
         {"mid_gap", "radius"}}},
+      {"bonds.rattlers",
+       {Kind::String,
+        "particles with fewer than 2 bonds: removed (repeatedly) or an error",
+        {},
+        {"remove", "error"}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
       {"test.type", {Kind::String, "loading test", {}, {"ucs"}}},
@@ -256,6 +271,23 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("packing.rows", c.packing.rows);
   r.get("packing.diameter", c.packing.diameter);
   r.get("packing.density", c.packing.density);
+  r.get("packing.width", c.packing.width);
+  r.get("packing.height", c.packing.height);
+  r.get("packing.rmin", c.packing.rmin);
+  r.get("packing.rmax", c.packing.rmax);
+  r.get("packing.seed", c.packing.seed);
+  r.get("packing.fraction", c.packing.fraction);
+  r.get("packing.file", c.packing.file);
+  if (c.packing.rmax < c.packing.rmin)
+    throw CaseError(origin + ": packing.rmax must be >= packing.rmin");
+  if (c.packing.type == "file") {
+    if (c.packing.file.empty())
+      throw CaseError(origin + ": packing.type = \"file\" needs packing.file");
+    // Relative to the case file, so a case and its packing travel together.
+    const std::filesystem::path f(c.packing.file);
+    if (f.is_relative() && origin != "--set")
+      c.packing.file = (std::filesystem::path(origin).parent_path() / f).string();
+  }
   r.get("bonds.gap", c.bonds.gap);
   r.get("bonds.target_cn", c.bonds.target_cn);
   if (c.bonds.gap && c.bonds.target_cn)
@@ -264,6 +296,7 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("bonds.ks_ratio", c.bonds.ks_ratio);
   r.get("bonds.dwr", c.bonds.dwr);
   r.get("bonds.shear_lever", c.bonds.shear_lever);
+  r.get("bonds.rattlers", c.bonds.rattlers);
   r.get("walls.kn", c.walls.kn);
   r.get("test.type", c.test.type);
   r.get("test.displacement", c.test.displacement);

@@ -14,11 +14,18 @@ struct CaseError : std::runtime_error {
 };
 
 struct PackingConfig {
-  std::string type = "triangle";
+  std::string type = "triangle"; ///< "triangle", "random" or "file"
   int N = 20;
   int rows = 0; ///< 0: same as N
   double diameter = 20;
   double density = 2700;
+  // random
+  double width = 2000, height = 2000;
+  double rmin = 5.2767, rmax = 10.5533; ///< mean diameter 15.83 m, Rmax/Rmin = 2
+  long seed = 1;
+  double fraction = 0.825;
+  // file
+  std::string file; ///< CSV (x, y, r) or a result.h5; relative to the case file's folder
 };
 
 struct BondsConfig {
@@ -28,6 +35,7 @@ struct BondsConfig {
   double ks_ratio = 0;
   double dwr = 0;
   std::string shear_lever = "mid_gap"; ///< or "radius" (Eq. 11's literal lever arms)
+  std::string rattlers = "remove";     ///< particles held by fewer than 2 bonds: remove or error
 };
 
 struct WallsConfig {
@@ -63,7 +71,11 @@ struct CaseConfig {
   SolverConfig solver;
   ExplicitConfig explicit_;
 
-  double dgap() const { return bonds.gap.value_or(0.01 * packing.diameter); }
+  /// Default dGap: 1% of the (mean) diameter.
+  double dgap() const {
+    return bonds.gap.value_or(
+        0.01 * (packing.type == "random" ? packing.rmin + packing.rmax : packing.diameter));
+  }
   double wall_kn() const { return walls.kn.value_or(bonds.kn); }
   int rows() const { return packing.rows > 0 ? packing.rows : packing.N; }
 };

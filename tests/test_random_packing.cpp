@@ -1,0 +1,66 @@
+// Random polydisperse packings: dense, barely overlapping, isotropic, reproducible.
+#include <gtest/gtest.h>
+
+#include "cases/build_model.hpp"
+#include "cases/run_case.hpp"
+#include "model/RandomPacking.hpp"
+
+using namespace bdem;
+
+TEST(RandomPacking, DenseIsotropicAndBarelyOverlapping) {
+  RandomPacking r;
+  r.width = r.height = 800; // about 2,600 disks of mean diameter 15.83 m
+  const Particles p = r.build();
+  ASSERT_GT(p.size(), 2000u);
+  const PackingQuality q = packing_quality(p, r.width, r.height);
+  EXPECT_GE(q.fraction, 0.82);
+  EXPECT_LT(q.mean_overlap, 0.005);
+  EXPECT_LT(q.max_overlap, 0.05);
+  EXPECT_LT(q.fabric_anisotropy, 0.05);
+  for (std::size_t k = 0; k < p.size(); ++k) { // inside the box, radii in range
+    ASSERT_GE(p.radius[k], r.rmin);
+    ASSERT_LE(p.radius[k], r.rmax);
+    ASSERT_GE(p.x[k] - p.radius[k], -1e-9);
+    ASSERT_LE(p.x[k] + p.radius[k], r.width + 1e-9);
+  }
+}
+
+TEST(RandomPacking, SameSeedSamePackingBitForBit) {
+  RandomPacking r;
+  r.width = r.height = 400;
+  const Particles a = r.build(), b = r.build();
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.radius, b.radius);
+  r.seed = 2;
+  EXPECT_NE(r.build().x, a.x);
+}
+
+TEST(RandomPacking, UcsOfARandomSpecimenSolves) {
+  // The whole chain on a random packing: bonds by target CN, walls at the disks' bounds,
+  // measuring points at the side midpoints, static solve.
+  const CaseConfig c = parse_case("[packing]\ntype = \"random\"\nwidth = 500.0\nheight = 500.0\n"
+                                  "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\n",
+                                  "random.toml");
+  const StaticRun run = run_static_case(c, "");
+  EXPECT_NEAR(run.summary["CN"].get<double>(), 5.0, 0.01);
+  EXPECT_LT(run.result.residual, 1e-9);
+  EXPECT_GT(run.measures.nu, 0.0);
+  EXPECT_LT(run.measures.nu, 0.5);
+  EXPECT_GT(run.measures.E, 0.0);
+}
+
+TEST(RandomPacking, RattlersAreRemovedOrReported) {
+  const std::string text = "[packing]\ntype = \"random\"\nwidth = 400.0\nheight = 400.0\n"
+                           "[bonds]\ntarget_cn = 4.0\n";
+  const Model m = build_model(parse_case(text, "r.toml"));
+  EXPECT_GT(m.rattlers_removed, 0u); // at CN 4 some disks hang on one bond or none
+  for (int d : bond_degree(m.particles.size(), m.bonds))
+    ASSERT_GE(d, 2);
+  try {
+    build_model(parse_case(text, "r.toml", {"bonds.rattlers=error"}));
+    FAIL() << "rattlers were not reported";
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("fewer than 2 bonds"), std::string::npos) << e.what();
+  }
+}
