@@ -209,3 +209,11 @@ TEST(Cli, AnalyzeReportsTheAffineTensorBesideTheClosedForm) {
                           "\"nu_3d_eq23\"", "\"alpha\""})
     EXPECT_HAS(s, key);
 }
+
+TEST(Cli, ShippedRandomCaseSolves) {
+  const fs::path out = scratch("random");
+  const CliRun r = bdem("static " + std::string(BDEM_SOURCE_DIR) + "/cases/ucs_random.toml --out " +
+                        out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(slurp(out / "summary.json"), "\"target_cn\": 5.0");
+}
