@@ -9,12 +9,6 @@
 #include "io/Summary.hpp"
 
 namespace bdem {
-namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-} // namespace
 
 PreparedUcs prepare_ucs(const CaseConfig& c) {
   if (c.test.type != "ucs")

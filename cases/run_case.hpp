@@ -1,6 +1,7 @@
 #pragma once
 // Runs a case end to end: model from its parts, the test's walls and pins, the static solve, the
 // test's measurements; and writes DIR/result.h5, DIR/result.xdmf and DIR/summary.json.
+#include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -10,6 +11,12 @@
 #include "solvers/StaticSolve.hpp"
 
 namespace bdem {
+
+using Clock = std::chrono::steady_clock;
+/// Wall seconds since t (the `seconds` fields of the summaries).
+inline double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 struct StaticRun {
   Model model;

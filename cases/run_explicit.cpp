@@ -10,12 +10,6 @@
 #include "io/Summary.hpp"
 
 namespace bdem {
-namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-} // namespace
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   const auto t_start = Clock::now();
