@@ -289,27 +289,4 @@ std::vector<WallReaction> ExplicitSolver::wall_reactions() const {
   return bdem::wall_reactions(walls_, model_.wall_contacts, displacement());
 }
 
-double ExplicitSolver::bond_energy() const {
-  const BondLaw law(model_.law);
-  double e = 0;
-  for (std::size_t b = 0; b < m_; ++b) {
-    if (kn_ > 0) e += 0.5 * fn_[b] * fn_[b] / kn_;
-    if (ks_ > 0) e += 0.5 * fs_[b] * fs_[b] / ks_;
-    const double kb = law.bending_stiffness(BondFrame{1, 0, 0, 0, db_[b]});
-    if (kb > 0) e += 0.5 * mo_[b] * mo_[b] / kb;
-  }
-  return e;
-}
-
-double ExplicitSolver::wall_energy() const {
-  double e = 0;
-  for (std::size_t c = 0; c < wall_particle_.size(); ++c) {
-    const Wall& w = walls_[wall_id_[c]];
-    const int p = wall_particle_[c];
-    const double comp = w.nx * (w.ux - ux_[p]) + w.ny * (w.uy - uy_[p]);
-    e += 0.5 * w.kn * comp * comp;
-  }
-  return e;
-}
-
 } // namespace bdem

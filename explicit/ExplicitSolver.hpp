@@ -63,9 +63,8 @@ public:
   /// Kinetic plus elastic (bonds and walls) energy at the start n of the last step: the quantity
   /// the leapfrog conserves (exactly for a linear model, undamped).
   double total_energy() const { return kinetic_ + potential_; }
-  /// Energy stored in the bonds: Fn^2/2kn + Fs^2/2ks + M^2/2kb.
-  double bond_energy() const;
-  double wall_energy() const;
+  /// The elastic part of that (bonds and walls), summed during the step at no extra pass.
+  double elastic_energy() const { return potential_; }
   /// max |net force| on a free translational DOF / mean |bond force|, at the last step.
   double unbalanced_ratio() const { return unbalanced_; }
 

@@ -34,6 +34,16 @@ struct Grid {
   long cx(double x) const { return std::clamp(static_cast<long>((x - x0) / cell), 0L, nx - 1); }
   long cy(double y) const { return std::clamp(static_cast<long>((y - y0) / cell), 0L, ny - 1); }
   long index(double x, double y) const { return cy(y) * nx + cx(x); }
+  /// Calls f(j) for every j > i in the 3 x 3 cells around cell (gx, gy): each pair once.
+  template <class F>
+  void for_each_later_neighbour(long i, long gx, long gy, F&& f) const {
+    for (long yy = std::max(0L, gy - 1); yy <= std::min(ny - 1, gy + 1); ++yy)
+      for (long xx = std::max(0L, gx - 1); xx <= std::min(nx - 1, gx + 1); ++xx) {
+        const long c = yy * nx + xx;
+        for (long m = start[c]; m < start[c + 1]; ++m)
+          if (members[m] > i) f(static_cast<long>(members[m]));
+      }
+  }
 };
 
 } // namespace
@@ -96,27 +106,21 @@ Particles RandomPacking::build() const {
         const long gx = c % grid.nx, gy = c / grid.nx;
         for (long a = grid.start[c]; a < grid.start[c + 1]; ++a) {
           const long i = grid.members[a];
-          for (long yy = std::max(0L, gy - 1); yy <= std::min(grid.ny - 1, gy + 1); ++yy)
-            for (long xx = std::max(0L, gx - 1); xx <= std::min(grid.nx - 1, gx + 1); ++xx) {
-              const long c2 = yy * grid.nx + xx;
-              for (long m = grid.start[c2]; m < grid.start[c2 + 1]; ++m) {
-                const long j = grid.members[m];
-                if (j <= i) continue;
-                const double ex = x[i] - x[j], ey = y[i] - y[j];
-                const double d2 = ex * ex + ey * ey, reach = rs[i] + rs[j];
-                if (d2 >= reach * reach) continue;
-                const double d = std::sqrt(d2);
-                const double ov = reach - d;
-                worst = std::max(worst, ov);
-                // Coincident centres (possible at the start): separate along x.
-                const double ux = d > 0 ? ex / d : 1.0, uy = d > 0 ? ey / d : 0.0;
-                const double h = 0.5 * relax * ov;
-                x[i] = std::clamp(x[i] + h * ux, rs[i], width - rs[i]);
-                y[i] = std::clamp(y[i] + h * uy, rs[i], height - rs[i]);
-                x[j] = std::clamp(x[j] - h * ux, rs[j], width - rs[j]);
-                y[j] = std::clamp(y[j] - h * uy, rs[j], height - rs[j]);
-              }
-            }
+          grid.for_each_later_neighbour(i, gx, gy, [&](long j) {
+            const double ex = x[i] - x[j], ey = y[i] - y[j];
+            const double d2 = ex * ex + ey * ey, reach = rs[i] + rs[j];
+            if (d2 >= reach * reach) return;
+            const double d = std::sqrt(d2);
+            const double ov = reach - d;
+            worst = std::max(worst, ov);
+            // Coincident centres (possible at the start): separate along x.
+            const double ux = d > 0 ? ex / d : 1.0, uy = d > 0 ? ey / d : 0.0;
+            const double h = 0.5 * relax * ov;
+            x[i] = std::clamp(x[i] + h * ux, rs[i], width - rs[i]);
+            y[i] = std::clamp(y[i] + h * uy, rs[i], height - rs[i]);
+            x[j] = std::clamp(x[j] - h * ux, rs[j], width - rs[j]);
+            y[j] = std::clamp(y[j] - h * uy, rs[j], height - rs[j]);
+          });
         }
       }
       if (worst < tol) break;
@@ -148,29 +152,23 @@ PackingQuality packing_quality(const Particles& p, double width, double height, 
   const double edge = margin * 2 * rmean;
   for (long i = 0; i < static_cast<long>(n); ++i) {
     const long gx = grid.cx(p.x[i]), gy = grid.cy(p.y[i]);
-    for (long yy = std::max(0L, gy - 1); yy <= std::min(grid.ny - 1, gy + 1); ++yy)
-      for (long xx = std::max(0L, gx - 1); xx <= std::min(grid.nx - 1, gx + 1); ++xx) {
-        const long c = yy * grid.nx + xx;
-        for (long m = grid.start[c]; m < grid.start[c + 1]; ++m) {
-          const long j = grid.members[m];
-          if (j <= i) continue;
-          const double ex = p.x[j] - p.x[i], ey = p.y[j] - p.y[i];
-          const double d = std::sqrt(ex * ex + ey * ey);
-          const double ov = p.radius[i] + p.radius[j] - d;
-          if (ov < -touch * rmean) continue;
-          ++q.contacts;
-          sum_ov += std::max(0.0, ov);
-          q.max_overlap = std::max(q.max_overlap, std::max(0.0, ov) / rmean);
-          const double mx = 0.5 * (p.x[i] + p.x[j]), my = 0.5 * (p.y[i] + p.y[j]);
-          if (mx > edge && mx < width - edge && my > edge && my < height - edge && d > 0) {
-            const double nx = ex / d, ny = ey / d;
-            f[0][0] += nx * nx;
-            f[0][1] += nx * ny;
-            f[1][1] += ny * ny;
-            ++fabric;
-          }
-        }
+    grid.for_each_later_neighbour(i, gx, gy, [&](long j) {
+      const double ex = p.x[j] - p.x[i], ey = p.y[j] - p.y[i];
+      const double d = std::sqrt(ex * ex + ey * ey);
+      const double ov = p.radius[i] + p.radius[j] - d;
+      if (ov < -touch * rmean) return;
+      ++q.contacts;
+      sum_ov += std::max(0.0, ov);
+      q.max_overlap = std::max(q.max_overlap, std::max(0.0, ov) / rmean);
+      const double mx = 0.5 * (p.x[i] + p.x[j]), my = 0.5 * (p.y[i] + p.y[j]);
+      if (mx > edge && mx < width - edge && my > edge && my < height - edge && d > 0) {
+        const double nx = ex / d, ny = ey / d;
+        f[0][0] += nx * nx;
+        f[0][1] += nx * ny;
+        f[1][1] += ny * ny;
+        ++fabric;
       }
+    });
   }
   q.mean_overlap = q.contacts ? sum_ov / static_cast<double>(q.contacts) / rmean : 0;
   if (fabric) {
