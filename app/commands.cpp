@@ -83,6 +83,8 @@ void print_explicit(const ExplicitRun& r) {
   std::printf("  nu (Eq. 29)         %.6f\n", r.measures.nu);
   std::printf("  E (Eq. 30)          %.6e Pa\n", r.measures.E);
   std::printf("  E_internal (C-D)    %.6e Pa\n", r.measures.E_internal);
+  std::printf("  nu_fit, E_fit       %.6f   %.6e Pa (strain fit, %d central disks)\n",
+              r.measures.nu_fit, r.measures.E_fit, r.measures.fit_particles);
   std::printf("  seconds %.3f\n", r.seconds);
 }
 
@@ -176,6 +178,8 @@ int run_static(const StaticArgs& a) {
     std::printf("  nu (Eq. 29)         %.6f\n", run.measures.nu);
     std::printf("  E (Eq. 30)          %.6e Pa\n", run.measures.E);
     std::printf("  E_internal (C-D)    %.6e Pa\n", run.measures.E_internal);
+    std::printf("  nu_fit, E_fit       %.6f   %.6e Pa (strain fit, %d central disks)\n",
+                run.measures.nu_fit, run.measures.E_fit, run.measures.fit_particles);
     std::printf("  plane strain nu'    %.6f   E' %.6e Pa (Eq. 31-32)\n",
                 run.measures.nu_plane_strain, run.measures.E_plane_strain);
     std::printf("  top-wall force      %.6e N/m\n", run.measures.force);

@@ -30,6 +30,49 @@ int nearest(const Particles& p, double x, double y, const std::vector<int>* amon
 }
 } // namespace
 
+StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction) {
+  const Bounds b = disk_bounds(p);
+  const double xc = b.xmin + 0.5 * b.width(), yc = b.ymin + 0.5 * b.height();
+  const double hx = 0.5 * fraction * b.width(), hy = 0.5 * fraction * b.height();
+  // Normal equations of [1, x, y] for ux and uy, centred for conditioning; 3x3, solved by
+  // Cramer's rule: the central part holds hundreds of disks in any specimen worth fitting.
+  double S[3][3] = {}, rx[3] = {}, ry[3] = {};
+  StrainFit f;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double dx = p.x[k] - xc, dy = p.y[k] - yc;
+    if (std::abs(dx) > hx || std::abs(dy) > hy) continue;
+    const double phi[3] = {1, dx, dy};
+    for (int a = 0; a < 3; ++a) {
+      for (int c = 0; c < 3; ++c)
+        S[a][c] += phi[a] * phi[c];
+      rx[a] += phi[a] * u[3 * k];
+      ry[a] += phi[a] * u[3 * k + 1];
+    }
+    ++f.particles;
+  }
+  auto det3 = [](const double M[3][3]) {
+    return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
+           M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+           M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+  };
+  const double D = det3(S);
+  if (f.particles < 3 || !(std::abs(D) > 1e-12 * S[0][0] * S[1][1] * S[2][2]))
+    throw ModelError("UCS: too few particles in the central part to fit the strain");
+  // Column c of S replaced by the right-hand side gives coefficient c.
+  auto coeff = [&](const double rhs[3], int c) {
+    double M[3][3];
+    for (int a = 0; a < 3; ++a)
+      for (int e = 0; e < 3; ++e)
+        M[a][e] = e == c ? rhs[a] : S[a][e];
+    return det3(M) / D;
+  };
+  f.exx = coeff(rx, 1);
+  f.exy = coeff(rx, 2);
+  f.eyx = coeff(ry, 1);
+  f.eyy = coeff(ry, 2);
+  return f;
+}
+
 double triangle_measure_row_y(double d, int rows) {
   return d / 2 + (rows / 2) * d * std::sqrt(3.0) / 2;
 }
@@ -103,6 +146,12 @@ UcsMeasures UcsTest::measure_at(const Model& m, const std::vector<double>& u,
   r.nu = -r.strain_x / r.strain_y;
   r.E = U > 0 ? (r.force / W) / (U / H) : 0.0; // Eq. 30
   r.E_internal = (r.force / W) / (-r.strain_y);
+  const StrainFit fit = fit_strain(p, u);
+  r.fit_strain_x = fit.exx;
+  r.fit_strain_y = fit.eyy;
+  r.fit_particles = fit.particles;
+  r.nu_fit = -fit.exx / fit.eyy;
+  r.E_fit = (r.force / W) / (-fit.eyy);
   r.nu_plane_strain = r.nu / (1 + r.nu);                               // Eq. 31
   r.E_plane_strain = r.E * (1 + 2 * r.nu) / ((1 + r.nu) * (1 + r.nu)); // Eq. 32
   return r;

@@ -17,7 +17,20 @@ struct UcsMeasures {
   double nu_plane_strain = 0, E_plane_strain = 0;
   double force = 0;                  ///< top-wall reaction, compression positive
   double strain_x = 0, strain_y = 0; ///< from A-B and C-D
+  /// Least-squares affine fit of the displacements of the disks in the central part of the
+  /// specimen (the middle half in x and in y): robust where Eq. 29's four points are not.
+  double nu_fit = 0, E_fit = 0;
+  double fit_strain_x = 0, fit_strain_y = 0;
+  int fit_particles = 0;
 };
+
+/// The affine field u = u0 + G (x - xc) closest, in least squares, to the displacements of the
+/// particles whose centres lie in the middle `fraction` of the specimen's bounds in x and in y.
+struct StrainFit {
+  double exx = 0, eyy = 0, exy = 0, eyx = 0; ///< dux/dx, duy/dy, dux/dy, duy/dx
+  int particles = 0;
+};
+StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction = 0.5);
 
 class UcsTest {
 public:

@@ -41,6 +41,9 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
   j["nu"] = u.nu;
   j["E"] = u.E;
   j["E_internal"] = u.E_internal;
+  j["nu_fit"] = u.nu_fit;
+  j["E_fit"] = u.E_fit;
+  j["fit_particles"] = u.fit_particles;
   j["nu_plane_strain"] = u.nu_plane_strain;
   j["E_plane_strain"] = u.E_plane_strain;
   j["top_wall_force"] = u.force;

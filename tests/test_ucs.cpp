@@ -94,3 +94,34 @@ TEST(Ucs, ForceBalanceOfTheWalls) {
   EXPECT_GT(R[1].normal, 0);
   EXPECT_NEAR(R[0].normal, R[1].normal, 1e-9 * R[1].normal);
 }
+
+TEST(Ucs, StrainFitRecoversAnAffineFieldExactly) {
+  Particles p;
+  for (int i = 0; i < 30; ++i) // an irregular cloud: the fit must not need rows
+    p.add(37.0 * std::fmod(i * 0.618034, 1.0), 41.0 * std::fmod(i * 0.414214, 1.0), 1.0, 2700);
+  std::vector<double> u(3 * p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    u[3 * k] = 0.3 - 2e-3 * p.x[k] + 5e-4 * p.y[k];
+    u[3 * k + 1] = -0.1 + 7e-4 * p.x[k] - 3e-3 * p.y[k];
+  }
+  const StrainFit f = fit_strain(p, u, 1.0);
+  EXPECT_EQ(f.particles, 30);
+  EXPECT_NEAR(f.exx, -2e-3, 1e-15);
+  EXPECT_NEAR(f.exy, 5e-4, 1e-15);
+  EXPECT_NEAR(f.eyx, 7e-4, 1e-15);
+  EXPECT_NEAR(f.eyy, -3e-3, 1e-15);
+  Particles two;
+  two.add(0, 0, 1, 2700);
+  two.add(1, 1, 1, 2700);
+  EXPECT_THROW(fit_strain(two, std::vector<double>(6), 1.0), ModelError);
+}
+
+TEST(Ucs, T100StrainFitAgreesWithTheAffineClosedForms) {
+  for (double r : {0.0, 0.5}) {
+    const StaticRun run = ucs(100, r, 0.0);
+    const double E_affine = alpha(run) * 1e9 * (1 + r) / (3 + r);
+    EXPECT_NEAR(run.measures.nu_fit, (1 - r) / (3 + r), 0.006) << "r = " << r;
+    EXPECT_NEAR(run.measures.E_fit / E_affine, 1.0, 0.02) << "r = " << r;
+    EXPECT_GT(run.measures.fit_particles, 2000); // the middle quarter of 10,000 disks
+  }
+}
