@@ -41,7 +41,7 @@ add_library(bdem_core STATIC
   solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
   io/CaseFile.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp
-  cases/build_model.cpp cases/UcsTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp
+  cases/build_model.cpp cases/UcsTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp
   app/process.cpp
   explicit/ExplicitSolver.cpp
   reference/HyperElastic.cpp
@@ -53,6 +53,7 @@ target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
 
 add_executable(bdem app/main.cpp app/commands.cpp app/Progress.cpp)
 target_link_libraries(bdem PRIVATE bdem_core CLI11::CLI11)
+target_compile_definitions(bdem PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The binary lives at build/<preset>/bdem.
 set_target_properties(bdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

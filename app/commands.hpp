@@ -23,4 +23,26 @@ int run_explicit(const ExplicitArgs& a);
 int run_crosscheck(const ExplicitArgs& a);
 int run_analyze(const StaticArgs& a);
 
+struct SweepArgs : StaticArgs {
+  std::vector<std::string> vary; ///< KEY=V1,V2,... or KEY=START:STOP:STEP
+  bool quiet = false;
+  bool plot = true;        ///< make PNGs with scripts/plot_sweep when Python has matplotlib
+  std::string plot_script; ///< the script's path (found next to the binary's source tree)
+};
+
+int run_sweep(const SweepArgs& a);
+
+struct CalibrateArgs : StaticArgs {
+  double E = 0, nu = 0;
+  std::string plane = "stress"; ///< or "strain": the targets are E', nu'
+  std::string modulus = "eq30";
+  std::string poisson = "eq29";
+};
+
+int run_calibrate(const CalibrateArgs& a);
+
+/// scripts/plot_sweep of the source tree the binary was built from: found from the binary's
+/// place (build/<preset>/bdem), else from the source folder it was configured in.
+std::string plot_script_path(const char* argv0);
+
 } // namespace bdem::app

@@ -69,6 +69,54 @@ int main(int argc, char** argv) {
   az->add_option("--set", an.overrides, "Override a case key (repeatable), as for `static`");
   az->add_option("--out", an.out_dir, "Output folder for analysis.json (default out/<case name>)");
 
+  bdem::app::SweepArgs sw;
+  auto* sp = app.add_subcommand(
+      "sweep", "Solve a case statically for every combination of the varied keys' values, "
+               "reusing the packing, the bonds and the symbolic factorisation where they do not "
+               "change; writes sweep.csv (and PNG plots when Python has matplotlib)");
+  sp->add_option("case", sw.case_file, "TOML case file")->required();
+  sp->add_option("--vary", sw.vary,
+                 "KEY=V1,V2,... or KEY=START:STOP:STEP (STOP included); repeatable, the first "
+                 "varies slowest")
+      ->required();
+  sp->add_option("--set", sw.overrides, "Override a case key for every point (repeatable)");
+  sp->add_option("--out", sw.out_dir, "Output folder (default out/<case name>_sweep)");
+  sp->add_flag("--quiet", sw.quiet, "No progress output");
+  sp->add_flag("!--no-plot", sw.plot, "Do not call scripts/plot_sweep");
+  sp->footer("Outputs: sweep.csv (point, status, the varied keys, every summary.json field "
+             "flattened to dotted names, error), sweep.json, and plots from scripts/plot_sweep "
+             "(nu_fit, nu, E_fit, E against the first varied key, one line per value of the "
+             "others).\nExit status: 0 every point solved; 2 bad case file, --vary or --set "
+             "(checked for every point before any solve); 3 some points could not be solved "
+             "(listed, and recorded in sweep.csv); 1 other failure.");
+  sw.plot_script = bdem::app::plot_script_path(argv[0]);
+
+  bdem::app::CalibrateArgs ca;
+  auto* cb = app.add_subcommand(
+      "calibrate", "Find ks/kn and kn (and, if needed, a lower CN) so that the case's UCS gives "
+                   "a target E and nu; writes the calibrated case file");
+  cb->add_option("case", ca.case_file, "TOML case file")->required();
+  cb->add_option("--E", ca.E, "Target Young's modulus (Pa)")->required();
+  cb->add_option("--nu", ca.nu, "Target Poisson's ratio")->required();
+  cb->add_option("--plane", ca.plane,
+                 "Targets are plane stress (default) or plane strain "
+                 "(E', nu', through Eq. 31-32)")
+      ->check(CLI::IsMember({"stress", "strain"}));
+  cb->add_option("--modulus", ca.modulus,
+                 "E reading: eq30 (wall force over wall strain, default), internal (C-D "
+                 "strain) or fit (central strain fit)")
+      ->check(CLI::IsMember({"eq30", "internal", "fit"}));
+  cb->add_option("--poisson", ca.poisson,
+                 "nu reading: eq29 (points A-D, default) or fit (central strain fit)")
+      ->check(CLI::IsMember({"eq29", "fit"}));
+  cb->add_option("--set", ca.overrides, "Override a case key (repeatable)");
+  cb->add_option("--out", ca.out_dir,
+                 "Output folder for <case>_calibrated.toml and calibration.json (default "
+                 "out/<case name>_calibrated)");
+  cb->footer("Stops at |nu - target| <= 1e-3 and |E/target - 1| <= 1e-3.\nExit status: 0 "
+             "calibrated; 6 target unreachable for this packing (the message gives the reachable "
+             "limit); 2 bad case file or option; 3 model cannot be solved; 1 other failure.");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -78,5 +126,7 @@ int main(int argc, char** argv) {
   if (ex->parsed()) return bdem::app::run_explicit(e);
   if (cc->parsed()) return bdem::app::run_crosscheck(e);
   if (az->parsed()) return bdem::app::run_analyze(an);
+  if (sp->parsed()) return bdem::app::run_sweep(sw);
+  if (cb->parsed()) return bdem::app::run_calibrate(ca);
   return 0;
 }

@@ -20,4 +20,16 @@ std::vector<double> SymmetricMatrix::diagonal() const {
   return d;
 }
 
+std::uint64_t SymmetricMatrix::pattern_hash() const {
+  // FNV-1a over the index arrays, one 64-bit word at a time.
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](std::uint64_t v) { h = (h ^ v) * 1099511628211ull; };
+  mix(static_cast<std::uint64_t>(n));
+  for (long v : colptr)
+    mix(static_cast<std::uint64_t>(v));
+  for (long v : rowind)
+    mix(static_cast<std::uint64_t>(v));
+  return h;
+}
+
 } // namespace bdem

@@ -2,6 +2,7 @@
 // A symmetric sparse matrix stored as its lower triangle in compressed sparse columns (the layout
 // CHOLMOD takes without a copy), with its unknowns grouped into nodes (particles) so that solvers
 // can order or block by node.
+#include <cstdint>
 #include <vector>
 
 namespace bdem {
@@ -19,6 +20,9 @@ struct SymmetricMatrix {
   /// y = A x using both triangles.
   std::vector<double> multiply(const std::vector<double>& x) const;
   std::vector<double> diagonal() const;
+  /// A 64-bit fingerprint of n and the sparsity pattern (not the values): a solver keeps the
+  /// symbolic analysis of a matrix with the same fingerprint.
+  std::uint64_t pattern_hash() const;
 };
 
 } // namespace bdem

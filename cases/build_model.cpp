@@ -61,6 +61,37 @@ void form_bonds(const CaseConfig& c, Model& m) {
       throw CaseError(c.file + ": " + e.what());
     }
   }
+  connect(c, m);
+}
+
+namespace {
+// Keeps the particles not listed in `drop` (ascending).
+template <class Id>
+Particles without(const Particles& p, const std::vector<Id>& drop) {
+  Particles kept;
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (next < drop.size() && static_cast<std::size_t>(drop[next]) == k) {
+      ++next;
+      continue;
+    }
+    kept.x.push_back(p.x[k]);
+    kept.y.push_back(p.y[k]);
+    kept.radius.push_back(p.radius[k]);
+    kept.mass.push_back(p.mass[k]);
+    kept.inertia.push_back(p.inertia[k]);
+  }
+  return kept;
+}
+} // namespace
+
+void remove_particles(const CaseConfig& c, Model& m, const std::vector<long>& ids) {
+  m.particles = without(m.particles, ids);
+  if (m.particles.size() < 2) throw CaseError(c.file + ": fewer than 2 particles are left");
+  connect(c, m);
+}
+
+void connect(const CaseConfig& c, Model& m) {
   m.bonds = find_bonds(m.particles, m.bond_gap);
   // Rattlers: a disk on fewer than two bonds cannot be held (it swings about its one bond, or
   // floats). Removing one can leave a neighbour with too few, hence the repetition.
@@ -77,19 +108,7 @@ void form_bonds(const CaseConfig& c, Model& m) {
       throw CaseError(c.file + ": bonds.rattlers = \"error\": " + std::to_string(loose.size()) +
                       " particles have fewer than 2 bonds (first ids: " + ids + ")");
     }
-    Particles kept;
-    std::size_t next = 0;
-    for (std::size_t k = 0; k < m.particles.size(); ++k) {
-      if (next < loose.size() && loose[next] == static_cast<int>(k)) {
-        ++next;
-        continue;
-      }
-      kept.x.push_back(m.particles.x[k]);
-      kept.y.push_back(m.particles.y[k]);
-      kept.radius.push_back(m.particles.radius[k]);
-      kept.mass.push_back(m.particles.mass[k]);
-      kept.inertia.push_back(m.particles.inertia[k]);
-    }
+    Particles kept = without(m.particles, loose);
     if (kept.size() < 2) throw CaseError(c.file + ": no particle keeps two bonds at this dGap");
     m.rattlers_removed += loose.size();
     m.particles = std::move(kept);

@@ -4,28 +4,90 @@
 #include <cmath>
 #include <filesystem>
 
+#include "assembly/assemble_stiffness.hpp"
 #include "cases/build_model.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
+#include "solvers/diagnose_mechanism.hpp"
 
 namespace bdem {
+namespace {
 
-PreparedUcs prepare_ucs(const CaseConfig& c) {
+// bonds.floppy = "remove": factor the stiffness; while it has a mechanism, drop the particles the
+// diagnosis finds moving in it (a generic start vector picks up the whole null space at once, so
+// one or two rounds usually do) and re-form the bonds of the rest.
+void remove_floppy(const CaseConfig& c, Model& m, const UcsTest& ucs, DofMap& dofs) {
+  auto solver = make_solver({c.solver.type, c.solver.ordering});
+  for (int round = 0; round < 100; ++round) {
+    StiffnessAssembler a(m, dofs);
+    a.assemble();
+    const SymmetricMatrix& K = a.matrix();
+    Mechanism mech;
+    try {
+      solver->analyse(K);
+      solver->factor(K);
+      if (!solver->suspect_singular()) return;
+      mech = diagnose_mechanism(K, *solver);
+    } catch (const SingularSystem&) {
+      mech = diagnose_mechanism(K, *solver);
+    }
+    if (!mech.found) return;
+    if (mech.particles.size() + 2 > m.particles.size())
+      throw ModelError("bonds.floppy = \"remove\": every particle is floppy at this dGap (" +
+                       mech.describe() + ")");
+    m.floppy_removed += mech.particles.size();
+    remove_particles(c, m, mech.particles);
+    ucs.apply(m);
+    dofs = ucs.dofs(m);
+  }
+  throw ModelError("bonds.floppy = \"remove\": mechanisms remain after 100 rounds of removal");
+}
+
+} // namespace
+
+PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache) {
   if (c.test.type != "ucs")
     throw CaseError(c.file + ": test.type: unknown test '" + c.test.type + "'");
   auto t = Clock::now();
   Model model;
-  model.particles = build_packing(c.packing, c.rows());
+  const bool same_packing = cache && cache->packing_key == c.packing;
+  if (same_packing) {
+    model.particles = cache->packing;
+  } else {
+    model.particles = build_packing(c.packing, c.rows());
+    if (cache) {
+      cache->packing_key.reset(); // invalid until both parts are stored
+      cache->network_key.reset();
+      cache->packing = model.particles;
+      cache->packing_key = c.packing;
+      ++cache->packings_built;
+    }
+  }
   const double t_packing = since(t);
   t = Clock::now();
-  form_bonds(c, model);
+  const auto network_key = std::make_tuple(c.dgap(), c.bonds.target_cn, c.bonds.rattlers);
+  if (same_packing && cache->network_key == network_key) {
+    model.particles = cache->network.particles;
+    model.bonds = cache->network.bonds;
+    model.bond_gap = cache->network.bond_gap;
+    model.rattlers_removed = cache->network.rattlers_removed;
+  } else {
+    form_bonds(c, model);
+    if (cache) {
+      cache->network = model;
+      cache->network_key = network_key;
+      ++cache->networks_formed;
+    }
+  }
   const double t_bonds = since(t);
+  if (cache) cache->seconds += t_packing + t_bonds;
   model.law = bond_law_params(c.bonds);
   UcsTest ucs(c.test.displacement, c.wall_kn(),
               c.packing.type == "triangle" ? triangle_measure_row_y(c.packing.diameter, c.rows())
                                            : std::nan(""));
   ucs.apply(model);
   DofMap dofs = ucs.dofs(model);
+  if (c.bonds.floppy == "remove") remove_floppy(c, model, ucs, dofs);
   return {std::move(model), ucs, std::move(dofs), t_packing, t_bonds};
 }
 
@@ -64,14 +126,25 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
                      {"displacement", c.test.displacement}};
   if (c.bonds.target_cn) j["parameters"]["target_cn"] = *c.bonds.target_cn;
   j["rattlers_removed"] = m.rattlers_removed;
+  j["floppy_removed"] = m.floppy_removed;
   return j;
 }
 
-StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir) {
+StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session) {
   StaticRun run;
   const auto t_start = Clock::now();
-  PreparedUcs prep = prepare_ucs(c);
-  auto solver = make_solver({c.solver.type, c.solver.ordering});
+  PreparedUcs prep = prepare_ucs(c, session ? &session->geometry : nullptr);
+  const SolverOptions options{c.solver.type, c.solver.ordering};
+  std::unique_ptr<LinearSolver> own;
+  if (!session || !session->solver || session->options.type != options.type ||
+      session->options.ordering != options.ordering) {
+    own = make_solver(options);
+    if (session) {
+      session->solver = std::move(own);
+      session->options = options;
+    }
+  }
+  LinearSolver* solver = session ? session->solver.get() : own.get();
   run.result = solve_static(prep.model, prep.dofs, *solver);
   run.points = prep.ucs.points(prep.model);
   run.measures = prep.ucs.measure(prep.model, run.result.u, run.result.reactions);
@@ -92,6 +165,7 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir) {
   j["force_residual"] = r.force_residual;
   j["factor_nnz"] = r.stats.factor_nnz;
   j["factor_flops"] = r.stats.factor_flops;
+  j["analysis_reused"] = r.analysis_reused;
   j["seconds"] = {{"packing", prep.packing_seconds},  {"bonds", prep.bonds_seconds},
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
                   {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},

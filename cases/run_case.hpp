@@ -2,8 +2,11 @@
 // Runs a case end to end: model from its parts, the test's walls and pins, the static solve, the
 // test's measurements; and writes DIR/result.h5, DIR/result.xdmf and DIR/summary.json.
 #include <chrono>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <tuple>
 
 #include "cases/UcsTest.hpp"
 #include "io/CaseFile.hpp"
@@ -34,12 +37,34 @@ struct PreparedUcs {
   DofMap dofs;
   double packing_seconds = 0, bonds_seconds = 0;
 };
-PreparedUcs prepare_ucs(const CaseConfig& c);
+
+/// The packing and bond network of the last case prepared, kept so that a sweep over values that
+/// leave them unchanged (stiffness, dWR, wall load) neither regenerates the packing nor re-forms
+/// the bonds; a CN sweep regenerates only the bonds.
+struct GeometryCache {
+  std::optional<PackingConfig> packing_key;
+  Particles packing; ///< as built, before rattlers are removed
+  std::optional<std::tuple<double, std::optional<double>, std::string>> network_key;
+  Model network; ///< particles, bonds, bond_gap, rattlers_removed
+  int packings_built = 0, networks_formed = 0;
+  double seconds = 0; ///< spent building packings and forming networks
+};
+
+PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache = nullptr);
+
+/// What consecutive static solves share: the geometry and the solver with its symbolic analysis
+/// (reused while the stiffness pattern stays the same).
+struct StaticSession {
+  GeometryCache geometry;
+  std::unique_ptr<LinearSolver> solver;
+  SolverOptions options;
+};
 
 /// Summary fields every run reports: the model, the parameters and the UCS reading.
 nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const UcsMeasures& m);
 
 /// Solves the case; writes outputs into out_dir unless it is empty.
-StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir);
+StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir,
+                          StaticSession* session = nullptr);
 
 } // namespace bdem

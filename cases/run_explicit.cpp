@@ -58,8 +58,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     if (o.progress && s.steps() % report == 0)
       o.progress({s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(),
                   loading, U, tol});
-    if (!loading && s.unbalanced_ratio() < tol &&
-        s.kinetic_energy() < tol * s.elastic_energy()) {
+    if (!loading && s.unbalanced_ratio() < tol && s.kinetic_energy() < tol * s.elastic_energy()) {
       run.converged = true;
       break;
     }

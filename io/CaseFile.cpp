@@ -3,6 +3,8 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -87,6 +89,12 @@ const std::map<std::string, Key>& schema() {
         "particles with fewer than 2 bonds: removed (repeatedly) or an error",
         {},
         {"remove", "error"}}},
+      {"bonds.floppy",
+       {Kind::String,
+        "floppy particles the bonds do not hold (found by the static solver's mechanism "
+        "diagnosis): an error (default) or removed (repeatedly)",
+        {},
+        {"error", "remove"}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
       {"test.type", {Kind::String, "loading test", {}, {"ucs"}}},
@@ -297,6 +305,7 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("bonds.dwr", c.bonds.dwr);
   r.get("bonds.shear_lever", c.bonds.shear_lever);
   r.get("bonds.rattlers", c.bonds.rattlers);
+  r.get("bonds.floppy", c.bonds.floppy);
   r.get("walls.kn", c.walls.kn);
   r.get("test.type", c.test.type);
   r.get("test.displacement", c.test.displacement);
@@ -335,6 +344,84 @@ CaseConfig load_case(const std::string& path, const std::vector<std::string>& ov
   std::stringstream s;
   s << in.rdbuf();
   return parse_case(s.str(), path, overrides);
+}
+
+namespace {
+std::string toml_number(double v) {
+  char buf[64];
+  for (int digits = 1; digits <= 17; ++digits) { // the shortest text that reads back exactly
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string t = buf;
+  if (t.find_first_of(".eEn") == std::string::npos) t += ".0"; // a float stays a float
+  return t;
+}
+std::string toml_string(const std::string& v) {
+  std::string q = "\"";
+  for (char ch : v) {
+    if (ch == '"' || ch == '\\') q += '\\';
+    q += ch;
+  }
+  return q + "\"";
+}
+} // namespace
+
+std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
+  std::ostringstream s;
+  std::istringstream comment(header_comment);
+  for (std::string line; std::getline(comment, line);)
+    s << "# " << line << "\n";
+  auto num = [&](const char* k, double v) { s << k << " = " << toml_number(v) << "\n"; };
+  auto str = [&](const char* k, const std::string& v) {
+    s << k << " = " << toml_string(v) << "\n";
+  };
+  const PackingConfig& p = c.packing;
+  s << "\n[packing]\n";
+  str("type", p.type);
+  if (p.type == "triangle") {
+    s << "N = " << p.N << "\nrows = " << c.rows() << "\n";
+    num("diameter", p.diameter);
+  } else if (p.type == "random") {
+    num("width", p.width);
+    num("height", p.height);
+    num("rmin", p.rmin);
+    num("rmax", p.rmax);
+    s << "seed = " << p.seed << "\n";
+    num("fraction", p.fraction);
+  } else {
+    str("file", std::filesystem::absolute(p.file).string());
+  }
+  num("density", p.density);
+  s << "\n[bonds]\n";
+  if (c.bonds.target_cn)
+    num("target_cn", *c.bonds.target_cn);
+  else
+    num("gap", c.dgap());
+  num("kn", c.bonds.kn);
+  num("ks_ratio", c.bonds.ks_ratio);
+  num("dwr", c.bonds.dwr);
+  str("shear_lever", c.bonds.shear_lever);
+  str("rattlers", c.bonds.rattlers);
+  str("floppy", c.bonds.floppy);
+  if (c.walls.kn) {
+    s << "\n[walls]\n";
+    num("kn", *c.walls.kn);
+  }
+  s << "\n[test]\n";
+  str("type", c.test.type);
+  num("displacement", c.test.displacement);
+  num("velocity", c.test.velocity);
+  s << "\n[solver]\n";
+  str("type", c.solver.type);
+  str("ordering", c.solver.ordering);
+  s << "\n[explicit]\n";
+  num("damping", c.explicit_.damping);
+  num("safety", c.explicit_.safety);
+  if (c.explicit_.dt) num("dt", *c.explicit_.dt);
+  num("tolerance", c.explicit_.tolerance);
+  s << "max_steps = " << c.explicit_.max_steps << "\n";
+  return s.str();
 }
 
 std::string case_keys_help() {

@@ -26,6 +26,7 @@ struct PackingConfig {
   double fraction = 0.825;
   // file
   std::string file; ///< CSV (x, y, r) or a result.h5; relative to the case file's folder
+  bool operator==(const PackingConfig&) const = default;
 };
 
 struct BondsConfig {
@@ -36,16 +37,20 @@ struct BondsConfig {
   double dwr = 0;
   std::string shear_lever = "mid_gap"; ///< or "radius" (Eq. 11's literal lever arms)
   std::string rattlers = "remove";     ///< particles held by fewer than 2 bonds: remove or error
+  std::string floppy = "error";        ///< particles in mechanisms after that: "error" or "remove"
+  bool operator==(const BondsConfig&) const = default;
 };
 
 struct WallsConfig {
   std::optional<double> kn; ///< default: bonds.kn
+  bool operator==(const WallsConfig&) const = default;
 };
 
 struct TestConfig {
   std::string type = "ucs";
   double displacement = 0.01; ///< top-wall displacement, downwards (m)
   double velocity = 0.001;    ///< explicit runs: top-wall speed until displacement (m/s)
+  bool operator==(const TestConfig&) const = default;
 };
 
 struct ExplicitConfig {
@@ -54,11 +59,13 @@ struct ExplicitConfig {
   std::optional<double> dt; ///< user time step (refused above the limit)
   double tolerance = 1e-6;  ///< static when unbalanced-force ratio and KE/energy fall below it
   long max_steps = 2000000; ///< stop here if not static by then (reported)
+  bool operator==(const ExplicitConfig&) const = default;
 };
 
 struct SolverConfig {
   std::string type = "cholmod";
   std::string ordering = "geometric";
+  bool operator==(const SolverConfig&) const = default;
 };
 
 struct CaseConfig {
@@ -87,6 +94,10 @@ CaseConfig load_case(const std::string& path, const std::vector<std::string>& ov
 /// The same from TOML text (for tests and generated cases); `origin` names it in messages.
 CaseConfig parse_case(const std::string& toml_text, const std::string& origin,
                       const std::vector<std::string>& overrides = {});
+
+/// The case as a complete TOML case file (every key written out; packing.file made absolute):
+/// parse_case(to_toml(c)) gives c back. Generated cases (`bdem calibrate`) are written this way.
+std::string to_toml(const CaseConfig& c, const std::string& header_comment = "");
 
 /// Every key a case file may hold, with a one-line description (for --help and docs).
 std::string case_keys_help();

@@ -10,6 +10,10 @@
 namespace bdem {
 
 void write_json_atomic(const std::string& path, const nlohmann::json& j) {
+  write_text_atomic(path, j.dump(2) + "\n");
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
   const std::filesystem::path final_path(path);
   std::error_code ec;
   if (final_path.has_parent_path())
@@ -22,7 +26,7 @@ void write_json_atomic(const std::string& path, const nlohmann::json& j) {
   {
     std::ofstream out(tmp);
     if (!out) throw std::runtime_error(path + ": cannot write (temporary " + tmp + ")");
-    out << j.dump(2) << "\n";
+    out << text;
     out.close();
     if (!out) {
       std::filesystem::remove(tmp, ec);

@@ -13,8 +13,9 @@ namespace bdem {
 struct Model {
   Particles particles;
   Bonds bonds;
-  double bond_gap = 0; ///< the dGap of Eq. 12 the bonds were formed with
+  double bond_gap = 0;              ///< the dGap of Eq. 12 the bonds were formed with
   std::size_t rattlers_removed = 0; ///< particles dropped for having fewer than 2 bonds
+  std::size_t floppy_removed = 0;   ///< particles dropped for moving in a mechanism
   BondLawParams law;
   std::vector<Wall> walls;
   std::vector<WallContact> wall_contacts;

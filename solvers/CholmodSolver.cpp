@@ -199,12 +199,13 @@ void CholmodSolver::analyse(const SymmetricMatrix& A) {
   impl_->nnz = A.nnz();
   stats_.factor_flops = c.fl;
   stats_.factor_nnz = c.lnz;
+  remember_pattern(A);
   stats_.analyse_seconds = since(t0);
   ++stats_.analyses;
 }
 
 void CholmodSolver::factor(const SymmetricMatrix& A, double shift) {
-  if (!impl_->L || impl_->n != A.n || impl_->nnz != A.nnz()) analyse(A);
+  if (!impl_->L || !analysed_for(A)) analyse(A);
   const SerialOpenMP serial;
   const BlasThreads blas(stats_.factor_flops);
   const auto t0 = Clock::now();

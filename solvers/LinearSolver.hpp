@@ -46,9 +46,23 @@ public:
   /// stop it: a pivot at round-off level. The caller then looks for a mechanism.
   virtual bool suspect_singular() const { return false; }
   const SolverStats& stats() const { return stats_; }
+  /// True when analyse() was last called on a matrix of A's size and sparsity pattern, so that
+  /// factor(A) can reuse that analysis.
+  bool analysed_for(const SymmetricMatrix& A) const {
+    return analysed_ && pattern_ == A.pattern_hash();
+  }
 
 protected:
+  /// Backends call this at the end of analyse().
+  void remember_pattern(const SymmetricMatrix& A) {
+    pattern_ = A.pattern_hash();
+    analysed_ = true;
+  }
   SolverStats stats_;
+
+private:
+  std::uint64_t pattern_ = 0;
+  bool analysed_ = false;
 };
 
 std::unique_ptr<LinearSolver> make_solver(const SolverOptions& options);

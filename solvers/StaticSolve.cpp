@@ -32,8 +32,10 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   r.unknowns = K.n;
   if (norm(f) == 0)
     throw ModelError("nothing loads the model: every prescribed wall displacement is zero");
+  // A sweep over values (stiffness, wall load) keeps the pattern: one analysis serves it all.
+  r.analysis_reused = solver.analysed_for(K);
   try {
-    solver.analyse(K);
+    if (!r.analysis_reused) solver.analyse(K);
     solver.factor(K);
   } catch (const SingularSystem& e) {
     const Mechanism m = diagnose_mechanism(K, solver);
@@ -47,7 +49,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   }
   const std::vector<double> x = solver.solve(f);
   r.stats = solver.stats();
-  r.stats.analyse_seconds = solver.stats().analyse_seconds;
+  if (r.analysis_reused) r.stats.analyse_seconds = 0;
   const auto Kx = K.multiply(x);
   double res = 0;
   for (long k = 0; k < K.n; ++k)

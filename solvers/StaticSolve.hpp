@@ -21,6 +21,7 @@ struct StaticResult {
   double force_residual = 0; ///< max |net force| on a free DOF from the bond law / max |f|
   long unknowns = 0;
   double assemble_seconds = 0;
+  bool analysis_reused = false; ///< the solver's symbolic analysis fitted K's pattern already
   SolverStats stats;
 };
 

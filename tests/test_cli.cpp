@@ -217,3 +217,48 @@ TEST(Cli, ShippedRandomCaseSolves) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_HAS(slurp(out / "summary.json"), "\"target_cn\": 5.0");
 }
+
+TEST(Cli, SweepWritesOneRowPerPointAndSaysWhatItShared) {
+  const fs::path dir = scratch("sweep");
+  const fs::path f = write_case(dir, "s.toml", good);
+  const CliRun r = bdem("sweep " + f.string() +
+                        " --vary bonds.ks_ratio=0.2:0.6:0.2 --vary bonds.kn=1e9,2e9 --quiet "
+                        "--no-plot --out " +
+                        (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "6 points (0 failed)");
+  EXPECT_HAS(r.output, "1 symbolic analyses");
+  std::istringstream csv(slurp(dir / "out" / "sweep.csv"));
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line))
+    ++rows;
+  EXPECT_EQ(rows, 6);
+  const CliRun bad = bdem("sweep " + f.string() + " --vary bonds.nope=1,2 --no-plot");
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_HAS(bad.output, "unknown key 'bonds.nope'");
+}
+
+TEST(Cli, CalibrateWritesACaseThatReproducesTheTargets) {
+  const fs::path dir = scratch("calibrate");
+  const fs::path f = write_case(dir, "c.toml", good);
+  const CliRun r =
+      bdem("calibrate " + f.string() + " --E 2e9 --nu 0.1 --out " + (dir / "cal").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "reached: nu = 0.1");
+  const fs::path written = dir / "cal" / "c_calibrated.toml";
+  ASSERT_TRUE(fs::exists(written)) << r.output;
+  const CliRun s = bdem("static " + written.string() + " --out " + (dir / "check").string());
+  ASSERT_EQ(s.status, 0) << s.output;
+  const std::string summary = slurp(dir / "check" / "summary.json");
+  const auto field = [&](const std::string& k) {
+    const auto at = summary.find("\"" + k + "\": ");
+    return std::stod(summary.substr(at + k.size() + 4));
+  };
+  EXPECT_NEAR(field("nu"), 0.1, 1e-3);
+  EXPECT_NEAR(field("E") / 2e9, 1.0, 1e-3);
+  const CliRun far =
+      bdem("calibrate " + f.string() + " --E 2e9 --nu 0.9 --out " + (dir / "far").string());
+  EXPECT_EQ(far.status, 6) << far.output;
+  EXPECT_HAS(far.output, "unreachable");
+}
