@@ -145,7 +145,9 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, Stati
     }
   }
   LinearSolver* solver = session ? session->solver.get() : own.get();
-  run.result = solve_static(prep.model, prep.dofs, *solver);
+  StaticOptions static_options;
+  static_options.zero_mechanisms = c.bonds.floppy == "zero";
+  run.result = solve_static(prep.model, prep.dofs, *solver, static_options);
   run.points = prep.ucs.points(prep.model);
   run.measures = prep.ucs.measure(prep.model, run.result.u, run.result.reactions);
 
@@ -166,6 +168,7 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, Stati
   j["factor_nnz"] = r.stats.factor_nnz;
   j["factor_flops"] = r.stats.factor_flops;
   j["analysis_reused"] = r.analysis_reused;
+  j["mechanism_particles"] = r.mechanism_particles;
   j["seconds"] = {{"packing", prep.packing_seconds},  {"bonds", prep.bonds_seconds},
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
                   {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},

@@ -91,10 +91,10 @@ const std::map<std::string, Key>& schema() {
         {"remove", "error"}}},
       {"bonds.floppy",
        {Kind::String,
-        "floppy particles the bonds do not hold (found by the static solver's mechanism "
-        "diagnosis): an error (default) or removed (repeatedly)",
+        "particles in mechanisms the bonds leave (found by the static solver's diagnosis): an "
+        "error (default), removed (repeatedly), or zero: the static answer orthogonal to them",
         {},
-        {"error", "remove"}}},
+        {"error", "remove", "zero"}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
       {"test.type", {Kind::String, "loading test", {}, {"ucs"}}},

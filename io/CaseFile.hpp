@@ -37,7 +37,7 @@ struct BondsConfig {
   double dwr = 0;
   std::string shear_lever = "mid_gap"; ///< or "radius" (Eq. 11's literal lever arms)
   std::string rattlers = "remove";     ///< particles held by fewer than 2 bonds: remove or error
-  std::string floppy = "error";        ///< particles in mechanisms after that: "error" or "remove"
+  std::string floppy = "error";        ///< mechanisms after that: "error", "remove" or "zero"
   bool operator==(const BondsConfig&) const = default;
 };
 

@@ -21,7 +21,51 @@ bool rotations_have_stiffness(const BondLawParams& law) {
   return law.ks != 0 || law.dwr != 0;
 }
 
-StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver) {
+namespace {
+// After diagnose_mechanism the solver holds a factor of the scaled matrix Ks + sigma I
+// (Ks = S K S). Iterative refinement with it converges to the solution of Ks y = S f that has no
+// component along the null space: every deforming mode's error shrinks by sigma/(lambda + sigma)
+// per pass, and the null components stay at round-off because S f is orthogonal to them (the
+// load does no work on a mechanism). The mode the diagnosis found is projected out at the end to
+// remove that round-off too.
+std::vector<double> solve_orthogonal_to_mechanisms(const SymmetricMatrix& K,
+                                                   const std::vector<double>& f,
+                                                   LinearSolver& solver, const Mechanism& m) {
+  const auto d = K.diagonal();
+  std::vector<double> s(K.n), b(K.n), y(K.n, 0.0), x(K.n);
+  for (long k = 0; k < K.n; ++k) {
+    s[k] = 1 / std::sqrt(d[k]);
+    b[k] = s[k] * f[k];
+  }
+  const double nb = norm(b);
+  std::vector<double> r = b;
+  for (int it = 0; it < 60 && norm(r) > 1e-13 * nb; ++it) {
+    const auto dy = solver.solve(r);
+    for (long k = 0; k < K.n; ++k)
+      y[k] += dy[k], x[k] = s[k] * y[k];
+    const auto Kx = K.multiply(x);
+    for (long k = 0; k < K.n; ++k)
+      r[k] = b[k] - s[k] * Kx[k];
+  }
+  if (!(norm(r) <= 1e-10 * nb))
+    throw ModelError("the model has a mechanism and soft modes too close to it to separate "
+                     "them: " +
+                     m.describe());
+  if (static_cast<long>(m.mode.size()) == K.n) {
+    double c = 0;
+    for (long k = 0; k < K.n; ++k)
+      c += y[k] * m.mode[k];
+    for (long k = 0; k < K.n; ++k)
+      y[k] -= c * m.mode[k];
+  }
+  for (long k = 0; k < K.n; ++k)
+    x[k] = s[k] * y[k];
+  return x;
+}
+} // namespace
+
+StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver,
+                          const StaticOptions& options) {
   StaticResult r;
   const auto t0 = std::chrono::steady_clock::now();
   StiffnessAssembler assembler(model, dofs);
@@ -34,20 +78,28 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
     throw ModelError("nothing loads the model: every prescribed wall displacement is zero");
   // A sweep over values (stiffness, wall load) keeps the pattern: one analysis serves it all.
   r.analysis_reused = solver.analysed_for(K);
+  Mechanism mech;
   try {
     if (!r.analysis_reused) solver.analyse(K);
     solver.factor(K);
   } catch (const SingularSystem& e) {
-    const Mechanism m = diagnose_mechanism(K, solver);
-    if (m.found) throw ModelError("the model has a mechanism: " + m.describe());
-    throw ModelError(std::string("the stiffness matrix cannot be factored: ") + e.what());
+    mech = diagnose_mechanism(K, solver);
+    if (!mech.found)
+      throw ModelError(std::string("the stiffness matrix cannot be factored: ") + e.what());
   }
-  if (solver.suspect_singular()) {
-    const Mechanism m = diagnose_mechanism(K, solver);
-    if (m.found) throw ModelError("the model has a mechanism: " + m.describe());
-    solver.factor(K); // ill-conditioned but not singular: the shifted factor is not the answer
+  if (!mech.found && solver.suspect_singular()) {
+    mech = diagnose_mechanism(K, solver);
+    if (!mech.found)
+      solver.factor(K); // ill-conditioned, not singular: the shifted factor is
+                        // not the answer
   }
-  const std::vector<double> x = solver.solve(f);
+  if (mech.found && !options.zero_mechanisms)
+    throw ModelError("the model has a mechanism: " + mech.describe());
+  if (mech.found && mech.mode.empty()) // a DOF without any stiffness: nothing holds it at all
+    throw ModelError("the model has a mechanism that no bond touches: " + mech.describe());
+  const std::vector<double> x =
+      mech.found ? solve_orthogonal_to_mechanisms(K, f, solver, mech) : solver.solve(f);
+  r.mechanism_particles = mech.found ? mech.particles.size() : 0;
   r.stats = solver.stats();
   if (r.analysis_reused) r.stats.analyse_seconds = 0;
   const auto Kx = K.multiply(x);

@@ -22,12 +22,21 @@ struct StaticResult {
   long unknowns = 0;
   double assemble_seconds = 0;
   bool analysis_reused = false; ///< the solver's symbolic analysis fitted K's pattern already
+  std::size_t mechanism_particles = 0; ///< particles in the mechanisms given zero amplitude
   SolverStats stats;
 };
 
 /// Rotations carry stiffness unless ks = 0 and dWR = 0; only then are they eliminated.
 bool rotations_have_stiffness(const BondLawParams& law);
 
-StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver);
+struct StaticOptions {
+  /// A mechanism is an error (false), or is given zero amplitude (true): the answer is then the
+  /// one orthogonal (in the diagonally scaled unknowns) to every mechanism, which the load does
+  /// no work on; every bond stays in the model.
+  bool zero_mechanisms = false;
+};
+
+StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver,
+                          const StaticOptions& options = {});
 
 } // namespace bdem

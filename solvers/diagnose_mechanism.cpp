@@ -61,6 +61,7 @@ Mechanism diagnose_mechanism(const SymmetricMatrix& K, LinearSolver& solver) {
   m.rayleigh = dot(x, Ks.multiply(x));
   if (!(m.rayleigh < 1e-11)) return m; // the softest mode deforms something: not a mechanism
   m.found = true;
+  m.mode = x;
   double amax = 0;
   std::vector<double> amp(K.nodes(), 0.0);
   for (long p = 0; p < K.nodes(); ++p) {

@@ -15,6 +15,7 @@ struct Mechanism {
   bool found = false;
   std::vector<long> particles; ///< ids of particles that move in the mechanism mode(s), ascending
   double rayleigh = 0;         ///< Rayleigh quotient of the softest mode of the scaled matrix
+  std::vector<double> mode;    ///< that mode, unit length, in the scaled unknowns S^-1 x
   std::string describe(std::size_t max_ids = 10) const;
 };
 

@@ -158,6 +158,16 @@ TEST(Sweep, FloppyParticlesAreAnErrorOrRemoved) {
   EXPECT_GT(run.summary["floppy_removed"].get<std::size_t>(), 0u);
   EXPECT_LT(run.result.residual, 1e-9);
   EXPECT_LT(run.result.force_residual, 1e-9);
+  // Or kept, with the mechanisms given zero amplitude: every bond stays, equilibrium holds to
+  // round-off, and the loaded skeleton answers as it does without the floppy disks.
+  const StaticRun zero = run_static_case(parse_case(text, "f.toml", {"bonds.floppy=zero"}), "");
+  EXPECT_GT(zero.summary["mechanism_particles"].get<std::size_t>(), 0u);
+  EXPECT_EQ(zero.summary["floppy_removed"].get<std::size_t>(), 0u);
+  EXPECT_EQ(zero.model.particles.size(),
+            run.model.particles.size() + run.summary["floppy_removed"].get<std::size_t>());
+  EXPECT_LT(zero.result.residual, 1e-9);
+  EXPECT_LT(zero.result.force_residual, 1e-9);
+  EXPECT_NEAR(zero.measures.E_fit / run.measures.E_fit, 1.0, 0.05);
   // A network without floppy particles is left as it is.
   const StaticRun stiff = run_static_case(
       parse_case(text, "f.toml", {"bonds.floppy=remove", "bonds.ks_ratio=0.2"}), "");
