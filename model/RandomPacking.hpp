@@ -1,11 +1,25 @@
 #pragma once
 // Dense, isotropic random packings of polydisperse disks in a W x H box, by radius growth with
 // relaxation (the "grow and relax" family of methods, e.g. Lubachevsky and Stillinger 1990 in its
-// soft-disk form): random centres and final radii, all radii scaled down so the disks barely
-// touch, then grown in small steps back to full size; after each step overlaps are relaxed by
-// moving every disk along the sum of its overlaps (a gradient step on the overlap energy) with
-// the box's four sides pushing disks back in. Growth from a dilute random state keeps the contact
-// network isotropic; small steps let the disks rearrange instead of jamming early.
+// soft-disk form). Final radii are drawn first; centres are random but stratified by area (rows
+// cut into one slot per disk, as wide as its area asks), so that the density is even from the
+// start instead of holding clusters that would jam early. All radii are scaled down to a solid
+// fraction of 0.3 and grown back to full size in 10 equal steps of radius. After each step,
+// overlaps are relaxed by Gauss-Seidel sweeps that push each overlapping pair apart along its
+// normal, over-relaxed (SOR, omega 1.92 with the excess capped, 1.3 once the deepest overlap is
+// below 5% of the mean radius, which keeps the contact fabric isotropic) because plain projection
+// needs thousands of sweeps near jamming; the box's four sides are hard, and a disk held by one
+// passes its share of a separation to the other disk. Sweeps stop once the deepest overlap is below
+// 1% of the mean radius (2% while growing; at most 10 sweeps per growth step, 2000 at full size).
+// A packing too dense to unjam has its over-relaxation wound down after 400 sweeps, so it settles
+// as plain Gauss-Seidel would.
+//
+// Speed: the pairs come from a Verlet list (pairs within reach + a skin of one mean radius),
+// rebuilt only when some disk may have moved or grown by half the skin; disks are renumbered in
+// cell order at each rebuild, so that neighbours are near in memory (they come out in the order
+// their radii were drawn). The box's longer side is cut into up to 32 strips, each at least a
+// cell wide; strips of one colour (alternating) share no disk, so they are swept in parallel
+// (OpenMP) and the packing is bit for bit the same on any number of threads.
 #include <cstdint>
 
 #include "model/Particles.hpp"

@@ -1,5 +1,6 @@
 // Random polydisperse packings: dense, barely overlapping, isotropic, reproducible.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "cases/build_model.hpp"
 #include "cases/run_case.hpp"
@@ -34,6 +35,53 @@ TEST(RandomPacking, SameSeedSamePackingBitForBit) {
   EXPECT_EQ(a.radius, b.radius);
   r.seed = 2;
   EXPECT_NE(r.build().x, a.x);
+}
+
+TEST(RandomPacking, SameOnOneAndTwoThreads) {
+  // The strips swept in parallel share no disk, so the thread count must not show in the result.
+  RandomPacking r;
+  r.width = r.height = 800;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Particles a = r.build();
+  omp_set_num_threads(2);
+  const Particles b = r.build();
+  omp_set_num_threads(threads);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.radius, b.radius);
+}
+
+TEST(RandomPacking, TallBoxIsDenseAndInside) {
+  // A box taller than wide is cut into strips along its height.
+  RandomPacking r;
+  r.width = 300;
+  r.height = 1200;
+  const Particles p = r.build();
+  const PackingQuality q = packing_quality(p, r.width, r.height);
+  EXPECT_GE(q.fraction, 0.82);
+  EXPECT_LT(q.mean_overlap, 0.005);
+  EXPECT_LT(q.max_overlap, 0.05);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    ASSERT_GE(p.x[k] - p.radius[k], -1e-9);
+    ASSERT_LE(p.x[k] + p.radius[k], r.width + 1e-9);
+    ASSERT_GE(p.y[k] - p.radius[k], -1e-9);
+    ASSERT_LE(p.y[k] + p.radius[k], r.height + 1e-9);
+  }
+}
+
+TEST(RandomPacking, TooDenseToUnjamStillSettles) {
+  // From about 0.84 on the overlaps cannot all go; the over-relaxation is wound down so that the
+  // packing settles instead of being kept agitated. Here the earlier grow-and-relax (omega 1.2)
+  // left a mean overlap of 3.6% and a largest of 25%, no wind-down 10% and 57%.
+  RandomPacking r;
+  r.width = r.height = 400;
+  r.fraction = 0.86;
+  const Particles p = r.build();
+  const PackingQuality q = packing_quality(p, r.width, r.height);
+  EXPECT_GE(q.fraction, 0.86);
+  EXPECT_LT(q.mean_overlap, 0.05);
+  EXPECT_LT(q.max_overlap, 0.3);
 }
 
 TEST(RandomPacking, UcsOfARandomSpecimenSolves) {
