@@ -49,7 +49,7 @@ std::vector<double> solve_orthogonal_to_mechanisms(const SymmetricMatrix& K,
   }
   if (!(norm(r) <= 1e-10 * nb))
     throw ModelError("the model has a mechanism and soft modes too close to it to separate "
-                     "them: " +
+                     "them (bonds.floppy = \"remove\" drops the particles instead): " +
                      m.describe());
   if (static_cast<long>(m.mode.size()) == K.n) {
     double c = 0;

@@ -262,3 +262,17 @@ TEST(Cli, CalibrateWritesACaseThatReproducesTheTargets) {
   EXPECT_EQ(far.status, 6) << far.output;
   EXPECT_HAS(far.output, "unreachable");
 }
+
+TEST(Cli, SweepDrawsItsPlotsWhenMatplotlibIsThere) {
+  const fs::path dir = scratch("sweep_plot");
+  const fs::path f = write_case(dir, "p.toml", good);
+  const CliRun r = bdem("sweep " + f.string() +
+                        " --vary bonds.ks_ratio=0.1,0.3 --vary bonds.dwr=0,0.5 --quiet --out " +
+                        (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("plotting failed"), std::string::npos) << r.output;
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib is not installed (scripts/setup installs it)";
+  for (const char* png : {"nu_fit_vs_ks_ratio.png", "nu_vs_ks_ratio.png", "E_vs_ks_ratio.png"})
+    EXPECT_GT(fs::file_size(dir / "out" / png), 1000u) << png << "\n" << r.output;
+}
