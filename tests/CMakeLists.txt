@@ -4,7 +4,7 @@ add_executable(bdem_tests
   test_packing_bonds.cpp test_bond_law.cpp test_assembly.cpp test_mechanism.cpp test_ucs.cpp
   test_case_file.cpp test_result_writer.cpp test_frame_writer.cpp test_explicit.cpp
   test_crosscheck.cpp test_hyper_elastic.cpp test_file_packing.cpp test_random_packing.cpp
-  test_sweep.cpp test_calibrate.cpp test_random_poisson.cpp)
+  test_sweep.cpp test_calibrate.cpp test_random_poisson.cpp test_fem.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
