@@ -41,10 +41,11 @@ add_library(bdem_core STATIC
   solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
   io/CaseFile.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp
-  cases/build_model.cpp cases/UcsTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp
+  cases/build_model.cpp cases/UcsTest.cpp cases/PunchTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp cases/run_punch.cpp cases/run_compare.cpp
   app/process.cpp
   explicit/ExplicitSolver.cpp
   reference/HyperElastic.cpp
+  reference/fem/Element.cpp reference/fem/Mesh.cpp reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp
 )
 target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -14,7 +14,9 @@
 #include "cases/calibrate.hpp"
 #include "cases/run_analyze.hpp"
 #include "cases/run_case.hpp"
+#include "cases/run_compare.hpp"
 #include "cases/run_explicit.hpp"
+#include "cases/run_punch.hpp"
 #include "cases/run_sweep.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/Summary.hpp"
@@ -175,6 +177,24 @@ int run_static(const StaticArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
+    if (c.test.type == "punch") {
+      const PunchRun run = run_punch_case(c, out);
+      const auto& j = run.summary;
+      std::printf("case %s: punch test, %zu particles, %zu bonds (CN %.4f), %ld unknowns\n",
+                  c.name.c_str(), run.model.particles.size(), run.model.bonds.size(),
+                  j["CN"].get<double>(), run.result.unknowns);
+      std::printf("  punch x in [%.4g, %.4g] m on %d disks, pressed %.4g m; supports:", run.xa,
+                  run.xb, run.measures.contacts, c.test.displacement);
+      for (const auto& w : c.test.supports)
+        std::printf(" %s", w.c_str());
+      std::printf("\n  punch force         %.6e N/m\n", run.measures.force);
+      std::printf("  mean settlement     %.6e m under the punch\n", run.measures.mean_settlement);
+      std::printf("  solver %s (%s), residual %.2e, total %.3f s\n",
+                  j["solver"].get<std::string>().c_str(), j["ordering"].get<std::string>().c_str(),
+                  run.result.residual, j["seconds"]["total"].get<double>());
+      std::printf("  written: %s/summary.json, result.h5, result.xdmf\n", out.c_str());
+      return 0;
+    }
     const StaticRun run = run_static_case(c, out);
     const auto& j = run.summary;
     std::printf("case %s: %zu particles, %zu bonds (CN %.4f), %ld unknowns\n", c.name.c_str(),
@@ -207,6 +227,58 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 } // namespace
+
+namespace {
+// Runs a plotting script on a result folder; plots are optional, so a failure is reported, not
+// fatal.
+void plot(const std::string& script, const std::string& target, const std::string& what) {
+  std::string q = "'";
+  for (char ch : script)
+    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  q += "' '";
+  for (char ch : target)
+    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  q += "' 2>/dev/null";
+  std::fflush(stdout);
+  const int status = std::system(q.c_str());
+  if (status != 0) {
+    const bool no_matplotlib = WIFEXITED(status) && WEXITSTATUS(status) == 3;
+    std::printf("  plots skipped: %s; %s is complete (plot later with %s %s)\n",
+                no_matplotlib ? "python3-matplotlib is not installed" : "plotting failed",
+                what.c_str(), script.c_str(), target.c_str());
+  }
+}
+} // namespace
+
+int run_compare(const CompareArgs& a) {
+  return guarded(a.case_file, [&] {
+    const CaseConfig c = load_case(a.case_file, a.overrides);
+    const std::string out = a.out_dir.empty() ? "out/" + c.name + "_compare" : a.out_dir;
+    const Comparison r = run_compare(c, out);
+    const auto& j = r.summary;
+    std::printf("compare %s: %zu particles (CN %.4f) against %s FEM (%s, h = %.4g m, %ld nodes)\n",
+                c.name.c_str(), j["dem"]["particles"].get<std::size_t>(),
+                j["dem"]["CN"].get<double>(),
+                c.fem.plane == "strain" ? "plane-strain" : "plane-stress", c.fem.element.c_str(),
+                j["fem"]["element_size"].get<double>(), j["fem"]["nodes"].get<long>());
+    std::printf("  constants from the UCS: nu = %.6f, E = %.6e Pa (Eq. 29-30)", r.nu, r.E);
+    if (c.fem.plane == "strain")
+      std::printf("; FEM nu' = %.6f, E' = %.6e Pa (Eq. 31-32)", r.fem_nu, r.fem_E);
+    std::printf("\n  punch force: DEM %.6e N/m, FEM %.6e N/m (ratio %.4f)\n", r.dem_punch_force,
+                r.fem_punch_force, r.dem_punch_force / r.fem_punch_force);
+    if (r.rigid_shift_x != 0)
+      std::printf("  rigid x-shift removed from the DEM: %.4e m (the two pin different points)\n",
+                  r.rigid_shift_x);
+    std::printf("  line           points   ||dDEM-FEM||/||FEM||: ux      uy       FEM h vs h/2: ux "
+                "   uy\n");
+    for (const auto& l : r.lines)
+      std::printf("  %-14s %6zu   %22.4f %8.4f %21.4f %7.4f\n", l.name.c_str(), l.samples.size(),
+                  l.rel_l2_ux, l.rel_l2_uy, l.refinement_ux, l.refinement_uy);
+    std::printf("  written: %s/summary.json, lines/*.csv, result.h5, result.xdmf\n", out.c_str());
+    if (a.plot) plot(a.plot_script, out, "the comparison");
+    return 0;
+  });
+}
 
 int run_calibrate(const CalibrateArgs& a) {
   return guarded(a.case_file, [&] {
@@ -276,14 +348,14 @@ int run_calibrate(const CalibrateArgs& a) {
   });
 }
 
-std::string plot_script_path(const char* argv0) {
+std::string plot_script_path(const char* argv0, const std::string& name) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (ec) exe = fs::absolute(argv0, ec);
-  const fs::path near = exe.parent_path().parent_path().parent_path() / "scripts" / "plot_sweep";
+  const fs::path near = exe.parent_path().parent_path().parent_path() / "scripts" / name;
   if (fs::exists(near, ec)) return near.string();
-  return std::string(BDEM_SOURCE_DIR) + "/scripts/plot_sweep";
+  return std::string(BDEM_SOURCE_DIR) + "/scripts/" + name;
 }
 
 int run_sweep(const SweepArgs& a) {

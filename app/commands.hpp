@@ -23,6 +23,12 @@ int run_explicit(const ExplicitArgs& a);
 int run_crosscheck(const ExplicitArgs& a);
 int run_analyze(const StaticArgs& a);
 
+struct CompareArgs : StaticArgs {
+  bool plot = true;
+  std::string plot_script; ///< scripts/plot_compare
+};
+int run_compare(const CompareArgs& a);
+
 struct SweepArgs : StaticArgs {
   std::vector<std::string> vary; ///< KEY=V1,V2,... or KEY=START:STOP:STEP
   bool quiet = false;
@@ -41,8 +47,8 @@ struct CalibrateArgs : StaticArgs {
 
 int run_calibrate(const CalibrateArgs& a);
 
-/// scripts/plot_sweep of the source tree the binary was built from: found from the binary's
-/// place (build/<preset>/bdem), else from the source folder it was configured in.
-std::string plot_script_path(const char* argv0);
+/// scripts/<name> of the source tree the binary was built from: found from the binary's place
+/// (build/<preset>/bdem), else from the source folder it was configured in.
+std::string plot_script_path(const char* argv0, const std::string& name = "plot_sweep");
 
 } // namespace bdem::app

@@ -117,6 +117,22 @@ int main(int argc, char** argv) {
              "calibrated; 6 target unreachable for this packing (the message gives the reachable "
              "limit); 2 bad case file or option; 3 model cannot be solved; 1 other failure.");
 
+  bdem::app::CompareArgs cp;
+  auto* cm = app.add_subcommand(
+      "compare", "Compare the particle model with continuum elasticity on the case's boundary "
+                 "value problem (test.type = \"punch\"): constants from the UCS of the same "
+                 "packing, FEM with them, both sampled along measure lines");
+  cm->add_option("case", cp.case_file, "TOML case file (see cases/punch_t100.toml)")->required();
+  cm->add_option("--set", cp.overrides, "Override a case key (repeatable)");
+  cm->add_option("--out", cp.out_dir, "Output folder (default out/<case name>_compare)");
+  cm->add_flag("!--no-plot", cp.plot, "Do not call scripts/plot_compare");
+  cm->footer("Outputs: summary.json (constants, punch force from both, relative L2 difference "
+             "per line and component, FEM refinement check), lines/*.csv (s, x, y, DEM ux uy, FEM "
+             "ux uy, FEM at h/2), result.h5 + result.xdmf (the particle solution), compare.png."
+             "\nExit status: 0 compared; 2 bad case file or option; 3 model cannot be solved; 1 "
+             "other failure.");
+  cp.plot_script = bdem::app::plot_script_path(argv[0], "plot_compare");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -128,5 +144,6 @@ int main(int argc, char** argv) {
   if (az->parsed()) return bdem::app::run_analyze(an);
   if (sp->parsed()) return bdem::app::run_sweep(sw);
   if (cb->parsed()) return bdem::app::run_calibrate(ca);
+  if (cm->parsed()) return bdem::app::run_compare(cp);
   return 0;
 }

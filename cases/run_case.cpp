@@ -5,18 +5,19 @@
 #include <filesystem>
 
 #include "assembly/assemble_stiffness.hpp"
+#include "cases/PunchTest.hpp"
 #include "cases/build_model.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "solvers/diagnose_mechanism.hpp"
 
 namespace bdem {
-namespace {
 
 // bonds.floppy = "remove": factor the stiffness; while it has a mechanism, drop the particles the
 // diagnosis finds moving in it (a generic start vector picks up the whole null space at once, so
 // one or two rounds usually do) and re-form the bonds of the rest.
-void remove_floppy(const CaseConfig& c, Model& m, const UcsTest& ucs, DofMap& dofs) {
+template <class Test>
+void remove_floppy(const CaseConfig& c, Model& m, const Test& test, DofMap& dofs) {
   auto solver = make_solver({c.solver.type, c.solver.ordering});
   for (int round = 0; round < 100; ++round) {
     StiffnessAssembler a(m, dofs);
@@ -37,17 +38,15 @@ void remove_floppy(const CaseConfig& c, Model& m, const UcsTest& ucs, DofMap& do
                        mech.describe() + ")");
     m.floppy_removed += mech.particles.size();
     remove_particles(c, m, mech.particles);
-    ucs.apply(m);
-    dofs = ucs.dofs(m);
+    test.apply(m);
+    dofs = test.dofs(m);
   }
   throw ModelError("bonds.floppy = \"remove\": mechanisms remain after 100 rounds of removal");
 }
+template void remove_floppy(const CaseConfig&, Model&, const UcsTest&, DofMap&);
+template void remove_floppy(const CaseConfig&, Model&, const PunchTest&, DofMap&);
 
-} // namespace
-
-PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache) {
-  if (c.test.type != "ucs")
-    throw CaseError(c.file + ": test.type: unknown test '" + c.test.type + "'");
+Model build_network(const CaseConfig& c, GeometryCache* cache, double& t_packing, double& t_bonds) {
   auto t = Clock::now();
   Model model;
   const bool same_packing = cache && cache->packing_key == c.packing;
@@ -63,7 +62,7 @@ PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache) {
       ++cache->packings_built;
     }
   }
-  const double t_packing = since(t);
+  t_packing = since(t);
   t = Clock::now();
   const auto network_key = std::make_tuple(c.dgap(), c.bonds.target_cn, c.bonds.rattlers);
   if (same_packing && cache->network_key == network_key) {
@@ -79,9 +78,18 @@ PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache) {
       ++cache->networks_formed;
     }
   }
-  const double t_bonds = since(t);
+  t_bonds = since(t);
   if (cache) cache->seconds += t_packing + t_bonds;
   model.law = bond_law_params(c.bonds);
+  return model;
+}
+
+PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache) {
+  if (c.test.type != "ucs")
+    throw CaseError(c.file + ": test.type = \"" + c.test.type +
+                    "\": this command runs the UCS test only (bdem static runs every test)");
+  double t_packing = 0, t_bonds = 0;
+  Model model = build_network(c, cache, t_packing, t_bonds);
   UcsTest ucs(c.test.displacement, c.wall_kn(),
               c.packing.type == "triangle" ? triangle_measure_row_y(c.packing.diameter, c.rows())
                                            : std::nan(""));
@@ -130,30 +138,25 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
   return j;
 }
 
-StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session) {
-  StaticRun run;
-  const auto t_start = Clock::now();
-  PreparedUcs prep = prepare_ucs(c, session ? &session->geometry : nullptr);
+LinearSolver& session_solver(const CaseConfig& c, StaticSession& session) {
   const SolverOptions options{c.solver.type, c.solver.ordering};
-  std::unique_ptr<LinearSolver> own;
-  if (!session || !session->solver || session->options.type != options.type ||
-      session->options.ordering != options.ordering) {
-    own = make_solver(options);
-    if (session) {
-      session->solver = std::move(own);
-      session->options = options;
-    }
+  if (!session.solver || session.options.type != options.type ||
+      session.options.ordering != options.ordering) {
+    session.solver = make_solver(options);
+    session.options = options;
   }
-  LinearSolver* solver = session ? session->solver.get() : own.get();
-  StaticOptions static_options;
-  static_options.zero_mechanisms = c.bonds.floppy == "zero";
-  run.result = solve_static(prep.model, prep.dofs, *solver, static_options);
-  run.points = prep.ucs.points(prep.model);
-  run.measures = prep.ucs.measure(prep.model, run.result.u, run.result.reactions);
+  return *session.solver;
+}
 
-  const StaticResult& r = run.result;
-  const Model& m = prep.model;
-  nlohmann::json j = describe_run(c, prep, run.measures);
+StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
+                        LinearSolver& solver) {
+  StaticOptions options;
+  options.zero_mechanisms = c.bonds.floppy == "zero";
+  return solve_static(m, dofs, solver, options);
+}
+
+void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& solver,
+                    nlohmann::json& j) {
   j["dofs"] = r.unknowns;
   j["walls"] = nlohmann::json::array();
   for (std::size_t w = 0; w < m.walls.size(); ++w)
@@ -161,7 +164,7 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, Stati
                           {"fx", r.reactions[w].fx},
                           {"fy", r.reactions[w].fy},
                           {"normal_force", r.reactions[w].normal}});
-  j["solver"] = solver->name();
+  j["solver"] = solver.name();
   j["ordering"] = r.stats.ordering;
   j["residual"] = r.residual;
   j["force_residual"] = r.force_residual;
@@ -169,26 +172,46 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, Stati
   j["factor_flops"] = r.stats.factor_flops;
   j["analysis_reused"] = r.analysis_reused;
   j["mechanism_particles"] = r.mechanism_particles;
+}
+
+void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
+                          const std::string& out_dir, nlohmann::json& j) {
+  StaticOutput out;
+  out.model = &m;
+  out.displacement = r.u;
+  out.bond_forces = bond_forces(m, r.u);
+  for (const auto& [k, v] : j["parameters"].items()) {
+    if (v.is_number())
+      out.numeric_parameters[k] = v.get<double>();
+    else if (v.is_string())
+      out.text_parameters[k] = v.get<std::string>();
+  }
+  out.text_parameters["case"] = c.name;
+  write_static_result(out_dir, out);
+  j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}};
+  write_json_atomic((std::filesystem::path(out_dir) / "summary.json").string(), j);
+}
+
+StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session) {
+  StaticRun run;
+  const auto t_start = Clock::now();
+  StaticSession own;
+  StaticSession& s = session ? *session : own;
+  PreparedUcs prep = prepare_ucs(c, &s.geometry);
+  LinearSolver& solver = session_solver(c, s);
+  run.result = solve_case(c, prep.model, prep.dofs, solver);
+  run.points = prep.ucs.points(prep.model);
+  run.measures = prep.ucs.measure(prep.model, run.result.u, run.result.reactions);
+
+  const StaticResult& r = run.result;
+  const Model& m = prep.model;
+  nlohmann::json j = describe_run(c, prep, run.measures);
+  describe_solve(m, r, solver, j);
   j["seconds"] = {{"packing", prep.packing_seconds},  {"bonds", prep.bonds_seconds},
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
                   {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},
                   {"total", since(t_start)}};
-  if (!out_dir.empty()) {
-    StaticOutput out;
-    out.model = &m;
-    out.displacement = r.u;
-    out.bond_forces = bond_forces(m, r.u);
-    for (const auto& [k, v] : j["parameters"].items()) {
-      if (v.is_number())
-        out.numeric_parameters[k] = v.get<double>();
-      else
-        out.text_parameters[k] = v.get<std::string>();
-    }
-    out.text_parameters["case"] = c.name;
-    write_static_result(out_dir, out);
-    j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}};
-    write_json_atomic((std::filesystem::path(out_dir) / "summary.json").string(), j);
-  }
+  if (!out_dir.empty()) write_static_outputs(c, m, r, out_dir, j);
   run.summary = std::move(j);
   run.model = std::move(prep.model);
   return run;

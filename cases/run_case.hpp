@@ -52,6 +52,12 @@ struct GeometryCache {
 
 PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache = nullptr);
 
+/// The packing and its bonds with their law (no test yet), through the cache when given.
+Model build_network(const CaseConfig& c, GeometryCache* cache, double& t_packing, double& t_bonds);
+/// bonds.floppy = "remove" for any test (Test: apply(Model&), dofs(const Model&)).
+template <class Test>
+void remove_floppy(const CaseConfig& c, Model& m, const Test& test, DofMap& dofs);
+
 /// What consecutive static solves share: the geometry and the solver with its symbolic analysis
 /// (reused while the stiffness pattern stays the same).
 struct StaticSession {
@@ -62,6 +68,18 @@ struct StaticSession {
 
 /// Summary fields every run reports: the model, the parameters and the UCS reading.
 nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const UcsMeasures& m);
+
+/// The session's solver, made anew when the case asks for another backend or ordering.
+LinearSolver& session_solver(const CaseConfig& c, StaticSession& session);
+/// solve_static with the case's choice for mechanisms (bonds.floppy = "zero").
+StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
+                        LinearSolver& solver);
+/// Summary fields of a solve: unknowns, wall reactions, solver, residuals, factor size.
+void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& solver,
+                    nlohmann::json& j);
+/// DIR/result.h5, result.xdmf and (last) summary.json, with the summary's parameters attached.
+void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
+                          const std::string& out_dir, nlohmann::json& j);
 
 /// Solves the case; writes outputs into out_dir unless it is empty.
 StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir,

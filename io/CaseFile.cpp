@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,7 +15,7 @@
 namespace bdem {
 namespace {
 
-enum class Kind { Integer, Number, String };
+enum class Kind { Integer, Number, String, StringList };
 
 struct Key {
   Kind kind;
@@ -97,7 +98,33 @@ const std::map<std::string, Key>& schema() {
         {"error", "remove", "zero"}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
-      {"test.type", {Kind::String, "loading test", {}, {"ucs"}}},
+      {"test.type", {Kind::String, "loading test", {}, {"ucs", "punch"}}},
+      {"test.punch_width",
+       {Kind::Number, "punch: width of the rigid punch (m), default W/5", positive(), {}}},
+      {"test.punch_center",
+       {Kind::Number, "punch: x of the punch's centre (m), default the specimen's middle", {}, {}}},
+      {"test.supports",
+       {Kind::StringList,
+        "punch: frictionless walls holding the specimen, default [\"bottom\"]",
+        {},
+        {"bottom", "left", "right"}}},
+      {"fem.element_size",
+       {Kind::Number,
+        "compare: FEM element size (m), default the mean disk diameter",
+        positive(),
+        {}}},
+      {"fem.element", {Kind::String, "compare: FEM element, default q9", {}, {"q4", "q8", "q9"}}},
+      {"fem.plane",
+       {Kind::String,
+        "compare: FEM plane stress (Eq. 29-30 constants) or strain (Eq. 31-32), default stress",
+        {},
+        {"stress", "strain"}}},
+      {"compare.lines",
+       {Kind::StringList,
+        "compare: measure lines \"y=VALUE\" (horizontal) or \"x=VALUE\" (vertical), in m; "
+        "default [\"y=H/2\", \"x=W/4\"] of the specimen",
+        {},
+        {}}},
       {"test.displacement", {Kind::Number, "top-wall displacement, downwards (m)", positive(), {}}},
       {"test.velocity",
        {Kind::Number, "explicit runs: top-wall speed (m/s), default 0.001", positive(), {}}},
@@ -161,6 +188,27 @@ public:
     if (!n) return;
     const Key& spec = schema().at(key);
     const std::string at = where(origin_, *n) + ": " + key;
+    if (spec.kind == Kind::StringList) {
+      if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+        const auto* a = n->as_array();
+        if (!a) throw CaseError(at + ": expected an array of strings, got " + type_name(*n));
+        std::vector<std::string> v;
+        for (const auto& e : *a) {
+          const auto* s = e.as_string();
+          if (!s) throw CaseError(at + ": expected strings in the array, got " + type_name(e));
+          if (!spec.choices.empty() &&
+              std::find(spec.choices.begin(), spec.choices.end(), s->get()) == spec.choices.end()) {
+            std::string c;
+            for (const auto& x : spec.choices)
+              c += (c.empty() ? "" : ", ") + x;
+            throw CaseError(at + ": '" + s->get() + "' is not one of: " + c);
+          }
+          v.push_back(s->get());
+        }
+        out = v;
+      }
+      return;
+    }
     if (spec.kind == Kind::String) {
       if constexpr (std::is_same_v<T, std::string>) {
         const auto* s = n->as_string();
@@ -310,6 +358,22 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("test.type", c.test.type);
   r.get("test.displacement", c.test.displacement);
   r.get("test.velocity", c.test.velocity);
+  r.get("test.punch_width", c.test.punch_width);
+  r.get("test.punch_center", c.test.punch_center);
+  r.get("test.supports", c.test.supports);
+  if (std::find(c.test.supports.begin(), c.test.supports.end(), "bottom") == c.test.supports.end())
+    throw CaseError(origin + ": test.supports must include \"bottom\" (the punch pushes down)");
+  r.get("fem.element_size", c.fem.element_size);
+  r.get("fem.element", c.fem.element);
+  r.get("fem.plane", c.fem.plane);
+  r.get("compare.lines", c.compare.lines);
+  for (const auto& l : c.compare.lines) {
+    char axis = 0;
+    double v = 0;
+    if (!parse_measure_line(l, axis, v))
+      throw CaseError(origin + ": compare.lines: '" + l +
+                      "' is not \"y=VALUE\" or \"x=VALUE\" (m)");
+  }
   r.get("explicit.damping", c.explicit_.damping);
   r.get("explicit.safety", c.explicit_.safety);
   r.get("explicit.dt", c.explicit_.dt);
@@ -367,6 +431,24 @@ std::string toml_string(const std::string& v) {
 }
 } // namespace
 
+bool parse_measure_line(const std::string& spec, char& axis, double& value) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos) return false;
+  std::string a = spec.substr(0, eq), v = spec.substr(eq + 1);
+  auto trim = [](std::string& t) {
+    const auto b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
+    t = b == std::string::npos ? "" : t.substr(b, e - b + 1);
+  };
+  trim(a);
+  trim(v);
+  if (a != "x" && a != "y") return false;
+  char* end = nullptr;
+  value = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(value)) return false;
+  axis = a[0];
+  return true;
+}
+
 std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
   std::ostringstream s;
   std::istringstream comment(header_comment);
@@ -412,6 +494,23 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
   str("type", c.test.type);
   num("displacement", c.test.displacement);
   num("velocity", c.test.velocity);
+  if (c.test.punch_width) num("punch_width", *c.test.punch_width);
+  if (c.test.punch_center) num("punch_center", *c.test.punch_center);
+  auto list = [&](const char* k, const std::vector<std::string>& v) {
+    s << k << " = [";
+    for (std::size_t i = 0; i < v.size(); ++i)
+      s << (i ? ", " : "") << toml_string(v[i]);
+    s << "]\n";
+  };
+  list("supports", c.test.supports);
+  s << "\n[fem]\n";
+  if (c.fem.element_size) num("element_size", *c.fem.element_size);
+  str("element", c.fem.element);
+  str("plane", c.fem.plane);
+  if (!c.compare.lines.empty()) {
+    s << "\n[compare]\n";
+    list("lines", c.compare.lines);
+  }
   s << "\n[solver]\n";
   str("type", c.solver.type);
   str("ordering", c.solver.ordering);

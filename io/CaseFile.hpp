@@ -50,6 +50,10 @@ struct TestConfig {
   std::string type = "ucs";
   double displacement = 0.01; ///< top-wall displacement, downwards (m)
   double velocity = 0.001;    ///< explicit runs: top-wall speed until displacement (m/s)
+  // punch
+  std::optional<double> punch_width;              ///< default: a fifth of the specimen's width
+  std::optional<double> punch_center;             ///< default: the specimen's middle
+  std::vector<std::string> supports = {"bottom"}; ///< frictionless walls: bottom, left, right
   bool operator==(const TestConfig&) const = default;
 };
 
@@ -60,6 +64,18 @@ struct ExplicitConfig {
   double tolerance = 1e-6;  ///< static when unbalanced-force ratio and KE/energy fall below it
   long max_steps = 2000000; ///< stop here if not static by then (reported)
   bool operator==(const ExplicitConfig&) const = default;
+};
+
+struct FemConfig {
+  std::optional<double> element_size; ///< default: the mean disk diameter
+  std::string element = "q9";         ///< q4, q8 or q9
+  std::string plane = "stress";       ///< or "strain" (constants through Eq. 31-32)
+  bool operator==(const FemConfig&) const = default;
+};
+
+struct CompareConfig {
+  std::vector<std::string> lines; ///< "y=VALUE" or "x=VALUE" (m); empty: y = H/2 and x = W/4
+  bool operator==(const CompareConfig&) const = default;
 };
 
 struct SolverConfig {
@@ -77,6 +93,8 @@ struct CaseConfig {
   TestConfig test;
   SolverConfig solver;
   ExplicitConfig explicit_;
+  FemConfig fem;
+  CompareConfig compare;
 
   /// Default dGap: 1% of the (mean) diameter.
   double dgap() const {
@@ -98,6 +116,9 @@ CaseConfig parse_case(const std::string& toml_text, const std::string& origin,
 /// The case as a complete TOML case file (every key written out; packing.file made absolute):
 /// parse_case(to_toml(c)) gives c back. Generated cases (`bdem calibrate`) are written this way.
 std::string to_toml(const CaseConfig& c, const std::string& header_comment = "");
+
+/// A measure line "y=VALUE" or "x=VALUE": axis 'y' (horizontal line) or 'x' (vertical).
+bool parse_measure_line(const std::string& spec, char& axis, double& value);
 
 /// Every key a case file may hold, with a one-line description (for --help and docs).
 std::string case_keys_help();

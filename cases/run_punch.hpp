@@ -1,0 +1,27 @@
+#pragma once
+// Runs the punch test (test.type = "punch") statically: the model from the case's parts, the
+// punch and its supports, one solve; writes DIR/result.h5, result.xdmf and summary.json.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cases/PunchTest.hpp"
+#include "cases/run_case.hpp"
+
+namespace bdem {
+
+/// The punch the case describes on this model (width default: a fifth of the specimen's).
+PunchTest make_punch_test(const CaseConfig& c, const Model& m);
+
+struct PunchRun {
+  Model model;
+  StaticResult result;
+  PunchMeasures measures;
+  double xa = 0, xb = 0; ///< the punch's extent in x
+  int pinned_particle = -1;
+  nlohmann::json summary;
+};
+
+PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir,
+                        StaticSession* session = nullptr);
+
+} // namespace bdem
