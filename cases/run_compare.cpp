@@ -1,5 +1,6 @@
 #include "cases/run_compare.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -89,6 +90,28 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   }
   cmp.fem_nu = mat.nu;
   cmp.fem_E = mat.E;
+  // The measure lines, checked on the packing before the longer solves.
+  const Particles& up = ucs.model.particles;
+  const Bounds ub = disk_bounds(up);
+  double ur = 0;
+  for (double r : up.radius)
+    ur += r / static_cast<double>(up.size());
+  std::vector<std::string> specs = c.compare.lines;
+  if (specs.empty())
+    specs = {"y=" + number(ub.ymin + 0.5 * ub.height()),
+             "x=" + number(ub.xmin + 0.25 * ub.width())};
+  for (const auto& spec : specs) {
+    char axis = 0;
+    double value = 0;
+    parse_measure_line(spec, axis, value);
+    bool hit = false;
+    for (std::size_t k = 0; k < up.size() && !hit; ++k)
+      hit = std::abs(axis == 'y' ? up.y[k] - value : up.x[k] - value) <= ur;
+    if (!hit)
+      throw CaseError(c.file + ": compare.lines: no particle centre lies within d/2 of '" + spec +
+                      "' (the specimen spans x " + number(ub.xmin) + ".." + number(ub.xmax) +
+                      ", y " + number(ub.ymin) + ".." + number(ub.ymax) + ")");
+  }
   try {
     fem::validate(mat);
   } catch (const std::invalid_argument& e) {
@@ -125,9 +148,6 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   }
 
   // 5. Measure lines: the particles whose centres lie within d/2 of each.
-  std::vector<std::string> specs = c.compare.lines;
-  if (specs.empty())
-    specs = {"y=" + number(b.ymin + 0.5 * b.height()), "x=" + number(b.xmin + 0.25 * b.width())};
   for (const auto& spec : specs) {
     MeasureLine line;
     line.name = spec;

@@ -306,10 +306,18 @@ void apply_override(toml::table& root, const std::string& kv) {
   toml::node& v = *parsed.get("v");
   v.visit([&](auto&& val) {
     using V = std::decay_t<decltype(val)>;
-    if constexpr (toml::is_value<V>)
+    if constexpr (toml::is_value<V>) {
       t->insert_or_assign(rest, toml::value(val.get()));
-    else
+    } else if constexpr (std::is_same_v<V, toml::array>) {
+      toml::array copy; // element by element, so that no source positions come along
+      for (const auto& e : val)
+        e.visit([&](auto&& x) {
+          if constexpr (toml::is_value<std::decay_t<decltype(x)>>) copy.push_back(x.get());
+        });
+      t->insert_or_assign(rest, std::move(copy));
+    } else {
       t->insert_or_assign(rest, text);
+    }
   });
 }
 
