@@ -77,13 +77,14 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   CaseConfig ucs_case = c;
   ucs_case.test.type = "ucs";
   const StaticRun ucs = run_static_case(ucs_case, "", &session);
-  cmp.nu = ucs.measures.nu;
-  cmp.E = ucs.measures.E;
+  const bool fit = c.compare.constants == "fit";
+  cmp.nu = fit ? ucs.measures.nu_fit : ucs.measures.nu;
+  cmp.E = fit ? ucs.measures.E_fit : ucs.measures.E;
   fem::Material mat;
   if (c.fem.plane == "strain") {
     mat.plane = fem::PlaneCondition::Strain;
-    mat.nu = ucs.measures.nu_plane_strain; // Eq. 31
-    mat.E = ucs.measures.E_plane_strain;   // Eq. 32
+    mat.nu = cmp.nu / (1 + cmp.nu);                                   // Eq. 31
+    mat.E = cmp.E * (1 + 2 * cmp.nu) / ((1 + cmp.nu) * (1 + cmp.nu)); // Eq. 32
   } else {
     mat.nu = cmp.nu;
     mat.E = cmp.E;
@@ -183,13 +184,13 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   nlohmann::json j;
   j["case"] = c.name;
   j["file"] = c.file;
-  j["constants"] = {
-      {"nu_ucs", cmp.nu},
-      {"E_ucs", cmp.E},
-      {"plane", c.fem.plane},
-      {"fem_nu", mat.nu},
-      {"fem_E", mat.E},
-      {"from", "UCS, Eq. 29-30" + std::string(c.fem.plane == "strain" ? " then Eq. 31-32" : "")}};
+  j["constants"] = {{"nu_ucs", cmp.nu},
+                    {"E_ucs", cmp.E},
+                    {"plane", c.fem.plane},
+                    {"fem_nu", mat.nu},
+                    {"fem_E", mat.E},
+                    {"from", std::string(fit ? "UCS, nu_fit and E_fit" : "UCS, Eq. 29-30") +
+                                 std::string(c.fem.plane == "strain" ? " then Eq. 31-32" : "")}};
   j["dem"] = dem.summary;
   j["fem"] = {{"element", c.fem.element},
               {"element_size", h},

@@ -119,6 +119,12 @@ const std::map<std::string, Key>& schema() {
         "compare: FEM plane stress (Eq. 29-30 constants) or strain (Eq. 31-32), default stress",
         {},
         {"stress", "strain"}}},
+      {"compare.constants",
+       {Kind::String,
+        "compare: FEM constants from the UCS's Eq. 29-30 readings (eq29, default) or its central "
+        "strain fit (fit: nu_fit, E_fit)",
+        {},
+        {"eq29", "fit"}}},
       {"compare.lines",
        {Kind::StringList,
         "compare: measure lines \"y=VALUE\" (horizontal) or \"x=VALUE\" (vertical), in m; "
@@ -375,6 +381,7 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("fem.element", c.fem.element);
   r.get("fem.plane", c.fem.plane);
   r.get("compare.lines", c.compare.lines);
+  r.get("compare.constants", c.compare.constants);
   for (const auto& l : c.compare.lines) {
     char axis = 0;
     double v = 0;
@@ -515,10 +522,9 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
   if (c.fem.element_size) num("element_size", *c.fem.element_size);
   str("element", c.fem.element);
   str("plane", c.fem.plane);
-  if (!c.compare.lines.empty()) {
-    s << "\n[compare]\n";
-    list("lines", c.compare.lines);
-  }
+  s << "\n[compare]\n";
+  str("constants", c.compare.constants);
+  if (!c.compare.lines.empty()) list("lines", c.compare.lines);
   s << "\n[solver]\n";
   str("type", c.solver.type);
   str("ordering", c.solver.ordering);

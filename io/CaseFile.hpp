@@ -75,6 +75,7 @@ struct FemConfig {
 
 struct CompareConfig {
   std::vector<std::string> lines; ///< "y=VALUE" or "x=VALUE" (m); empty: y = H/2 and x = W/4
+  std::string constants = "eq29"; ///< or "fit": nu_fit and E_fit of the UCS
   bool operator==(const CompareConfig&) const = default;
 };
 

@@ -276,3 +276,28 @@ TEST(Cli, SweepDrawsItsPlotsWhenMatplotlibIsThere) {
   for (const char* png : {"nu_fit_vs_ks_ratio.png", "nu_vs_ks_ratio.png", "E_vs_ks_ratio.png"})
     EXPECT_GT(fs::file_size(dir / "out" / png), 1000u) << png << "\n" << r.output;
 }
+
+TEST(Cli, CompareWritesTheLinesAndSummary) {
+  const fs::path dir = scratch("compare");
+  const fs::path f = write_case(
+      dir, "p.toml",
+      "[packing]\ntype = \"triangle\"\nN = 30\n[bonds]\ngap = 0.2\nks_ratio = 0.2\n[test]\n"
+      "type = \"punch\"\npunch_width = 120.0\ndisplacement = 0.05\n");
+  const CliRun r = bdem("compare " + f.string() + " --no-plot --out " + (dir / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "constants from the UCS");
+  EXPECT_HAS(r.output, "punch force: DEM");
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "result.h5"));
+  EXPECT_HAS(slurp(dir / "out" / "summary.json"), "\"rel_l2_uy\"");
+  int csvs = 0;
+  for (const auto& e : fs::directory_iterator(dir / "out" / "lines"))
+    csvs += e.path().extension() == ".csv";
+  EXPECT_EQ(csvs, 2);
+  const CliRun s = bdem("static " + f.string() + " --out " + (dir / "static").string());
+  ASSERT_EQ(s.status, 0) << s.output;
+  EXPECT_HAS(s.output, "punch test");
+  const CliRun e = bdem("explicit " + f.string() + " --quiet --out " + (dir / "ex").string());
+  EXPECT_EQ(e.status, 2) << e.output;
+  EXPECT_HAS(e.output, "UCS test only");
+}
