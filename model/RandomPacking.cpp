@@ -11,6 +11,11 @@
 namespace bdem {
 namespace {
 
+// Below this many disks the sweeps run on one thread: a sweep of a small box is shorter than the
+// barriers between its colours, and with more threads than free cores (ctest -j, another job)
+// every barrier waits for a time slice. Same packing either way (the strips do not change).
+constexpr long parallel_min = 20000;
+
 // A uniform cell grid over the box, rebuilt by counting sort (O(n), no allocation after the first).
 struct Grid {
   double cell = 1, x0 = 0, y0 = 0;
@@ -93,7 +98,7 @@ public:
   /// Scales the radii to s times full size and pushes disks back inside the box.
   void scale(double s) {
     const long n = size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_min)
     for (long k = 0; k < n; ++k) {
       Disk& q = d_[k];
       q.r = s * r0_[k];
@@ -109,7 +114,7 @@ public:
     if (pstart_.empty()) return true;
     const long n = size();
     double d2 = 0;
-#pragma omp parallel for reduction(max : d2) schedule(static)
+#pragma omp parallel for reduction(max : d2) schedule(static) if (n >= parallel_min)
     for (long k = 0; k < n; ++k) {
       const double ex = d_[k].x - xb_[k], ey = d_[k].y - yb_[k];
       d2 = std::max(d2, ex * ex + ey * ey);
@@ -131,8 +136,9 @@ public:
   double sweep(double omega, double cap) {
     double worst = 0;
     const long strips = static_cast<long>(strip_begin_.size()) - 1;
+    const bool parallel = size() >= parallel_min;
     for (long colour = 0; colour < 2; ++colour) {
-#pragma omp parallel for reduction(max : worst) schedule(dynamic, 1)
+#pragma omp parallel for reduction(max : worst) schedule(dynamic, 1) if (parallel)
       for (long st = colour; st < strips; st += 2)
         worst = std::max(worst, sweep_strip(st, omega, cap));
     }
@@ -245,7 +251,7 @@ private:
     strip_pairs_.resize(strips);
     // Each strip lists its own pairs; concatenated in strip order, the list is the same for any
     // number of threads.
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (n >= parallel_min)
     for (long st = 0; st < strips; ++st) {
       std::vector<std::int32_t>& out = strip_pairs_[st];
       out.clear();
@@ -284,7 +290,7 @@ private:
     for (long k = 0; k < n; ++k)
       pstart_[k + 1] += pstart_[k];
     pj_.resize(pstart_[n]);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (n >= parallel_min)
     for (long st = 0; st < strips; ++st)
       std::copy(strip_pairs_[st].begin(), strip_pairs_[st].end(),
                 pj_.begin() + pstart_[strip_begin_[st]]);

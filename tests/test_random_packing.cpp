@@ -39,14 +39,16 @@ TEST(RandomPacking, SameSeedSamePackingBitForBit) {
 
 TEST(RandomPacking, SameOnOneAndTwoThreads) {
   // The strips swept in parallel share no disk, so the thread count must not show in the result.
+  // Big enough (over 20,000 disks) that the sweeps do run in parallel.
   RandomPacking r;
-  r.width = r.height = 800;
+  r.width = r.height = 2300;
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const Particles a = r.build();
   omp_set_num_threads(2);
   const Particles b = r.build();
   omp_set_num_threads(threads);
+  ASSERT_GE(a.size(), 20000u);
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.y, b.y);
   EXPECT_EQ(a.radius, b.radius);
