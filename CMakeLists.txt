@@ -22,13 +22,33 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# PETSc's Debian package pulls in the OpenMPI build of HDF5, whose pkg-config alternative then
+# wins; the result writer uses the serial library (no MPI in it), so ask for that one.
+set(HDF5_PREFER_PARALLEL OFF)
 find_package(HDF5 REQUIRED COMPONENTS C)
+if(HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "FindHDF5 picked a parallel HDF5 (${HDF5_C_LIBRARIES}); point it at the "
+    "serial one: -DHDF5_C_COMPILER_EXECUTABLE=/usr/bin/h5cc")
+endif()
 find_package(OpenMP REQUIRED)
 find_package(GTest REQUIRED)
 
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# PETSc (Debian: petsc-dev, 3.18 with OpenMPI) through pkg-config; its headers need mpi.h.
+find_package(PkgConfig REQUIRED)
+# The .pc is also in the default path through Debian's alternatives; the petscdir prefixes are a
+# fallback when the alternative is not set.
+file(GLOB _petsc_prefixes LIST_DIRECTORIES true /usr/lib/petscdir/*/*)
+list(APPEND CMAKE_PREFIX_PATH ${_petsc_prefixes})
+pkg_check_modules(PETSC REQUIRED PETSc)
+find_package(MPI REQUIRED COMPONENTS C)
+# Only the include paths and libraries: the .pc's -D_FORTIFY_SOURCE would warn at -O0.
+add_library(petsc::petsc INTERFACE IMPORTED)
+target_include_directories(petsc::petsc INTERFACE ${PETSC_INCLUDE_DIRS})
+target_link_libraries(petsc::petsc INTERFACE ${PETSC_LINK_LIBRARIES} MPI::MPI_C)
+
 add_library(cholmod::cholmod INTERFACE IMPORTED)
 target_include_directories(cholmod::cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
@@ -38,7 +58,7 @@ add_library(bdem_core STATIC
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/FilePacking.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
   model/Model.cpp
   assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp
-  solvers/CholmodSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
+  solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
   io/CaseFile.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp
   cases/build_model.cpp cases/UcsTest.cpp cases/PunchTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp cases/run_punch.cpp cases/run_compare.cpp
@@ -51,6 +71,7 @@ target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
+target_link_libraries(bdem_core PRIVATE petsc::petsc)
 
 add_executable(bdem app/main.cpp app/commands.cpp app/Progress.cpp)
 target_link_libraries(bdem PRIVATE bdem_core CLI11::CLI11)

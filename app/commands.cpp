@@ -20,6 +20,7 @@
 #include "cases/run_sweep.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/Summary.hpp"
+#include "solvers/PetscSolver.hpp"
 
 namespace bdem::app {
 
@@ -176,6 +177,7 @@ int run_analyze(const StaticArgs& a) {
 int run_static(const StaticArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
+    if (!a.petsc_options.empty()) petsc_insert_options(a.petsc_options);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
     if (c.test.type == "punch") {
       const PunchRun run = run_punch_case(c, out);
@@ -210,6 +212,9 @@ int run_static(const StaticArgs& a) {
     std::printf("  top-wall force      %.6e N/m\n", run.measures.force);
     std::printf("  solver %s (%s), residual %.2e\n", j["solver"].get<std::string>().c_str(),
                 j["ordering"].get<std::string>().c_str(), run.result.residual);
+    if (j.contains("iterations"))
+      std::printf("  iterations %d, KSP residual %.2e\n", j["iterations"].get<int>(),
+                  j["ksp_residual"].get<double>());
     const auto& s = j["seconds"];
     std::printf("  seconds: assemble %.3f, analyse %.3f, factor %.3f, solve %.3f, total %.3f\n",
                 s["assemble"].get<double>(), s["analyse"].get<double>(), s["factor"].get<double>(),

@@ -7,7 +7,8 @@ namespace bdem::app {
 struct StaticArgs {
   std::string case_file;
   std::vector<std::string> overrides;
-  std::string out_dir; ///< empty: out/<case name>
+  std::string out_dir;       ///< empty: out/<case name>
+  std::string petsc_options; ///< `static --petsc "..."`: PETSc options for solver.type = "petsc"
 };
 
 /// Returns the process exit status; prints results on stdout and errors on stderr.

@@ -4,9 +4,12 @@
 #include "app/commands.hpp"
 #include "app/process.hpp"
 #include "io/CaseFile.hpp"
+#include "solvers/PetscSolver.hpp"
 
 int main(int argc, char** argv) {
   bdem::use_huge_pages(argv);
+  // PETSc starts only when a case asks for it; then it sees the command line and PETSC_OPTIONS.
+  bdem::petsc_remember_args(argc, argv);
   CLI::App app{
       "bdem - implicit static solver for 2D bonded discrete element models\n"
       "(Zhao et al., Int J Numer Anal Methods Geomech 2018).\n"
@@ -24,6 +27,9 @@ int main(int argc, char** argv) {
   st->add_option("--out", s.out_dir,
                  "Output folder for summary.json, result.h5, result.xdmf "
                  "(default out/<case name>)");
+  st->add_option("--petsc", s.petsc_options,
+                 "PETSc options for solver.type = \"petsc\", e.g. --petsc \"-ksp_rtol 1e-12 "
+                 "-ksp_monitor\" (PETSC_OPTIONS works too); default CG + GAMG, rtol 1e-10");
   st->footer("Case file keys:\n" + bdem::case_keys_help() +
              "\nExit status: 0 solved; 2 bad case file or option; 3 model cannot be solved "
              "(mechanism); 1 other failure.");

@@ -3,6 +3,7 @@
 // factor's size and flop rate, and the peak resident memory.
 //   build/release/bench/bench_static [--sizes 1e4,1e5,1e6]
 //                                    [--ordering geometric|nested_dissection|amd|cholmod]
+//                                    [--solver cholmod|petsc] [--petsc "-ksp_rtol 1e-8 ..."]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,7 @@
 #include "cases/UcsTest.hpp"
 #include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
+#include "solvers/PetscSolver.hpp"
 
 using namespace bdem;
 using Clock = std::chrono::steady_clock;
@@ -37,7 +39,7 @@ static double peak_rss_gb() {
 int main(int argc, char** argv) {
   use_huge_pages(argv);
   std::vector<double> sizes = {1e4, 1e5, 1e6};
-  std::string ordering = "geometric";
+  std::string ordering = "geometric", solver = "cholmod", petsc_options;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc) {
       sizes.clear();
@@ -46,14 +48,24 @@ int main(int argc, char** argv) {
         sizes.push_back(std::stod(t));
     } else if (!std::strcmp(argv[a], "--ordering") && a + 1 < argc) {
       ordering = argv[++a];
+    } else if (!std::strcmp(argv[a], "--solver") && a + 1 < argc) {
+      solver = argv[++a];
+    } else if (!std::strcmp(argv[a], "--petsc") && a + 1 < argc) {
+      petsc_options = argv[++a];
     } else {
       std::fprintf(
           stderr,
-          "usage: %s [--sizes 1e4,1e5,1e6] [--ordering geometric|nested_dissection|amd|cholmod]\n",
+          "usage: %s [--sizes 1e4,1e5,1e6] [--ordering geometric|nested_dissection|amd|cholmod]"
+          " [--solver cholmod|petsc] [--petsc OPTIONS]\n",
           argv[0]);
       return 2;
     }
   }
+  if (solver != "cholmod" && solver != "petsc") {
+    std::fprintf(stderr, "unknown --solver '%s' (cholmod or petsc)\n", solver.c_str());
+    return 2;
+  }
+  if (!petsc_options.empty()) petsc_insert_options(petsc_options);
   for (double target : sizes) {
     // Two rows hold 2N - 1 disks, so N rows of N hold about N^2 - N/2.
     const int N = static_cast<int>(std::lround(std::sqrt(target)));
@@ -78,9 +90,10 @@ int main(int argc, char** argv) {
     a.assemble();
     const auto f = a.wall_load();
     j["seconds"]["assembly"] = since(t);
-    CholmodSolver s(ordering);
+    const auto made = make_solver({solver, ordering});
+    LinearSolver& s = *made;
     s.analyse(a.matrix());
-    s.factor(a.matrix());
+    s.factor(a.matrix()); // PETSc: matrix fill and preconditioner set-up
     const auto x = s.solve(f);
     j["seconds"]["analyse"] = s.stats().analyse_seconds;
     j["seconds"]["factor"] = s.stats().factor_seconds;
@@ -97,7 +110,12 @@ int main(int argc, char** argv) {
     j["nnz_L"] = s.stats().factor_nnz;
     j["factor_gflops"] = s.stats().factor_flops / 1e9;
     j["factor_gflop_per_s"] = s.stats().factor_flops / 1e9 / s.stats().factor_seconds;
-    j["ordering"] = ordering;
+    j["solver"] = solver;
+    j["ordering"] = s.stats().ordering;
+    if (solver == "petsc") {
+      j["iterations"] = s.stats().iterations;
+      j["ksp_residual"] = s.stats().residual;
+    }
     const char* tun = std::getenv("GLIBC_TUNABLES");
     j["huge_pages"] = tun && std::strstr(tun, "glibc.malloc.hugetlb=1") != nullptr;
     j["residual"] = std::sqrt(r / fn);

@@ -172,6 +172,11 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
   j["factor_flops"] = r.stats.factor_flops;
   j["analysis_reused"] = r.analysis_reused;
   j["mechanism_particles"] = r.mechanism_particles;
+  // Iterative backends only: a direct solve has neither.
+  if (r.stats.iterations > 0 || solver.name() == "petsc") {
+    j["iterations"] = r.stats.iterations;
+    j["ksp_residual"] = r.stats.residual;
+  }
 }
 
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,

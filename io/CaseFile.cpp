@@ -134,7 +134,12 @@ const std::map<std::string, Key>& schema() {
       {"test.displacement", {Kind::Number, "top-wall displacement, downwards (m)", positive(), {}}},
       {"test.velocity",
        {Kind::Number, "explicit runs: top-wall speed (m/s), default 0.001", positive(), {}}},
-      {"solver.type", {Kind::String, "linear solver backend", {}, {"cholmod"}}},
+      {"solver.type",
+       {Kind::String,
+        "linear solver backend: cholmod (direct) or petsc (CG + GAMG by default; PETSc options "
+        "through --petsc or PETSC_OPTIONS)",
+        {},
+        {"cholmod", "petsc"}}},
       {"explicit.damping",
        {Kind::Number, "Cundall local damping, default 0.5", within_open(0, 1), {}}},
       {"explicit.safety",
@@ -152,7 +157,7 @@ const std::map<std::string, Key>& schema() {
       {"explicit.max_steps", {Kind::Integer, "step cap, default 2000000", at_least(1), {}}},
       {"solver.ordering",
        {Kind::String,
-        "fill-reducing ordering of the particle graph",
+        "fill-reducing ordering of the particle graph (cholmod; petsc ignores it)",
         {},
         {"geometric", "nested_dissection", "amd", "cholmod"}}},
   };

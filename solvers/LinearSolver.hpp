@@ -22,12 +22,13 @@ struct SolverStats {
   double factor_nnz = 0;   ///< entries of the factor (direct solvers)
   double factor_flops = 0; ///< floating-point operations of one numeric factorisation
   int iterations = 0;      ///< iterative solvers
+  double residual = 0;     ///< iterative solvers: ||b - A x|| / ||b|| of the last solve
   int analyses = 0;        ///< symbolic analyses done so far (a value-only change reuses one)
   std::string ordering;
 };
 
 struct SolverOptions {
-  std::string type = "cholmod";
+  std::string type = "cholmod"; ///< or "petsc" (Krylov + preconditioner; ignores ordering)
   /// Fill-reducing ordering of the particle graph, expanded to each particle's unknowns:
   /// "geometric" (nested dissection by particle coordinates), "nested_dissection" (METIS), "amd";
   /// or "cholmod" (CHOLMOD's own choice on the full matrix).

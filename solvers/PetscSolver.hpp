@@ -1,0 +1,48 @@
+#pragma once
+// PETSc's Krylov solvers behind LinearSolver: by default conjugate gradients preconditioned by
+// smoothed-aggregation algebraic multigrid (PCGAMG) that knows the rigid-body modes of the
+// particles; every PETSc option (-ksp_type, -pc_type, -pc_factor_mat_solver_type, ...) passes
+// through. solver.ordering does not apply: PETSc orders (or does not) as its options say.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solvers/LinearSolver.hpp"
+
+namespace bdem {
+
+/// Hand the program's argc/argv to PETSc's initialisation (which happens on first use, so runs
+/// that never touch PETSc never start MPI). PETSc reads PETSC_OPTIONS itself when it starts.
+void petsc_remember_args(int argc, char** argv);
+/// Initialise PETSc now if it is not yet (PetscFinalize runs at exit).
+void petsc_ensure_initialized();
+/// PetscOptionsInsertString on the global options: "-ksp_rtol 1e-12 -pc_type gamg".
+void petsc_insert_options(const std::string& options);
+/// Remove one option ("-ksp_max_it") from the global options again.
+void petsc_clear_option(const std::string& name);
+
+/// Rigid-body motions of the particle system in its unknowns: x-translation, y-translation and
+/// the rotation about the centroid (ux, uy, theta) = (-(y - yc), x - xc, 1). A node's unknowns are
+/// read as (ux, uy, theta) when it has three, (ux, uy) when no node has three (rotations
+/// eliminated); a node with fewer unknowns had DOFs pinned and is read as the trailing components
+/// (the UCS and punch tests pin ux, then theta), which is a guess that only affects the hint.
+std::vector<std::vector<double>> rigid_body_modes(const SymmetricMatrix& A);
+
+class PetscSolver final : public LinearSolver {
+public:
+  PetscSolver();
+  ~PetscSolver() override;
+  PetscSolver(const PetscSolver&) = delete;
+  PetscSolver& operator=(const PetscSolver&) = delete;
+
+  std::string name() const override { return "petsc"; }
+  void analyse(const SymmetricMatrix& A) override;
+  void factor(const SymmetricMatrix& A, double shift = 0.0) override;
+  std::vector<double> solve(const std::vector<double>& b) override;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace bdem

@@ -1,0 +1,152 @@
+// The PETSc backend against CHOLMOD on the UCS cases, its failure reporting, and the rigid-body
+// modes it hands to GAMG against the assembled stiffness.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "assembly/assemble_stiffness.hpp"
+#include "cases/run_case.hpp"
+#include "model/TrianglePacking.hpp"
+#include "solvers/PetscSolver.hpp"
+
+using namespace bdem;
+
+namespace {
+
+// PETSc options live in one process-wide database: each test inserts its own and removes them
+// again, so that tests do not depend on their order.
+class ScopedPetscOptions {
+public:
+  explicit ScopedPetscOptions(const std::string& options) {
+    petsc_insert_options(options);
+    std::istringstream s(options);
+    for (std::string t; s >> t;)
+      if (t.size() > 1 && t[0] == '-' && !std::isdigit(static_cast<unsigned char>(t[1])) &&
+          t[1] != '.')
+        names_.push_back(t);
+  }
+  ~ScopedPetscOptions() {
+    for (const auto& n : names_)
+      petsc_clear_option(n);
+  }
+  ScopedPetscOptions(const ScopedPetscOptions&) = delete;
+  ScopedPetscOptions& operator=(const ScopedPetscOptions&) = delete;
+
+private:
+  std::vector<std::string> names_;
+};
+
+StaticRun ucs(int N, double r, const std::string& solver) {
+  const std::string text = "[packing]\ntype = \"triangle\"\nN = " + std::to_string(N) +
+                           "\ndiameter = 20.0\n[bonds]\nkn = 1e9\n";
+  const CaseConfig c = parse_case(text, "ucs_petsc.toml",
+                                  {"bonds.ks_ratio=" + std::to_string(r), "bonds.gap=0.2",
+                                   "test.displacement=0.01", "solver.type=" + solver});
+  return run_static_case(c, "");
+}
+
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0, n = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    d += (a[k] - b[k]) * (a[k] - b[k]), n += b[k] * b[k];
+  return std::sqrt(d / n);
+}
+
+double norm(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v)
+    s += x * x;
+  return std::sqrt(s);
+}
+
+} // namespace
+
+TEST(Petsc, GamgMatchesCholmodOnT20WithoutRotations) {
+  const ScopedPetscOptions o("-ksp_rtol 1e-12");
+  const StaticRun ref = ucs(20, 0.0, "cholmod"), run = ucs(20, 0.0, "petsc");
+  ASSERT_EQ(ref.result.u.size(), run.result.u.size());
+  EXPECT_LT(relative_difference(run.result.u, ref.result.u), 1e-8);
+  EXPECT_EQ(run.summary["solver"], "petsc");
+  EXPECT_GT(run.summary["iterations"].get<int>(), 0);
+  EXPECT_LT(run.summary["ksp_residual"].get<double>(), 1e-12);
+  EXPECT_FALSE(ref.summary.contains("iterations")); // CHOLMOD's summary is unchanged
+}
+
+TEST(Petsc, GamgMatchesCholmodOnT100InFewIterations) {
+  const ScopedPetscOptions o("-ksp_rtol 1e-12");
+  const StaticRun ref = ucs(100, 0.2, "cholmod"), run = ucs(100, 0.2, "petsc");
+  EXPECT_LT(relative_difference(run.result.u, ref.result.u), 1e-8);
+  EXPECT_LT(run.result.residual, 1e-11);
+  const int its = run.result.stats.iterations;
+  EXPECT_GT(its, 0);
+  EXPECT_LT(its, 50);
+  EXPECT_EQ(run.summary["ordering"], "cg+gamg");
+}
+
+TEST(Petsc, DefaultToleranceIsTenToTheMinusTen) {
+  const StaticRun run = ucs(20, 0.2, "petsc");
+  EXPECT_LT(run.result.stats.residual, 1e-10);
+  EXPECT_GT(run.result.stats.residual, 1e-15); // an iterative answer, not a direct one
+}
+
+TEST(Petsc, OwnCholeskyMatchesCholmod) {
+  const ScopedPetscOptions o("-ksp_type preonly -pc_type cholesky");
+  const StaticRun ref = ucs(20, 0.2, "cholmod"), run = ucs(20, 0.2, "petsc");
+  EXPECT_LT(relative_difference(run.result.u, ref.result.u), 1e-10);
+  EXPECT_EQ(run.summary["ordering"], "preonly+cholesky");
+}
+
+TEST(Petsc, MumpsCholeskyMatchesCholmod) {
+  const ScopedPetscOptions o(
+      "-ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type mumps");
+  const StaticRun ref = ucs(20, 0.0, "cholmod"), run = ucs(20, 0.0, "petsc");
+  EXPECT_LT(relative_difference(run.result.u, ref.result.u), 1e-10);
+}
+
+TEST(Petsc, NonConvergenceThrowsWithTheReason) {
+  const ScopedPetscOptions o("-ksp_max_it 1");
+  try {
+    ucs(20, 0.2, "petsc");
+    FAIL() << "one CG iteration cannot converge to 1e-10";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("DIVERGED_ITS"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
+  TrianglePacking t;
+  t.n = t.rows = 12;
+  // With rotations (ks > 0, bending sub-springs) and without them (ks = 0, dwr = 0: the
+  // rotation is eliminated and the mode is (-y, x) alone).
+  for (const auto& [ks, dwr] : {std::pair{0.3e9, 0.5}, std::pair{0.0, 0.0}}) {
+    Model m;
+    m.particles = t.build();
+    m.bonds = find_bonds(m.particles, 0.01 * t.diameter);
+    m.law.kn = 1e9;
+    m.law.ks = ks;
+    m.law.dwr = dwr;
+    const DofMap dofs(m.particles.size(), ks != 0 || dwr != 0); // no walls, no pins: free-free
+    StiffnessAssembler a(m, dofs);
+    a.assemble();
+    const SymmetricMatrix& K = a.matrix();
+    const auto modes = rigid_body_modes(K);
+    ASSERT_EQ(modes.size(), 3u);
+    // Scale of K: its largest diagonal entry, times the mode's size.
+    double kmax = 0;
+    for (double d : K.diagonal())
+      kmax = std::max(kmax, std::abs(d));
+    for (std::size_t k = 0; k < modes.size(); ++k) {
+      ASSERT_EQ(static_cast<long>(modes[k].size()), K.n);
+      EXPECT_LT(norm(K.multiply(modes[k])), 1e-12 * kmax * norm(modes[k]))
+          << "mode " << k << ", ks " << ks;
+    }
+    // And a generic vector is not annihilated (the check has teeth).
+    std::vector<double> v(K.n);
+    for (long i = 0; i < K.n; ++i)
+      v[i] = std::sin(0.37 * static_cast<double>(i));
+    EXPECT_GT(norm(K.multiply(v)), 1e-3 * kmax * norm(v));
+  }
+}
