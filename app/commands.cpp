@@ -231,21 +231,13 @@ std::string shell_quote(const std::string& s) {
     q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   return q + "'";
 }
-} // namespace
 
-namespace {
-// Runs a plotting script on a result folder; plots are optional, so a failure is reported, not
-// fatal.
+// Runs a plotting script on a result (a folder or a table); plots are optional, so a failure is
+// reported, not fatal. `what` names what is complete without them.
 void plot(const std::string& script, const std::string& target, const std::string& what) {
-  std::string q = "'";
-  for (char ch : script)
-    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  q += "' '";
-  for (char ch : target)
-    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  q += "' 2>/dev/null";
+  const std::string cmd = shell_quote(script) + " " + shell_quote(target) + " 2>/dev/null";
   std::fflush(stdout);
-  const int status = std::system(q.c_str());
+  const int status = std::system(cmd.c_str());
   if (status != 0) {
     const bool no_matplotlib = WIFEXITED(status) && WEXITSTATUS(status) == 3;
     std::printf("  plots skipped: %s; %s is complete (plot later with %s %s)\n",
@@ -393,19 +385,7 @@ int run_sweep(const SweepArgs& a) {
         std::fprintf(stderr, "bdem: point %zu (%s): %s\n", p["point"].get<std::size_t>(),
                      p["vary"].dump().c_str(), p["error"].get<std::string>().c_str());
     std::printf("  written: %s/sweep.csv, sweep.json\n", out.c_str());
-    if (a.plot) {
-      // Plots are optional: the sweep's results are the CSV; Python only draws them.
-      const std::string cmd =
-          shell_quote(a.plot_script) + " " + shell_quote(out + "/sweep.csv") + " 2>/dev/null";
-      std::fflush(stdout);
-      const int status = std::system(cmd.c_str());
-      if (status != 0) {
-        const bool no_matplotlib = WIFEXITED(status) && WEXITSTATUS(status) == 3;
-        std::printf("  plots skipped: %s; the CSV is complete (plot later with %s %s/sweep.csv)\n",
-                    no_matplotlib ? "python3-matplotlib is not installed" : "plotting failed",
-                    a.plot_script.c_str(), out.c_str());
-      }
-    }
+    if (a.plot) plot(a.plot_script, out + "/sweep.csv", "the CSV");
     return r.failed ? 3 : 0;
   });
 }

@@ -16,19 +16,14 @@
 #include <nlohmann/json.hpp>
 
 #include "app/process.hpp"
+#include "bench/bench_args.hpp"
 #include "cases/run_explicit.hpp"
 #include "explicit/ExplicitSolver.hpp"
 
 using namespace bdem;
 using Clock = std::chrono::steady_clock;
 
-static std::vector<double> list(const char* s) {
-  std::vector<double> v;
-  std::stringstream in(s);
-  for (std::string t; std::getline(in, t, ',');)
-    v.push_back(std::stod(t));
-  return v;
-}
+using bench::number_list;
 
 int main(int argc, char** argv) {
   use_huge_pages(argv);
@@ -36,9 +31,9 @@ int main(int argc, char** argv) {
   std::string tolerance = "1e-6";
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc)
-      sizes = list(argv[++a]);
+      sizes = number_list(argv[++a]);
     else if (!std::strcmp(argv[a], "--ucs") && a + 1 < argc)
-      ucs = list(argv[++a]);
+      ucs = number_list(argv[++a]);
     else if (!std::strcmp(argv[a], "--tolerance") && a + 1 < argc)
       tolerance = argv[++a];
     else {

@@ -16,18 +16,13 @@
 #include <nlohmann/json.hpp>
 
 #include "app/process.hpp"
+#include "bench/bench_args.hpp"
 #include "model/RandomPacking.hpp"
 
 using namespace bdem;
 using Clock = std::chrono::steady_clock;
 
-static std::vector<double> list(const char* s) {
-  std::vector<double> v;
-  std::stringstream in(s);
-  for (std::string t; std::getline(in, t, ',');)
-    v.push_back(std::stod(t));
-  return v;
-}
+using bench::number_list;
 
 int main(int argc, char** argv) {
   use_huge_pages(argv);
@@ -36,7 +31,7 @@ int main(int argc, char** argv) {
   int threads = omp_get_max_threads();
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--sizes") && a + 1 < argc)
-      sizes = list(argv[++a]);
+      sizes = number_list(argv[++a]);
     else if (!std::strcmp(argv[a], "--seed") && a + 1 < argc)
       seed = std::stoull(argv[++a]);
     else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc)

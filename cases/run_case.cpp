@@ -99,6 +99,18 @@ PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache) {
   return {std::move(model), ucs, std::move(dofs), t_packing, t_bonds};
 }
 
+nlohmann::json run_parameters(const CaseConfig& c, const Model& m) {
+  nlohmann::json p = {{"dgap", m.bond_gap},
+                      {"kn", c.bonds.kn},
+                      {"ks_ratio", c.bonds.ks_ratio},
+                      {"dwr", c.bonds.dwr},
+                      {"shear_lever", c.bonds.shear_lever},
+                      {"wall_kn", c.wall_kn()},
+                      {"displacement", c.test.displacement}};
+  if (c.bonds.target_cn) p["target_cn"] = *c.bonds.target_cn;
+  return p;
+}
+
 nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const UcsMeasures& u) {
   const Model& m = prep.model;
   const UcsPoints pt = prep.ucs.points(m);
@@ -121,18 +133,11 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
   j["height"] = prep.ucs.height(m);
   j["measuring_points"] = {{"A", pt.A}, {"B", pt.B}, {"C", pt.C}, {"D", pt.D}};
   j["pinned_particle"] = prep.ucs.pinned_particle(m);
-  j["parameters"] = {{"N", c.packing.N},
-                     {"rows", c.rows()},
-                     {"diameter", c.packing.diameter},
-                     {"density", c.packing.density},
-                     {"dgap", m.bond_gap},
-                     {"kn", c.bonds.kn},
-                     {"ks_ratio", c.bonds.ks_ratio},
-                     {"dwr", c.bonds.dwr},
-                     {"shear_lever", c.bonds.shear_lever},
-                     {"wall_kn", c.wall_kn()},
-                     {"displacement", c.test.displacement}};
-  if (c.bonds.target_cn) j["parameters"]["target_cn"] = *c.bonds.target_cn;
+  j["parameters"] = run_parameters(c, m);
+  j["parameters"]["N"] = c.packing.N;
+  j["parameters"]["rows"] = c.rows();
+  j["parameters"]["diameter"] = c.packing.diameter;
+  j["parameters"]["density"] = c.packing.density;
   j["rattlers_removed"] = m.rattlers_removed;
   j["floppy_removed"] = m.floppy_removed;
   return j;

@@ -66,6 +66,9 @@ struct StaticSession {
   SolverOptions options;
 };
 
+/// The `parameters` of every summary: the bond law, dGap, the walls and the load.
+nlohmann::json run_parameters(const CaseConfig& c, const Model& m);
+
 /// Summary fields every run reports: the model, the parameters and the UCS reading.
 nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const UcsMeasures& m);
 

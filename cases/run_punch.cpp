@@ -50,14 +50,7 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
   j["pinned_particle"] = run.pinned_particle;
   j["width"] = b.width();
   j["height"] = b.height();
-  j["parameters"] = {{"dgap", m.bond_gap},
-                     {"kn", c.bonds.kn},
-                     {"ks_ratio", c.bonds.ks_ratio},
-                     {"dwr", c.bonds.dwr},
-                     {"shear_lever", c.bonds.shear_lever},
-                     {"wall_kn", c.wall_kn()},
-                     {"displacement", c.test.displacement}};
-  if (c.bonds.target_cn) j["parameters"]["target_cn"] = *c.bonds.target_cn;
+  j["parameters"] = run_parameters(c, m);
   j["rattlers_removed"] = m.rattlers_removed;
   j["floppy_removed"] = m.floppy_removed;
   describe_solve(m, run.result, solver, j);
