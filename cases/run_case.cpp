@@ -9,6 +9,7 @@
 #include "cases/build_model.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
+#include "solvers/PetscSolver.hpp"
 #include "solvers/diagnose_mechanism.hpp"
 
 namespace bdem {
@@ -186,6 +187,7 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
 
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
                           const std::string& out_dir, nlohmann::json& j) {
+  if (!is_output_rank()) return; // under MPI every rank computes everything; rank 0 writes
   StaticOutput out;
   out.model = &m;
   out.displacement = r.u;

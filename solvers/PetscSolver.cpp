@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace bdem {
@@ -112,6 +113,33 @@ void petsc_clear_option(const std::string& name) {
   check(PetscOptionsClearValue(nullptr, name.c_str()), "options");
 }
 
+bool is_output_rank() {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  if (!init || done) return true;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank == 0;
+}
+
+int mpi_world_size() {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  if (init && !done) {
+    int size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return size;
+  }
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(var)) {
+      const int size = std::atoi(v);
+      if (size > 0) return size;
+    }
+  return 1;
+}
+
 std::vector<std::vector<double>> rigid_body_modes(const SymmetricMatrix& A) {
   const int bs = block_size(A);
   const long nodes = A.nodes();
@@ -150,6 +178,9 @@ struct PetscSolver::Impl {
   Mat M = nullptr;
   KSP ksp = nullptr;
   Vec x = nullptr, b = nullptr, r = nullptr;
+  Vec x_all = nullptr;         ///< the whole solution, on every rank
+  VecScatter to_all = nullptr; ///< x -> x_all
+  PetscInt row0 = 0, row1 = 0; ///< PETSc rows this rank owns: whole particle blocks
   int bs = 1;
   long n = 0;                  ///< real unknowns
   std::vector<PetscInt> pad;   ///< real unknown -> PETSc row
@@ -163,7 +194,10 @@ struct PetscSolver::Impl {
     if (x) VecDestroy(&x);
     if (b) VecDestroy(&b);
     if (r) VecDestroy(&r);
+    if (to_all) VecScatterDestroy(&to_all);
+    if (x_all) VecDestroy(&x_all);
   }
+  bool owns(PetscInt row) const { return row >= row0 && row < row1; }
   ~Impl() { release(); }
 };
 
@@ -176,11 +210,18 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
   const auto t0 = Clock::now();
   auto& I = *impl_;
   I.release();
-  I.ksp = nullptr, I.M = nullptr, I.x = I.b = I.r = nullptr;
+  I.ksp = nullptr, I.M = nullptr, I.x = I.b = I.r = I.x_all = nullptr, I.to_all = nullptr;
   I.n = A.n;
   I.bs = block_size(A);
   const long nodes = A.nodes();
   const PetscInt N = static_cast<PetscInt>(I.bs * nodes);
+  // Rows by whole particles: rank r of P owns particles [nodes r / P, nodes (r + 1) / P).
+  PetscMPIInt rank = 0, size = 1;
+  check(MPI_Comm_rank(PETSC_COMM_WORLD, &rank), "MPI_Comm_rank");
+  check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
+  const long p0 = nodes * rank / size, p1 = nodes * (rank + 1) / size;
+  I.row0 = static_cast<PetscInt>(I.bs * p0), I.row1 = static_cast<PetscInt>(I.bs * p1);
+  const PetscInt local = I.row1 - I.row0;
 
   I.pad.assign(A.n, 0);
   I.extra.clear();
@@ -195,45 +236,59 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
       used[s] = true;
     }
     for (int s = 0; s < I.bs; ++s)
-      if (!used[s]) I.extra.push_back(static_cast<PetscInt>(I.bs * p + s));
+      if (!used[s] && p >= p0 && p < p1) I.extra.push_back(static_cast<PetscInt>(I.bs * p + s));
   }
 
-  // Exact preallocation from the node graph of the lower triangle: full block rows for AIJ and
-  // BAIJ, the upper part (the lower one transposed) should -mat_type sbaij be asked for.
-  std::vector<PetscInt> full(nodes, 0), upper(nodes, 0), none(nodes, 0);
+  // Exact preallocation of this rank's block rows from the node graph of the lower triangle:
+  // full block rows for AIJ and BAIJ, the upper part (the lower one transposed) should
+  // -mat_type sbaij be asked for; each split into the diagonal part (block columns this rank
+  // owns too) and the off-diagonal part.
+  const long mine = p1 - p0;
+  std::vector<PetscInt> full_d(mine, 0), full_o(mine, 0), upper_d(mine, 0), upper_o(mine, 0);
+  const auto in_range = [&](long q) { return q >= p0 && q < p1; };
+  const auto count = [&](long row, long column, bool upper) {
+    if (!in_range(row)) return;
+    (in_range(column) ? full_d : full_o)[row - p0]++;
+    if (upper) (in_range(column) ? upper_d : upper_o)[row - p0]++;
+  };
   std::vector<long> mark(nodes, -1);
   for (long p = 0; p < nodes; ++p) {
     mark[p] = p; // the diagonal block always exists (padding lives there)
-    ++full[p], ++upper[p];
+    count(p, p, true);
     for (long col = A.node_ptr[p]; col < A.node_ptr[p + 1]; ++col)
       for (long k = A.colptr[col]; k < A.colptr[col + 1]; ++k) {
-        const long q = node_of[A.rowind[k]];
+        const long q = node_of[A.rowind[k]]; // q > p: the lower triangle
         if (mark[q] == p) continue;
         mark[q] = p;
-        ++full[p], ++upper[p], ++full[q];
+        count(p, q, true);
+        count(q, p, false);
       }
   }
 
-  check(MatCreate(PETSC_COMM_SELF, &I.M), "MatCreate");
-  check(MatSetSizes(I.M, N, N, N, N), "MatSetSizes");
+  check(MatCreate(PETSC_COMM_WORLD, &I.M), "MatCreate");
+  check(MatSetSizes(I.M, local, local, N, N), "MatSetSizes");
   check(MatSetBlockSize(I.M, I.bs), "MatSetBlockSize");
   // AIJ with the particle block size: PETSc 3.18's GAMG builds its graph only from AIJ
   // ("No method creategraph for Mat of type seqbaij"), and reads the block size from it.
-  // -mat_type baij|sbaij still applies, for preconditioners that prefer blocks.
-  check(MatSetType(I.M, MATSEQAIJ), "MatSetType");
+  // -mat_type baij|sbaij still applies, for preconditioners that prefer blocks. MATAIJ is
+  // SEQAIJ on one rank, MPIAIJ on several.
+  check(MatSetType(I.M, MATAIJ), "MatSetType");
   check(MatSetFromOptions(I.M), "MatSetFromOptions");
-  check(MatXAIJSetPreallocation(I.M, I.bs, full.data(), none.data(), upper.data(), none.data()),
+  check(MatXAIJSetPreallocation(I.M, I.bs, full_d.data(), full_o.data(), upper_d.data(),
+                                upper_o.data()),
         "preallocation");
   check(MatSetOption(I.M, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+  check(MatSetOption(I.M, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
   PetscBool sbaij = PETSC_FALSE;
   check(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(I.M), &sbaij, MATSEQSBAIJ, MATSBAIJ,
-                                  ""),
+                                  MATMPISBAIJ, ""),
         "MatGetType");
   if (sbaij) check(MatSetOption(I.M, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
   check(MatSetOption(I.M, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
   check(MatSetOption(I.M, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
 
   // GAMG builds its coarse spaces from these; they must be orthonormal for MatNullSpaceCreate.
+  // Every rank orthonormalises the whole (replicated) vectors and keeps its own rows.
   const auto modes = rigid_body_modes(A);
   std::vector<std::vector<double>> basis;
   for (const auto& m : modes) {
@@ -258,14 +313,14 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
   }
   std::vector<Vec> vecs(basis.size());
   for (std::size_t k = 0; k < basis.size(); ++k) {
-    check(VecCreateSeq(PETSC_COMM_SELF, N, &vecs[k]), "VecCreateSeq");
+    check(VecCreateMPI(PETSC_COMM_WORLD, local, N, &vecs[k]), "VecCreateMPI");
     PetscScalar* a = nullptr;
     check(VecGetArray(vecs[k], &a), "VecGetArray");
-    std::copy(basis[k].begin(), basis[k].end(), a);
+    std::copy(basis[k].begin() + I.row0, basis[k].begin() + I.row1, a);
     check(VecRestoreArray(vecs[k], &a), "VecRestoreArray");
   }
   MatNullSpace nsp = nullptr;
-  check(MatNullSpaceCreate(PETSC_COMM_SELF, PETSC_FALSE, static_cast<PetscInt>(vecs.size()),
+  check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, static_cast<PetscInt>(vecs.size()),
                            vecs.data(), &nsp),
         "MatNullSpaceCreate");
   check(MatSetNearNullSpace(I.M, nsp), "MatSetNearNullSpace");
@@ -275,8 +330,9 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
 
   check(MatCreateVecs(I.M, &I.x, &I.b), "MatCreateVecs");
   check(VecDuplicate(I.b, &I.r), "VecDuplicate");
+  check(VecScatterCreateToAll(I.x, &I.to_all, &I.x_all), "VecScatterCreateToAll");
 
-  check(KSPCreate(PETSC_COMM_SELF, &I.ksp), "KSPCreate");
+  check(KSPCreate(PETSC_COMM_WORLD, &I.ksp), "KSPCreate");
   check(KSPSetType(I.ksp, KSPCG), "KSPSetType");
   PC pc = nullptr;
   check(KSPGetPC(I.ksp, &pc), "KSPGetPC");
@@ -309,23 +365,29 @@ void PetscSolver::factor(const SymmetricMatrix& A, double shift) {
   std::vector<PetscInt> rows;
   std::vector<PetscScalar> vals;
   double diag_sum = 0;
+  // Every rank holds the whole K but inserts only the rows it owns: the lower triangle's entries
+  // of a column in its rows, and the column as a row (the upper triangle) if it owns that row.
+  std::vector<PetscInt> own_rows;
+  std::vector<PetscScalar> own_vals;
   for (long col = 0; col < A.n; ++col) {
     const long k0 = A.colptr[col], k1 = A.colptr[col + 1];
-    rows.clear(), vals.clear();
+    rows.clear(), vals.clear(), own_rows.clear(), own_vals.clear();
     for (long k = k0; k < k1; ++k) {
-      rows.push_back(I.pad[A.rowind[k]]);
+      const PetscInt row = I.pad[A.rowind[k]];
       const bool diag = A.rowind[k] == col;
-      vals.push_back(A.values[k] + (diag ? shift : 0.0));
+      const double v = A.values[k] + (diag ? shift : 0.0);
       if (diag) diag_sum += std::abs(A.values[k]);
+      if (I.owns(row)) own_rows.push_back(row), own_vals.push_back(v);
+      if (!diag) rows.push_back(row), vals.push_back(v);
     }
     const PetscInt c = I.pad[col];
-    const auto m = static_cast<PetscInt>(rows.size());
-    check(MatSetValues(I.M, m, rows.data(), 1, &c, vals.data(), INSERT_VALUES), "MatSetValues");
-    // The upper triangle: the same column as a row, less the diagonal (rows are sorted, the
-    // diagonal comes first).
-    const bool has_diag = k1 > k0 && A.rowind[k0] == col;
-    if (m > (has_diag ? 1 : 0))
-      check(MatSetValues(I.M, 1, &c, m - has_diag, rows.data() + has_diag, vals.data() + has_diag,
+    if (!own_rows.empty())
+      check(MatSetValues(I.M, static_cast<PetscInt>(own_rows.size()), own_rows.data(), 1, &c,
+                         own_vals.data(), INSERT_VALUES),
+            "MatSetValues");
+    // The upper triangle: the same column as a row, less the diagonal.
+    if (!rows.empty() && I.owns(c))
+      check(MatSetValues(I.M, 1, &c, static_cast<PetscInt>(rows.size()), rows.data(), vals.data(),
                          INSERT_VALUES),
             "MatSetValues");
   }
@@ -358,7 +420,7 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
   check(VecSet(I.b, 0.0), "VecSet");
   check(VecGetArray(I.b, &a), "VecGetArray");
   for (long i = 0; i < I.n; ++i)
-    a[I.pad[i]] = rhs[i];
+    if (I.owns(I.pad[i])) a[I.pad[i] - I.row0] = rhs[i];
   check(VecRestoreArray(I.b, &a), "VecRestoreArray");
   check(KSPSolve(I.ksp, I.b, I.x), "KSPSolve");
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
@@ -386,11 +448,14 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
     throw std::runtime_error(msg);
   }
   std::vector<double> out(I.n);
+  // The whole solution on every rank, so that everything after the solve stays as it is.
+  check(VecScatterBegin(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
+  check(VecScatterEnd(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
   const PetscScalar* xa = nullptr;
-  check(VecGetArrayRead(I.x, &xa), "VecGetArrayRead");
+  check(VecGetArrayRead(I.x_all, &xa), "VecGetArrayRead");
   for (long i = 0; i < I.n; ++i)
     out[i] = xa[I.pad[i]];
-  check(VecRestoreArrayRead(I.x, &xa), "VecRestoreArrayRead");
+  check(VecRestoreArrayRead(I.x_all, &xa), "VecRestoreArrayRead");
   return out;
 }
 

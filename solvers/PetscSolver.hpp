@@ -21,6 +21,13 @@ void petsc_insert_options(const std::string& options);
 /// Remove one option ("-ksp_max_it") from the global options again.
 void petsc_clear_option(const std::string& name);
 
+/// True on the process that writes files and prints: always when MPI is not initialised (a
+/// serial run, or a run that never started PETSc), else on rank 0 of MPI_COMM_WORLD.
+bool is_output_rank();
+/// Processes this run was started on: MPI_COMM_WORLD's size once MPI is up, before that what
+/// the launcher says (OMPI_COMM_WORLD_SIZE, PMI_SIZE), 1 without a launcher.
+int mpi_world_size();
+
 /// Rigid-body motions of the particle system in its unknowns: x-translation, y-translation and
 /// the rotation about the centroid (ux, uy, theta) = (-(y - yc), x - xc, 1). A node's unknowns are
 /// read as (ux, uy, theta) when it has three, (ux, uy) when no node has three (rotations
@@ -28,6 +35,9 @@ void petsc_clear_option(const std::string& name);
 /// (the UCS and punch tests pin ux, then theta), which is a guess that only affects the hint.
 std::vector<std::vector<double>> rigid_body_modes(const SymmetricMatrix& A);
 
+/// Under MPI (mpirun -n P) every rank holds the whole SymmetricMatrix (replicated assembly); the
+/// PETSc matrix is MPIAIJ on PETSC_COMM_WORLD, each rank inserting only its contiguous range of
+/// whole particle blocks, and solve() returns the full solution on every rank.
 class PetscSolver final : public LinearSolver {
 public:
   PetscSolver();

@@ -25,3 +25,13 @@ target_compile_definitions(bdem_cli_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
   BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bdem_cli_tests bdem)
 gtest_discover_tests(bdem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# `bdem static` under mpiexec -n 2 (solver.type = petsc) gives the 1-rank answer.
+find_program(BDEM_MPIEXEC NAMES mpiexec mpirun HINTS "${MPIEXEC_EXECUTABLE}")
+if(BDEM_MPIEXEC)
+  add_test(NAME mpi_same_answer
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mpi_same_answer.sh" "$<TARGET_FILE:bdem>"
+            "${BDEM_MPIEXEC}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_same_answer")
+  set_tests_properties(mpi_same_answer PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
+endif()

@@ -1,0 +1,60 @@
+#!/bin/sh
+# Usage: mpi_same_answer.sh BDEM MPIEXEC SOURCE_DIR WORK_DIR
+# `bdem static` on 2 MPI ranks (solver.type = petsc) gives the 1-rank nu and E: CG + GAMG to
+# 1e-8 relative, MUMPS's parallel Cholesky to 1e-10. Also: CHOLMOD under mpirun is refused.
+set -eu
+bdem=$1 mpiexec=$2 src=$3 work=$4
+case_file=$src/cases/ucs_t20.toml
+sets="--set packing.N=100 --set bonds.ks_ratio=0.2 --set solver.type=petsc"
+rm -rf "$work"
+mkdir -p "$work"
+
+value() { # value FILE KEY: a number from summary.json
+  python3 -c "import json,sys; print(repr(json.load(open(sys.argv[1]))[sys.argv[2]]))" "$1" "$2"
+}
+compare() { # compare NAME TOL DIR1 DIR2
+  for key in nu E; do
+    a=$(value "$3/summary.json" $key)
+    b=$(value "$4/summary.json" $key)
+    python3 -c "
+import sys
+a, b, tol = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
+rel = abs(a - b) / abs(a)
+print('%s %s: 1 rank %.15g, 2 ranks %.15g, relative difference %.3e (tolerance %g)'
+      % (sys.argv[4], sys.argv[5], a, b, rel, tol))
+sys.exit(0 if rel <= tol else 1)" "$a" "$b" "$2" "$1" $key
+  done
+}
+run() { # run NAME NP PETSC_OPTIONS
+  # shellcheck disable=SC2086
+  "$mpiexec" -n "$2" --oversubscribe "$bdem" static "$case_file" $sets --petsc "$3" \
+    --out "$work/$1_np$2" > "$work/$1_np$2.log" 2>&1 || {
+    cat "$work/$1_np$2.log"
+    echo "FAIL: $1 on $2 ranks"
+    exit 1
+  }
+  [ "$(grep -c '^case ' "$work/$1_np$2.log")" = 1 ] || {
+    cat "$work/$1_np$2.log"
+    echo "FAIL: $1 on $2 ranks: not exactly one rank printed"
+    exit 1
+  }
+}
+
+for np in 1 2; do
+  run gamg $np "-ksp_rtol 1e-12"
+  run mumps $np "-ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type mumps"
+done
+compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np2"
+compare mumps 1e-10 "$work/mumps_np1" "$work/mumps_np2"
+
+if "$mpiexec" -n 2 --oversubscribe "$bdem" static "$case_file" --set packing.N=20 \
+  --out "$work/cholmod_np2" > "$work/cholmod_np2.log" 2>&1; then
+  echo "FAIL: CHOLMOD on 2 ranks was not refused"
+  exit 1
+fi
+grep -q "solver.type=petsc" "$work/cholmod_np2.log" || {
+  cat "$work/cholmod_np2.log"
+  echo "FAIL: the refusal does not name solver.type=petsc"
+  exit 1
+}
+echo "PASS"
