@@ -73,7 +73,8 @@ target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
 target_link_libraries(bdem_core PRIVATE petsc::petsc)
 
-add_executable(bdem app/main.cpp app/commands.cpp app/Progress.cpp)
+add_executable(bdem app/main.cpp app/commands_solve.cpp app/commands_studies.cpp
+  app/command_support.cpp app/Progress.cpp)
 target_link_libraries(bdem PRIVATE bdem_core CLI11::CLI11)
 target_compile_definitions(bdem PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The binary lives at build/<preset>/bdem.
