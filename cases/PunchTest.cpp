@@ -81,9 +81,9 @@ DofMap PunchTest::dofs(const Model& m) const {
 }
 
 int PunchTest::punch_wall(const Model& m) const {
-  for (std::size_t w = 0; w < m.walls.size(); ++w)
-    if (m.walls[w].name == "punch") return static_cast<int>(w);
-  throw ModelError("punch: the model has no punch wall");
+  const int w = wall_index(m.walls, "punch");
+  if (w < 0) throw ModelError("punch: the model has no punch wall");
+  return w;
 }
 
 PunchMeasures PunchTest::measure(const Model& m, const std::vector<double>& u,

@@ -128,9 +128,9 @@ UcsPoints UcsTest::points(const Model& m) const {
 }
 
 int UcsTest::top_wall(const Model& m) const {
-  for (std::size_t w = 0; w < m.walls.size(); ++w)
-    if (m.walls[w].name == "top") return static_cast<int>(w);
-  throw ModelError("UCS: the model has no top wall");
+  const int w = wall_index(m.walls, "top");
+  if (w < 0) throw ModelError("UCS: the model has no top wall");
+  return w;
 }
 
 UcsMeasures UcsTest::measure_at(const Model& m, const std::vector<double>& u,

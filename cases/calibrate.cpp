@@ -73,6 +73,13 @@ CalibrationResult calibrate(const CaseConfig& c0, const CalibrationTarget& t) {
   CalibrationResult out;
   Evaluator eval(t, out);
   CaseConfig c = c0;
+  // Every way out records the case reached and the time spent.
+  auto finish = [&]() -> CalibrationResult& {
+    out.calibrated = c;
+    out.seconds = since(t0);
+    out.geometry_seconds = eval.prep_seconds();
+    return out;
+  };
   // Solves nu(r) = nu_t for r = ks/kn in [0, max] at c's geometry; nu falls as r grows.
   // Returns false (r at the bound) when the target lies beyond the reachable range.
   Reading last;
@@ -169,10 +176,7 @@ CalibrationResult calibrate(const CaseConfig& c0, const CalibrationTarget& t) {
                     "3.5, or until the network falls apart) reaches it",
                     nu_t, best_nu, r_min, best_cn);
       out.message = buf;
-      out.seconds = since(t0);
-      out.geometry_seconds = eval.prep_seconds();
-      out.calibrated = c;
-      return out;
+      return finish();
     }
     last = at_found;
     ok = solve_ratio(c.bonds.ks_ratio, true);
@@ -184,10 +188,7 @@ CalibrationResult calibrate(const CaseConfig& c0, const CalibrationTarget& t) {
                   "(the search stops at ks/kn = %.3g)",
                   nu_t, c.bonds.ks_ratio, last.nu, t.max_ks_ratio);
     out.message = buf;
-    out.seconds = since(t0);
-    out.geometry_seconds = eval.prep_seconds();
-    out.calibrated = c;
-    return out;
+    return finish();
   }
   // E by Eq. 30 is the bonds' and the wall springs' compliance in series, 1/E = a/kn + b, with
   // b = 0 when the walls scale with kn (walls.kn unset): then one scaling of kn is exact. With
@@ -211,10 +212,7 @@ CalibrationResult calibrate(const CaseConfig& c0, const CalibrationTarget& t) {
                       "unset (walls scale with kn) or use --modulus internal",
                       E_t, t.modulus.c_str(), c.wall_kn(), 1 / b);
         out.message = buf;
-        out.calibrated = c;
-        out.seconds = since(t0);
-        out.geometry_seconds = eval.prep_seconds();
-        return out;
+        return finish();
       }
       if (a > 0) kn = a / (1 / E_t - b);
     }
@@ -230,10 +228,7 @@ CalibrationResult calibrate(const CaseConfig& c0, const CalibrationTarget& t) {
   out.reached =
       std::abs(last.nu - nu_t) <= t.nu_tolerance && std::abs(last.E / E_t - 1) <= t.E_tolerance;
   if (!out.reached) out.message = "the search did not meet the tolerances (see the solves)";
-  out.calibrated = c;
-  out.seconds = since(t0);
-  out.geometry_seconds = eval.prep_seconds();
-  return out;
+  return finish();
 }
 
 } // namespace bdem

@@ -46,6 +46,11 @@ FemRun solve_fem(const CaseConfig& c, const Bounds& b, double h, const fem::Mate
   return f;
 }
 
+// Signed distance of a particle centre from a measure line.
+double line_offset(const Particles& p, std::size_t k, char axis, double value) {
+  return axis == 'y' ? p.y[k] - value : p.x[k] - value;
+}
+
 double rel_l2(const std::vector<LineSample>& s, double LineSample::*a, double LineSample::*b) {
   double num = 0, den = 0;
   for (const auto& p : s) {
@@ -107,7 +112,7 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
     parse_measure_line(spec, axis, value);
     bool hit = false;
     for (std::size_t k = 0; k < up.size() && !hit; ++k)
-      hit = std::abs(axis == 'y' ? up.y[k] - value : up.x[k] - value) <= ur;
+      hit = std::abs(line_offset(up, k, axis, value)) <= ur;
     if (!hit)
       throw CaseError(c.file + ": compare.lines: no particle centre lies within d/2 of '" + spec +
                       "' (the specimen spans x " + number(ub.xmin) + ".." + number(ub.xmax) +
@@ -154,8 +159,7 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
     line.name = spec;
     parse_measure_line(spec, line.axis, line.value);
     for (std::size_t k = 0; k < p.size(); ++k) {
-      const double off = line.axis == 'y' ? p.y[k] - line.value : p.x[k] - line.value;
-      if (std::abs(off) > 0.5 * d) continue;
+      if (std::abs(line_offset(p, k, line.axis, line.value)) > 0.5 * d) continue;
       LineSample s;
       s.x = p.x[k];
       s.y = p.y[k];

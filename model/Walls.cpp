@@ -2,6 +2,12 @@
 
 namespace bdem {
 
+int wall_index(const std::vector<Wall>& walls, const std::string& name) {
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].name == name) return static_cast<int>(w);
+  return -1;
+}
+
 std::vector<WallContact> find_wall_contacts(const Particles& p, const std::vector<Wall>& walls,
                                             double tolerance) {
   std::vector<WallContact> c;

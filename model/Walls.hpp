@@ -21,6 +21,9 @@ struct WallContact {
   int particle;
 };
 
+/// The index of the wall called `name`, or -1.
+int wall_index(const std::vector<Wall>& walls, const std::string& name);
+
 /// Disks whose surface lies within `tolerance` of (or beyond) a wall plane.
 std::vector<WallContact> find_wall_contacts(const Particles& p, const std::vector<Wall>& walls,
                                             double tolerance);
