@@ -89,9 +89,8 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   }
   if (!mech.found && solver.suspect_singular()) {
     mech = diagnose_mechanism(K, solver);
-    if (!mech.found)
-      solver.factor(K); // ill-conditioned, not singular: the shifted factor is
-                        // not the answer
+    // Ill-conditioned but not singular: the shifted factor the diagnosis left is not the answer.
+    if (!mech.found) solver.factor(K);
   }
   if (mech.found && !options.zero_mechanisms)
     throw ModelError("the model has a mechanism: " + mech.describe());
