@@ -56,8 +56,8 @@ target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARS
 # --- the library: one folder per concept -----------------------------------------------------------
 add_library(bdem_core STATIC
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/FilePacking.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
-  model/Model.cpp
-  assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp
+  model/Model.cpp model/spatial_order.cpp
+  assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
   io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp

@@ -117,14 +117,18 @@ void StiffnessAssembler::assemble() {
 }
 
 std::vector<double> StiffnessAssembler::wall_load() const {
-  std::vector<double> u3(3 * model_.particles.size(), 0.0);
-  for (const auto& c : model_.wall_contacts) {
-    const Wall& w = model_.walls[c.wall];
+  return bdem::wall_load(model_, dofs_);
+}
+
+std::vector<double> wall_load(const Model& model, const DofMap& dofs) {
+  std::vector<double> u3(3 * model.particles.size(), 0.0);
+  for (const auto& c : model.wall_contacts) {
+    const Wall& w = model.walls[c.wall];
     const double un = w.nx * w.ux + w.ny * w.uy;
     u3[3 * c.particle] += w.kn * un * w.nx;
     u3[3 * c.particle + 1] += w.kn * un * w.ny;
   }
-  return dofs_.restrict_to_unknowns(u3);
+  return dofs.restrict_to_unknowns(u3);
 }
 
 } // namespace bdem

@@ -32,4 +32,7 @@ private:
   std::vector<long> degree_rows_; ///< rows below the diagonal block in each of particle p's columns
 };
 
+/// Load from the prescribed wall displacements (the wall springs pulled by them), in unknowns.
+std::vector<double> wall_load(const Model& model, const DofMap& dofs);
+
 } // namespace bdem

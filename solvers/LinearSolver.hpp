@@ -10,6 +10,9 @@
 
 namespace bdem {
 
+struct Model;
+class DofMap;
+
 /// The system has (numerically) no unique solution: a mechanism. `unknown` is where the backend
 /// noticed it (-1 if it cannot say); diagnose_mechanism() finds which particles are involved.
 struct SingularSystem : std::runtime_error {
@@ -19,11 +22,12 @@ struct SingularSystem : std::runtime_error {
 
 struct SolverStats {
   double analyse_seconds = 0, factor_seconds = 0, solve_seconds = 0;
-  double factor_nnz = 0;   ///< entries of the factor (direct solvers)
-  double factor_flops = 0; ///< floating-point operations of one numeric factorisation
-  int iterations = 0;      ///< iterative solvers
-  double residual = 0;     ///< iterative solvers: ||b - A x|| / ||b|| of the last solve
-  int analyses = 0;        ///< symbolic analyses done so far (a value-only change reuses one)
+  double assemble_seconds = 0; ///< backends that assemble from the model (factor_model)
+  double factor_nnz = 0;       ///< entries of the factor (direct solvers)
+  double factor_flops = 0;     ///< floating-point operations of one numeric factorisation
+  int iterations = 0;          ///< iterative solvers
+  double residual = 0;         ///< iterative solvers: ||b - A x|| / ||b|| of the last solve
+  int analyses = 0;            ///< symbolic analyses done so far (a value-only change reuses one)
   std::string ordering;
 };
 
@@ -43,6 +47,16 @@ public:
   /// Numeric factorisation of A + shift * I (shift > 0 only for diagnosing mechanisms).
   virtual void factor(const SymmetricMatrix& A, double shift = 0.0) = 0;
   virtual std::vector<double> solve(const std::vector<double>& b) = 0;
+  /// Backends that build their own operator straight from the model (PETSc: every MPI rank
+  /// assembles its own rows, and no SymmetricMatrix is formed) say so; solve_static then calls
+  /// factor_model() instead of analyse() and factor(), and keeps the assembled path for
+  /// diagnosing a mechanism.
+  virtual bool builds_from_model() const { return false; }
+  /// Assemble the model's stiffness (bond law and wall springs) and set up for it. Returns true
+  /// when the sparsity pattern of the previous call was kept (only values changed).
+  virtual bool factor_model(const Model&, const DofMap&) {
+    throw std::logic_error(name() + " does not assemble from the model");
+  }
   /// True when the last factorisation hints at a (numerically) singular matrix that did not
   /// stop it: a pivot at round-off level. The caller then looks for a mechanism.
   virtual bool suspect_singular() const { return false; }

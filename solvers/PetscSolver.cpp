@@ -5,8 +5,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
+
+#include "assembly/BlockRows.hpp"
+#include "model/spatial_order.hpp"
 
 namespace bdem {
 namespace {
@@ -140,6 +145,16 @@ int mpi_world_size() {
   return 1;
 }
 
+std::vector<double> mpi_allgather(double value) {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  if (!init || done) return {value};
+  std::vector<double> all(mpi_world_size());
+  MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+}
+
 std::vector<std::vector<double>> rigid_body_modes(const SymmetricMatrix& A) {
   const int bs = block_size(A);
   const long nodes = A.nodes();
@@ -186,19 +201,145 @@ struct PetscSolver::Impl {
   std::vector<PetscInt> pad;   ///< real unknown -> PETSc row
   std::vector<PetscInt> extra; ///< PETSc rows that are padding
   double padding_diagonal = 1;
+  // factor_model(): the particles' block rows in Hilbert order, and what the structure was
+  // built for.
+  std::vector<std::int32_t> order, pos; ///< position -> particle, particle -> position
+  bool from_model = false;
+  std::uint64_t model_key = 0;
 
   void release() {
-    if (!petsc_alive()) return; // PETSc finished first (at exit): its memory went with it
-    if (ksp) KSPDestroy(&ksp);
-    if (M) MatDestroy(&M);
-    if (x) VecDestroy(&x);
-    if (b) VecDestroy(&b);
-    if (r) VecDestroy(&r);
-    if (to_all) VecScatterDestroy(&to_all);
-    if (x_all) VecDestroy(&x_all);
+    if (petsc_alive()) { // else PETSc finished first (at exit): its memory went with it
+      if (ksp) KSPDestroy(&ksp);
+      if (M) MatDestroy(&M);
+      if (x) VecDestroy(&x);
+      if (b) VecDestroy(&b);
+      if (r) VecDestroy(&r);
+      if (to_all) VecScatterDestroy(&to_all);
+      if (x_all) VecDestroy(&x_all);
+    }
+    ksp = nullptr, M = nullptr, x = b = r = x_all = nullptr, to_all = nullptr;
+    from_model = false;
   }
   bool owns(PetscInt row) const { return row >= row0 && row < row1; }
   ~Impl() { release(); }
+
+  /// Whole particle blocks per rank: rank r of P owns block rows [nodes r / P, nodes (r + 1) / P).
+  void split_rows(long nodes) {
+    PetscMPIInt rank = 0, size = 1;
+    check(MPI_Comm_rank(PETSC_COMM_WORLD, &rank), "MPI_Comm_rank");
+    check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
+    row0 = static_cast<PetscInt>(bs * (nodes * rank / size));
+    row1 = static_cast<PetscInt>(bs * (nodes * (rank + 1) / size));
+  }
+
+  /// The matrix, exactly preallocated from block counts per owned block row: full rows for AIJ
+  /// and BAIJ (d: block columns this rank owns too, o: the others), the upper triangle's for
+  /// -mat_type sbaij.
+  void create_matrix(PetscInt N, const std::vector<PetscInt>& full_d,
+                     const std::vector<PetscInt>& full_o, const std::vector<PetscInt>& upper_d,
+                     const std::vector<PetscInt>& upper_o) {
+    const PetscInt local = row1 - row0;
+    check(MatCreate(PETSC_COMM_WORLD, &M), "MatCreate");
+    check(MatSetSizes(M, local, local, N, N), "MatSetSizes");
+    check(MatSetBlockSize(M, bs), "MatSetBlockSize");
+    // AIJ with the particle block size: PETSc 3.18's GAMG builds its graph only from AIJ
+    // ("No method creategraph for Mat of type seqbaij"), and reads the block size from it.
+    // -mat_type baij|sbaij still applies, for preconditioners that prefer blocks. MATAIJ is
+    // SEQAIJ on one rank, MPIAIJ on several.
+    check(MatSetType(M, MATAIJ), "MatSetType");
+    check(MatSetFromOptions(M), "MatSetFromOptions");
+    check(MatXAIJSetPreallocation(M, bs, full_d.data(), full_o.data(), upper_d.data(),
+                                  upper_o.data()),
+          "preallocation");
+    check(MatSetOption(M, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+    check(MatSetOption(M, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
+    PetscBool sbaij = PETSC_FALSE;
+    check(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(M), &sbaij, MATSEQSBAIJ, MATSBAIJ,
+                                    MATMPISBAIJ, ""),
+          "MatGetType");
+    if (sbaij) check(MatSetOption(M, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
+    check(MatSetOption(M, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
+    check(MatSetOption(M, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
+  }
+
+  /// GAMG builds its coarse spaces from the near-null space, which MatNullSpaceCreate wants
+  /// orthonormal: Gram-Schmidt on the distributed vectors. `local` holds this rank's rows of
+  /// each mode.
+  void set_near_null_space(const std::vector<std::vector<double>>& local) {
+    std::vector<Vec> vecs;
+    for (const auto& m : local) {
+      Vec v = nullptr;
+      check(VecCreateMPI(PETSC_COMM_WORLD, row1 - row0, PETSC_DETERMINE, &v), "VecCreateMPI");
+      PetscScalar* a = nullptr;
+      check(VecGetArray(v, &a), "VecGetArray");
+      std::copy(m.begin(), m.end(), a);
+      check(VecRestoreArray(v, &a), "VecRestoreArray");
+      for (Vec u : vecs) {
+        PetscScalar d = 0;
+        check(VecDot(v, u, &d), "VecDot");
+        check(VecAXPY(v, -d, u), "VecAXPY");
+      }
+      PetscReal s = 0;
+      check(VecNormalize(v, &s), "VecNormalize");
+      if (s < 1e-12) { // e.g. no rotation to speak of in a one-particle model
+        check(VecDestroy(&v), "VecDestroy");
+        continue;
+      }
+      vecs.push_back(v);
+    }
+    MatNullSpace nsp = nullptr;
+    check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, static_cast<PetscInt>(vecs.size()),
+                             vecs.data(), &nsp),
+          "MatNullSpaceCreate");
+    check(MatSetNearNullSpace(M, nsp), "MatSetNearNullSpace");
+    check(MatNullSpaceDestroy(&nsp), "MatNullSpaceDestroy");
+    for (auto& v : vecs)
+      check(VecDestroy(&v), "VecDestroy");
+  }
+
+  /// Vectors, the gather of the solution, and the KSP with our defaults under the user's options.
+  std::string create_solver() {
+    check(MatCreateVecs(M, &x, &b), "MatCreateVecs");
+    check(VecDuplicate(b, &r), "VecDuplicate");
+    check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
+    check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
+    check(KSPSetType(ksp, KSPCG), "KSPSetType");
+    PC pc = nullptr;
+    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    check(PCSetType(pc, PCGAMG), "PCSetType");
+    check(KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 10000), "KSPSetTolerances");
+    check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
+    // CG's default test is on the preconditioned residual, whose size depends on the
+    // preconditioner; the true residual makes rtol mean ||b - A x|| <= rtol ||b||.
+    PetscBool is_cg = PETSC_FALSE, norm_given = PETSC_FALSE;
+    check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(ksp), KSPCG, &is_cg), "KSPGetType");
+    check(PetscOptionsHasName(nullptr, nullptr, "-ksp_norm_type", &norm_given), "options");
+    if (is_cg && !norm_given)
+      check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+    KSPType kt = nullptr;
+    PCType pt = nullptr;
+    KSPGetType(ksp, &kt);
+    PCGetType(pc, &pt);
+    return std::string(kt ? kt : "?") + "+" + (pt ? pt : "?");
+  }
+
+  /// After the values are in: padding rows get `padding_diagonal` (typical of the real
+  /// diagonal, which keeps them inside the spectrum), then assembly and the preconditioner.
+  void set_up(double shift) {
+    for (PetscInt e : extra)
+      check(MatSetValue(M, e, e, padding_diagonal + shift, ADD_VALUES), "MatSetValue");
+    check(MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    check(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    check(KSPSetOperators(ksp, M, M), "KSPSetOperators");
+    check(KSPSetUp(ksp), "KSPSetUp");
+    PC pc = nullptr;
+    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    PCFailedReason why = PC_NOERROR;
+    check(PCGetFailedReason(pc, &why), "PCGetFailedReason");
+    if (why != PC_NOERROR)
+      throw SingularSystem(
+          std::string("PETSc preconditioner set-up failed: ") + PCFailedReasons[why], -1);
+  }
 };
 
 PetscSolver::PetscSolver() : impl_(std::make_unique<Impl>()) {
@@ -210,18 +351,12 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
   const auto t0 = Clock::now();
   auto& I = *impl_;
   I.release();
-  I.ksp = nullptr, I.M = nullptr, I.x = I.b = I.r = I.x_all = nullptr, I.to_all = nullptr;
   I.n = A.n;
   I.bs = block_size(A);
   const long nodes = A.nodes();
   const PetscInt N = static_cast<PetscInt>(I.bs * nodes);
-  // Rows by whole particles: rank r of P owns particles [nodes r / P, nodes (r + 1) / P).
-  PetscMPIInt rank = 0, size = 1;
-  check(MPI_Comm_rank(PETSC_COMM_WORLD, &rank), "MPI_Comm_rank");
-  check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
-  const long p0 = nodes * rank / size, p1 = nodes * (rank + 1) / size;
-  I.row0 = static_cast<PetscInt>(I.bs * p0), I.row1 = static_cast<PetscInt>(I.bs * p1);
-  const PetscInt local = I.row1 - I.row0;
+  I.split_rows(nodes);
+  const long p0 = I.row0 / I.bs, p1 = I.row1 / I.bs;
 
   I.pad.assign(A.n, 0);
   I.extra.clear();
@@ -239,10 +374,7 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
       if (!used[s] && p >= p0 && p < p1) I.extra.push_back(static_cast<PetscInt>(I.bs * p + s));
   }
 
-  // Exact preallocation of this rank's block rows from the node graph of the lower triangle:
-  // full block rows for AIJ and BAIJ, the upper part (the lower one transposed) should
-  // -mat_type sbaij be asked for; each split into the diagonal part (block columns this rank
-  // owns too) and the off-diagonal part.
+  // Block counts of this rank's rows from the node graph of the lower triangle.
   const long mine = p1 - p0;
   std::vector<PetscInt> full_d(mine, 0), full_o(mine, 0), upper_d(mine, 0), upper_o(mine, 0);
   const auto in_range = [&](long q) { return q >= p0 && q < p1; };
@@ -264,94 +396,15 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
         count(q, p, false);
       }
   }
+  I.create_matrix(N, full_d, full_o, upper_d, upper_o);
 
-  check(MatCreate(PETSC_COMM_WORLD, &I.M), "MatCreate");
-  check(MatSetSizes(I.M, local, local, N, N), "MatSetSizes");
-  check(MatSetBlockSize(I.M, I.bs), "MatSetBlockSize");
-  // AIJ with the particle block size: PETSc 3.18's GAMG builds its graph only from AIJ
-  // ("No method creategraph for Mat of type seqbaij"), and reads the block size from it.
-  // -mat_type baij|sbaij still applies, for preconditioners that prefer blocks. MATAIJ is
-  // SEQAIJ on one rank, MPIAIJ on several.
-  check(MatSetType(I.M, MATAIJ), "MatSetType");
-  check(MatSetFromOptions(I.M), "MatSetFromOptions");
-  check(MatXAIJSetPreallocation(I.M, I.bs, full_d.data(), full_o.data(), upper_d.data(),
-                                upper_o.data()),
-        "preallocation");
-  check(MatSetOption(I.M, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
-  check(MatSetOption(I.M, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
-  PetscBool sbaij = PETSC_FALSE;
-  check(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(I.M), &sbaij, MATSEQSBAIJ, MATSBAIJ,
-                                  MATMPISBAIJ, ""),
-        "MatGetType");
-  if (sbaij) check(MatSetOption(I.M, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
-  check(MatSetOption(I.M, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
-  check(MatSetOption(I.M, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
-
-  // GAMG builds its coarse spaces from these; they must be orthonormal for MatNullSpaceCreate.
-  // Every rank orthonormalises the whole (replicated) vectors and keeps its own rows.
   const auto modes = rigid_body_modes(A);
-  std::vector<std::vector<double>> basis;
-  for (const auto& m : modes) {
-    std::vector<double> v(N, 0.0);
+  std::vector<std::vector<double>> local(modes.size(), std::vector<double>(I.row1 - I.row0, 0.0));
+  for (std::size_t m = 0; m < modes.size(); ++m)
     for (long i = 0; i < A.n; ++i)
-      v[I.pad[i]] = m[i];
-    for (const auto& u : basis) {
-      double d = 0;
-      for (PetscInt i = 0; i < N; ++i)
-        d += u[i] * v[i];
-      for (PetscInt i = 0; i < N; ++i)
-        v[i] -= d * u[i];
-    }
-    double s = 0;
-    for (double a : v)
-      s += a * a;
-    s = std::sqrt(s);
-    if (s < 1e-12) continue; // e.g. no rotation to speak of in a one-particle model
-    for (double& a : v)
-      a /= s;
-    basis.push_back(std::move(v));
-  }
-  std::vector<Vec> vecs(basis.size());
-  for (std::size_t k = 0; k < basis.size(); ++k) {
-    check(VecCreateMPI(PETSC_COMM_WORLD, local, N, &vecs[k]), "VecCreateMPI");
-    PetscScalar* a = nullptr;
-    check(VecGetArray(vecs[k], &a), "VecGetArray");
-    std::copy(basis[k].begin() + I.row0, basis[k].begin() + I.row1, a);
-    check(VecRestoreArray(vecs[k], &a), "VecRestoreArray");
-  }
-  MatNullSpace nsp = nullptr;
-  check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, static_cast<PetscInt>(vecs.size()),
-                           vecs.data(), &nsp),
-        "MatNullSpaceCreate");
-  check(MatSetNearNullSpace(I.M, nsp), "MatSetNearNullSpace");
-  check(MatNullSpaceDestroy(&nsp), "MatNullSpaceDestroy");
-  for (auto& v : vecs)
-    check(VecDestroy(&v), "VecDestroy");
-
-  check(MatCreateVecs(I.M, &I.x, &I.b), "MatCreateVecs");
-  check(VecDuplicate(I.b, &I.r), "VecDuplicate");
-  check(VecScatterCreateToAll(I.x, &I.to_all, &I.x_all), "VecScatterCreateToAll");
-
-  check(KSPCreate(PETSC_COMM_WORLD, &I.ksp), "KSPCreate");
-  check(KSPSetType(I.ksp, KSPCG), "KSPSetType");
-  PC pc = nullptr;
-  check(KSPGetPC(I.ksp, &pc), "KSPGetPC");
-  check(PCSetType(pc, PCGAMG), "PCSetType");
-  check(KSPSetTolerances(I.ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 10000), "KSPSetTolerances");
-  check(KSPSetFromOptions(I.ksp), "KSPSetFromOptions");
-  // CG's default test is on the preconditioned residual, whose size depends on the
-  // preconditioner; the true residual makes rtol mean ||b - A x|| <= rtol ||b||.
-  PetscBool is_cg = PETSC_FALSE, norm_given = PETSC_FALSE;
-  check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(I.ksp), KSPCG, &is_cg), "KSPGetType");
-  check(PetscOptionsHasName(nullptr, nullptr, "-ksp_norm_type", &norm_given), "options");
-  if (is_cg && !norm_given)
-    check(KSPSetNormType(I.ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
-
-  KSPType kt = nullptr;
-  PCType pt = nullptr;
-  KSPGetType(I.ksp, &kt);
-  PCGetType(pc, &pt);
-  stats_.ordering = std::string(kt ? kt : "?") + "+" + (pt ? pt : "?");
+      if (I.owns(I.pad[i])) local[m][I.pad[i] - I.row0] = modes[m][i];
+  I.set_near_null_space(local);
+  stats_.ordering = I.create_solver();
   stats_.analyse_seconds = since(t0);
   ++stats_.analyses;
   remember_pattern(A);
@@ -360,7 +413,8 @@ void PetscSolver::analyse(const SymmetricMatrix& A) {
 void PetscSolver::factor(const SymmetricMatrix& A, double shift) {
   const auto t0 = Clock::now();
   auto& I = *impl_;
-  if (!I.M || A.n != I.n) throw std::logic_error("PetscSolver::factor before analyse");
+  if (!I.M || A.n != I.n || I.from_model)
+    throw std::logic_error("PetscSolver::factor before analyse");
   check(MatZeroEntries(I.M), "MatZeroEntries");
   std::vector<PetscInt> rows;
   std::vector<PetscScalar> vals;
@@ -383,31 +437,171 @@ void PetscSolver::factor(const SymmetricMatrix& A, double shift) {
     const PetscInt c = I.pad[col];
     if (!own_rows.empty())
       check(MatSetValues(I.M, static_cast<PetscInt>(own_rows.size()), own_rows.data(), 1, &c,
-                         own_vals.data(), INSERT_VALUES),
+                         own_vals.data(), ADD_VALUES),
             "MatSetValues");
     // The upper triangle: the same column as a row, less the diagonal.
     if (!rows.empty() && I.owns(c))
       check(MatSetValues(I.M, 1, &c, static_cast<PetscInt>(rows.size()), rows.data(), vals.data(),
-                         INSERT_VALUES),
+                         ADD_VALUES),
             "MatSetValues");
   }
-  // Padding rows get a typical diagonal, which keeps them inside the spectrum.
   I.padding_diagonal = A.n ? diag_sum / static_cast<double>(A.n) : 1.0;
   if (I.padding_diagonal == 0) I.padding_diagonal = 1;
-  for (PetscInt e : I.extra)
-    check(MatSetValue(I.M, e, e, I.padding_diagonal + shift, INSERT_VALUES), "MatSetValue");
-  check(MatAssemblyBegin(I.M, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
-  check(MatAssemblyEnd(I.M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
-  check(KSPSetOperators(I.ksp, I.M, I.M), "KSPSetOperators");
-  check(KSPSetUp(I.ksp), "KSPSetUp");
-  PC pc = nullptr;
-  check(KSPGetPC(I.ksp, &pc), "KSPGetPC");
-  PCFailedReason why = PC_NOERROR;
-  check(PCGetFailedReason(pc, &why), "PCGetFailedReason");
-  if (why != PC_NOERROR)
-    throw SingularSystem(std::string("PETSc preconditioner set-up failed: ") + PCFailedReasons[why],
-                         -1);
+  I.set_up(shift);
   stats_.factor_seconds = since(t0);
+}
+
+namespace {
+// What the structure built by factor_model depends on: the particles (their order along the
+// curve and the rigid-body modes), the bond graph, the unknowns and the wall contacts.
+std::uint64_t model_key(const Model& m, const DofMap& dofs) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](std::uint64_t v) {
+    for (int k = 0; k < 8; ++k, v >>= 8)
+      h = (h ^ (v & 0xff)) * 1099511628211ull;
+  };
+  const auto mixd = [&mix](double d) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, &d, sizeof v);
+    mix(v);
+  };
+  mix(m.particles.size());
+  for (std::size_t p = 0; p < m.particles.size(); ++p) {
+    mixd(m.particles.x[p]), mixd(m.particles.y[p]);
+    mix((dofs.active(p, 0) ? 1 : 0) | (dofs.active(p, 1) ? 2 : 0) | (dofs.active(p, 2) ? 4 : 0));
+  }
+  mix(m.bonds.size());
+  for (std::size_t b = 0; b < m.bonds.size(); ++b)
+    mix((static_cast<std::uint64_t>(m.bonds.i[b]) << 32) |
+        static_cast<std::uint32_t>(m.bonds.j[b]));
+  for (const auto& c : m.wall_contacts)
+    mix((static_cast<std::uint64_t>(c.wall) << 32) | static_cast<std::uint32_t>(c.particle));
+  mix(dofs.rotations());
+  return h;
+}
+} // namespace
+
+// The particles' block rows are numbered along a Hilbert curve and split into contiguous runs,
+// one per rank: each rank's particles form a compact patch, so few bonds cross between ranks.
+// Each rank computes and inserts only its own block rows, straight from the bond law, in chunks
+// (computed in parallel, inserted in order), so no copy of the whole matrix is ever held.
+bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
+  auto t0 = Clock::now();
+  auto& I = *impl_;
+  const BlockRowAssembler rows(m, dofs);
+  const long nodes = static_cast<long>(m.particles.size());
+  const std::uint64_t key = model_key(m, dofs);
+  const bool reuse = I.M && I.from_model && I.model_key == key;
+  if (!reuse) {
+    I.release();
+    I.n = dofs.size();
+    I.bs = rows.block_size();
+    I.split_rows(nodes);
+    I.order = hilbert_order(m.particles);
+    I.pos.assign(nodes, 0);
+    for (long t = 0; t < nodes; ++t)
+      I.pos[I.order[t]] = static_cast<std::int32_t>(t);
+    const long t0r = I.row0 / I.bs, t1r = I.row1 / I.bs, mine = t1r - t0r;
+    I.pad.assign(I.n, 0);
+    I.extra.clear();
+    for (long p = 0; p < nodes; ++p) {
+      int k = 0;
+      for (int c = 0; c < I.bs; ++c) {
+        const PetscInt row = static_cast<PetscInt>(I.bs * I.pos[p] + c);
+        if (dofs.active(p, c))
+          I.pad[dofs.first(p) + k++] = row;
+        else if (I.owns(row))
+          I.extra.push_back(row);
+      }
+    }
+    std::vector<PetscInt> full_d(mine, 1), full_o(mine, 0), upper_d(mine, 1), upper_o(mine, 0);
+    for (long t = t0r; t < t1r; ++t) {
+      const std::int32_t p = I.order[t];
+      const std::int32_t* q = rows.neighbours(p);
+      for (int k = 0; k < rows.degree(p); ++k) {
+        const long tq = I.pos[q[k]];
+        const bool here = tq >= t0r && tq < t1r;
+        (here ? full_d : full_o)[t - t0r]++;
+        if (tq > t) (here ? upper_d : upper_o)[t - t0r]++;
+      }
+    }
+    I.create_matrix(static_cast<PetscInt>(I.bs * nodes), full_d, full_o, upper_d, upper_o);
+    // Rigid-body modes about the centroid of all particles (the same on every rank).
+    double xc = 0, yc = 0;
+    for (long p = 0; p < nodes; ++p)
+      xc += m.particles.x[p], yc += m.particles.y[p];
+    if (nodes > 0) xc /= nodes, yc /= nodes;
+    std::vector<std::vector<double>> local(3, std::vector<double>(I.row1 - I.row0, 0.0));
+    for (long t = t0r; t < t1r; ++t) {
+      const std::int32_t p = I.order[t];
+      const long at = I.bs * (t - t0r);
+      const double x = m.particles.x[p] - xc, y = m.particles.y[p] - yc;
+      if (dofs.active(p, 0)) local[0][at] = 1, local[2][at] = -y;
+      if (dofs.active(p, 1)) local[1][at + 1] = 1, local[2][at + 1] = x;
+      if (I.bs == 3 && dofs.active(p, 2)) local[2][at + 2] = 1;
+    }
+    I.set_near_null_space(local);
+    stats_.ordering = I.create_solver();
+    I.from_model = true;
+    I.model_key = key;
+    ++stats_.analyses;
+  } else {
+    check(MatZeroEntries(I.M), "MatZeroEntries");
+  }
+  stats_.analyse_seconds = since(t0);
+
+  t0 = Clock::now();
+  const int bs = I.bs;
+  const long t0r = I.row0 / bs, t1r = I.row1 / bs;
+  constexpr long chunk = 32768;
+  std::vector<long> off(chunk + 1);
+  std::vector<double> buf;
+  std::vector<PetscInt> cols;
+  std::vector<std::pair<PetscInt, int>> blocks;
+  std::vector<double> sorted;
+  double diag_sum = 0, diag_count = 0;
+  for (long c0 = t0r; c0 < t1r; c0 += chunk) {
+    const long c1 = std::min(t1r, c0 + chunk);
+    off[0] = 0;
+    for (long t = c0; t < c1; ++t)
+      off[t - c0 + 1] = off[t - c0] + bs * bs * (1 + rows.degree(I.order[t]));
+    buf.resize(off[c1 - c0]);
+#pragma omp parallel for schedule(static)
+    for (long t = c0; t < c1; ++t)
+      rows.row(I.order[t], buf.data() + off[t - c0]);
+    for (long t = c0; t < c1; ++t) {
+      const std::int32_t p = I.order[t];
+      const int deg = rows.degree(p), width = bs * (1 + deg);
+      const double* v = buf.data() + off[t - c0];
+      for (int c = 0; c < bs; ++c)
+        if (dofs.active(p, c)) diag_sum += std::abs(v[c * width + c]), ++diag_count;
+      // PETSc inserts a row fastest with its columns in increasing order.
+      blocks.resize(1 + deg);
+      blocks[0] = {static_cast<PetscInt>(t), 0};
+      for (int k = 0; k < deg; ++k)
+        blocks[1 + k] = {I.pos[rows.neighbours(p)[k]], 1 + k};
+      std::sort(blocks.begin(), blocks.end());
+      cols.resize(1 + deg);
+      sorted.resize(bs * width);
+      for (int k = 0; k <= deg; ++k) {
+        cols[k] = blocks[k].first;
+        for (int r = 0; r < bs; ++r)
+          std::copy_n(v + r * width + blocks[k].second * bs, bs, &sorted[r * width + k * bs]);
+      }
+      const PetscInt row = static_cast<PetscInt>(t);
+      check(MatSetValuesBlocked(I.M, 1, &row, 1 + deg, cols.data(), sorted.data(), ADD_VALUES),
+            "MatSetValuesBlocked");
+    }
+  }
+  double sums[2] = {diag_sum, diag_count};
+  check(MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
+        "MPI_Allreduce");
+  I.padding_diagonal = sums[1] > 0 && sums[0] > 0 ? sums[0] / sums[1] : 1.0;
+  stats_.assemble_seconds = since(t0);
+  t0 = Clock::now();
+  I.set_up(0.0);
+  stats_.factor_seconds = since(t0);
+  return reuse;
 }
 
 std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {

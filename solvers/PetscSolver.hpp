@@ -27,6 +27,8 @@ bool is_output_rank();
 /// Processes this run was started on: MPI_COMM_WORLD's size once MPI is up, before that what
 /// the launcher says (OMPI_COMM_WORLD_SIZE, PMI_SIZE), 1 without a launcher.
 int mpi_world_size();
+/// Every rank's `value`, in rank order (just `value` when MPI is not running).
+std::vector<double> mpi_allgather(double value);
 
 /// Rigid-body motions of the particle system in its unknowns: x-translation, y-translation and
 /// the rotation about the centroid (ux, uy, theta) = (-(y - yc), x - xc, 1). A node's unknowns are
@@ -35,9 +37,12 @@ int mpi_world_size();
 /// (the UCS and punch tests pin ux, then theta), which is a guess that only affects the hint.
 std::vector<std::vector<double>> rigid_body_modes(const SymmetricMatrix& A);
 
-/// Under MPI (mpirun -n P) every rank holds the whole SymmetricMatrix (replicated assembly); the
-/// PETSc matrix is MPIAIJ on PETSC_COMM_WORLD, each rank inserting only its contiguous range of
-/// whole particle blocks, and solve() returns the full solution on every rank.
+/// The PETSc matrix is MATAIJ on PETSC_COMM_WORLD (MPIAIJ under mpirun -n P) with the particles'
+/// block size, each rank owning a contiguous range of whole particle blocks. factor_model() (what
+/// solve_static uses) numbers the blocks along a Hilbert curve and has every rank compute only its
+/// own rows from the bond law; analyse()/factor() take an assembled SymmetricMatrix (held whole by
+/// every rank) in the model's order, for the mechanism diagnosis and for tests. solve() takes and
+/// returns whole vectors in the model's unknowns, on every rank.
 class PetscSolver final : public LinearSolver {
 public:
   PetscSolver();
@@ -49,6 +54,8 @@ public:
   void analyse(const SymmetricMatrix& A) override;
   void factor(const SymmetricMatrix& A, double shift = 0.0) override;
   std::vector<double> solve(const std::vector<double>& b) override;
+  bool builds_from_model() const override { return true; }
+  bool factor_model(const Model& model, const DofMap& dofs) override;
 
 private:
   struct Impl;

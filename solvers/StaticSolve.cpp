@@ -64,18 +64,59 @@ std::vector<double> solve_orthogonal_to_mechanisms(const SymmetricMatrix& K,
 }
 } // namespace
 
+namespace {
+// The checks and measures after a solve, whichever way it went.
+void finish(const Model& model, const DofMap& dofs, const std::vector<double>& f,
+            const std::vector<double>& x, StaticResult& r) {
+  for (double v : x)
+    if (!std::isfinite(v)) throw ModelError("the solve produced non-finite displacements");
+  r.u = dofs.expand(x);
+  // Independent check from the bond law itself: net force on every unknown should vanish.
+  const auto net = residual_forces(model, r.u);
+  double fmax = 0, netmax = 0;
+  for (double v : f)
+    fmax = std::max(fmax, std::abs(v));
+  for (std::size_t p = 0; p < dofs.particles(); ++p)
+    for (int c = 0; c < 3; ++c)
+      if (dofs.active(p, c)) netmax = std::max(netmax, std::abs(net[3 * p + c]));
+  r.force_residual = fmax > 0 ? netmax / fmax : 0;
+  r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u);
+}
+
+std::vector<double> load_of(const Model& model, const DofMap& dofs) {
+  auto f = wall_load(model, dofs);
+  if (norm(f) == 0)
+    throw ModelError("nothing loads the model: every prescribed wall displacement is zero");
+  return f;
+}
+} // namespace
+
 StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver,
                           const StaticOptions& options) {
   StaticResult r;
+  r.unknowns = dofs.size();
+  // A backend that assembles its own (distributed) operator: no SymmetricMatrix at all. Should
+  // it meet a mechanism, the assembled path below diagnoses it.
+  if (solver.builds_from_model() && !options.zero_mechanisms) {
+    const std::vector<double> f = load_of(model, dofs);
+    try {
+      r.analysis_reused = solver.factor_model(model, dofs);
+      const std::vector<double> x = solver.solve(f);
+      r.stats = solver.stats();
+      if (r.analysis_reused) r.stats.analyse_seconds = 0;
+      r.assemble_seconds = r.stats.assemble_seconds;
+      r.residual = r.stats.residual; // ||b - K x|| / ||b|| on the backend's own matrix
+      finish(model, dofs, f, x, r);
+      return r;
+    } catch (const SingularSystem&) {
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   StiffnessAssembler assembler(model, dofs);
   assembler.assemble();
   const SymmetricMatrix& K = assembler.matrix();
-  const std::vector<double> f = assembler.wall_load();
+  const std::vector<double> f = load_of(model, dofs);
   r.assemble_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.unknowns = K.n;
-  if (norm(f) == 0)
-    throw ModelError("nothing loads the model: every prescribed wall displacement is zero");
   // A sweep over values (stiffness, wall load) keeps the pattern: one analysis serves it all.
   r.analysis_reused = solver.analysed_for(K);
   Mechanism mech;
@@ -106,19 +147,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   for (long k = 0; k < K.n; ++k)
     res += (Kx[k] - f[k]) * (Kx[k] - f[k]);
   r.residual = std::sqrt(res) / norm(f);
-  for (double v : x)
-    if (!std::isfinite(v)) throw ModelError("the solve produced non-finite displacements");
-  r.u = dofs.expand(x);
-  // Independent check from the bond law itself: net force on every unknown should vanish.
-  const auto net = residual_forces(model, r.u);
-  double fmax = 0, netmax = 0;
-  for (double v : f)
-    fmax = std::max(fmax, std::abs(v));
-  for (std::size_t p = 0; p < dofs.particles(); ++p)
-    for (int c = 0; c < 3; ++c)
-      if (dofs.active(p, c)) netmax = std::max(netmax, std::abs(net[3 * p + c]));
-  r.force_residual = fmax > 0 ? netmax / fmax : 0;
-  r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u);
+  finish(model, dofs, f, x, r);
   return r;
 }
 

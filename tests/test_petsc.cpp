@@ -10,6 +10,7 @@
 #include "assembly/assemble_stiffness.hpp"
 #include "cases/run_case.hpp"
 #include "model/TrianglePacking.hpp"
+#include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
 
 using namespace bdem;
@@ -148,5 +149,42 @@ TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
     for (long i = 0; i < K.n; ++i)
       v[i] = std::sin(0.37 * static_cast<double>(i));
     EXPECT_GT(norm(K.multiply(v)), 1e-3 * kmax * norm(v));
+  }
+}
+
+// The two ways into PETSc: from the model (what solve_static uses: block rows in Hilbert order,
+// each rank its own) and from an assembled SymmetricMatrix in the model's order (what the
+// mechanism diagnosis uses), on a UCS model whose pinned DOFs are padded; both against CHOLMOD.
+TEST(Petsc, ModelAndAssembledPathsGiveCholmodsAnswer) {
+  const ScopedPetscOptions o("-ksp_rtol 1e-12");
+  for (double r : {0.0, 0.2}) {
+    const std::string text = "[packing]\ntype = \"triangle\"\nN = 30\ndiameter = 20.0\n"
+                             "[bonds]\nkn = 1e9\ngap = 0.2\n[test]\ndisplacement = 0.01\n";
+    const CaseConfig c = parse_case(text, "paths.toml", {"bonds.ks_ratio=" + std::to_string(r)});
+    const PreparedUcs prep = prepare_ucs(c, nullptr);
+    const Model& m = prep.model;
+    const DofMap& dofs = prep.dofs;
+    ASSERT_LT(dofs.size(), 3 * static_cast<long>(m.particles.size())); // pins: padding in PETSc
+    StiffnessAssembler a(m, dofs);
+    a.assemble();
+    const auto f = a.wall_load();
+    CholmodSolver direct;
+    direct.analyse(a.matrix());
+    direct.factor(a.matrix());
+    const auto x_ref = direct.solve(f);
+
+    PetscSolver from_model;
+    EXPECT_TRUE(from_model.builds_from_model());
+    EXPECT_FALSE(from_model.factor_model(m, dofs)); // a new pattern
+    const auto x1 = from_model.solve(f);
+    EXPECT_LT(relative_difference(x1, x_ref), 1e-9) << "ks/kn " << r;
+    EXPECT_TRUE(from_model.factor_model(m, dofs)); // the same pattern again: kept
+    EXPECT_EQ(from_model.stats().analyses, 1);
+    EXPECT_LT(relative_difference(from_model.solve(f), x_ref), 1e-9);
+
+    PetscSolver assembled;
+    assembled.analyse(a.matrix());
+    assembled.factor(a.matrix());
+    EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9) << "ks/kn " << r;
   }
 }
