@@ -209,7 +209,8 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, Stati
   const auto t_start = Clock::now();
   StaticSession own;
   StaticSession& s = session ? *session : own;
-  PreparedUcs prep = prepare_ucs(c, &s.geometry);
+  // One run alone keeps no copy of its geometry (at 1e7 particles the copy is gigabytes).
+  PreparedUcs prep = prepare_ucs(c, session ? &s.geometry : nullptr);
   LinearSolver& solver = session_solver(c, s);
   run.result = solve_case(c, prep.model, prep.dofs, solver);
   run.points = prep.ucs.points(prep.model);

@@ -21,7 +21,7 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
   StaticSession& s = session ? *session : own;
   double t_packing = 0, t_bonds = 0;
   PunchRun run;
-  run.model = build_network(c, &s.geometry, t_packing, t_bonds);
+  run.model = build_network(c, session ? &s.geometry : nullptr, t_packing, t_bonds);
   Model& m = run.model;
   const PunchTest punch = make_punch_test(c, m);
   punch.apply(m);

@@ -301,7 +301,10 @@ struct PetscSolver::Impl {
   std::string create_solver() {
     check(MatCreateVecs(M, &x, &b), "MatCreateVecs");
     check(VecDuplicate(b, &r), "VecDuplicate");
-    check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
+    PetscMPIInt size = 1;
+    check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
+    if (size > 1) // one rank holds the whole solution in x already
+      check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
     check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
     check(KSPSetType(ksp, KSPCG), "KSPSetType");
     PC pc = nullptr;
@@ -488,116 +491,118 @@ std::uint64_t model_key(const Model& m, const DofMap& dofs) {
 bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
   auto t0 = Clock::now();
   auto& I = *impl_;
-  const BlockRowAssembler rows(m, dofs);
   const long nodes = static_cast<long>(m.particles.size());
   const std::uint64_t key = model_key(m, dofs);
   const bool reuse = I.M && I.from_model && I.model_key == key;
-  if (!reuse) {
-    I.release();
-    I.n = dofs.size();
-    I.bs = rows.block_size();
-    I.split_rows(nodes);
-    I.order = hilbert_order(m.particles);
-    I.pos.assign(nodes, 0);
-    for (long t = 0; t < nodes; ++t)
-      I.pos[I.order[t]] = static_cast<std::int32_t>(t);
-    const long t0r = I.row0 / I.bs, t1r = I.row1 / I.bs, mine = t1r - t0r;
-    I.pad.assign(I.n, 0);
-    I.extra.clear();
-    for (long p = 0; p < nodes; ++p) {
-      int k = 0;
-      for (int c = 0; c < I.bs; ++c) {
-        const PetscInt row = static_cast<PetscInt>(I.bs * I.pos[p] + c);
-        if (dofs.active(p, c))
-          I.pad[dofs.first(p) + k++] = row;
-        else if (I.owns(row))
-          I.extra.push_back(row);
+  { // The rows' adjacency and buffers go before the preconditioner's set-up, where memory peaks.
+    const BlockRowAssembler rows(m, dofs);
+    if (!reuse) {
+      I.release();
+      I.n = dofs.size();
+      I.bs = rows.block_size();
+      I.split_rows(nodes);
+      I.order = hilbert_order(m.particles);
+      I.pos.assign(nodes, 0);
+      for (long t = 0; t < nodes; ++t)
+        I.pos[I.order[t]] = static_cast<std::int32_t>(t);
+      const long t0r = I.row0 / I.bs, t1r = I.row1 / I.bs, mine = t1r - t0r;
+      I.pad.assign(I.n, 0);
+      I.extra.clear();
+      for (long p = 0; p < nodes; ++p) {
+        int k = 0;
+        for (int c = 0; c < I.bs; ++c) {
+          const PetscInt row = static_cast<PetscInt>(I.bs * I.pos[p] + c);
+          if (dofs.active(p, c))
+            I.pad[dofs.first(p) + k++] = row;
+          else if (I.owns(row))
+            I.extra.push_back(row);
+        }
       }
-    }
-    std::vector<PetscInt> full_d(mine, 1), full_o(mine, 0), upper_d(mine, 1), upper_o(mine, 0);
-    for (long t = t0r; t < t1r; ++t) {
-      const std::int32_t p = I.order[t];
-      const std::int32_t* q = rows.neighbours(p);
-      for (int k = 0; k < rows.degree(p); ++k) {
-        const long tq = I.pos[q[k]];
-        const bool here = tq >= t0r && tq < t1r;
-        (here ? full_d : full_o)[t - t0r]++;
-        if (tq > t) (here ? upper_d : upper_o)[t - t0r]++;
+      std::vector<PetscInt> full_d(mine, 1), full_o(mine, 0), upper_d(mine, 1), upper_o(mine, 0);
+      for (long t = t0r; t < t1r; ++t) {
+        const std::int32_t p = I.order[t];
+        const std::int32_t* q = rows.neighbours(p);
+        for (int k = 0; k < rows.degree(p); ++k) {
+          const long tq = I.pos[q[k]];
+          const bool here = tq >= t0r && tq < t1r;
+          (here ? full_d : full_o)[t - t0r]++;
+          if (tq > t) (here ? upper_d : upper_o)[t - t0r]++;
+        }
       }
+      I.create_matrix(static_cast<PetscInt>(I.bs * nodes), full_d, full_o, upper_d, upper_o);
+      // Rigid-body modes about the centroid of all particles (the same on every rank).
+      double xc = 0, yc = 0;
+      for (long p = 0; p < nodes; ++p)
+        xc += m.particles.x[p], yc += m.particles.y[p];
+      if (nodes > 0) xc /= nodes, yc /= nodes;
+      std::vector<std::vector<double>> local(3, std::vector<double>(I.row1 - I.row0, 0.0));
+      for (long t = t0r; t < t1r; ++t) {
+        const std::int32_t p = I.order[t];
+        const long at = I.bs * (t - t0r);
+        const double x = m.particles.x[p] - xc, y = m.particles.y[p] - yc;
+        if (dofs.active(p, 0)) local[0][at] = 1, local[2][at] = -y;
+        if (dofs.active(p, 1)) local[1][at + 1] = 1, local[2][at + 1] = x;
+        if (I.bs == 3 && dofs.active(p, 2)) local[2][at + 2] = 1;
+      }
+      I.set_near_null_space(local);
+      stats_.ordering = I.create_solver();
+      I.from_model = true;
+      I.model_key = key;
+      ++stats_.analyses;
+    } else {
+      check(MatZeroEntries(I.M), "MatZeroEntries");
     }
-    I.create_matrix(static_cast<PetscInt>(I.bs * nodes), full_d, full_o, upper_d, upper_o);
-    // Rigid-body modes about the centroid of all particles (the same on every rank).
-    double xc = 0, yc = 0;
-    for (long p = 0; p < nodes; ++p)
-      xc += m.particles.x[p], yc += m.particles.y[p];
-    if (nodes > 0) xc /= nodes, yc /= nodes;
-    std::vector<std::vector<double>> local(3, std::vector<double>(I.row1 - I.row0, 0.0));
-    for (long t = t0r; t < t1r; ++t) {
-      const std::int32_t p = I.order[t];
-      const long at = I.bs * (t - t0r);
-      const double x = m.particles.x[p] - xc, y = m.particles.y[p] - yc;
-      if (dofs.active(p, 0)) local[0][at] = 1, local[2][at] = -y;
-      if (dofs.active(p, 1)) local[1][at + 1] = 1, local[2][at + 1] = x;
-      if (I.bs == 3 && dofs.active(p, 2)) local[2][at + 2] = 1;
-    }
-    I.set_near_null_space(local);
-    stats_.ordering = I.create_solver();
-    I.from_model = true;
-    I.model_key = key;
-    ++stats_.analyses;
-  } else {
-    check(MatZeroEntries(I.M), "MatZeroEntries");
-  }
-  stats_.analyse_seconds = since(t0);
+    stats_.analyse_seconds = since(t0);
 
-  t0 = Clock::now();
-  const int bs = I.bs;
-  const long t0r = I.row0 / bs, t1r = I.row1 / bs;
-  constexpr long chunk = 32768;
-  std::vector<long> off(chunk + 1);
-  std::vector<double> buf;
-  std::vector<PetscInt> cols;
-  std::vector<std::pair<PetscInt, int>> blocks;
-  std::vector<double> sorted;
-  double diag_sum = 0, diag_count = 0;
-  for (long c0 = t0r; c0 < t1r; c0 += chunk) {
-    const long c1 = std::min(t1r, c0 + chunk);
-    off[0] = 0;
-    for (long t = c0; t < c1; ++t)
-      off[t - c0 + 1] = off[t - c0] + bs * bs * (1 + rows.degree(I.order[t]));
-    buf.resize(off[c1 - c0]);
+    t0 = Clock::now();
+    const int bs = I.bs;
+    const long t0r = I.row0 / bs, t1r = I.row1 / bs;
+    constexpr long chunk = 32768;
+    std::vector<long> off(chunk + 1);
+    std::vector<double> buf;
+    std::vector<PetscInt> cols;
+    std::vector<std::pair<PetscInt, int>> blocks;
+    std::vector<double> sorted;
+    double diag_sum = 0, diag_count = 0;
+    for (long c0 = t0r; c0 < t1r; c0 += chunk) {
+      const long c1 = std::min(t1r, c0 + chunk);
+      off[0] = 0;
+      for (long t = c0; t < c1; ++t)
+        off[t - c0 + 1] = off[t - c0] + bs * bs * (1 + rows.degree(I.order[t]));
+      buf.resize(off[c1 - c0]);
 #pragma omp parallel for schedule(static)
-    for (long t = c0; t < c1; ++t)
-      rows.row(I.order[t], buf.data() + off[t - c0]);
-    for (long t = c0; t < c1; ++t) {
-      const std::int32_t p = I.order[t];
-      const int deg = rows.degree(p), width = bs * (1 + deg);
-      const double* v = buf.data() + off[t - c0];
-      for (int c = 0; c < bs; ++c)
-        if (dofs.active(p, c)) diag_sum += std::abs(v[c * width + c]), ++diag_count;
-      // PETSc inserts a row fastest with its columns in increasing order.
-      blocks.resize(1 + deg);
-      blocks[0] = {static_cast<PetscInt>(t), 0};
-      for (int k = 0; k < deg; ++k)
-        blocks[1 + k] = {I.pos[rows.neighbours(p)[k]], 1 + k};
-      std::sort(blocks.begin(), blocks.end());
-      cols.resize(1 + deg);
-      sorted.resize(bs * width);
-      for (int k = 0; k <= deg; ++k) {
-        cols[k] = blocks[k].first;
-        for (int r = 0; r < bs; ++r)
-          std::copy_n(v + r * width + blocks[k].second * bs, bs, &sorted[r * width + k * bs]);
+      for (long t = c0; t < c1; ++t)
+        rows.row(I.order[t], buf.data() + off[t - c0]);
+      for (long t = c0; t < c1; ++t) {
+        const std::int32_t p = I.order[t];
+        const int deg = rows.degree(p), width = bs * (1 + deg);
+        const double* v = buf.data() + off[t - c0];
+        for (int c = 0; c < bs; ++c)
+          if (dofs.active(p, c)) diag_sum += std::abs(v[c * width + c]), ++diag_count;
+        // PETSc inserts a row fastest with its columns in increasing order.
+        blocks.resize(1 + deg);
+        blocks[0] = {static_cast<PetscInt>(t), 0};
+        for (int k = 0; k < deg; ++k)
+          blocks[1 + k] = {I.pos[rows.neighbours(p)[k]], 1 + k};
+        std::sort(blocks.begin(), blocks.end());
+        cols.resize(1 + deg);
+        sorted.resize(bs * width);
+        for (int k = 0; k <= deg; ++k) {
+          cols[k] = blocks[k].first;
+          for (int r = 0; r < bs; ++r)
+            std::copy_n(v + r * width + blocks[k].second * bs, bs, &sorted[r * width + k * bs]);
+        }
+        const PetscInt row = static_cast<PetscInt>(t);
+        check(MatSetValuesBlocked(I.M, 1, &row, 1 + deg, cols.data(), sorted.data(), ADD_VALUES),
+              "MatSetValuesBlocked");
       }
-      const PetscInt row = static_cast<PetscInt>(t);
-      check(MatSetValuesBlocked(I.M, 1, &row, 1 + deg, cols.data(), sorted.data(), ADD_VALUES),
-            "MatSetValuesBlocked");
     }
+    double sums[2] = {diag_sum, diag_count};
+    check(MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
+          "MPI_Allreduce");
+    I.padding_diagonal = sums[1] > 0 && sums[0] > 0 ? sums[0] / sums[1] : 1.0;
+    stats_.assemble_seconds = since(t0);
   }
-  double sums[2] = {diag_sum, diag_count};
-  check(MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
-        "MPI_Allreduce");
-  I.padding_diagonal = sums[1] > 0 && sums[0] > 0 ? sums[0] / sums[1] : 1.0;
-  stats_.assemble_seconds = since(t0);
   t0 = Clock::now();
   I.set_up(0.0);
   stats_.factor_seconds = since(t0);
@@ -643,13 +648,17 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
   }
   std::vector<double> out(I.n);
   // The whole solution on every rank, so that everything after the solve stays as it is.
-  check(VecScatterBegin(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
-  check(VecScatterEnd(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
+  Vec all = I.x;
+  if (I.to_all) {
+    check(VecScatterBegin(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
+    check(VecScatterEnd(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
+    all = I.x_all;
+  }
   const PetscScalar* xa = nullptr;
-  check(VecGetArrayRead(I.x_all, &xa), "VecGetArrayRead");
+  check(VecGetArrayRead(all, &xa), "VecGetArrayRead");
   for (long i = 0; i < I.n; ++i)
     out[i] = xa[I.pad[i]];
-  check(VecRestoreArrayRead(I.x_all, &xa), "VecRestoreArrayRead");
+  check(VecRestoreArrayRead(all, &xa), "VecRestoreArrayRead");
   return out;
 }
 
