@@ -12,23 +12,12 @@
 #include "assembly/assemble_stiffness.hpp"
 #include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
+#include "triangle_model.hpp"
 
 using namespace bdem;
+using bdem::test::triangle_model;
 
 namespace {
-Model triangle_model(int N, double gap_over_d, double r, double dwr) {
-  TrianglePacking t;
-  t.n = N;
-  t.rows = N;
-  Model m;
-  m.particles = t.build();
-  m.bonds = find_bonds(m.particles, gap_over_d * t.diameter);
-  m.law.kn = 1e9;
-  m.law.ks = r * 1e9;
-  m.law.dwr = dwr;
-  return m;
-}
-
 // Interior particles: all six nearest neighbours (and, for long bonds, every shell) present.
 bool interior(const Particles& p, std::size_t k, double margin) {
   const Bounds b = disk_bounds(p);

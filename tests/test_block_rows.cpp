@@ -14,6 +14,7 @@
 #include "assembly/assemble_stiffness.hpp"
 #include "model/TrianglePacking.hpp"
 #include "model/spatial_order.hpp"
+#include "triangle_model.hpp"
 
 using namespace bdem;
 
@@ -31,12 +32,8 @@ std::map<std::pair<long, long>, double> entries(const SymmetricMatrix& K) {
 } // namespace
 
 TEST(BlockRows, EqualTheAssembledMatrixWithPinsWallsAndEliminatedRotations) {
-  TrianglePacking t;
-  t.n = t.rows = 9;
-  for (const auto& [ks, dwr] : {std::pair{0.3e9, 0.5}, std::pair{0.0, 0.0}}) {
-    Model m;
-    m.particles = t.build();
-    m.bonds = find_bonds(m.particles, 1.01 * t.diameter); // three shells: long-range bonds too
+  for (const auto& [r, dwr] : {std::pair{0.3, 0.5}, std::pair{0.0, 0.0}}) {
+    Model m = test::triangle_model(9, 1.01, r, dwr); // three shells: long-range bonds too
     // A bond list out of (i, j) order must give the same rows.
     std::reverse(m.bonds.i.begin(), m.bonds.i.end());
     std::reverse(m.bonds.j.begin(), m.bonds.j.end());
@@ -44,10 +41,9 @@ TEST(BlockRows, EqualTheAssembledMatrixWithPinsWallsAndEliminatedRotations) {
     std::reverse(m.bonds.ny.begin(), m.bonds.ny.end());
     std::reverse(m.bonds.length.begin(), m.bonds.length.end());
     std::reverse(m.bonds.gap.begin(), m.bonds.gap.end());
-    m.law.kn = 1e9, m.law.ks = ks, m.law.dwr = dwr;
     m.walls = {{"bottom", 0.6, 0.8, -5.0, 2e9, 0, 0}};
     m.wall_contacts = {{0, 0}, {0, 3}, {0, 4}};
-    const bool rot = ks != 0 || dwr != 0;
+    const bool rot = r != 0 || dwr != 0;
     DofMap dofs(m.particles.size(), rot);
     dofs.pin(3, 0);
     dofs.pin(7, 1);

@@ -12,6 +12,7 @@
 #include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
+#include "triangle_model.hpp"
 
 using namespace bdem;
 
@@ -118,17 +119,11 @@ TEST(Petsc, NonConvergenceThrowsWithTheReason) {
 }
 
 TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
-  TrianglePacking t;
-  t.n = t.rows = 12;
   // With rotations (ks > 0, bending sub-springs) and without them (ks = 0, dwr = 0: the
   // rotation is eliminated and the mode is (-y, x) alone).
-  for (const auto& [ks, dwr] : {std::pair{0.3e9, 0.5}, std::pair{0.0, 0.0}}) {
-    Model m;
-    m.particles = t.build();
-    m.bonds = find_bonds(m.particles, 0.01 * t.diameter);
-    m.law.kn = 1e9;
-    m.law.ks = ks;
-    m.law.dwr = dwr;
+  for (const auto& [r, dwr] : {std::pair{0.3, 0.5}, std::pair{0.0, 0.0}}) {
+    const Model m = test::triangle_model(12, 0.01, r, dwr);
+    const double ks = m.law.ks;
     const DofMap dofs(m.particles.size(), ks != 0 || dwr != 0); // no walls, no pins: free-free
     StiffnessAssembler a(m, dofs);
     a.assemble();
