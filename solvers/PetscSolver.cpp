@@ -563,7 +563,7 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
     std::vector<PetscInt> cols;
     std::vector<std::pair<PetscInt, int>> blocks;
     std::vector<double> sorted;
-    double diag_sum = 0, diag_count = 0;
+    double diag_sum = 0, diag_count = 0, unheld = 0;
     for (long c0 = t0r; c0 < t1r; c0 += chunk) {
       const long c1 = std::min(t1r, c0 + chunk);
       off[0] = 0;
@@ -577,8 +577,12 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
         const std::int32_t p = I.order[t];
         const int deg = rows.degree(p), width = bs * (1 + deg);
         const double* v = buf.data() + off[t - c0];
-        for (int c = 0; c < bs; ++c)
-          if (dofs.active(p, c)) diag_sum += std::abs(v[c * width + c]), ++diag_count;
+        for (int c = 0; c < bs; ++c) {
+          if (!dofs.active(p, c)) continue;
+          const double d = v[c * width + c];
+          diag_sum += std::abs(d), ++diag_count;
+          if (!(d > 0)) ++unheld; // nothing holds this unknown: a mechanism by itself
+        }
         // PETSc inserts a row fastest with its columns in increasing order.
         blocks.resize(1 + deg);
         blocks[0] = {static_cast<PetscInt>(t), 0};
@@ -597,9 +601,14 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
               "MatSetValuesBlocked");
       }
     }
-    double sums[2] = {diag_sum, diag_count};
-    check(MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
+    double sums[3] = {diag_sum, diag_count, unheld};
+    check(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
           "MPI_Allreduce");
+    // CG would converge on such a system (the load does not reach those unknowns) and hide the
+    // mechanism; the caller's diagnosis names it instead.
+    if (sums[2] > 0)
+      throw SingularSystem(
+          std::to_string(static_cast<long>(sums[2])) + " unknowns have no stiffness at all", -1);
     I.padding_diagonal = sums[1] > 0 && sums[0] > 0 ? sums[0] / sums[1] : 1.0;
     stats_.assemble_seconds = since(t0);
   }

@@ -97,6 +97,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   r.unknowns = dofs.size();
   // A backend that assembles its own (distributed) operator: no SymmetricMatrix at all. Should
   // it meet a mechanism, the assembled path below diagnoses it.
+  bool flagged = false;
   if (solver.builds_from_model() && !options.zero_mechanisms) {
     const std::vector<double> f = load_of(model, dofs);
     try {
@@ -109,6 +110,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
       finish(model, dofs, f, x, r);
       return r;
     } catch (const SingularSystem&) {
+      flagged = true;
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
@@ -122,7 +124,10 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   Mechanism mech;
   try {
     if (!r.analysis_reused) solver.analyse(K);
-    solver.factor(K);
+    // An iterative backend that flagged the system need not fail on it again (CG converges on
+    // many singular systems): diagnose first.
+    if (flagged) mech = diagnose_mechanism(K, solver);
+    if (!mech.found) solver.factor(K);
   } catch (const SingularSystem& e) {
     mech = diagnose_mechanism(K, solver);
     if (!mech.found)

@@ -183,3 +183,40 @@ TEST(Petsc, ModelAndAssembledPathsGiveCholmodsAnswer) {
     EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9) << "ks/kn " << r;
   }
 }
+
+// A mechanism on the PETSc path (which never assembles a SymmetricMatrix) is still diagnosed:
+// the solve falls back to the assembled matrix and names the particle, as CHOLMOD's does.
+TEST(Petsc, MechanismIsDiagnosedThroughTheAssembledFallback) {
+  Model m = test::triangle_model(10, 0.01, 0.2, 0.0);
+  const int lone = static_cast<int>(m.particles.size());
+  m.particles.add(200, 100, 1.0, 2700); // bonded to nothing, touching no wall
+  m.bonds = find_bonds(m.particles, 0.2);
+  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
+  ucs.apply(m);
+  PetscSolver s;
+  try {
+    solve_static(m, ucs.dofs(m), s);
+    FAIL() << "a floating particle must not solve";
+  } catch (const ModelError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("1 particle moves"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(std::to_string(lone)), std::string::npos) << msg;
+  }
+}
+
+// Solves that change only values (a stiffness sweep) keep PETSc's structure: one analysis.
+TEST(Petsc, ValueOnlyChangesKeepTheStructure) {
+  const ScopedPetscOptions o("-ksp_rtol 1e-12");
+  const std::string text = "[packing]\ntype = \"triangle\"\nN = 20\ndiameter = 20.0\n"
+                           "[bonds]\nkn = 1e9\ngap = 0.2\n[solver]\ntype = \"petsc\"\n";
+  StaticSession session;
+  for (double r : {0.2, 0.4, 0.6}) {
+    const CaseConfig c = parse_case(text, "sweep.toml", {"bonds.ks_ratio=" + std::to_string(r)});
+    const StaticRun run = run_static_case(c, "", &session);
+    EXPECT_EQ(run.summary["analysis_reused"].get<bool>(), r != 0.2) << r;
+    CaseConfig direct = c;
+    direct.solver.type = "cholmod";
+    EXPECT_LT(relative_difference(run.result.u, run_static_case(direct, "").result.u), 1e-9) << r;
+  }
+  EXPECT_EQ(session.solver->stats().analyses, 1);
+}
