@@ -12,6 +12,7 @@
 
 #include "assembly/BlockRows.hpp"
 #include "model/spatial_order.hpp"
+#include "solvers/petsc_check.hpp"
 
 namespace bdem {
 namespace {
@@ -19,67 +20,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-int saved_argc = 0;
-char** saved_argv = nullptr;
-
-// PETSc's default handler prints a traceback on stderr and leaves only a code; ours keeps the
-// first message of the chain so that the exception can say what went wrong.
-std::string last_petsc_error;
-PetscErrorCode keep_message(MPI_Comm, int, const char* func, const char*, PetscErrorCode n,
-                            PetscErrorType p, const char* mess, void*) {
-  if (p == PETSC_ERROR_INITIAL)
-    last_petsc_error = std::string(mess ? mess : "") + " (in " + (func ? func : "?") + ")";
-  return n;
-}
-
-void check(PetscErrorCode e, const char* what) {
-  if (e == 0) return;
-  std::string text = last_petsc_error;
-  if (text.empty()) {
-    const char* generic = nullptr;
-    PetscErrorMessage(e, &generic, nullptr);
-    text = generic ? generic : "unknown error";
-  }
-  last_petsc_error.clear();
-  throw std::runtime_error(std::string("PETSc ") + what + ": " + text);
-}
-
-// One PETSc (and MPI) start per process, finished at exit. A program that initialised PETSc
-// itself keeps ownership of the finalisation.
-class Runtime {
-public:
-  Runtime() {
-    PetscBool already = PETSC_FALSE;
-    PetscInitialized(&already);
-    if (already) return;
-    // The process keeps its own signal handling (sanitizers, core dumps); PETSc's handler would
-    // turn a crash into a PETSc error message.
-    PetscOptionsSetValue(nullptr, "-no_signal_handler", nullptr);
-    PetscErrorCode e = saved_argv ? PetscInitialize(&saved_argc, &saved_argv, nullptr, nullptr)
-                                  : PetscInitializeNoArguments();
-    if (e) throw std::runtime_error("PetscInitialize failed with error " + std::to_string(e));
-    owned_ = true;
-    PetscPushErrorHandler(keep_message, nullptr);
-  }
-  ~Runtime() {
-    PetscBool done = PETSC_FALSE;
-    PetscFinalized(&done);
-    if (owned_ && !done) PetscFinalize();
-  }
-  Runtime(const Runtime&) = delete;
-  Runtime& operator=(const Runtime&) = delete;
-
-private:
-  bool owned_ = false;
-};
-
-bool petsc_alive() {
-  PetscBool init = PETSC_FALSE, done = PETSC_FALSE;
-  PetscInitialized(&init);
-  PetscFinalized(&done);
-  return init && !done;
 }
 
 int block_size(const SymmetricMatrix& A) {
@@ -98,62 +38,6 @@ int slot(int count, int bs, int k) {
 }
 
 } // namespace
-
-void petsc_remember_args(int argc, char** argv) {
-  saved_argc = argc;
-  saved_argv = argv;
-}
-
-void petsc_ensure_initialized() {
-  static Runtime runtime;
-}
-
-void petsc_insert_options(const std::string& options) {
-  petsc_ensure_initialized();
-  check(PetscOptionsInsertString(nullptr, options.c_str()), "options");
-}
-
-void petsc_clear_option(const std::string& name) {
-  petsc_ensure_initialized();
-  check(PetscOptionsClearValue(nullptr, name.c_str()), "options");
-}
-
-bool is_output_rank() {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  if (!init || done) return true;
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank == 0;
-}
-
-int mpi_world_size() {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  if (init && !done) {
-    int size = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &size);
-    return size;
-  }
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-    if (const char* v = std::getenv(var)) {
-      const int size = std::atoi(v);
-      if (size > 0) return size;
-    }
-  return 1;
-}
-
-std::vector<double> mpi_allgather(double value) {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  if (!init || done) return {value};
-  std::vector<double> all(mpi_world_size());
-  MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
-  return all;
-}
 
 std::vector<std::vector<double>> rigid_body_modes(const SymmetricMatrix& A) {
   const int bs = block_size(A);
@@ -226,8 +110,8 @@ struct PetscSolver::Impl {
   /// Whole particle blocks per rank: rank r of P owns block rows [nodes r / P, nodes (r + 1) / P).
   void split_rows(long nodes) {
     PetscMPIInt rank = 0, size = 1;
-    check(MPI_Comm_rank(PETSC_COMM_WORLD, &rank), "MPI_Comm_rank");
-    check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
+    petsc_check(MPI_Comm_rank(PETSC_COMM_WORLD, &rank), "MPI_Comm_rank");
+    petsc_check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
     row0 = static_cast<PetscInt>(bs * (nodes * rank / size));
     row1 = static_cast<PetscInt>(bs * (nodes * (rank + 1) / size));
   }
@@ -239,27 +123,28 @@ struct PetscSolver::Impl {
                      const std::vector<PetscInt>& full_o, const std::vector<PetscInt>& upper_d,
                      const std::vector<PetscInt>& upper_o) {
     const PetscInt local = row1 - row0;
-    check(MatCreate(PETSC_COMM_WORLD, &M), "MatCreate");
-    check(MatSetSizes(M, local, local, N, N), "MatSetSizes");
-    check(MatSetBlockSize(M, bs), "MatSetBlockSize");
+    petsc_check(MatCreate(PETSC_COMM_WORLD, &M), "MatCreate");
+    petsc_check(MatSetSizes(M, local, local, N, N), "MatSetSizes");
+    petsc_check(MatSetBlockSize(M, bs), "MatSetBlockSize");
     // AIJ with the particle block size: PETSc 3.18's GAMG builds its graph only from AIJ
     // ("No method creategraph for Mat of type seqbaij"), and reads the block size from it.
     // -mat_type baij|sbaij still applies, for preconditioners that prefer blocks. MATAIJ is
     // SEQAIJ on one rank, MPIAIJ on several.
-    check(MatSetType(M, MATAIJ), "MatSetType");
-    check(MatSetFromOptions(M), "MatSetFromOptions");
-    check(MatXAIJSetPreallocation(M, bs, full_d.data(), full_o.data(), upper_d.data(),
-                                  upper_o.data()),
-          "preallocation");
-    check(MatSetOption(M, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
-    check(MatSetOption(M, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
+    petsc_check(MatSetType(M, MATAIJ), "MatSetType");
+    petsc_check(MatSetFromOptions(M), "MatSetFromOptions");
+    petsc_check(MatXAIJSetPreallocation(M, bs, full_d.data(), full_o.data(), upper_d.data(),
+                                        upper_o.data()),
+                "preallocation");
+    petsc_check(MatSetOption(M, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+    petsc_check(MatSetOption(M, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE), "MatSetOption");
     PetscBool sbaij = PETSC_FALSE;
-    check(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(M), &sbaij, MATSEQSBAIJ, MATSBAIJ,
-                                    MATMPISBAIJ, ""),
-          "MatGetType");
-    if (sbaij) check(MatSetOption(M, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
-    check(MatSetOption(M, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
-    check(MatSetOption(M, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
+    petsc_check(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(M), &sbaij, MATSEQSBAIJ,
+                                          MATSBAIJ, MATMPISBAIJ, ""),
+                "MatGetType");
+    if (sbaij)
+      petsc_check(MatSetOption(M, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE), "MatSetOption");
+    petsc_check(MatSetOption(M, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
+    petsc_check(MatSetOption(M, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
   }
 
   /// GAMG builds its coarse spaces from the near-null space, which MatNullSpaceCreate wants
@@ -269,56 +154,58 @@ struct PetscSolver::Impl {
     std::vector<Vec> vecs;
     for (const auto& m : local) {
       Vec v = nullptr;
-      check(VecCreateMPI(PETSC_COMM_WORLD, row1 - row0, PETSC_DETERMINE, &v), "VecCreateMPI");
+      petsc_check(VecCreateMPI(PETSC_COMM_WORLD, row1 - row0, PETSC_DETERMINE, &v), "VecCreateMPI");
       PetscScalar* a = nullptr;
-      check(VecGetArray(v, &a), "VecGetArray");
+      petsc_check(VecGetArray(v, &a), "VecGetArray");
       std::copy(m.begin(), m.end(), a);
-      check(VecRestoreArray(v, &a), "VecRestoreArray");
+      petsc_check(VecRestoreArray(v, &a), "VecRestoreArray");
       for (Vec u : vecs) {
         PetscScalar d = 0;
-        check(VecDot(v, u, &d), "VecDot");
-        check(VecAXPY(v, -d, u), "VecAXPY");
+        petsc_check(VecDot(v, u, &d), "VecDot");
+        petsc_check(VecAXPY(v, -d, u), "VecAXPY");
       }
       PetscReal s = 0;
-      check(VecNormalize(v, &s), "VecNormalize");
+      petsc_check(VecNormalize(v, &s), "VecNormalize");
       if (s < 1e-12) { // e.g. no rotation to speak of in a one-particle model
-        check(VecDestroy(&v), "VecDestroy");
+        petsc_check(VecDestroy(&v), "VecDestroy");
         continue;
       }
       vecs.push_back(v);
     }
     MatNullSpace nsp = nullptr;
-    check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE, static_cast<PetscInt>(vecs.size()),
-                             vecs.data(), &nsp),
-          "MatNullSpaceCreate");
-    check(MatSetNearNullSpace(M, nsp), "MatSetNearNullSpace");
-    check(MatNullSpaceDestroy(&nsp), "MatNullSpaceDestroy");
+    petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE,
+                                   static_cast<PetscInt>(vecs.size()), vecs.data(), &nsp),
+                "MatNullSpaceCreate");
+    petsc_check(MatSetNearNullSpace(M, nsp), "MatSetNearNullSpace");
+    petsc_check(MatNullSpaceDestroy(&nsp), "MatNullSpaceDestroy");
     for (auto& v : vecs)
-      check(VecDestroy(&v), "VecDestroy");
+      petsc_check(VecDestroy(&v), "VecDestroy");
   }
 
   /// Vectors, the gather of the solution, and the KSP with our defaults under the user's options.
   std::string create_solver() {
-    check(MatCreateVecs(M, &x, &b), "MatCreateVecs");
-    check(VecDuplicate(b, &r), "VecDuplicate");
+    petsc_check(MatCreateVecs(M, &x, &b), "MatCreateVecs");
+    petsc_check(VecDuplicate(b, &r), "VecDuplicate");
     PetscMPIInt size = 1;
-    check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
+    petsc_check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
     if (size > 1) // one rank holds the whole solution in x already
-      check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
-    check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
-    check(KSPSetType(ksp, KSPCG), "KSPSetType");
+      petsc_check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
+    petsc_check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
+    petsc_check(KSPSetType(ksp, KSPCG), "KSPSetType");
     PC pc = nullptr;
-    check(KSPGetPC(ksp, &pc), "KSPGetPC");
-    check(PCSetType(pc, PCGAMG), "PCSetType");
-    check(KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 10000), "KSPSetTolerances");
-    check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
+    petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    petsc_check(PCSetType(pc, PCGAMG), "PCSetType");
+    petsc_check(KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 10000),
+                "KSPSetTolerances");
+    petsc_check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
     // CG's default test is on the preconditioned residual, whose size depends on the
     // preconditioner; the true residual makes rtol mean ||b - A x|| <= rtol ||b||.
     PetscBool is_cg = PETSC_FALSE, norm_given = PETSC_FALSE;
-    check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(ksp), KSPCG, &is_cg), "KSPGetType");
-    check(PetscOptionsHasName(nullptr, nullptr, "-ksp_norm_type", &norm_given), "options");
+    petsc_check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(ksp), KSPCG, &is_cg),
+                "KSPGetType");
+    petsc_check(PetscOptionsHasName(nullptr, nullptr, "-ksp_norm_type", &norm_given), "options");
     if (is_cg && !norm_given)
-      check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
+      petsc_check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
     KSPType kt = nullptr;
     PCType pt = nullptr;
     KSPGetType(ksp, &kt);
@@ -330,15 +217,15 @@ struct PetscSolver::Impl {
   /// diagonal, which keeps them inside the spectrum), then assembly and the preconditioner.
   void set_up(double shift) {
     for (PetscInt e : extra)
-      check(MatSetValue(M, e, e, padding_diagonal + shift, ADD_VALUES), "MatSetValue");
-    check(MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
-    check(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
-    check(KSPSetOperators(ksp, M, M), "KSPSetOperators");
-    check(KSPSetUp(ksp), "KSPSetUp");
+      petsc_check(MatSetValue(M, e, e, padding_diagonal + shift, ADD_VALUES), "MatSetValue");
+    petsc_check(MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    petsc_check(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    petsc_check(KSPSetOperators(ksp, M, M), "KSPSetOperators");
+    petsc_check(KSPSetUp(ksp), "KSPSetUp");
     PC pc = nullptr;
-    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
     PCFailedReason why = PC_NOERROR;
-    check(PCGetFailedReason(pc, &why), "PCGetFailedReason");
+    petsc_check(PCGetFailedReason(pc, &why), "PCGetFailedReason");
     if (why != PC_NOERROR)
       throw SingularSystem(
           std::string("PETSc preconditioner set-up failed: ") + PCFailedReasons[why], -1);
@@ -418,7 +305,7 @@ void PetscSolver::factor(const SymmetricMatrix& A, double shift) {
   auto& I = *impl_;
   if (!I.M || A.n != I.n || I.from_model)
     throw std::logic_error("PetscSolver::factor before analyse");
-  check(MatZeroEntries(I.M), "MatZeroEntries");
+  petsc_check(MatZeroEntries(I.M), "MatZeroEntries");
   std::vector<PetscInt> rows;
   std::vector<PetscScalar> vals;
   double diag_sum = 0;
@@ -439,14 +326,14 @@ void PetscSolver::factor(const SymmetricMatrix& A, double shift) {
     }
     const PetscInt c = I.pad[col];
     if (!own_rows.empty())
-      check(MatSetValues(I.M, static_cast<PetscInt>(own_rows.size()), own_rows.data(), 1, &c,
-                         own_vals.data(), ADD_VALUES),
-            "MatSetValues");
+      petsc_check(MatSetValues(I.M, static_cast<PetscInt>(own_rows.size()), own_rows.data(), 1, &c,
+                               own_vals.data(), ADD_VALUES),
+                  "MatSetValues");
     // The upper triangle: the same column as a row, less the diagonal.
     if (!rows.empty() && I.owns(c))
-      check(MatSetValues(I.M, 1, &c, static_cast<PetscInt>(rows.size()), rows.data(), vals.data(),
-                         ADD_VALUES),
-            "MatSetValues");
+      petsc_check(MatSetValues(I.M, 1, &c, static_cast<PetscInt>(rows.size()), rows.data(),
+                               vals.data(), ADD_VALUES),
+                  "MatSetValues");
   }
   I.padding_diagonal = A.n ? diag_sum / static_cast<double>(A.n) : 1.0;
   if (I.padding_diagonal == 0) I.padding_diagonal = 1;
@@ -550,7 +437,7 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
       I.model_key = key;
       ++stats_.analyses;
     } else {
-      check(MatZeroEntries(I.M), "MatZeroEntries");
+      petsc_check(MatZeroEntries(I.M), "MatZeroEntries");
     }
     stats_.analyse_seconds = since(t0);
 
@@ -597,13 +484,14 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
             std::copy_n(v + r * width + blocks[k].second * bs, bs, &sorted[r * width + k * bs]);
         }
         const PetscInt row = static_cast<PetscInt>(t);
-        check(MatSetValuesBlocked(I.M, 1, &row, 1 + deg, cols.data(), sorted.data(), ADD_VALUES),
-              "MatSetValuesBlocked");
+        petsc_check(
+            MatSetValuesBlocked(I.M, 1, &row, 1 + deg, cols.data(), sorted.data(), ADD_VALUES),
+            "MatSetValuesBlocked");
       }
     }
     double sums[3] = {diag_sum, diag_count, unheld};
-    check(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
-          "MPI_Allreduce");
+    petsc_check(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
+                "MPI_Allreduce");
     // CG would converge on such a system (the load does not reach those unknowns) and hide the
     // mechanism; the caller's diagnosis names it instead.
     if (sums[2] > 0)
@@ -625,22 +513,22 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
   if (static_cast<long>(rhs.size()) != I.n)
     throw std::invalid_argument("PetscSolver::solve: right-hand side of the wrong size");
   PetscScalar* a = nullptr;
-  check(VecSet(I.b, 0.0), "VecSet");
-  check(VecGetArray(I.b, &a), "VecGetArray");
+  petsc_check(VecSet(I.b, 0.0), "VecSet");
+  petsc_check(VecGetArray(I.b, &a), "VecGetArray");
   for (long i = 0; i < I.n; ++i)
     if (I.owns(I.pad[i])) a[I.pad[i] - I.row0] = rhs[i];
-  check(VecRestoreArray(I.b, &a), "VecRestoreArray");
-  check(KSPSolve(I.ksp, I.b, I.x), "KSPSolve");
+  petsc_check(VecRestoreArray(I.b, &a), "VecRestoreArray");
+  petsc_check(KSPSolve(I.ksp, I.b, I.x), "KSPSolve");
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
   PetscInt its = 0;
-  check(KSPGetConvergedReason(I.ksp, &reason), "KSPGetConvergedReason");
-  check(KSPGetIterationNumber(I.ksp, &its), "KSPGetIterationNumber");
+  petsc_check(KSPGetConvergedReason(I.ksp, &reason), "KSPGetConvergedReason");
+  petsc_check(KSPGetIterationNumber(I.ksp, &its), "KSPGetIterationNumber");
   // The true residual, whatever norm the KSP tested (preonly tests none).
   PetscReal rn = 0, bn = 0;
-  check(MatMult(I.M, I.x, I.r), "MatMult");
-  check(VecAYPX(I.r, -1.0, I.b), "VecAYPX");
-  check(VecNorm(I.r, NORM_2, &rn), "VecNorm");
-  check(VecNorm(I.b, NORM_2, &bn), "VecNorm");
+  petsc_check(MatMult(I.M, I.x, I.r), "MatMult");
+  petsc_check(VecAYPX(I.r, -1.0, I.b), "VecAYPX");
+  petsc_check(VecNorm(I.r, NORM_2, &rn), "VecNorm");
+  petsc_check(VecNorm(I.b, NORM_2, &bn), "VecNorm");
   stats_.iterations = static_cast<int>(its);
   stats_.residual = bn > 0 ? rn / bn : rn;
   stats_.solve_seconds = since(t0);
@@ -659,15 +547,17 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
   // The whole solution on every rank, so that everything after the solve stays as it is.
   Vec all = I.x;
   if (I.to_all) {
-    check(VecScatterBegin(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
-    check(VecScatterEnd(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
+    petsc_check(VecScatterBegin(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD),
+                "VecScatter");
+    petsc_check(VecScatterEnd(I.to_all, I.x, I.x_all, INSERT_VALUES, SCATTER_FORWARD),
+                "VecScatter");
     all = I.x_all;
   }
   const PetscScalar* xa = nullptr;
-  check(VecGetArrayRead(all, &xa), "VecGetArrayRead");
+  petsc_check(VecGetArrayRead(all, &xa), "VecGetArrayRead");
   for (long i = 0; i < I.n; ++i)
     out[i] = xa[I.pad[i]];
-  check(VecRestoreArrayRead(all, &xa), "VecRestoreArrayRead");
+  petsc_check(VecRestoreArrayRead(all, &xa), "VecRestoreArrayRead");
   return out;
 }
 

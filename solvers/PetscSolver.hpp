@@ -8,27 +8,9 @@
 #include <vector>
 
 #include "solvers/LinearSolver.hpp"
+#include "solvers/petsc_runtime.hpp"
 
 namespace bdem {
-
-/// Hand the program's argc/argv to PETSc's initialisation (which happens on first use, so runs
-/// that never touch PETSc never start MPI). PETSc reads PETSC_OPTIONS itself when it starts.
-void petsc_remember_args(int argc, char** argv);
-/// Initialise PETSc now if it is not yet (PetscFinalize runs at exit).
-void petsc_ensure_initialized();
-/// PetscOptionsInsertString on the global options: "-ksp_rtol 1e-12 -pc_type gamg".
-void petsc_insert_options(const std::string& options);
-/// Remove one option ("-ksp_max_it") from the global options again.
-void petsc_clear_option(const std::string& name);
-
-/// True on the process that writes files and prints: always when MPI is not initialised (a
-/// serial run, or a run that never started PETSc), else on rank 0 of MPI_COMM_WORLD.
-bool is_output_rank();
-/// Processes this run was started on: MPI_COMM_WORLD's size once MPI is up, before that what
-/// the launcher says (OMPI_COMM_WORLD_SIZE, PMI_SIZE), 1 without a launcher.
-int mpi_world_size();
-/// Every rank's `value`, in rank order (just `value` when MPI is not running).
-std::vector<double> mpi_allgather(double value);
 
 /// Rigid-body motions of the particle system in its unknowns: x-translation, y-translation and
 /// the rotation about the centroid (ux, uy, theta) = (-(y - yc), x - xc, 1). A node's unknowns are

@@ -1,0 +1,133 @@
+#include "solvers/petsc_runtime.hpp"
+
+#include <petscsys.h>
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "solvers/petsc_check.hpp"
+
+namespace bdem {
+namespace {
+
+int saved_argc = 0;
+char** saved_argv = nullptr;
+
+// PETSc's default handler prints a traceback on stderr and leaves only a code; ours keeps the
+// first message of the chain so that the exception can say what went wrong.
+std::string last_petsc_error;
+PetscErrorCode keep_message(MPI_Comm, int, const char* func, const char*, PetscErrorCode n,
+                            PetscErrorType p, const char* mess, void*) {
+  if (p == PETSC_ERROR_INITIAL)
+    last_petsc_error = std::string(mess ? mess : "") + " (in " + (func ? func : "?") + ")";
+  return n;
+}
+
+// One PETSc (and MPI) start per process, finished at exit. A program that initialised PETSc
+// itself keeps ownership of the finalisation.
+class Runtime {
+public:
+  Runtime() {
+    PetscBool already = PETSC_FALSE;
+    PetscInitialized(&already);
+    if (already) return;
+    // The process keeps its own signal handling (sanitizers, core dumps); PETSc's handler would
+    // turn a crash into a PETSc error message.
+    PetscOptionsSetValue(nullptr, "-no_signal_handler", nullptr);
+    PetscErrorCode e = saved_argv ? PetscInitialize(&saved_argc, &saved_argv, nullptr, nullptr)
+                                  : PetscInitializeNoArguments();
+    if (e) throw std::runtime_error("PetscInitialize failed with error " + std::to_string(e));
+    owned_ = true;
+    PetscPushErrorHandler(keep_message, nullptr);
+  }
+  ~Runtime() {
+    PetscBool done = PETSC_FALSE;
+    PetscFinalized(&done);
+    if (owned_ && !done) PetscFinalize();
+  }
+  Runtime(const Runtime&) = delete;
+  Runtime& operator=(const Runtime&) = delete;
+
+private:
+  bool owned_ = false;
+};
+
+} // namespace
+
+void petsc_check(PetscErrorCode e, const char* what) {
+  if (e == 0) return;
+  std::string text = last_petsc_error;
+  if (text.empty()) {
+    const char* generic = nullptr;
+    PetscErrorMessage(e, &generic, nullptr);
+    text = generic ? generic : "unknown error";
+  }
+  last_petsc_error.clear();
+  throw std::runtime_error(std::string("PETSc ") + what + ": " + text);
+}
+
+bool petsc_alive() {
+  PetscBool init = PETSC_FALSE, done = PETSC_FALSE;
+  PetscInitialized(&init);
+  PetscFinalized(&done);
+  return init && !done;
+}
+
+void petsc_remember_args(int argc, char** argv) {
+  saved_argc = argc;
+  saved_argv = argv;
+}
+
+void petsc_ensure_initialized() {
+  static Runtime runtime;
+}
+
+void petsc_insert_options(const std::string& options) {
+  petsc_ensure_initialized();
+  petsc_check(PetscOptionsInsertString(nullptr, options.c_str()), "options");
+}
+
+void petsc_clear_option(const std::string& name) {
+  petsc_ensure_initialized();
+  petsc_check(PetscOptionsClearValue(nullptr, name.c_str()), "options");
+}
+
+bool is_output_rank() {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  if (!init || done) return true;
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank == 0;
+}
+
+int mpi_world_size() {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  if (init && !done) {
+    int size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return size;
+  }
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(var)) {
+      const int size = std::atoi(v);
+      if (size > 0) return size;
+    }
+  return 1;
+}
+
+std::vector<double> mpi_allgather(double value) {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  if (!init || done) return {value};
+  std::vector<double> all(mpi_world_size());
+  MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+}
+
+} // namespace bdem
