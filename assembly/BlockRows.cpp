@@ -64,10 +64,8 @@ void BlockRowAssembler::row(std::size_t p, double* out) const {
                                       [](const WallContact& c, int q) { return c.particle < q; });
   for (auto it = first; it != walls_.end() && it->particle == static_cast<int>(p); ++it) {
     const Wall& w = model_.walls[it->wall];
-    double Kw[36] = {};
-    Kw[0] = w.kn * w.nx * w.nx;
-    Kw[1] = Kw[6] = w.kn * w.nx * w.ny;
-    Kw[7] = w.kn * w.ny * w.ny;
+    double Kw[36];
+    wall_spring_stiffness(w, Kw);
     add(0, Kw, 0, 0);
   }
   // Unknowns only: a pinned or eliminated DOF's row and column are not part of the system.

@@ -108,10 +108,8 @@ void StiffnessAssembler::assemble() {
   }
   for (const auto& c : model_.wall_contacts) {
     const Wall& w = model_.walls[c.wall];
-    double Kw[36] = {};
-    Kw[0] = w.kn * w.nx * w.nx;
-    Kw[1] = Kw[6] = w.kn * w.nx * w.ny;
-    Kw[7] = w.kn * w.ny * w.ny;
+    double Kw[36];
+    wall_spring_stiffness(w, Kw);
     add_block(c.particle, c.particle, -1, Kw, 0, 0);
   }
 }

@@ -1,5 +1,7 @@
 #include "model/Walls.hpp"
 
+#include <algorithm>
+
 namespace bdem {
 
 int wall_index(const std::vector<Wall>& walls, const std::string& name) {
@@ -36,6 +38,13 @@ std::vector<WallReaction> wall_reactions(const std::vector<Wall>& walls,
     r[c.wall].normal += f;
   }
   return r;
+}
+
+void wall_spring_stiffness(const Wall& w, double K[36]) {
+  std::fill(K, K + 36, 0.0);
+  K[0] = w.kn * w.nx * w.nx;
+  K[1] = K[6] = w.kn * w.nx * w.ny;
+  K[7] = w.kn * w.ny * w.ny;
 }
 
 } // namespace bdem

@@ -21,6 +21,10 @@ struct WallContact {
   int particle;
 };
 
+/// Stiffness of one disk-wall spring, kn n n^T on the disk's (ux, uy), written into K, a 6x6
+/// column-major block (the layout of a bond's stiffness) that is zero elsewhere.
+void wall_spring_stiffness(const Wall& w, double K[36]);
+
 /// The index of the wall called `name`, or -1.
 int wall_index(const std::vector<Wall>& walls, const std::string& name);
 
