@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 
 #include "app/commands.hpp"
+#include "io/Summary.hpp"
+#include "solvers/petsc_runtime.hpp"
 
 namespace bdem::app {
 namespace {
@@ -17,7 +19,33 @@ std::string shell_quote(const std::string& s) {
 }
 } // namespace
 
+int mpi_gate(const std::string& command) {
+  if (mpi_world_size() == 1) return -1;
+  if (command != "static" && command != "sweep" && command != "calibrate" && command != "compare") {
+    if (is_output_rank())
+      std::fprintf(stderr,
+                   "bdem: %s runs on one process; under mpirun only static, sweep, calibrate and "
+                   "compare run (with solver.type = \"petsc\")\n",
+                   command.c_str());
+    return 2;
+  }
+  if (!is_output_rank()) {
+    // stderr stays: an error seen on one rank only must not vanish.
+    FILE* quiet = std::freopen("/dev/null", "w", stdout);
+    (void)quiet; // a failure leaves stdout closed, which is as quiet
+    set_writes_files(false);
+  }
+  return -1;
+}
+
+void require_distributed_solver(const CaseConfig& c) {
+  if (mpi_world_size() > 1 && c.solver.type != "petsc")
+    throw CaseError(c.file + ": solver.type = \"" + c.solver.type + "\" runs on one process; " +
+                    "under mpirun use --set solver.type=petsc");
+}
+
 void plot(const std::string& script, const std::string& target, const std::string& what) {
+  if (!writes_files()) return;
   const std::string cmd = shell_quote(script) + " " + shell_quote(target) + " 2>/dev/null";
   std::fflush(stdout);
   const int status = std::system(cmd.c_str());

@@ -7,6 +7,7 @@
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
 #include "solvers/StaticSolve.hpp"
+#include "solvers/petsc_runtime.hpp"
 
 namespace bdem::app {
 
@@ -16,7 +17,8 @@ int guarded(const std::string& case_file, F&& body) {
   try {
     return body();
   } catch (const CaseError& e) {
-    std::cerr << "bdem: error in case: " << e.what() << "\n";
+    // Every rank reads the same case and fails alike: one says so.
+    if (is_output_rank()) std::cerr << "bdem: error in case: " << e.what() << "\n";
     return 2;
   } catch (const UnstableTimeStep& e) {
     std::cerr << "bdem: error in case " << case_file << ": " << e.what() << "\n";
@@ -29,6 +31,15 @@ int guarded(const std::string& case_file, F&& body) {
     return 1;
   }
 }
+
+/// Under mpirun every rank runs the command. The static solves (static, sweep, calibrate,
+/// compare) run distributed; on every rank but 0 this silences stdout and the file writers, so
+/// the run prints and writes once. Commands that run one process's work (explicit, crosscheck,
+/// analyze) would only repeat it P times: they stop. Returns an exit status to stop with, or -1
+/// to go on. Nothing happens on one process.
+int mpi_gate(const std::string& command);
+/// A case solved under mpirun must use the distributed backend (solver.type = "petsc").
+void require_distributed_solver(const CaseConfig& c);
 
 /// Runs a plotting script on a result (a folder or a table); plots are optional, so a failure is
 /// reported, not fatal. `what` names what is complete without them.

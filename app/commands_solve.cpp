@@ -149,14 +149,11 @@ int run_static(const StaticArgs& a) {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     if (!a.petsc_options.empty()) petsc_insert_options(a.petsc_options);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
-    // Several MPI ranks: only the PETSc backend runs distributed (every rank builds and
-    // assembles the whole model; rank 0 writes and prints).
-    if (mpi_world_size() > 1 && c.solver.type != "petsc")
-      throw CaseError(c.file + ": solver.type = \"" + c.solver.type + "\" runs on one process; " +
-                      "under mpirun use --set solver.type=petsc");
+    // Several MPI ranks: only the PETSc backend runs distributed (every rank builds the whole
+    // model and assembles its own rows; rank 0 writes and prints, see mpi_gate).
+    require_distributed_solver(c);
     if (c.test.type == "punch") {
       const PunchRun run = run_punch_case(c, out);
-      if (!is_output_rank()) return 0;
       const auto& j = run.summary;
       std::printf("case %s: punch test, %zu particles, %zu bonds (CN %.4f), %ld unknowns\n",
                   c.name.c_str(), run.model.particles.size(), run.model.bonds.size(),
@@ -174,7 +171,6 @@ int run_static(const StaticArgs& a) {
       return 0;
     }
     const StaticRun run = run_static_case(c, out);
-    if (!is_output_rank()) return 0; // rank 0 prints for all
     const auto& j = run.summary;
     std::printf("case %s: %zu particles, %zu bonds (CN %.4f), %ld unknowns\n", c.name.c_str(),
                 run.model.particles.size(), run.model.bonds.size(), j["CN"].get<double>(),

@@ -16,6 +16,7 @@ namespace bdem::app {
 int run_compare(const CompareArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
+    require_distributed_solver(c);
     const std::string out = a.out_dir.empty() ? "out/" + c.name + "_compare" : a.out_dir;
     const Comparison r = run_compare(c, out);
     const auto& j = r.summary;
@@ -46,6 +47,7 @@ int run_compare(const CompareArgs& a) {
 int run_calibrate(const CalibrateArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
+    require_distributed_solver(c);
     const std::string out = a.out_dir.empty() ? "out/" + c.name + "_calibrated" : a.out_dir;
     CalibrationTarget t;
     t.E = a.E;
@@ -119,6 +121,7 @@ int run_sweep(const SweepArgs& a) {
     for (const auto& v : a.vary)
       o.axes.push_back(parse_vary(v));
     const CaseConfig c = load_case(a.case_file, a.overrides);
+    require_distributed_solver(c);
     const std::string out = a.out_dir.empty() ? "out/" + c.name + "_sweep" : a.out_dir;
     o.out_dir = out;
     Progress progress(a.quiet);

@@ -1,6 +1,7 @@
 // bdem: static elastic analysis of 2D bonded particle models (Zhao et al. 2018).
 #include <CLI/CLI.hpp>
 
+#include "app/command_support.hpp"
 #include "app/commands.hpp"
 #include "app/process.hpp"
 #include "io/CaseFile.hpp"
@@ -144,6 +145,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  if (const int stop = bdem::app::mpi_gate(app.get_subcommands().front()->get_name()); stop >= 0)
+    return stop;
   if (st->parsed()) return bdem::app::run_static(s);
   if (ex->parsed()) return bdem::app::run_explicit(e);
   if (cc->parsed()) return bdem::app::run_crosscheck(e);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/Hdf5File.hpp"
+#include "io/Summary.hpp"
 
 namespace bdem {
 namespace {
@@ -110,6 +111,7 @@ void commit_file(const std::string& tmp, const std::string& final_path) {
 }
 
 void write_static_result(const std::string& dir, const StaticOutput& out) {
+  if (!writes_files()) return;
   const fs::path folder = dir.empty() ? fs::path(".") : fs::path(dir);
   const fs::path h5_final = folder / "result.h5";
   const fs::path xdmf_final = folder / "result.xdmf";

@@ -8,12 +8,23 @@
 #include "io/ResultWriter.hpp"
 
 namespace bdem {
+namespace {
+bool files_on = true;
+}
+
+void set_writes_files(bool on) {
+  files_on = on;
+}
+bool writes_files() {
+  return files_on;
+}
 
 void write_json_atomic(const std::string& path, const nlohmann::json& j) {
   write_text_atomic(path, j.dump(2) + "\n");
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {
+  if (!writes_files()) return;
   const std::filesystem::path final_path(path);
   std::error_code ec;
   if (final_path.has_parent_path())

@@ -224,8 +224,15 @@ struct PetscSolver::Impl {
     petsc_check(KSPSetUp(ksp), "KSPSetUp");
     PC pc = nullptr;
     petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
-    PCFailedReason why = PC_NOERROR;
-    petsc_check(PCGetFailedReason(pc, &why), "PCGetFailedReason");
+    // A set-up can fail on some ranks only (a zero pivot in one rank's block); every rank must
+    // take the same branch, or the collective fallback that follows would hang. PETSc 3.18 has
+    // no PCReduceFailedReason, so the reasons are reduced here: any failure wins.
+    PCFailedReason local = PC_NOERROR;
+    petsc_check(PCGetFailedReasonRank(pc, &local), "PCGetFailedReasonRank");
+    int mine[2] = {static_cast<int>(local), -static_cast<int>(local)}, all[2] = {0, 0};
+    MPI_Allreduce(mine, all, 2, MPI_INT, MPI_MAX,
+                  PetscObjectComm(reinterpret_cast<PetscObject>(pc)));
+    const PCFailedReason why = static_cast<PCFailedReason>(all[0] != PC_NOERROR ? all[0] : -all[1]);
     if (why != PC_NOERROR)
       throw SingularSystem(
           std::string("PETSc preconditioner set-up failed: ") + PCFailedReasons[why], -1);

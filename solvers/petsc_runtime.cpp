@@ -3,6 +3,7 @@
 #include <petscsys.h>
 
 #include <cstdlib>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -93,14 +94,32 @@ void petsc_clear_option(const std::string& name) {
   petsc_check(PetscOptionsClearValue(nullptr, name.c_str()), "options");
 }
 
+// The launcher's variables let a process know its rank before MPI starts (PETSc starts MPI only
+// when a case asks for it), so the output policy is the same before and after.
+static int launcher_value(std::initializer_list<const char*> vars, int fallback) {
+  for (const char* var : vars)
+    if (const char* v = std::getenv(var)) {
+      char* end = nullptr;
+      const long n = std::strtol(v, &end, 10);
+      if (end != v && *end == '\0' && n >= 0) return static_cast<int>(n);
+    }
+  return fallback;
+}
+
 bool is_output_rank() {
+  return mpi_world_rank() == 0;
+}
+
+int mpi_world_rank() {
   int init = 0, done = 0;
   MPI_Initialized(&init);
   MPI_Finalized(&done);
-  if (!init || done) return true;
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank == 0;
+  if (init && !done) {
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    return rank;
+  }
+  return launcher_value({"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}, 0);
 }
 
 int mpi_world_size() {
@@ -112,12 +131,8 @@ int mpi_world_size() {
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     return size;
   }
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-    if (const char* v = std::getenv(var)) {
-      const int size = std::atoi(v);
-      if (size > 0) return size;
-    }
-  return 1;
+  const int size = launcher_value({"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}, 1);
+  return size > 0 ? size : 1;
 }
 
 std::vector<double> mpi_allgather(double value) {

@@ -19,6 +19,9 @@ void petsc_clear_option(const std::string& name);
 /// True on the process that writes files and prints: always when MPI is not initialised (a
 /// serial run, or a run that never started PETSc), else on rank 0 of MPI_COMM_WORLD.
 bool is_output_rank();
+/// This process's rank in MPI_COMM_WORLD: MPI's once it is up, before that what the launcher
+/// says (OMPI_COMM_WORLD_RANK, PMI_RANK, PMIX_RANK), 0 without a launcher.
+int mpi_world_rank();
 /// Processes this run was started on: MPI_COMM_WORLD's size once MPI is up, before that what
 /// the launcher says (OMPI_COMM_WORLD_SIZE, PMI_SIZE), 1 without a launcher.
 int mpi_world_size();

@@ -32,6 +32,10 @@ if(BDEM_MPIEXEC)
   add_test(NAME mpi_same_answer
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mpi_same_answer.sh" "$<TARGET_FILE:bdem>"
             "${BDEM_MPIEXEC}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_same_answer")
-  set_tests_properties(mpi_same_answer PROPERTIES TIMEOUT 600 ENVIRONMENT
+  # Under mpirun one rank prints and writes; one-process commands are refused.
+  add_test(NAME mpi_studies
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mpi_studies.sh" "$<TARGET_FILE:bdem>"
+            "${BDEM_MPIEXEC}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_studies")
+  set_tests_properties(mpi_same_answer mpi_studies PROPERTIES TIMEOUT 600 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 endif()

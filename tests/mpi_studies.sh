@@ -1,0 +1,48 @@
+#!/bin/sh
+# Usage: mpi_studies.sh BDEM MPIEXEC SOURCE_DIR WORK_DIR
+# Under mpirun every rank runs the command; one rank speaks. A sweep on 2 ranks prints its report
+# once, writes sweep.json once, and gives the 1-rank values; a command that runs one process's
+# work (explicit) is refused with a message that says so.
+set -eu
+bdem=$1 mpiexec=$2 src=$3 work=$4
+case_file=$src/cases/ucs_t20.toml
+rm -rf "$work"
+mkdir -p "$work"
+fail() {
+  [ -f "$2" ] && cat "$2"
+  echo "FAIL: $1"
+  exit 1
+}
+
+for np in 1 2; do
+  PETSC_OPTIONS="-ksp_rtol 1e-12" "$mpiexec" -n $np --oversubscribe "$bdem" sweep "$case_file" \
+    --set packing.N=40 --set solver.type=petsc --vary bonds.ks_ratio=0,0.2 --quiet --no-plot \
+    --out "$work/sweep_np$np" > "$work/sweep_np$np.log" 2>&1 ||
+    fail "sweep on $np ranks" "$work/sweep_np$np.log"
+  [ "$(grep -c '^sweep of ' "$work/sweep_np$np.log")" = 1 ] ||
+    fail "sweep on $np ranks: the report is not printed exactly once" "$work/sweep_np$np.log"
+  # Rank 0 alone writes: no other rank's temporary or copy is left beside the table.
+  [ "$(find "$work/sweep_np$np" -name '*.tmp-*' | wc -l)" = 0 ] ||
+    fail "sweep on $np ranks left temporaries" "$work/sweep_np$np.log"
+done
+
+python3 - "$work/sweep_np1/sweep.json" "$work/sweep_np2/sweep.json" <<'PY'
+import json, sys
+one, two = (json.load(open(f))["points"] for f in sys.argv[1:3])
+assert len(one) == len(two) == 2, (len(one), len(two))
+for a, b in zip(one, two):
+    for key in ("nu", "E"):
+        x, y = a["summary"][key], b["summary"][key]
+        rel = abs(x - y) / abs(x)
+        print("ks/kn %s %s: 1 rank %.15g, 2 ranks %.15g, relative %.2e" % (a["vary"], key, x, y, rel))
+        assert rel <= 1e-8, "2-rank sweep differs from the 1-rank sweep"
+PY
+
+if "$mpiexec" -n 2 --oversubscribe "$bdem" explicit "$case_file" --set packing.N=20 \
+  --out "$work/explicit_np2" > "$work/explicit_np2.log" 2>&1; then
+  fail "explicit on 2 ranks was not refused" "$work/explicit_np2.log"
+fi
+grep -q "explicit runs on one process" "$work/explicit_np2.log" ||
+  fail "the refusal does not say why" "$work/explicit_np2.log"
+[ ! -e "$work/explicit_np2" ] || fail "the refused run wrote $work/explicit_np2" "$work/explicit_np2.log"
+echo "PASS"
