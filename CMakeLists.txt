@@ -22,13 +22,24 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-# PETSc's Debian package pulls in the OpenMPI build of HDF5, whose pkg-config alternative then
-# wins; the result writer uses the serial library (no MPI in it), so ask for that one.
-set(HDF5_PREFER_PARALLEL OFF)
+# The OpenMPI build of HDF5 (libhdf5-openmpi-dev, which PETSc's Debian package pulls in): a
+# distributed solve writes result.h5 collectively with MPI-IO; serial runs use it as a serial
+# library (no MPI starts for them).
+set(HDF5_PREFER_PARALLEL ON)
+# A build folder configured while bdem pinned the serial library remembers it: forget that.
+if(HDF5_C_COMPILER_EXECUTABLE MATCHES "/h5cc$")
+  get_cmake_property(_cached CACHE_VARIABLES)
+  foreach(_v IN LISTS _cached)
+    if(_v MATCHES "^HDF5_")
+      unset(${_v} CACHE)
+    endif()
+  endforeach()
+endif()
 find_package(HDF5 REQUIRED COMPONENTS C)
-if(HDF5_IS_PARALLEL)
-  message(FATAL_ERROR "FindHDF5 picked a parallel HDF5 (${HDF5_C_LIBRARIES}); point it at the "
-    "serial one: -DHDF5_C_COMPILER_EXECUTABLE=/usr/bin/h5cc")
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "FindHDF5 picked a serial HDF5 (${HDF5_C_LIBRARIES}); the distributed "
+    "result writer needs the OpenMPI one: install libhdf5-openmpi-dev or point "
+    "-DHDF5_C_COMPILER_EXECUTABLE at /usr/bin/h5pcc.openmpi")
 endif()
 find_package(OpenMP REQUIRED)
 find_package(GTest REQUIRED)
@@ -56,11 +67,11 @@ target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARS
 # --- the library: one folder per concept -----------------------------------------------------------
 add_library(bdem_core STATIC
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/FilePacking.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
-  model/Model.cpp model/spatial_order.cpp
+  model/Model.cpp model/spatial_order.cpp model/Partition.cpp
   assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_runtime.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
-  io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp
+  io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp
   cases/build_model.cpp cases/UcsTest.cpp cases/PunchTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp cases/run_punch.cpp cases/run_compare.cpp
   app/process.cpp
   explicit/ExplicitSolver.cpp
@@ -70,7 +81,7 @@ add_library(bdem_core STATIC
 target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
-  nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
+  nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} MPI::MPI_C OpenMP::OpenMP_CXX)
 target_link_libraries(bdem_core PRIVATE petsc::petsc)
 
 add_executable(bdem app/main.cpp app/commands_solve.cpp app/commands_studies.cpp

@@ -11,11 +11,14 @@
 
 namespace bdem::app {
 
-// One error policy for every command: bad input 2, unsolvable model 3, anything else 1.
+// The exception -> exit status half of `guarded`.
 template <class F>
-int guarded(const std::string& case_file, F&& body) {
+int status_of(const std::string& case_file, F&& body, bool& threw) {
+  threw = true;
   try {
-    return body();
+    const int status = body();
+    threw = false;
+    return status;
   } catch (const CaseError& e) {
     // Every rank reads the same case and fails alike: one says so.
     if (is_output_rank()) std::cerr << "bdem: error in case: " << e.what() << "\n";
@@ -30,6 +33,17 @@ int guarded(const std::string& case_file, F&& body) {
     std::cerr << "bdem: " << e.what() << "\n";
     return 1;
   }
+}
+
+// One error policy for every command: bad input 2, unsolvable model 3, anything else 1. Under
+// mpirun, a failure once MPI runs ends the whole job: the other ranks may be waiting for this
+// one in a collective call and would never return.
+template <class F>
+int guarded(const std::string& case_file, F&& body) {
+  bool threw = false;
+  const int status = status_of(case_file, std::forward<F>(body), threw);
+  if (threw) mpi_abort_others(status);
+  return status;
 }
 
 /// Under mpirun every rank runs the command. The static solves (static, sweep, calibrate,

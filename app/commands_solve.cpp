@@ -173,8 +173,8 @@ int run_static(const StaticArgs& a) {
     const StaticRun run = run_static_case(c, out);
     const auto& j = run.summary;
     std::printf("case %s: %zu particles, %zu bonds (CN %.4f), %ld unknowns\n", c.name.c_str(),
-                run.model.particles.size(), run.model.bonds.size(), j["CN"].get<double>(),
-                run.result.unknowns);
+                j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),
+                j["CN"].get<double>(), run.result.unknowns);
     std::printf("  nu (Eq. 29)         %.6f\n", run.measures.nu);
     std::printf("  E (Eq. 30)          %.6e Pa\n", run.measures.E);
     std::printf("  E_internal (C-D)    %.6e Pa\n", run.measures.E_internal);

@@ -49,4 +49,14 @@ std::vector<double> DofMap::restrict_to_unknowns(const std::vector<double>& u) c
   return x;
 }
 
+DofMap part_dofs(const DofMap& whole, const Partition& part) {
+  DofMap d(part.global_id.size(), whole.rotations());
+  for (std::size_t p = 0; p < part.global_id.size(); ++p)
+    for (int c = 0; c < (whole.rotations() ? 3 : 2); ++c)
+      if (!whole.active(static_cast<std::size_t>(part.global_id[p]), c))
+        d.mask_[p] &= static_cast<std::uint8_t>(~(1u << c));
+  d.renumber();
+  return d;
+}
+
 } // namespace bdem

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "model/Partition.hpp"
+
 namespace bdem {
 
 class DofMap {
@@ -33,10 +35,15 @@ public:
   std::vector<double> restrict_to_unknowns(const std::vector<double>& u) const;
 
 private:
+  friend DofMap part_dofs(const DofMap&, const Partition&);
   void renumber();
   std::vector<std::uint8_t> mask_;
   std::vector<long> first_;
   bool rotations_;
 };
+
+/// The unknowns of a rank's part (cut_part): each local particle keeps the DOFs its particle has
+/// in `whole`, ghosts included (a pinned ghost's column is no unknown either).
+DofMap part_dofs(const DofMap& whole, const Partition& part);
 
 } // namespace bdem

@@ -107,8 +107,8 @@ int main(int argc, char** argv) {
     const nlohmann::json& s = run.summary;
     nlohmann::json j;
     j["packing"] = packing;
-    j["particles"] = run.model.particles.size();
-    j["bonds"] = run.model.bonds.size();
+    j["particles"] = s["particles"];
+    j["bonds"] = s["bonds"];
     j["cn"] = s["CN"];
     j["dofs"] = s["dofs"];
     j["ranks"] = mpi_world_size();

@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "solvers/petsc_runtime.hpp"
+
 namespace bdem {
 namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
@@ -30,15 +32,20 @@ int nearest(const Particles& p, double x, double y, const std::vector<int>* amon
 }
 } // namespace
 
-StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction) {
-  const Bounds b = disk_bounds(p);
+namespace {
+// Least squares of [1, x, y] over the particles [0, n) of p inside the middle `fraction` of b;
+// `reduce` adds the sums up over the ranks of a distributed model.
+template <class Reduce>
+StrainFit fit_in(const Particles& p, std::size_t n, const Bounds& b, const std::vector<double>& u,
+                 double fraction, Reduce reduce) {
   const double xc = b.xmin + 0.5 * b.width(), yc = b.ymin + 0.5 * b.height();
   const double hx = 0.5 * fraction * b.width(), hy = 0.5 * fraction * b.height();
   // Normal equations of [1, x, y] for ux and uy, centred for conditioning; 3x3, solved by
   // Cramer's rule: the central part holds hundreds of disks in any specimen worth fitting.
-  double S[3][3] = {}, rx[3] = {}, ry[3] = {};
-  StrainFit f;
-  for (std::size_t k = 0; k < p.size(); ++k) {
+  double sums[16] = {}; // S (9), rx (3), ry (3), count
+  double(*S)[3] = reinterpret_cast<double(*)[3]>(sums);
+  double *rx = sums + 9, *ry = sums + 12;
+  for (std::size_t k = 0; k < n; ++k) {
     const double dx = p.x[k] - xc, dy = p.y[k] - yc;
     if (std::abs(dx) > hx || std::abs(dy) > hy) continue;
     const double phi[3] = {1, dx, dy};
@@ -48,8 +55,11 @@ StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fr
       rx[a] += phi[a] * u[3 * k];
       ry[a] += phi[a] * u[3 * k + 1];
     }
-    ++f.particles;
+    sums[15] += 1;
   }
+  reduce(sums, 16);
+  StrainFit f;
+  f.particles = static_cast<int>(sums[15]);
   auto det3 = [](const double M[3][3]) {
     return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) -
            M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
@@ -71,6 +81,18 @@ StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fr
   f.eyx = coeff(ry, 1);
   f.eyy = coeff(ry, 2);
   return f;
+}
+} // namespace
+
+StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction) {
+  return fit_in(p, p.size(), disk_bounds(p), u, fraction, [](double*, int) {});
+}
+
+StrainFit fit_strain(const Model& m, const Bounds& bounds, const std::vector<double>& u,
+                     double fraction) {
+  if (!m.part.active())
+    return fit_in(m.particles, m.particles.size(), bounds, u, fraction, [](double*, int) {});
+  return fit_in(m.particles, m.owned(), bounds, u, fraction, mpi_sum);
 }
 
 double triangle_measure_row_y(double d, int rows) {
@@ -133,20 +155,41 @@ int UcsTest::top_wall(const Model& m) const {
   return w;
 }
 
-UcsMeasures UcsTest::measure_at(const Model& m, const std::vector<double>& u,
+UcsFrame UcsTest::frame(const Model& whole) const {
+  UcsFrame f;
+  f.points = points(whole);
+  const Particles& p = whole.particles;
+  f.xA = p.x[f.points.A], f.xB = p.x[f.points.B];
+  f.yC = p.y[f.points.C], f.yD = p.y[f.points.D];
+  f.bounds = disk_bounds(p);
+  return f;
+}
+
+UcsMeasures UcsTest::measure_at(const UcsFrame& f, const Model& m, const std::vector<double>& u,
                                 const std::vector<WallReaction>& reactions, double U) const {
-  const Particles& p = m.particles;
-  const UcsPoints pt = points(m);
+  const UcsPoints& pt = f.points;
+  // The four displacements Eq. 29 reads; on a part, the ranks owning the points supply them.
+  double v[4] = {0, 0, 0, 0};
+  const int want[4] = {pt.A, pt.B, pt.C, pt.D}, comp[4] = {0, 0, 1, 1};
+  if (!m.part.active()) {
+    for (int k = 0; k < 4; ++k)
+      v[k] = u[3 * want[k] + comp[k]];
+  } else {
+    for (std::size_t p = 0; p < m.owned(); ++p)
+      for (int k = 0; k < 4; ++k)
+        if (m.part.global_id[p] == want[k]) v[k] = u[3 * p + comp[k]];
+    mpi_sum(v, 4);
+  }
   UcsMeasures r;
-  r.strain_x = (u[3 * pt.B] - u[3 * pt.A]) / (p.x[pt.B] - p.x[pt.A]);
-  r.strain_y = (u[3 * pt.C + 1] - u[3 * pt.D + 1]) / (p.y[pt.C] - p.y[pt.D]);
+  r.strain_x = (v[1] - v[0]) / (f.xB - f.xA);
+  r.strain_y = (v[2] - v[3]) / (f.yC - f.yD);
   r.force = reactions[top_wall(m)].normal;
-  const double W = width(m), H = height(m);
+  const double W = f.bounds.width(), H = f.bounds.height();
   // Eq. 29 with the sign that makes an ordinary material's lateral expansion positive.
   r.nu = -r.strain_x / r.strain_y;
   r.E = U > 0 ? (r.force / W) / (U / H) : 0.0; // Eq. 30
   r.E_internal = (r.force / W) / (-r.strain_y);
-  const StrainFit fit = fit_strain(p, u);
+  const StrainFit fit = fit_strain(m, f.bounds, u);
   r.fit_strain_x = fit.exx;
   r.fit_strain_y = fit.eyy;
   r.fit_particles = fit.particles;

@@ -31,6 +31,18 @@ struct StrainFit {
   int particles = 0;
 };
 StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction = 0.5);
+/// The same over a model's owned particles within the middle `fraction` of `bounds`; on a
+/// rank's part the sums are added up over the ranks (collective).
+StrainFit fit_strain(const Model& m, const Bounds& bounds, const std::vector<double>& u,
+                     double fraction = 0.5);
+
+/// What the measures need of the whole specimen, taken before it is cut into ranks' parts:
+/// the measuring points (ids in the whole model) with their positions, and the bounds.
+struct UcsFrame {
+  UcsPoints points;
+  double xA = 0, xB = 0, yC = 0, yD = 0;
+  Bounds bounds{};
+};
 
 class UcsTest {
 public:
@@ -48,12 +60,22 @@ public:
   /// The bottom-row particle nearest x = W/2 (ties to the smaller x) carries the pins.
   int pinned_particle(const Model& m) const;
   UcsPoints points(const Model& m) const;
+  UcsFrame frame(const Model& whole) const;
   UcsMeasures measure(const Model& m, const std::vector<double>& u,
                       const std::vector<WallReaction>& reactions) const {
     return measure_at(m, u, reactions, U_);
   }
+  /// `m` is the whole model `f` was taken from, or a rank's part of it (then collective).
+  UcsMeasures measure(const UcsFrame& f, const Model& m, const std::vector<double>& u,
+                      const std::vector<WallReaction>& reactions) const {
+    return measure_at(f, m, u, reactions, U_);
+  }
   /// The same while the top wall has moved down by U (explicit loading, Eq. 29-30 at time t).
   UcsMeasures measure_at(const Model& m, const std::vector<double>& u,
+                         const std::vector<WallReaction>& reactions, double U) const {
+    return measure_at(frame(m), m, u, reactions, U);
+  }
+  UcsMeasures measure_at(const UcsFrame& f, const Model& m, const std::vector<double>& u,
                          const std::vector<WallReaction>& reactions, double U) const;
   double displacement() const { return U_; }
   int top_wall(const Model& m) const;

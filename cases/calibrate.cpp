@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cases/run_case.hpp"
+#include "solvers/petsc_runtime.hpp"
 
 namespace bdem {
 namespace {
@@ -30,9 +31,13 @@ public:
             : t_.modulus == "internal" ? "E_internal"
                                        : "E"]
               .get<double>();
+    // Over the bonds this rank writes (all, or a part's bonds whose i it owns), then all ranks.
+    const Model& m = run.model;
     double l2 = 0;
-    for (double l : run.model.bonds.length)
-      l2 += l * l;
+    for (std::size_t b = 0; b < m.bonds.size(); ++b)
+      if (static_cast<std::size_t>(m.bonds.i[b]) < m.owned())
+        l2 += m.bonds.length[b] * m.bonds.length[b];
+    if (m.part.active()) mpi_sum(&l2, 1);
     r.alpha = l2 / (s["width"].get<double>() * s["height"].get<double>());
     r.CN = s["CN"].get<double>();
     ++out_.solves;

@@ -11,6 +11,7 @@
 #include "io/Summary.hpp"
 #include "solvers/PetscSolver.hpp"
 #include "solvers/diagnose_mechanism.hpp"
+#include "solvers/petsc_runtime.hpp"
 
 namespace bdem {
 
@@ -113,6 +114,12 @@ nlohmann::json run_parameters(const CaseConfig& c, const Model& m) {
 }
 
 nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const UcsMeasures& u) {
+  nlohmann::json j = describe_specimen(c, prep);
+  add_measures(u, j);
+  return j;
+}
+
+nlohmann::json describe_specimen(const CaseConfig& c, const PreparedUcs& prep) {
   const Model& m = prep.model;
   const UcsPoints pt = prep.ucs.points(m);
   nlohmann::json j;
@@ -121,15 +128,6 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
   j["particles"] = m.particles.size();
   j["bonds"] = m.bonds.size();
   j["CN"] = contact_number(m.particles.size(), m.bonds.size());
-  j["nu"] = u.nu;
-  j["E"] = u.E;
-  j["E_internal"] = u.E_internal;
-  j["nu_fit"] = u.nu_fit;
-  j["E_fit"] = u.E_fit;
-  j["fit_particles"] = u.fit_particles;
-  j["nu_plane_strain"] = u.nu_plane_strain;
-  j["E_plane_strain"] = u.E_plane_strain;
-  j["top_wall_force"] = u.force;
   j["width"] = prep.ucs.width(m);
   j["height"] = prep.ucs.height(m);
   j["measuring_points"] = {{"A", pt.A}, {"B", pt.B}, {"C", pt.C}, {"D", pt.D}};
@@ -142,6 +140,18 @@ nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const 
   j["rattlers_removed"] = m.rattlers_removed;
   j["floppy_removed"] = m.floppy_removed;
   return j;
+}
+
+void add_measures(const UcsMeasures& u, nlohmann::json& j) {
+  j["nu"] = u.nu;
+  j["E"] = u.E;
+  j["E_internal"] = u.E_internal;
+  j["nu_fit"] = u.nu_fit;
+  j["E_fit"] = u.E_fit;
+  j["fit_particles"] = u.fit_particles;
+  j["nu_plane_strain"] = u.nu_plane_strain;
+  j["E_plane_strain"] = u.E_plane_strain;
+  j["top_wall_force"] = u.force;
 }
 
 LinearSolver& session_solver(const CaseConfig& c, StaticSession& session) {
@@ -187,7 +197,9 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
 
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
                           const std::string& out_dir, nlohmann::json& j) {
-  if (!is_output_rank()) return; // under MPI every rank computes everything; rank 0 writes
+  // A whole model under MPI: every rank computed everything, rank 0 writes. A distributed one:
+  // every rank writes its part of result.h5 (collectively), rank 0 the rest.
+  if (!m.part.active() && !is_output_rank()) return;
   StaticOutput out;
   out.model = &m;
   out.displacement = r.u;
@@ -201,24 +213,35 @@ void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResul
   out.text_parameters["case"] = c.name;
   write_static_result(out_dir, out);
   j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}};
+  if (!is_output_rank()) return;
   write_json_atomic((std::filesystem::path(out_dir) / "summary.json").string(), j);
 }
 
-StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session) {
+StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session,
+                          bool distribute) {
   StaticRun run;
   const auto t_start = Clock::now();
   StaticSession own;
   StaticSession& s = session ? *session : own;
   // One run alone keeps no copy of its geometry (at 1e7 particles the copy is gigabytes).
   PreparedUcs prep = prepare_ucs(c, session ? &s.geometry : nullptr);
+  const UcsFrame frame = prep.ucs.frame(prep.model);
+  run.points = frame.points;
+  nlohmann::json j = describe_specimen(c, prep);
+  // Under mpirun each rank keeps only its part of the model (its particles, their ghosts and
+  // bonds) and the whole one goes before the matrix is built.
+  if (distribute && mpi_world_size() > 1) {
+    Model part = cut_part(prep.model, mpi_world_rank(), mpi_world_size());
+    prep.dofs = part_dofs(prep.dofs, part.part);
+    prep.model = std::move(part);
+  }
   LinearSolver& solver = session_solver(c, s);
   run.result = solve_case(c, prep.model, prep.dofs, solver);
-  run.points = prep.ucs.points(prep.model);
-  run.measures = prep.ucs.measure(prep.model, run.result.u, run.result.reactions);
+  run.measures = prep.ucs.measure(frame, prep.model, run.result.u, run.result.reactions);
 
   const StaticResult& r = run.result;
   const Model& m = prep.model;
-  nlohmann::json j = describe_run(c, prep, run.measures);
+  add_measures(run.measures, j);
   describe_solve(m, r, solver, j);
   j["seconds"] = {{"packing", prep.packing_seconds},  {"bonds", prep.bonds_seconds},
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},

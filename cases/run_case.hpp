@@ -71,6 +71,9 @@ nlohmann::json run_parameters(const CaseConfig& c, const Model& m);
 
 /// Summary fields every run reports: the model, the parameters and the UCS reading.
 nlohmann::json describe_run(const CaseConfig& c, const PreparedUcs& prep, const UcsMeasures& m);
+/// Its two halves: the specimen (from the whole model, before any cut) and the UCS reading.
+nlohmann::json describe_specimen(const CaseConfig& c, const PreparedUcs& prep);
+void add_measures(const UcsMeasures& u, nlohmann::json& j);
 
 /// The session's solver, made anew when the case asks for another backend or ordering.
 LinearSolver& session_solver(const CaseConfig& c, StaticSession& session);
@@ -84,8 +87,11 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
                           const std::string& out_dir, nlohmann::json& j);
 
-/// Solves the case; writes outputs into out_dir unless it is empty.
+/// Solves the case; writes outputs into out_dir unless it is empty. Under mpirun with
+/// `distribute`, the solve runs on each rank's part (cut_part) and the returned model is this
+/// rank's part; the summary speaks for the whole. A caller that reads the whole model afterwards
+/// passes distribute = false (every rank then keeps it).
 StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir,
-                          StaticSession* session = nullptr);
+                          StaticSession* session = nullptr, bool distribute = true);
 
 } // namespace bdem

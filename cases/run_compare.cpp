@@ -81,7 +81,8 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   // 1. The constants, from the UCS of the same packing and bonds.
   CaseConfig ucs_case = c;
   ucs_case.test.type = "ucs";
-  const StaticRun ucs = run_static_case(ucs_case, "", &session);
+  // The measure lines below read the whole specimen: every rank keeps it.
+  const StaticRun ucs = run_static_case(ucs_case, "", &session, false);
   const bool fit = c.compare.constants == "fit";
   cmp.nu = fit ? ucs.measures.nu_fit : ucs.measures.nu;
   cmp.E = fit ? ucs.measures.E_fit : ucs.measures.E;

@@ -131,4 +131,17 @@ std::filesystem::path temp_name(const std::filesystem::path& folder, const std::
 /// Creates or truncates `path` and writes `text` to it; throws naming the file on failure.
 void write_text_file(const std::filesystem::path& path, const std::string& text);
 
+// --- a distributed model's result (PartResultWriter.cpp)
+// ------------------------------------------
+
+struct StaticOutput;
+/// result.h5 of a rank's part (cut_part), written by all ranks together into one file with
+/// MPI-IO: collective, every rank calls it with its part.
+void write_part_hdf5(const std::filesystem::path& path, const StaticOutput& out);
+/// True on every rank when `ok` is true on every rank (collective).
+bool all_ranks_ok(bool ok);
+/// Rank 0's `value`, on every rank (collective).
+long long rank0_value(long long value);
+bool is_rank0();
+
 } // namespace bdem

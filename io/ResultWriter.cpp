@@ -1,6 +1,7 @@
 #include "io/ResultWriter.hpp"
 
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <cstddef>
 #include <filesystem>
@@ -110,14 +111,69 @@ void commit_file(const std::string& tmp, const std::string& final_path) {
     throw std::runtime_error("cannot move " + tmp + " to " + final_path + ": " + ec.message());
 }
 
-void write_static_result(const std::string& dir, const StaticOutput& out) {
-  if (!writes_files()) return;
-  const fs::path folder = dir.empty() ? fs::path(".") : fs::path(dir);
+namespace {
+std::runtime_error failed(const fs::path& target, const std::string& what) {
+  return std::runtime_error("cannot write " + target.string() + ": " + what);
+}
+
+// The .xdmf for n particles beside the written .h5 temporary, then both renamed into place. Two
+// renames cannot be one atomic step. The .h5 goes first because it is the result; the .xdmf only
+// describes it, and depends on nothing but the particle count.
+void add_xdmf_and_commit(const fs::path& folder, TempFile& h5_tmp, std::size_t n) {
   const fs::path h5_final = folder / "result.h5";
   const fs::path xdmf_final = folder / "result.xdmf";
-  const auto failed = [](const fs::path& target, const std::string& what) {
-    return std::runtime_error("cannot write " + target.string() + ": " + what);
-  };
+  TempFile xdmf_tmp(temp_name(folder, "result.xdmf"));
+  try {
+    write_text_file(xdmf_tmp.path(), xdmf_text(n));
+  } catch (const std::exception& e) {
+    throw failed(xdmf_final, e.what());
+  }
+  try {
+    h5_tmp.commit(h5_final);
+  } catch (const std::exception& e) {
+    throw failed(h5_final, e.what());
+  }
+  try {
+    xdmf_tmp.commit(xdmf_final);
+  } catch (const std::exception& e) {
+    throw failed(xdmf_final, e.what());
+  }
+}
+
+// Every rank writes its part into one temporary (named by rank 0's pid); rank 0 then adds the
+// .xdmf and renames both into place, as a serial run does. A failure on any rank fails all.
+void write_part_result(const fs::path& folder, const StaticOutput& out) {
+  const fs::path h5_final = folder / "result.h5";
+  const std::string problem = check(out);
+  if (!all_ranks_ok(problem.empty()))
+    throw failed(h5_final, problem.empty() ? "another rank's part cannot be written" : problem);
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (!all_ranks_ok(fs::is_directory(folder)))
+    throw failed(h5_final, "cannot create output folder " + folder.string());
+  const fs::path tmp = folder / (".result.h5.tmp-" + std::to_string(rank0_value(::getpid())));
+  TempFile h5_tmp;
+  if (is_rank0()) h5_tmp.claim(tmp);
+  std::string error;
+  try {
+    const hdf5::QuietErrors quiet;
+    write_part_hdf5(tmp, out);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (!all_ranks_ok(error.empty()))
+    throw failed(h5_final, error.empty() ? "another rank failed to write its part" : error);
+  if (is_rank0())
+    add_xdmf_and_commit(folder, h5_tmp, static_cast<std::size_t>(out.model->part.particles));
+}
+} // namespace
+
+void write_static_result(const std::string& dir, const StaticOutput& out) {
+  const fs::path folder = dir.empty() ? fs::path(".") : fs::path(dir);
+  // A distributed model is written by all its ranks together (whatever writes_files says).
+  if (out.model && out.model->part.active()) return write_part_result(folder, out);
+  if (!writes_files()) return;
+  const fs::path h5_final = folder / "result.h5";
 
   // Checked before anything touches the disk, so bad input cannot cost an earlier result.
   if (const std::string problem = check(out); !problem.empty()) throw failed(h5_final, problem);
@@ -136,25 +192,7 @@ void write_static_result(const std::string& dir, const StaticOutput& out) {
     throw failed(h5_final, e.what());
   }
 
-  TempFile xdmf_tmp(temp_name(folder, "result.xdmf"));
-  try {
-    write_text_file(xdmf_tmp.path(), xdmf_text(out.model->particles.size()));
-  } catch (const std::exception& e) {
-    throw failed(xdmf_final, e.what());
-  }
-
-  // Two renames cannot be one atomic step. The .h5 goes first because it is the result; the .xdmf
-  // only describes it, and depends on nothing but the particle count.
-  try {
-    h5_tmp.commit(h5_final);
-  } catch (const std::exception& e) {
-    throw failed(h5_final, e.what());
-  }
-  try {
-    xdmf_tmp.commit(xdmf_final);
-  } catch (const std::exception& e) {
-    throw failed(xdmf_final, e.what());
-  }
+  add_xdmf_and_commit(folder, h5_tmp, out.model->particles.size());
 }
 
 } // namespace bdem

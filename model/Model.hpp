@@ -6,6 +6,7 @@
 #include "model/BondLaw.hpp"
 #include "model/Bonds.hpp"
 #include "model/Particles.hpp"
+#include "model/Partition.hpp"
 #include "model/Walls.hpp"
 
 namespace bdem {
@@ -19,6 +20,11 @@ struct Model {
   BondLawParams law;
   std::vector<Wall> walls;
   std::vector<WallContact> wall_contacts;
+  /// Set on a rank's part of a distributed model (cut_part); inactive on a whole model.
+  Partition part;
+
+  /// Particles this process answers for: all of a whole model, the owned ones of a part.
+  std::size_t owned() const { return part.active() ? part.owned : particles.size(); }
 
   BondFrame frame(std::size_t b) const {
     return BondLaw(law).frame(bonds.nx[b], bonds.ny[b], particles.radius[bonds.i[b]],

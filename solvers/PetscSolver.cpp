@@ -1,5 +1,6 @@
 #include "solvers/PetscSolver.hpp"
 
+#include <petscao.h>
 #include <petscksp.h>
 
 #include <algorithm>
@@ -77,17 +78,24 @@ struct PetscSolver::Impl {
   Mat M = nullptr;
   KSP ksp = nullptr;
   Vec x = nullptr, b = nullptr, r = nullptr;
-  Vec x_all = nullptr;         ///< the whole solution, on every rank
+  Vec x_all = nullptr;         ///< the whole solution, on every rank (a whole model on P ranks)
   VecScatter to_all = nullptr; ///< x -> x_all
-  PetscInt row0 = 0, row1 = 0; ///< PETSc rows this rank owns: whole particle blocks
+  Vec x_ghost = nullptr;       ///< a part's ghost values (a distributed model)
+  VecScatter to_ghosts = nullptr;
+  std::vector<PetscInt> ghost_blocks; ///< PETSc block of each ghost, in local order
+  bool part = false;                  ///< built for a rank's part of a distributed model
+  PetscInt global_blocks = 0;         ///< particle blocks over all ranks
+  std::vector<PetscInt> source;       ///< a part's unknown -> x's local array, or the ghosts'
+  PetscInt row0 = 0, row1 = 0;        ///< PETSc rows this rank owns: whole particle blocks
   int bs = 1;
   long n = 0;                  ///< real unknowns
   std::vector<PetscInt> pad;   ///< real unknown -> PETSc row
   std::vector<PetscInt> extra; ///< PETSc rows that are padding
   double padding_diagonal = 1;
-  // factor_model(): the particles' block rows in Hilbert order, and what the structure was
-  // built for.
-  std::vector<std::int32_t> order, pos; ///< position -> particle, particle -> position
+  // factor_model(): this rank's block rows (the local particle of each, in row order), every local
+  // particle's PETSc block, and what the structure was built for.
+  std::vector<std::int32_t> mine;
+  std::vector<PetscInt> pos;
   bool from_model = false;
   std::uint64_t model_key = 0;
 
@@ -100,8 +108,12 @@ struct PetscSolver::Impl {
       if (r) VecDestroy(&r);
       if (to_all) VecScatterDestroy(&to_all);
       if (x_all) VecDestroy(&x_all);
+      if (to_ghosts) VecScatterDestroy(&to_ghosts);
+      if (x_ghost) VecDestroy(&x_ghost);
     }
-    ksp = nullptr, M = nullptr, x = b = r = x_all = nullptr, to_all = nullptr;
+    ksp = nullptr, M = nullptr, x = b = r = x_all = x_ghost = nullptr;
+    to_all = to_ghosts = nullptr;
+    part = false;
     from_model = false;
   }
   bool owns(PetscInt row) const { return row >= row0 && row < row1; }
@@ -114,6 +126,53 @@ struct PetscSolver::Impl {
     petsc_check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
     row0 = static_cast<PetscInt>(bs * (nodes * rank / size));
     row1 = static_cast<PetscInt>(bs * (nodes * (rank + 1) / size));
+  }
+
+  /// factor_model's numbering of the particle blocks. A whole model (held by every rank): the
+  /// Hilbert curve through all particles, cut into one contiguous run per rank. A rank's part
+  /// (cut_part): its owned particles, already in curve order, follow the lower ranks' ones, and
+  /// the ghosts' blocks are asked of their owners through a PETSc application ordering.
+  void number_blocks(const Model& m) {
+    const long nodes = static_cast<long>(m.particles.size());
+    part = m.part.active();
+    pos.assign(nodes, 0);
+    mine.clear();
+    if (!part) {
+      global_blocks = static_cast<PetscInt>(nodes);
+      split_rows(nodes);
+      const std::vector<std::int32_t> order = hilbert_order(m.particles);
+      for (long t = 0; t < nodes; ++t)
+        pos[order[t]] = static_cast<PetscInt>(t);
+      mine.assign(order.begin() + row0 / bs, order.begin() + row1 / bs);
+      return;
+    }
+    const auto owned = static_cast<PetscInt>(m.part.owned);
+    PetscInt first = 0, total = 0;
+    petsc_check(MPI_Exscan(&owned, &first, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD), "MPI_Exscan");
+    petsc_check(MPI_Allreduce(&owned, &total, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD),
+                "MPI_Allreduce");
+    PetscMPIInt rank = 0;
+    petsc_check(MPI_Comm_rank(PETSC_COMM_WORLD, &rank), "MPI_Comm_rank");
+    if (rank == 0) first = 0; // MPI_Exscan leaves rank 0's result undefined
+    global_blocks = total;
+    row0 = bs * first, row1 = bs * (first + owned);
+    std::vector<PetscInt> app(owned), petsc(owned);
+    for (PetscInt k = 0; k < owned; ++k) {
+      mine.push_back(static_cast<std::int32_t>(k));
+      pos[k] = first + k;
+      app[k] = static_cast<PetscInt>(m.part.global_id[k]);
+      petsc[k] = first + k;
+    }
+    ghost_blocks.assign(m.part.global_id.begin() + owned, m.part.global_id.end());
+    AO ao = nullptr;
+    petsc_check(AOCreateMemoryScalable(PETSC_COMM_WORLD, owned, app.data(), petsc.data(), &ao),
+                "AOCreateMemoryScalable");
+    petsc_check(
+        AOApplicationToPetsc(ao, static_cast<PetscInt>(ghost_blocks.size()), ghost_blocks.data()),
+        "AOApplicationToPetsc");
+    petsc_check(AODestroy(&ao), "AODestroy");
+    for (std::size_t g = 0; g < ghost_blocks.size(); ++g)
+      pos[owned + g] = ghost_blocks[g];
   }
 
   /// The matrix, exactly preallocated from block counts per owned block row: full rows for AIJ
@@ -188,8 +247,19 @@ struct PetscSolver::Impl {
     petsc_check(VecDuplicate(b, &r), "VecDuplicate");
     PetscMPIInt size = 1;
     petsc_check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
-    if (size > 1) // one rank holds the whole solution in x already
+    if (part) { // a part needs its ghosts' values only
+      IS from = nullptr;
+      petsc_check(ISCreateBlock(PETSC_COMM_SELF, bs, static_cast<PetscInt>(ghost_blocks.size()),
+                                ghost_blocks.data(), PETSC_COPY_VALUES, &from),
+                  "ISCreateBlock");
+      petsc_check(
+          VecCreateSeq(PETSC_COMM_SELF, bs * static_cast<PetscInt>(ghost_blocks.size()), &x_ghost),
+          "VecCreateSeq");
+      petsc_check(VecScatterCreate(x, from, x_ghost, nullptr, &to_ghosts), "VecScatterCreate");
+      petsc_check(ISDestroy(&from), "ISDestroy");
+    } else if (size > 1) { // one rank holds the whole solution in x already
       petsc_check(VecScatterCreateToAll(x, &to_all, &x_all), "VecScatterCreateToAll");
+    }
     petsc_check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
     petsc_check(KSPSetType(ksp, KSPCG), "KSPSetType");
     PC pc = nullptr;
@@ -387,52 +457,60 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
   auto& I = *impl_;
   const long nodes = static_cast<long>(m.particles.size());
   const std::uint64_t key = model_key(m, dofs);
-  const bool reuse = I.M && I.from_model && I.model_key == key;
+  int same = I.M && I.from_model && I.model_key == key;
+  // Every rank must take the same branch (the structure is built collectively).
+  petsc_check(MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD),
+              "MPI_Allreduce");
+  const bool reuse = same != 0;
   { // The rows' adjacency and buffers go before the preconditioner's set-up, where memory peaks.
     const BlockRowAssembler rows(m, dofs);
     if (!reuse) {
       I.release();
       I.n = dofs.size();
       I.bs = rows.block_size();
-      I.split_rows(nodes);
-      I.order = hilbert_order(m.particles);
-      I.pos.assign(nodes, 0);
-      for (long t = 0; t < nodes; ++t)
-        I.pos[I.order[t]] = static_cast<std::int32_t>(t);
-      const long t0r = I.row0 / I.bs, t1r = I.row1 / I.bs, mine = t1r - t0r;
+      I.number_blocks(m);
+      const long t0r = I.row0 / I.bs, mine = static_cast<long>(I.mine.size());
       I.pad.assign(I.n, 0);
       I.extra.clear();
+      I.source.clear();
       for (long p = 0; p < nodes; ++p) {
         int k = 0;
         for (int c = 0; c < I.bs; ++c) {
           const PetscInt row = static_cast<PetscInt>(I.bs * I.pos[p] + c);
-          if (dofs.active(p, c))
+          if (dofs.active(p, c)) {
+            if (I.part) // where solve() finds the value: this rank's x, or after it the ghosts'
+              I.source.push_back(static_cast<PetscInt>(
+                  p < static_cast<long>(I.mine.size())
+                      ? row - I.row0
+                      : (I.row1 - I.row0) + I.bs * (p - static_cast<long>(I.mine.size())) + c));
             I.pad[dofs.first(p) + k++] = row;
-          else if (I.owns(row))
+          } else if (I.owns(row))
             I.extra.push_back(row);
         }
       }
       std::vector<PetscInt> full_d(mine, 1), full_o(mine, 0), upper_d(mine, 1), upper_o(mine, 0);
-      for (long t = t0r; t < t1r; ++t) {
-        const std::int32_t p = I.order[t];
+      for (long k = 0; k < mine; ++k) {
+        const std::int32_t p = I.mine[k];
         const std::int32_t* q = rows.neighbours(p);
-        for (int k = 0; k < rows.degree(p); ++k) {
-          const long tq = I.pos[q[k]];
-          const bool here = tq >= t0r && tq < t1r;
-          (here ? full_d : full_o)[t - t0r]++;
-          if (tq > t) (here ? upper_d : upper_o)[t - t0r]++;
+        for (int e = 0; e < rows.degree(p); ++e) {
+          const long tq = I.pos[q[e]];
+          const bool here = tq >= t0r && tq < t0r + mine;
+          (here ? full_d : full_o)[k]++;
+          if (tq > t0r + k) (here ? upper_d : upper_o)[k]++;
         }
       }
-      I.create_matrix(static_cast<PetscInt>(I.bs * nodes), full_d, full_o, upper_d, upper_o);
+      I.create_matrix(I.bs * I.global_blocks, full_d, full_o, upper_d, upper_o);
       // Rigid-body modes about the centroid of all particles (the same on every rank).
-      double xc = 0, yc = 0;
-      for (long p = 0; p < nodes; ++p)
-        xc += m.particles.x[p], yc += m.particles.y[p];
-      if (nodes > 0) xc /= nodes, yc /= nodes;
+      double c[3] = {0, 0, 0};
+      for (std::int32_t p : I.mine)
+        c[0] += m.particles.x[p], c[1] += m.particles.y[p], c[2] += 1;
+      petsc_check(MPI_Allreduce(MPI_IN_PLACE, c, 3, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
+                  "MPI_Allreduce");
+      const double xc = c[2] > 0 ? c[0] / c[2] : 0, yc = c[2] > 0 ? c[1] / c[2] : 0;
       std::vector<std::vector<double>> local(3, std::vector<double>(I.row1 - I.row0, 0.0));
-      for (long t = t0r; t < t1r; ++t) {
-        const std::int32_t p = I.order[t];
-        const long at = I.bs * (t - t0r);
+      for (long k = 0; k < mine; ++k) {
+        const std::int32_t p = I.mine[k];
+        const long at = I.bs * k;
         const double x = m.particles.x[p] - xc, y = m.particles.y[p] - yc;
         if (dofs.active(p, 0)) local[0][at] = 1, local[2][at] = -y;
         if (dofs.active(p, 1)) local[1][at + 1] = 1, local[2][at + 1] = x;
@@ -450,7 +528,7 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
 
     t0 = Clock::now();
     const int bs = I.bs;
-    const long t0r = I.row0 / bs, t1r = I.row1 / bs;
+    const long mine = static_cast<long>(I.mine.size());
     constexpr long chunk = 32768;
     std::vector<long> off(chunk + 1);
     std::vector<double> buf;
@@ -458,17 +536,17 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
     std::vector<std::pair<PetscInt, int>> blocks;
     std::vector<double> sorted;
     double diag_sum = 0, diag_count = 0, unheld = 0;
-    for (long c0 = t0r; c0 < t1r; c0 += chunk) {
-      const long c1 = std::min(t1r, c0 + chunk);
+    for (long c0 = 0; c0 < mine; c0 += chunk) {
+      const long c1 = std::min(mine, c0 + chunk);
       off[0] = 0;
       for (long t = c0; t < c1; ++t)
-        off[t - c0 + 1] = off[t - c0] + bs * bs * (1 + rows.degree(I.order[t]));
+        off[t - c0 + 1] = off[t - c0] + bs * bs * (1 + rows.degree(I.mine[t]));
       buf.resize(off[c1 - c0]);
 #pragma omp parallel for schedule(static)
       for (long t = c0; t < c1; ++t)
-        rows.row(I.order[t], buf.data() + off[t - c0]);
+        rows.row(I.mine[t], buf.data() + off[t - c0]);
       for (long t = c0; t < c1; ++t) {
-        const std::int32_t p = I.order[t];
+        const std::int32_t p = I.mine[t];
         const int deg = rows.degree(p), width = bs * (1 + deg);
         const double* v = buf.data() + off[t - c0];
         for (int c = 0; c < bs; ++c) {
@@ -479,7 +557,8 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
         }
         // PETSc inserts a row fastest with its columns in increasing order.
         blocks.resize(1 + deg);
-        blocks[0] = {static_cast<PetscInt>(t), 0};
+        const PetscInt row = I.row0 / bs + static_cast<PetscInt>(t);
+        blocks[0] = {row, 0};
         for (int k = 0; k < deg; ++k)
           blocks[1 + k] = {I.pos[rows.neighbours(p)[k]], 1 + k};
         std::sort(blocks.begin(), blocks.end());
@@ -490,7 +569,6 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
           for (int r = 0; r < bs; ++r)
             std::copy_n(v + r * width + blocks[k].second * bs, bs, &sorted[r * width + k * bs]);
         }
-        const PetscInt row = static_cast<PetscInt>(t);
         petsc_check(
             MatSetValuesBlocked(I.M, 1, &row, 1 + deg, cols.data(), sorted.data(), ADD_VALUES),
             "MatSetValuesBlocked");
@@ -551,6 +629,21 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
     throw std::runtime_error(msg);
   }
   std::vector<double> out(I.n);
+  if (I.part) { // the owned particles' values and the ghosts'
+    petsc_check(VecScatterBegin(I.to_ghosts, I.x, I.x_ghost, INSERT_VALUES, SCATTER_FORWARD),
+                "VecScatter");
+    petsc_check(VecScatterEnd(I.to_ghosts, I.x, I.x_ghost, INSERT_VALUES, SCATTER_FORWARD),
+                "VecScatter");
+    const PetscScalar *xa = nullptr, *ga = nullptr;
+    petsc_check(VecGetArrayRead(I.x, &xa), "VecGetArrayRead");
+    petsc_check(VecGetArrayRead(I.x_ghost, &ga), "VecGetArrayRead");
+    const PetscInt local = I.row1 - I.row0;
+    for (long i = 0; i < I.n; ++i)
+      out[i] = I.source[i] < local ? xa[I.source[i]] : ga[I.source[i] - local];
+    petsc_check(VecRestoreArrayRead(I.x_ghost, &ga), "VecRestoreArrayRead");
+    petsc_check(VecRestoreArrayRead(I.x, &xa), "VecRestoreArrayRead");
+    return out;
+  }
   // The whole solution on every rank, so that everything after the solve stays as it is.
   Vec all = I.x;
   if (I.to_all) {

@@ -6,6 +6,7 @@
 
 #include "assembly/assemble_stiffness.hpp"
 #include "solvers/diagnose_mechanism.hpp"
+#include "solvers/petsc_runtime.hpp"
 
 namespace bdem {
 namespace {
@@ -68,24 +69,40 @@ namespace {
 // The checks and measures after a solve, whichever way it went.
 void finish(const Model& model, const DofMap& dofs, const std::vector<double>& f,
             const std::vector<double>& x, StaticResult& r) {
+  double bad = 0;
   for (double v : x)
-    if (!std::isfinite(v)) throw ModelError("the solve produced non-finite displacements");
+    if (!std::isfinite(v)) bad = 1;
+  if (model.part.active()) mpi_max(&bad, 1); // every rank stops, or none
+  if (bad) throw ModelError("the solve produced non-finite displacements");
   r.u = dofs.expand(x);
-  // Independent check from the bond law itself: net force on every unknown should vanish.
+  // Independent check from the bond law itself: net force on every unknown should vanish. A
+  // rank's part holds every bond of its owned particles, so their net forces are complete (the
+  // ghosts' are not, and are another rank's to check); the wall contacts are the owned ones.
   const auto net = residual_forces(model, r.u);
-  double fmax = 0, netmax = 0;
+  double most[2] = {0, 0}; // max |f|, max |net|
   for (double v : f)
-    fmax = std::max(fmax, std::abs(v));
-  for (std::size_t p = 0; p < dofs.particles(); ++p)
+    most[0] = std::max(most[0], std::abs(v));
+  for (std::size_t p = 0; p < model.owned(); ++p)
     for (int c = 0; c < 3; ++c)
-      if (dofs.active(p, c)) netmax = std::max(netmax, std::abs(net[3 * p + c]));
-  r.force_residual = fmax > 0 ? netmax / fmax : 0;
+      if (dofs.active(p, c)) most[1] = std::max(most[1], std::abs(net[3 * p + c]));
   r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u);
+  if (model.part.active()) {
+    mpi_max(most, 2);
+    for (auto& w : r.reactions) {
+      double v[3] = {w.fx, w.fy, w.normal};
+      mpi_sum(v, 3);
+      w = {v[0], v[1], v[2]};
+    }
+  }
+  r.force_residual = most[0] > 0 ? most[1] / most[0] : 0;
 }
 
 std::vector<double> load_of(const Model& model, const DofMap& dofs) {
   auto f = wall_load(model, dofs);
-  if (norm(f) == 0)
+  // A rank's part may touch no loaded wall: the whole model's load decides.
+  double f2 = norm(f) * norm(f);
+  if (model.part.active()) mpi_sum(&f2, 1);
+  if (f2 == 0)
     throw ModelError("nothing loads the model: every prescribed wall displacement is zero");
   return f;
 }
@@ -95,6 +112,15 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
                           const StaticOptions& options) {
   StaticResult r;
   r.unknowns = dofs.size();
+  if (model.part.active()) {
+    // A rank's part: the unknowns of its owned particles (first in the part) add up to the whole.
+    double n = static_cast<double>(dofs.first(model.owned()));
+    mpi_sum(&n, 1);
+    r.unknowns = static_cast<long>(n);
+    if (!solver.builds_from_model() || options.zero_mechanisms)
+      throw ModelError("a distributed model is solved by the PETSc backend's own assembly only "
+                       "(bonds.floppy = \"zero\" needs the whole matrix): run on one process");
+  }
   // A backend that assembles its own (distributed) operator: no SymmetricMatrix at all. Should
   // it meet a mechanism, the assembled path below diagnoses it.
   bool flagged = false;
@@ -109,7 +135,11 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
       r.residual = r.stats.residual; // ||b - K x|| / ||b|| on the backend's own matrix
       finish(model, dofs, f, x, r);
       return r;
-    } catch (const SingularSystem&) {
+    } catch (const SingularSystem& e) {
+      // The diagnosis factors the whole matrix, which no rank of a distributed run holds.
+      if (model.part.active())
+        throw ModelError(std::string("the model has a mechanism (") + e.what() +
+                         "); run it on one process to have the mechanism found and named");
       flagged = true;
     }
   }

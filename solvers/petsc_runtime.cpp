@@ -2,6 +2,7 @@
 
 #include <petscsys.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
 #include <stdexcept>
@@ -133,6 +134,28 @@ int mpi_world_size() {
   }
   const int size = launcher_value({"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}, 1);
   return size > 0 ? size : 1;
+}
+
+static bool mpi_running() {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  return init && !done;
+}
+
+void mpi_sum(double* values, int n) {
+  if (mpi_running()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+}
+
+void mpi_max(double* values, int n) {
+  if (mpi_running()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
+
+void mpi_abort_others(int status) {
+  if (!mpi_running() || mpi_world_size() < 2) return;
+  std::fflush(stdout);
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, status);
 }
 
 std::vector<double> mpi_allgather(double value) {

@@ -25,6 +25,13 @@ int mpi_world_rank();
 /// Processes this run was started on: MPI_COMM_WORLD's size once MPI is up, before that what
 /// the launcher says (OMPI_COMM_WORLD_SIZE, PMI_SIZE), 1 without a launcher.
 int mpi_world_size();
+/// Sums (max) of n values over all ranks, in place; nothing when MPI is not running. Collective:
+/// every rank must call it, with the same n.
+void mpi_sum(double* values, int n);
+void mpi_max(double* values, int n);
+/// Under MPI with more than one rank: ends the whole job with `status` (MPI_Abort), so that a
+/// failure on one rank cannot leave the others waiting in a collective call. Returns otherwise.
+void mpi_abort_others(int status);
 /// Every rank's `value`, in rank order (just `value` when MPI is not running).
 std::vector<double> mpi_allgather(double value);
 

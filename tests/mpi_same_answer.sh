@@ -1,7 +1,9 @@
 #!/bin/sh
 # Usage: mpi_same_answer.sh BDEM MPIEXEC SOURCE_DIR WORK_DIR
-# `bdem static` on 2 MPI ranks (solver.type = petsc) gives the 1-rank nu and E: CG + GAMG to
-# 1e-8 relative, MUMPS's parallel Cholesky to 1e-10. Also: CHOLMOD under mpirun is refused.
+# `bdem static` on 2 and 3 MPI ranks (solver.type = petsc; each rank solves its part of the
+# model) gives the 1-rank nu and E: CG + GAMG to 1e-8 relative, MUMPS's parallel Cholesky to
+# 1e-10; and the result.h5 the ranks write together holds the 1-rank file's particles, bonds
+# and parameters, with its displacements. Also: CHOLMOD under mpirun is refused.
 set -eu
 bdem=$1 mpiexec=$2 src=$3 work=$4
 case_file=$src/cases/ucs_t20.toml
@@ -44,8 +46,27 @@ for np in 1 2; do
   run gamg $np "-ksp_rtol 1e-12"
   run mumps $np "-ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type mumps"
 done
+run gamg 3 "-ksp_rtol 1e-12"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np2"
+compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np3"
 compare mumps 1e-10 "$work/mumps_np1" "$work/mumps_np2"
+
+# The collective result.h5 (h5py: python3-h5py, which scripts/setup installs).
+py=""
+for p in /usr/bin/python3 python3; do
+  if "$p" -c "import h5py" 2> /dev/null; then py=$p && break; fi
+done
+[ -n "$py" ] || { echo "FAIL: no python3 with h5py to read result.h5"; exit 1; }
+for d in gamg_np2 gamg_np3; do
+  "$py" "$src/tests/same_result_h5.py" "$work/gamg_np1/result.h5" "$work/$d/result.h5" 1e-8 || {
+    echo "FAIL: $d/result.h5 differs from the 1-rank file"
+    exit 1
+  }
+done
+"$py" "$src/tests/same_result_h5.py" "$work/mumps_np1/result.h5" "$work/mumps_np2/result.h5" 1e-10 || {
+  echo "FAIL: mumps_np2/result.h5 differs from the 1-rank file"
+  exit 1
+}
 
 if "$mpiexec" -n 2 --oversubscribe "$bdem" static "$case_file" --set packing.N=20 \
   --out "$work/cholmod_np2" > "$work/cholmod_np2.log" 2>&1; then

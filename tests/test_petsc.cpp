@@ -220,3 +220,47 @@ TEST(Petsc, ValueOnlyChangesKeepTheStructure) {
   }
   EXPECT_EQ(session.solver->stats().analyses, 1);
 }
+
+// A rank's part (cut_part) takes PETSc's distributed numbering: owned blocks after the lower
+// ranks', ghosts through an application ordering, measures summed over the ranks. On one rank
+// the part is the whole model in curve order: the same answer, the same readings, and a mechanism
+// is reported (not diagnosed: no rank of a distributed run holds the whole matrix).
+TEST(Petsc, OneRanksPartSolvesAsTheWholeModel) {
+  const ScopedPetscOptions o("-ksp_rtol 1e-12");
+  const std::string text = "[packing]\ntype = \"triangle\"\nN = 30\ndiameter = 20.0\n"
+                           "[bonds]\nkn = 1e9\ngap = 0.2\nks_ratio = 0.2\n[test]\n"
+                           "displacement = 0.01\n";
+  const PreparedUcs prep = prepare_ucs(parse_case(text, "part.toml", {}), nullptr);
+  PetscSolver whole_solver, part_solver;
+  const StaticResult whole = solve_static(prep.model, prep.dofs, whole_solver);
+  const Model part = cut_part(prep.model, 0, 1);
+  const DofMap dofs = part_dofs(prep.dofs, part.part);
+  const StaticResult r = solve_static(part, dofs, part_solver);
+  EXPECT_EQ(r.unknowns, whole.unknowns);
+  std::vector<double> u(whole.u.size());
+  for (std::size_t k = 0; k < part.particles.size(); ++k)
+    for (int c = 0; c < 3; ++c)
+      u[3 * part.part.global_id[k] + c] = r.u[3 * k + c];
+  EXPECT_LT(relative_difference(u, whole.u), 1e-9);
+  EXPECT_LT(r.force_residual, 1e-9);
+  for (std::size_t w = 0; w < whole.reactions.size(); ++w)
+    EXPECT_NEAR(r.reactions[w].normal, whole.reactions[w].normal,
+                1e-9 * std::abs(whole.reactions[w].normal));
+  const UcsFrame f = prep.ucs.frame(prep.model);
+  const UcsMeasures a = prep.ucs.measure(prep.model, whole.u, whole.reactions);
+  const UcsMeasures b = prep.ucs.measure(f, part, r.u, r.reactions);
+  EXPECT_NEAR(b.nu, a.nu, 1e-9);
+  EXPECT_NEAR(b.nu_fit, a.nu_fit, 1e-9);
+  EXPECT_NEAR(b.E, a.E, 1e-9 * a.E);
+  EXPECT_EQ(b.fit_particles, a.fit_particles);
+
+  Model loose = test::triangle_model(10, 0.01, 0.2, 0.0);
+  loose.particles.add(200, 100, 1.0, 2700); // bonded to nothing, touching no wall
+  loose.bonds = find_bonds(loose.particles, 0.2);
+  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
+  ucs.apply(loose);
+  const Model loose_part = cut_part(loose, 0, 1);
+  PetscSolver s;
+  EXPECT_THROW(solve_static(loose_part, part_dofs(ucs.dofs(loose), loose_part.part), s),
+               ModelError);
+}

@@ -1,0 +1,33 @@
+#pragma once
+// A rank's share of a model for a distributed solve. The rank's Model holds the particles it owns
+// first, then the ghosts (bond neighbours owned by other ranks), numbered locally; the bonds that
+// touch an owned particle; the wall contacts of owned particles. Everything a rank computes about
+// its owned particles is then complete, and sums over owned particles add up across the ranks.
+#include <cstdint>
+#include <vector>
+
+#include "model/Particles.hpp"
+
+namespace bdem {
+
+struct Model;
+
+struct Partition {
+  std::vector<std::int64_t> global_id; ///< local particle -> its id in the whole model
+  std::size_t owned = 0;               ///< particles [0, owned) are this rank's, the rest ghosts
+  std::int64_t particles = 0;          ///< the whole model's counts
+  std::int64_t bonds = 0;
+  Bounds bounds{}; ///< the whole specimen's disk bounds
+  int rank = 0, ranks = 1;
+
+  /// A whole model (serial runs) has no partition.
+  bool active() const { return particles > 0; }
+};
+
+/// Rank `rank` of `ranks`'s part of `whole`: the particles along a Hilbert curve (a compact
+/// patch per rank for any packing order), the rank-th contiguous run of it owned, then the ghosts
+/// in increasing global id. A bond keeps the roles of its ends (i stays i), so the rank owning a
+/// bond's i writes that bond (local i < j no longer holds).
+Model cut_part(const Model& whole, int rank, int ranks);
+
+} // namespace bdem

@@ -1,0 +1,114 @@
+// A rank's part of a model (cut_part) holds what the rank needs and nothing twice: every
+// particle is owned by exactly one rank, a part has every bond of its owned particles and the
+// ghosts at their other ends, the owned particles' wall contacts, and their DOFs as in the whole.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "assembly/DofMap.hpp"
+#include "model/Partition.hpp"
+#include "model/RandomPacking.hpp"
+#include "triangle_model.hpp"
+
+using namespace bdem;
+
+namespace {
+
+Model random_model() {
+  RandomPacking r;
+  r.width = r.height = 400;
+  r.rmin = 4, r.rmax = 6;
+  r.seed = 3;
+  Model m;
+  m.particles = r.build();
+  m.bonds = find_bonds(m.particles, 1.0);
+  m.law.kn = 1e9, m.law.ks = 2e8, m.law.dwr = 0.5;
+  const Bounds b = disk_bounds(m.particles);
+  m.walls = {{"bottom", 0, 1, b.ymin, 1e10, 0, 0}, {"top", 0, -1, -b.ymax, 1e10, 0, -0.01}};
+  m.wall_contacts = find_wall_contacts(m.particles, m.walls, 1e-3);
+  return m;
+}
+
+using Pair = std::pair<std::int64_t, std::int64_t>;
+
+void check_parts(const Model& whole, const DofMap& dofs, int ranks) {
+  const std::size_t n = whole.particles.size();
+  std::vector<int> owner(n, -1);
+  std::size_t bonds_written = 0, contacts = 0;
+  for (int r = 0; r < ranks; ++r) {
+    const Model part = cut_part(whole, r, ranks);
+    const Partition& P = part.part;
+    ASSERT_TRUE(P.active());
+    EXPECT_EQ(P.particles, static_cast<std::int64_t>(n));
+    EXPECT_EQ(P.bonds, static_cast<std::int64_t>(whole.bonds.size()));
+    ASSERT_EQ(P.global_id.size(), part.particles.size());
+    EXPECT_EQ(part.owned(), P.owned);
+    for (std::size_t k = 0; k < P.owned; ++k) {
+      EXPECT_EQ(owner[P.global_id[k]], -1) << "particle " << P.global_id[k] << " owned twice";
+      owner[P.global_id[k]] = r;
+    }
+    for (std::size_t k = 0; k < part.particles.size(); ++k) {
+      const auto g = P.global_id[k];
+      EXPECT_EQ(part.particles.x[k], whole.particles.x[g]);
+      EXPECT_EQ(part.particles.radius[k], whole.particles.radius[g]);
+    }
+    // The part's bonds, in whole ids, are exactly the whole's bonds with an owned end.
+    std::set<std::int64_t> mine(P.global_id.begin(), P.global_id.begin() + P.owned);
+    std::set<Pair> expected, got;
+    std::set<std::int64_t> needed_ghosts;
+    for (std::size_t b = 0; b < whole.bonds.size(); ++b) {
+      const bool oi = mine.count(whole.bonds.i[b]) > 0, oj = mine.count(whole.bonds.j[b]) > 0;
+      if (!oi && !oj) continue;
+      expected.insert({whole.bonds.i[b], whole.bonds.j[b]});
+      if (!oi) needed_ghosts.insert(whole.bonds.i[b]);
+      if (!oj) needed_ghosts.insert(whole.bonds.j[b]);
+    }
+    for (std::size_t b = 0; b < part.bonds.size(); ++b) {
+      got.insert({P.global_id[part.bonds.i[b]], P.global_id[part.bonds.j[b]]});
+      if (static_cast<std::size_t>(part.bonds.i[b]) < P.owned) ++bonds_written;
+    }
+    EXPECT_EQ(got, expected);
+    EXPECT_EQ(got.size(), part.bonds.size()) << "a bond is held twice";
+    EXPECT_EQ(std::set<std::int64_t>(P.global_id.begin() + P.owned, P.global_id.end()),
+              needed_ghosts);
+    for (const auto& c : part.wall_contacts) {
+      EXPECT_LT(static_cast<std::size_t>(c.particle), P.owned) << "a ghost's wall contact";
+      ++contacts;
+    }
+    const DofMap pd = part_dofs(dofs, P);
+    for (std::size_t k = 0; k < part.particles.size(); ++k)
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(pd.active(k, c), dofs.active(P.global_id[k], c));
+  }
+  EXPECT_EQ(std::count(owner.begin(), owner.end(), -1), 0) << "a particle no rank owns";
+  EXPECT_EQ(bonds_written, whole.bonds.size()) << "each bond is written by one rank";
+  EXPECT_EQ(contacts, whole.wall_contacts.size());
+}
+
+} // namespace
+
+TEST(Partition, EveryParticleAndBondBelongsToExactlyOneRank) {
+  const Model lattice = test::triangle_model(30, 1.01, 0.2, 0.5);
+  DofMap dofs(lattice.particles.size(), true);
+  dofs.pin(7, 0);
+  dofs.pin(7, 2);
+  for (int ranks : {1, 2, 3, 7})
+    check_parts(lattice, dofs, ranks);
+  const Model random = random_model();
+  ASSERT_GT(random.wall_contacts.size(), 10u);
+  DofMap rdofs(random.particles.size(), true);
+  rdofs.pin(0, 0);
+  for (int ranks : {2, 5})
+    check_parts(random, rdofs, ranks);
+}
+
+TEST(Partition, OnePartOfOneHoldsTheWholeModelWithoutGhosts) {
+  const Model m = test::triangle_model(10, 0.01, 0.0, 0.0);
+  const Model part = cut_part(m, 0, 1);
+  EXPECT_EQ(part.part.owned, m.particles.size());
+  EXPECT_EQ(part.particles.size(), m.particles.size());
+  EXPECT_EQ(part.bonds.size(), m.bonds.size());
+}
