@@ -1,6 +1,8 @@
 #include "cases/UcsTest.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -10,25 +12,64 @@ namespace bdem {
 namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// Nearest particle to (x, y); ties (to 1e-9 of the radius) go to the smaller x, then smaller id.
-int nearest(const Particles& p, double x, double y, const std::vector<int>* among = nullptr) {
-  int best = -1;
-  double bd = inf;
+// A particle chosen by a rule (nearest to a point, leftmost in a row): its distance or key, its
+// position and radius, and its id in the whole model (-1: none).
+struct Pick {
+  double key = inf, x = 0, y = 0, r = 0;
+  std::int64_t id = -1;
+  int local = -1; ///< index in this rank's model, -1 when another rank holds it
+};
+
+std::int64_t whole_id(const Model& m, std::size_t k) {
+  return m.part.active() ? m.part.global_id[k] : static_cast<std::int64_t>(k);
+}
+
+// On a rank's part, every rank's pick in whole-id order, reduced by the same rule that chose
+// each; so the choice is that of one process scanning the whole model in id order.
+template <class Better>
+Pick over_ranks(const Model& m, Pick mine, Better better) {
+  if (!m.part.active()) return mine;
+  const std::vector<double> mine_v = {mine.key, mine.x, mine.y, mine.r,
+                                      static_cast<double>(mine.id)};
+  const std::vector<double> all = mpi_allgather(mine_v);
+  std::vector<Pick> picks;
+  for (std::size_t q = 0; q < all.size(); q += 5)
+    if (all[q + 4] >= 0)
+      picks.push_back(
+          {all[q], all[q + 1], all[q + 2], all[q + 3], static_cast<std::int64_t>(all[q + 4]), -1});
+  std::sort(picks.begin(), picks.end(), [](const Pick& a, const Pick& b) { return a.id < b.id; });
+  Pick best;
+  for (const Pick& c : picks)
+    if (best.id < 0 || better(c, best)) best = c;
+  if (best.id == mine.id) best.local = mine.local;
+  return best;
+}
+
+// Nearest particle to (x, y) among those this rank answers for (or `among`); ties (to 1e-9 of
+// the radius) go to the smaller x, then smaller id.
+Pick nearest(const Model& m, double x, double y, const std::vector<int>* among = nullptr) {
+  const Particles& p = m.particles;
+  const auto better = [](const Pick& c, const Pick& b) {
+    const double tol = 1e-9 * c.r;
+    return c.key < b.key - tol || (std::abs(c.key - b.key) <= tol && c.x < b.x - tol);
+  };
+  Pick best;
   auto consider = [&](int k) {
-    const double d = std::hypot(p.x[k] - x, p.y[k] - y);
-    const double tol = 1e-9 * p.radius[k];
-    if (best < 0 || d < bd - tol || (std::abs(d - bd) <= tol && p.x[k] < p.x[best] - tol)) {
-      best = k;
-      bd = d;
-    }
+    const Pick c{
+        std::hypot(p.x[k] - x, p.y[k] - y), p.x[k], p.y[k], p.radius[k], whole_id(m, k), k};
+    if (best.id < 0 || better(c, best)) best = c;
   };
   if (among)
     for (int k : *among)
       consider(k);
   else
-    for (int k = 0; k < static_cast<int>(p.size()); ++k)
+    for (int k = 0; k < static_cast<int>(m.owned()); ++k)
       consider(k);
-  return best;
+  return over_ranks(m, best, better);
+}
+
+Bounds specimen_bounds(const Model& m) {
+  return m.part.active() ? m.part.bounds : disk_bounds(m.particles);
 }
 } // namespace
 
@@ -100,7 +141,7 @@ double triangle_measure_row_y(double d, int rows) {
 }
 
 void UcsTest::apply(Model& m) const {
-  const Bounds b = disk_bounds(m.particles);
+  const Bounds b = specimen_bounds(m);
   m.walls.clear();
   Wall bottom{"bottom", 0, 1, b.ymin, kw_, 0, 0};
   Wall top{"top", 0, -1, -b.ymax, kw_, 0, -U_};
@@ -108,45 +149,92 @@ void UcsTest::apply(Model& m) const {
   double rmin = inf;
   for (double r : m.particles.radius)
     rmin = std::min(rmin, r);
+  if (m.part.active()) { // the whole model's smallest radius sets the tolerance
+    double neg = -rmin;
+    mpi_max(&neg, 1);
+    rmin = -neg;
+  }
   m.wall_contacts = find_wall_contacts(m.particles, m.walls, 1e-6 * rmin);
+  // A part keeps its owned disks' contacts: a ghost's belong to the rank owning it.
+  std::erase_if(m.wall_contacts, [&](const WallContact& c) {
+    return static_cast<std::size_t>(c.particle) >= m.owned();
+  });
 }
 
 int UcsTest::pinned_particle(const Model& m) const {
   std::vector<int> bottom;
   for (const auto& c : m.wall_contacts)
     if (m.walls[c.wall].name == "bottom") bottom.push_back(c.particle);
-  if (bottom.empty()) throw ModelError("UCS: no particle touches the bottom wall");
-  const Bounds b = disk_bounds(m.particles);
-  return nearest(m.particles, b.xmin + b.width() / 2, b.ymin, &bottom);
+  const Bounds b = specimen_bounds(m);
+  const Pick pin = nearest(m, b.xmin + b.width() / 2, b.ymin, &bottom);
+  if (pin.id < 0) throw ModelError("UCS: no particle touches the bottom wall");
+  return static_cast<int>(pin.id);
 }
 
 DofMap UcsTest::dofs(const Model& m) const {
   DofMap d(m.particles.size(), rotations_have_stiffness(m.law));
   const int pin = pinned_particle(m);
-  d.pin(pin, 0);
-  if (m.law.ks == 0 && m.law.dwr != 0) d.pin(pin, 2);
+  // On a part the pinned disk may be owned here, a ghost here (its column is pinned too), or
+  // elsewhere.
+  int k = pin;
+  if (m.part.active()) {
+    const auto& ids = m.part.global_id;
+    const auto it = std::find(ids.begin(), ids.end(), pin);
+    k = it == ids.end() ? -1 : static_cast<int>(it - ids.begin());
+  }
+  if (k < 0) return d;
+  d.pin(k, 0);
+  if (m.law.ks == 0 && m.law.dwr != 0) d.pin(k, 2);
   return d;
 }
 
-UcsPoints UcsTest::points(const Model& m) const {
+namespace {
+struct PointPicks {
+  Pick A, B, C, D;
+};
+} // namespace
+
+static PointPicks pick_points(const Model& m, double row_y) {
   const Particles& p = m.particles;
-  const Bounds b = disk_bounds(p);
-  UcsPoints pt{-1, -1, -1, -1};
-  if (std::isnan(row_y_)) {
-    pt.A = nearest(p, b.xmin, b.ymin + 0.5 * b.height());
-    pt.B = nearest(p, b.xmax, b.ymin + 0.5 * b.height());
+  const Bounds b = specimen_bounds(m);
+  PointPicks pt;
+  if (std::isnan(row_y)) {
+    pt.A = nearest(m, b.xmin, b.ymin + 0.5 * b.height());
+    pt.B = nearest(m, b.xmax, b.ymin + 0.5 * b.height());
+  } else {
+    // The row's leftmost and rightmost disks, the first in id order among equals.
+    const auto left = [](const Pick& c, const Pick& o) { return c.key < o.key; };
+    Pick A, B;
+    for (int k = 0; k < static_cast<int>(m.owned()); ++k) {
+      if (std::abs(p.y[k] - row_y) > 0.5 * p.radius[k]) continue;
+      const Pick a{p.x[k], p.x[k], p.y[k], p.radius[k], whole_id(m, k), k};
+      const Pick bk{-p.x[k], p.x[k], p.y[k], p.radius[k], whole_id(m, k), k};
+      if (A.id < 0 || left(a, A)) A = a;
+      if (B.id < 0 || left(bk, B)) B = bk;
+    }
+    pt.A = over_ranks(m, A, left);
+    pt.B = over_ranks(m, B, left);
   }
-  for (int k = 0; k < static_cast<int>(p.size()) && !std::isnan(row_y_); ++k) {
-    if (std::abs(p.y[k] - row_y_) > 0.5 * p.radius[k]) continue;
-    if (pt.A < 0 || p.x[k] < p.x[pt.A]) pt.A = k;
-    if (pt.B < 0 || p.x[k] > p.x[pt.B]) pt.B = k;
-  }
-  if (pt.A < 0 || pt.A == pt.B) throw ModelError("UCS: no measuring row at the given height");
-  pt.C = nearest(p, b.xmin + b.width() / 2, b.ymin + 0.75 * b.height());
-  pt.D = nearest(p, b.xmin + b.width() / 2, b.ymin + 0.25 * b.height());
-  if (pt.C == pt.D)
+  if (pt.A.id < 0 || pt.A.id == pt.B.id)
+    throw ModelError("UCS: no measuring row at the given height");
+  pt.C = nearest(m, b.xmin + b.width() / 2, b.ymin + 0.75 * b.height());
+  pt.D = nearest(m, b.xmin + b.width() / 2, b.ymin + 0.25 * b.height());
+  if (pt.C.id == pt.D.id)
     throw ModelError("UCS: measuring points C and D coincide; the specimen is too small");
   return pt;
+}
+
+UcsPoints UcsTest::points(const Model& m) const {
+  const PointPicks pt = pick_points(m, row_y_);
+  return {static_cast<int>(pt.A.id), static_cast<int>(pt.B.id), static_cast<int>(pt.C.id),
+          static_cast<int>(pt.D.id)};
+}
+
+double UcsTest::width(const Model& m) const {
+  return specimen_bounds(m).width();
+}
+double UcsTest::height(const Model& m) const {
+  return specimen_bounds(m).height();
 }
 
 int UcsTest::top_wall(const Model& m) const {
@@ -155,13 +243,14 @@ int UcsTest::top_wall(const Model& m) const {
   return w;
 }
 
-UcsFrame UcsTest::frame(const Model& whole) const {
+UcsFrame UcsTest::frame(const Model& m) const {
+  const PointPicks pt = pick_points(m, row_y_);
   UcsFrame f;
-  f.points = points(whole);
-  const Particles& p = whole.particles;
-  f.xA = p.x[f.points.A], f.xB = p.x[f.points.B];
-  f.yC = p.y[f.points.C], f.yD = p.y[f.points.D];
-  f.bounds = disk_bounds(p);
+  f.points = {static_cast<int>(pt.A.id), static_cast<int>(pt.B.id), static_cast<int>(pt.C.id),
+              static_cast<int>(pt.D.id)};
+  f.xA = pt.A.x, f.xB = pt.B.x;
+  f.yC = pt.C.y, f.yD = pt.D.y;
+  f.bounds = specimen_bounds(m);
   return f;
 }
 

@@ -57,10 +57,13 @@ public:
   /// Unknowns: rotations unless they carry no stiffness; pins remove the rigid modes the
   /// frictionless walls leave (x-translation, and the uniform rotation when ks = 0, dWR > 0).
   DofMap dofs(const Model& m) const;
-  /// The bottom-row particle nearest x = W/2 (ties to the smaller x) carries the pins.
+  /// The bottom-row particle nearest x = W/2 (ties to the smaller x) carries the pins. Ids are
+  /// the whole model's; on a rank's part these (and points, frame) are chosen over all ranks,
+  /// as one process would choose them (collective).
   int pinned_particle(const Model& m) const;
   UcsPoints points(const Model& m) const;
-  UcsFrame frame(const Model& whole) const;
+  /// The points (whole ids) and bounds the measures need; on a part, collective.
+  UcsFrame frame(const Model& m) const;
   UcsMeasures measure(const Model& m, const std::vector<double>& u,
                       const std::vector<WallReaction>& reactions) const {
     return measure_at(m, u, reactions, U_);
@@ -80,8 +83,9 @@ public:
   double displacement() const { return U_; }
   int top_wall(const Model& m) const;
 
-  double width(const Model& m) const { return disk_bounds(m.particles).width(); }
-  double height(const Model& m) const { return disk_bounds(m.particles).height(); }
+  /// The specimen's (on a part: the whole one's, from the partition).
+  double width(const Model& m) const;
+  double height(const Model& m) const;
 
 private:
   double U_, kw_, row_y_;

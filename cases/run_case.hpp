@@ -50,7 +50,10 @@ struct GeometryCache {
   double seconds = 0; ///< spent building packings and forming networks
 };
 
-PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache = nullptr);
+/// With `distribute` under mpirun, a triangle lattice with a fixed dGap comes as this rank's
+/// part (lattice_part), the walls and pins set on it collectively; the cache is not used then.
+PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache = nullptr,
+                        bool distribute = false);
 
 /// The packing and its bonds with their law (no test yet), through the cache when given.
 Model build_network(const CaseConfig& c, GeometryCache* cache, double& t_packing, double& t_bonds);

@@ -1,8 +1,11 @@
 #include "model/Partition.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "model/Model.hpp"
+#include "model/TrianglePacking.hpp"
 #include "model/spatial_order.hpp"
 
 namespace bdem {
@@ -66,6 +69,111 @@ Model cut_part(const Model& whole, int rank, int ranks) {
   P.bounds = disk_bounds(W);
   P.rank = rank;
   P.ranks = ranks;
+  return part;
+}
+
+namespace {
+// px x py = ranks with blocks closest to square on a width x height specimen.
+std::pair<int, int> block_grid(int ranks, double width, double height) {
+  int best = 1;
+  double mismatch = INFINITY;
+  for (int px = 1; px <= ranks; ++px) {
+    if (ranks % px) continue;
+    const double m = std::abs(std::log((width / px) / (height / (ranks / px))));
+    if (m < mismatch - 1e-12) mismatch = m, best = px;
+  }
+  return {best, ranks / best};
+}
+} // namespace
+
+Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks) {
+  if (t.n < 2 || t.rows < 1)
+    throw std::invalid_argument("triangle packing needs N >= 2 and rows >= 1");
+  const double d = t.diameter, dy = d * std::sqrt(3.0) / 2, W = t.width();
+  const auto [px, py] = block_grid(ranks, W, t.height());
+  const int bx = rank % px, by = rank / px;
+  const int r0 = static_cast<int>(static_cast<long long>(t.rows) * by / py);
+  const int r1 = static_cast<int>(static_cast<long long>(t.rows) * (by + 1) / py);
+  const double x0 = W * bx / px, x1 = W * (bx + 1) / px;
+  const auto column_block = [&](double x) {
+    return std::min(px - 1, static_cast<int>(x / W * px));
+  };
+  // A bond spans at most d + dgap between centres: that far around the block is the halo.
+  const double reach = d + std::max(dgap, 0.0);
+  const int halo_rows = static_cast<int>(std::ceil(reach / dy)) + 1;
+  const auto first_id = [&](long long r) { return (r / 2) * (2LL * t.n - 1) + (r % 2) * t.n; };
+
+  struct Disk {
+    std::int64_t id;
+    double x, y;
+    bool owned;
+  };
+  std::vector<Disk> disks;
+  for (int r = std::max(0, r0 - halo_rows); r < std::min(t.rows, r1 + halo_rows); ++r) {
+    const bool even = r % 2 == 0;
+    const int count = even ? t.n : t.n - 1;
+    const double xs = even ? d / 2 : d, y = d / 2 + r * dy;
+    const int c0 = std::max(0, static_cast<int>(std::floor((x0 - reach - xs) / d)));
+    const int c1 = std::min(count, static_cast<int>(std::ceil((x1 + reach - xs) / d)) + 1);
+    for (int c = c0; c < c1; ++c) {
+      const double x = xs + c * d;
+      const bool owned = r >= r0 && r < r1 && column_block(x) == bx;
+      disks.push_back({first_id(r) + c, x, y, owned});
+    }
+  }
+  // Owned first, each group in whole-id order.
+  std::stable_partition(disks.begin(), disks.end(), [](const Disk& k) { return k.owned; });
+  Particles all;
+  all.reserve(disks.size());
+  for (const Disk& k : disks)
+    all.add(k.x, k.y, d / 2, t.density);
+  const std::size_t owned = static_cast<std::size_t>(
+      std::count_if(disks.begin(), disks.end(), [](const Disk& k) { return k.owned; }));
+  const Bonds found = find_bonds(all, dgap);
+
+  // Keep the bonds with an owned end, and the ghosts they reach; renumber.
+  std::vector<std::int64_t> local(disks.size(), -1);
+  for (std::size_t k = 0; k < owned; ++k)
+    local[k] = static_cast<std::int64_t>(k);
+  std::vector<std::size_t> ghosts;
+  for (std::size_t b = 0; b < found.size(); ++b) {
+    const std::size_t i = found.i[b], j = found.j[b];
+    if (i >= owned && j >= owned) continue;
+    for (std::size_t k : {i, j})
+      if (local[k] < 0) local[k] = -2, ghosts.push_back(k);
+  }
+  std::sort(ghosts.begin(), ghosts.end()); // whole-id order (the disks are in it)
+  Model part;
+  Partition& P = part.part;
+  for (std::size_t k = 0; k < owned; ++k)
+    P.global_id.push_back(disks[k].id);
+  for (std::size_t k : ghosts) {
+    local[k] = static_cast<std::int64_t>(P.global_id.size());
+    P.global_id.push_back(disks[k].id);
+  }
+  for (std::int64_t g = 0; g < static_cast<std::int64_t>(P.global_id.size()); ++g) {
+    const std::size_t k =
+        g < static_cast<std::int64_t>(owned) ? static_cast<std::size_t>(g) : ghosts[g - owned];
+    part.particles.add(disks[k].x, disks[k].y, d / 2, t.density);
+  }
+  Bonds& pb = part.bonds;
+  for (std::size_t b = 0; b < found.size(); ++b) {
+    std::size_t i = found.i[b], j = found.j[b];
+    if (i >= owned && j >= owned) continue;
+    double nx = found.nx[b], ny = found.ny[b];
+    if (disks[i].id > disks[j].id) std::swap(i, j), nx = -nx, ny = -ny;
+    pb.i.push_back(static_cast<std::int32_t>(local[i]));
+    pb.j.push_back(static_cast<std::int32_t>(local[j]));
+    pb.nx.push_back(nx), pb.ny.push_back(ny);
+    pb.length.push_back(found.length[b]), pb.gap.push_back(found.gap[b]);
+    if (static_cast<std::size_t>(local[i]) < owned) ++P.bonds;
+  }
+  P.owned = owned;
+  P.particles = first_id(t.rows);
+  P.bounds = {0.0, W, 0.0, t.height()};
+  P.rank = rank;
+  P.ranks = ranks;
+  part.bond_gap = dgap;
   return part;
 }
 

@@ -16,8 +16,8 @@ struct Partition {
   std::vector<std::int64_t> global_id; ///< local particle -> its id in the whole model
   std::size_t owned = 0;               ///< particles [0, owned) are this rank's, the rest ghosts
   std::int64_t particles = 0;          ///< the whole model's counts
-  std::int64_t bonds = 0;
-  Bounds bounds{}; ///< the whole specimen's disk bounds
+  std::int64_t bonds = 0;              ///< (lattice_part: this rank's share until summed)
+  Bounds bounds{};                     ///< the whole specimen's disk bounds
   int rank = 0, ranks = 1;
 
   /// A whole model (serial runs) has no partition.
@@ -29,5 +29,16 @@ struct Partition {
 /// in increasing global id. A bond keeps the roles of its ends (i stays i), so the rank owning a
 /// bond's i writes that bond (local i < j no longer holds).
 Model cut_part(const Model& whole, int rank, int ranks);
+
+struct TrianglePacking;
+/// The same for the triangle lattice with bonds where the gap is below `dgap`, built without
+/// the whole lattice: rank r of a px x py grid of blocks (rows in bands, x in equal ranges,
+/// px py = ranks, blocks as square as the specimen allows) generates its block and a halo one
+/// bond long, forms the bonds there and keeps its owned disks (in the whole lattice's id order),
+/// the ghosts bonded to them and their bonds, each oriented from the smaller whole id to the
+/// larger as find_bonds orients them. Ids are TrianglePacking::build()'s. No walls yet, and the
+/// whole bond count is not known without the other ranks (Partition::bonds is this rank's
+/// count of bonds whose i it owns; add it up over the ranks).
+Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks);
 
 } // namespace bdem

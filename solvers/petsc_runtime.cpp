@@ -168,4 +168,12 @@ std::vector<double> mpi_allgather(double value) {
   return all;
 }
 
+std::vector<double> mpi_allgather(const std::vector<double>& values) {
+  if (!mpi_running()) return values;
+  const int n = static_cast<int>(values.size());
+  std::vector<double> all(static_cast<std::size_t>(n) * mpi_world_size());
+  MPI_Allgather(values.data(), n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+}
+
 } // namespace bdem

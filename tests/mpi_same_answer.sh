@@ -27,9 +27,9 @@ print('%s %s: 1 rank %.15g, 2 ranks %.15g, relative difference %.3e (tolerance %
 sys.exit(0 if rel <= tol else 1)" "$a" "$b" "$2" "$1" $key
   done
 }
-run() { # run NAME NP PETSC_OPTIONS
+run() { # run NAME NP PETSC_OPTIONS [CASE SETS]
   # shellcheck disable=SC2086
-  "$mpiexec" -n "$2" --oversubscribe "$bdem" static "$case_file" $sets --petsc "$3" \
+  "$mpiexec" -n "$2" --oversubscribe "$bdem" static "${4:-$case_file}" ${5:-$sets} --petsc "$3" \
     --out "$work/$1_np$2" > "$work/$1_np$2.log" 2>&1 || {
     cat "$work/$1_np$2.log"
     echo "FAIL: $1 on $2 ranks"
@@ -47,6 +47,12 @@ for np in 1 2; do
   run mumps $np "-ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type mumps"
 done
 run gamg 3 "-ksp_rtol 1e-12"
+# A random packing is built whole on every rank and cut (the lattice is built by parts).
+random_sets="--set solver.type=petsc --set packing.width=600 --set packing.height=600"
+for np in 1 2; do
+  run random $np "-ksp_rtol 1e-12" "$src/cases/ucs_random.toml" "$random_sets"
+done
+compare random 1e-8 "$work/random_np1" "$work/random_np2"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np2"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np3"
 compare mumps 1e-10 "$work/mumps_np1" "$work/mumps_np2"
@@ -57,8 +63,8 @@ for p in /usr/bin/python3 python3; do
   if "$p" -c "import h5py" 2> /dev/null; then py=$p && break; fi
 done
 [ -n "$py" ] || { echo "FAIL: no python3 with h5py to read result.h5"; exit 1; }
-for d in gamg_np2 gamg_np3; do
-  "$py" "$src/tests/same_result_h5.py" "$work/gamg_np1/result.h5" "$work/$d/result.h5" 1e-8 || {
+for d in gamg_np2 gamg_np3 random_np2; do
+  "$py" "$src/tests/same_result_h5.py" "$work/${d%_np*}_np1/result.h5" "$work/$d/result.h5" 1e-8 || {
     echo "FAIL: $d/result.h5 differs from the 1-rank file"
     exit 1
   }

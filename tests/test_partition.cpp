@@ -5,12 +5,14 @@
 
 #include <algorithm>
 #include <set>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "assembly/DofMap.hpp"
 #include "model/Partition.hpp"
 #include "model/RandomPacking.hpp"
+#include "model/TrianglePacking.hpp"
 #include "triangle_model.hpp"
 
 using namespace bdem;
@@ -34,16 +36,16 @@ Model random_model() {
 
 using Pair = std::pair<std::int64_t, std::int64_t>;
 
-void check_parts(const Model& whole, const DofMap& dofs, int ranks) {
+template <class MakePart>
+void check_parts(const Model& whole, const DofMap& dofs, int ranks, MakePart make_part) {
   const std::size_t n = whole.particles.size();
   std::vector<int> owner(n, -1);
   std::size_t bonds_written = 0, contacts = 0;
   for (int r = 0; r < ranks; ++r) {
-    const Model part = cut_part(whole, r, ranks);
+    const Model part = make_part(r);
     const Partition& P = part.part;
     ASSERT_TRUE(P.active());
     EXPECT_EQ(P.particles, static_cast<std::int64_t>(n));
-    EXPECT_EQ(P.bonds, static_cast<std::int64_t>(whole.bonds.size()));
     ASSERT_EQ(P.global_id.size(), part.particles.size());
     EXPECT_EQ(part.owned(), P.owned);
     for (std::size_t k = 0; k < P.owned; ++k) {
@@ -53,7 +55,9 @@ void check_parts(const Model& whole, const DofMap& dofs, int ranks) {
     for (std::size_t k = 0; k < part.particles.size(); ++k) {
       const auto g = P.global_id[k];
       EXPECT_EQ(part.particles.x[k], whole.particles.x[g]);
+      EXPECT_EQ(part.particles.y[k], whole.particles.y[g]);
       EXPECT_EQ(part.particles.radius[k], whole.particles.radius[g]);
+      EXPECT_EQ(part.particles.mass[k], whole.particles.mass[g]);
     }
     // The part's bonds, in whole ids, are exactly the whole's bonds with an owned end.
     std::set<std::int64_t> mine(P.global_id.begin(), P.global_id.begin() + P.owned);
@@ -70,6 +74,9 @@ void check_parts(const Model& whole, const DofMap& dofs, int ranks) {
       got.insert({P.global_id[part.bonds.i[b]], P.global_id[part.bonds.j[b]]});
       if (static_cast<std::size_t>(part.bonds.i[b]) < P.owned) ++bonds_written;
     }
+    // The same bonds, oriented as in the whole model (the pairs above are ordered i, j).
+    for (std::size_t b = 0; b < part.bonds.size(); ++b)
+      EXPECT_LT(P.global_id[part.bonds.i[b]], P.global_id[part.bonds.j[b]]);
     EXPECT_EQ(got, expected);
     EXPECT_EQ(got.size(), part.bonds.size()) << "a bond is held twice";
     EXPECT_EQ(std::set<std::int64_t>(P.global_id.begin() + P.owned, P.global_id.end()),
@@ -96,13 +103,39 @@ TEST(Partition, EveryParticleAndBondBelongsToExactlyOneRank) {
   dofs.pin(7, 0);
   dofs.pin(7, 2);
   for (int ranks : {1, 2, 3, 7})
-    check_parts(lattice, dofs, ranks);
+    check_parts(lattice, dofs, ranks, [&](int r) { return cut_part(lattice, r, ranks); });
   const Model random = random_model();
   ASSERT_GT(random.wall_contacts.size(), 10u);
   DofMap rdofs(random.particles.size(), true);
   rdofs.pin(0, 0);
   for (int ranks : {2, 5})
-    check_parts(random, rdofs, ranks);
+    check_parts(random, rdofs, ranks, [&](int r) { return cut_part(random, r, ranks); });
+}
+
+// The lattice built by parts, without the whole, is the whole lattice cut: the same disks under
+// the same ids, every bond once (whole bond count = the ranks' counts added up), with one and
+// three neighbour shells, on grids of 2 x 1 up to 3 x 2 blocks and on a tall specimen.
+TEST(Partition, LatticeBuiltByPartsIsTheWholeLatticeCut) {
+  for (const auto& [n, rows, gap] :
+       {std::tuple{30, 30, 0.01}, std::tuple{30, 30, 1.01}, std::tuple{12, 41, 0.2}}) {
+    TrianglePacking t;
+    t.n = n, t.rows = rows;
+    Model whole;
+    whole.particles = t.build();
+    whole.bonds = find_bonds(whole.particles, gap * t.diameter);
+    const DofMap dofs(whole.particles.size(), true);
+    for (int ranks : {1, 2, 3, 4, 6}) {
+      std::int64_t bonds = 0;
+      check_parts(whole, dofs, ranks, [&](int r) {
+        Model part = lattice_part(t, gap * t.diameter, r, ranks);
+        bonds += part.part.bonds;
+        EXPECT_EQ(part.part.bounds.xmax, t.width());
+        EXPECT_DOUBLE_EQ(part.part.bounds.ymax, disk_bounds(whole.particles).ymax);
+        return part;
+      });
+      EXPECT_EQ(bonds, static_cast<std::int64_t>(whole.bonds.size())) << n << " " << ranks;
+    }
+  }
 }
 
 TEST(Partition, OnePartOfOneHoldsTheWholeModelWithoutGhosts) {
