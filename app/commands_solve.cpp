@@ -156,7 +156,7 @@ int run_static(const StaticArgs& a) {
       const PunchRun run = run_punch_case(c, out);
       const auto& j = run.summary;
       std::printf("case %s: punch test, %zu particles, %zu bonds (CN %.4f), %ld unknowns\n",
-                  c.name.c_str(), run.model.particles.size(), run.model.bonds.size(),
+                  c.name.c_str(), j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),
                   j["CN"].get<double>(), run.result.unknowns);
       std::printf("  punch x in [%.4g, %.4g] m on %d disks, pressed %.4g m; supports:", run.xa,
                   run.xb, run.measures.contacts, c.test.displacement);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "solvers/petsc_runtime.hpp"
+
 namespace bdem {
 
 PunchTest::PunchTest(double displacement, double wall_kn, double width, double center,
@@ -91,10 +93,13 @@ PunchMeasures PunchTest::measure(const Model& m, const std::vector<double>& u,
   PunchMeasures r;
   const int w = punch_wall(m);
   r.force = reactions[w].normal;
-  double sum = 0;
+  // A rank's part holds its owned disks' contacts: the sums add up over the ranks.
+  double sum[2] = {0, 0};
   for (const auto& c : m.wall_contacts)
-    if (c.wall == w) sum += -u[3 * c.particle + 1], ++r.contacts;
-  r.mean_settlement = r.contacts ? sum / r.contacts : 0;
+    if (c.wall == w) sum[0] += -u[3 * c.particle + 1], sum[1] += 1;
+  if (m.part.active()) mpi_sum(sum, 2);
+  r.contacts = static_cast<int>(sum[1]);
+  r.mean_settlement = r.contacts ? sum[0] / r.contacts : 0;
   return r;
 }
 

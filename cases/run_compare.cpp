@@ -127,7 +127,7 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   }
 
   // 2. The particle model's boundary value problem.
-  const PunchRun dem = run_punch_case(c, out_dir, &session);
+  const PunchRun dem = run_punch_case(c, out_dir, &session, false); // lines read it whole
   cmp.dem_punch_force = dem.measures.force;
   const Particles& p = dem.model.particles;
   const Bounds b = disk_bounds(p);

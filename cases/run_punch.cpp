@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solvers/petsc_runtime.hpp"
+
 namespace bdem {
 
 PunchTest make_punch_test(const CaseConfig& c, const Model& m) {
@@ -13,7 +15,8 @@ PunchTest make_punch_test(const CaseConfig& c, const Model& m) {
                    c.test.punch_center.value_or(std::nan("")), c.test.supports);
 }
 
-PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session) {
+PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session,
+                        bool distribute) {
   if (c.test.type != "punch")
     throw CaseError(c.file + ": test.type = \"" + c.test.type + "\" is not a punch test");
   const auto t_start = Clock::now();
@@ -27,13 +30,9 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
   punch.apply(m);
   DofMap dofs = punch.dofs(m);
   if (c.bonds.floppy == "remove") remove_floppy(c, m, punch, dofs);
-  LinearSolver& solver = session_solver(c, s);
-  run.result = solve_case(c, m, dofs, solver);
-  run.measures = punch.measure(m, run.result.u, run.result.reactions);
   run.xa = punch.xa(m);
   run.xb = punch.xb(m);
   run.pinned_particle = punch.pinned_particle(m);
-
   const Bounds b = disk_bounds(m.particles);
   nlohmann::json j;
   j["case"] = c.name;
@@ -42,6 +41,16 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
   j["particles"] = m.particles.size();
   j["bonds"] = m.bonds.size();
   j["CN"] = contact_number(m.particles.size(), m.bonds.size());
+  // Under mpirun each rank keeps its part of the model (walls and pins set on the whole).
+  if (distribute && mpi_world_size() > 1) {
+    Model part = cut_part(m, mpi_world_rank(), mpi_world_size());
+    dofs = part_dofs(dofs, part.part);
+    m = std::move(part);
+  }
+  LinearSolver& solver = session_solver(c, s);
+  run.result = solve_case(c, m, dofs, solver);
+  run.measures = punch.measure(m, run.result.u, run.result.reactions);
+
   j["punch_force"] = run.measures.force;
   j["punch_mean_settlement"] = run.measures.mean_settlement;
   j["punch_contacts"] = run.measures.contacts;

@@ -21,7 +21,10 @@ struct PunchRun {
   nlohmann::json summary;
 };
 
+/// Under mpirun with `distribute` the model is cut after the walls and pins are set on it, and
+/// run.model is this rank's part (the summary speaks for the whole); `compare`, which reads the
+/// whole displacement field, passes false.
 PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir,
-                        StaticSession* session = nullptr);
+                        StaticSession* session = nullptr, bool distribute = true);
 
 } // namespace bdem

@@ -21,10 +21,13 @@ std::vector<std::vector<double>> rigid_body_modes(const SymmetricMatrix& A);
 
 /// The PETSc matrix is MATAIJ on PETSC_COMM_WORLD (MPIAIJ under mpirun -n P) with the particles'
 /// block size, each rank owning a contiguous range of whole particle blocks. factor_model() (what
-/// solve_static uses) numbers the blocks along a Hilbert curve and has every rank compute only its
-/// own rows from the bond law; analyse()/factor() take an assembled SymmetricMatrix (held whole by
+/// solve_static uses) has every rank compute only its own rows from the bond law: of a whole model
+/// (held by every rank) the blocks are numbered along a Hilbert curve and split in runs; of a
+/// rank's part (cut_part, lattice_part) the rank owns its owned particles' blocks and finds its
+/// ghosts' through a PETSc AO. analyse()/factor() take an assembled SymmetricMatrix (held whole by
 /// every rank) in the model's order, for the mechanism diagnosis and for tests. solve() takes and
-/// returns whole vectors in the model's unknowns, on every rank.
+/// returns vectors in the model's unknowns: whole ones on every rank, or a part's own (owned and
+/// ghost particles; only the owned rows of the load are read).
 class PetscSolver final : public LinearSolver {
 public:
   PetscSolver();

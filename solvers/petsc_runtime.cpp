@@ -143,12 +143,21 @@ static bool mpi_running() {
   return init && !done;
 }
 
+// Under a launcher with several ranks MPI must be up before ranks can agree on anything; a
+// reduction that ran before PETSc started would silently keep this rank's own value.
+static bool mpi_up() {
+  if (mpi_running()) return true;
+  if (mpi_world_size() < 2) return false;
+  petsc_ensure_initialized();
+  return true;
+}
+
 void mpi_sum(double* values, int n) {
-  if (mpi_running()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  if (mpi_up()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
 }
 
 void mpi_max(double* values, int n) {
-  if (mpi_running()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  if (mpi_up()) MPI_Allreduce(MPI_IN_PLACE, values, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
 }
 
 void mpi_abort_others(int status) {
@@ -159,17 +168,14 @@ void mpi_abort_others(int status) {
 }
 
 std::vector<double> mpi_allgather(double value) {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  if (!init || done) return {value};
+  if (!mpi_up()) return {value};
   std::vector<double> all(mpi_world_size());
   MPI_Allgather(&value, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
   return all;
 }
 
 std::vector<double> mpi_allgather(const std::vector<double>& values) {
-  if (!mpi_running()) return values;
+  if (!mpi_up()) return values;
   const int n = static_cast<int>(values.size());
   std::vector<double> all(static_cast<std::size_t>(n) * mpi_world_size());
   MPI_Allgather(values.data(), n, MPI_DOUBLE, all.data(), n, MPI_DOUBLE, MPI_COMM_WORLD);

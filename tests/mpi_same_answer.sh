@@ -14,8 +14,8 @@ mkdir -p "$work"
 value() { # value FILE KEY: a number from summary.json
   python3 -c "import json,sys; print(repr(json.load(open(sys.argv[1]))[sys.argv[2]]))" "$1" "$2"
 }
-compare() { # compare NAME TOL DIR1 DIR2
-  for key in nu E; do
+compare() { # compare NAME TOL DIR1 DIR2 [KEYS]
+  for key in ${5:-nu E}; do
     a=$(value "$3/summary.json" $key)
     b=$(value "$4/summary.json" $key)
     python3 -c "
@@ -53,6 +53,11 @@ for np in 1 2; do
   run random $np "-ksp_rtol 1e-12" "$src/cases/ucs_random.toml" "$random_sets"
 done
 compare random 1e-8 "$work/random_np1" "$work/random_np2"
+# The punch test (Sec. 3.1.2) is cut after its walls and pin are set on the whole model.
+for np in 1 2; do
+  run punch $np "-ksp_rtol 1e-12" "$src/cases/punch_t100.toml" "--set solver.type=petsc"
+done
+compare punch 1e-8 "$work/punch_np1" "$work/punch_np2" "punch_force punch_mean_settlement"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np2"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np3"
 compare mumps 1e-10 "$work/mumps_np1" "$work/mumps_np2"
@@ -63,7 +68,7 @@ for p in /usr/bin/python3 python3; do
   if "$p" -c "import h5py" 2> /dev/null; then py=$p && break; fi
 done
 [ -n "$py" ] || { echo "FAIL: no python3 with h5py to read result.h5"; exit 1; }
-for d in gamg_np2 gamg_np3 random_np2; do
+for d in gamg_np2 gamg_np3 random_np2 punch_np2; do
   "$py" "$src/tests/same_result_h5.py" "$work/${d%_np*}_np1/result.h5" "$work/$d/result.h5" 1e-8 || {
     echo "FAIL: $d/result.h5 differs from the 1-rank file"
     exit 1
