@@ -116,8 +116,8 @@ TEST(Partition, EveryParticleAndBondBelongsToExactlyOneRank) {
 // the same ids, every bond once (whole bond count = the ranks' counts added up), with one and
 // three neighbour shells, on grids of 2 x 1 up to 3 x 2 blocks and on a tall specimen.
 TEST(Partition, LatticeBuiltByPartsIsTheWholeLatticeCut) {
-  for (const auto& [n, rows, gap] :
-       {std::tuple{30, 30, 0.01}, std::tuple{40, 40, 0.01}, std::tuple{30, 30, 1.01}, std::tuple{12, 41, 0.2}}) {
+  for (const auto& [n, rows, gap] : {std::tuple{30, 30, 0.01}, std::tuple{40, 40, 0.01},
+                                     std::tuple{30, 30, 1.01}, std::tuple{12, 41, 0.2}}) {
     TrianglePacking t;
     t.n = n, t.rows = rows;
     Model whole;
