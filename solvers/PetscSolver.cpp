@@ -130,8 +130,9 @@ struct PetscSolver::Impl {
 
   /// factor_model's numbering of the particle blocks. A whole model (held by every rank): the
   /// Hilbert curve through all particles, cut into one contiguous run per rank. A rank's part
-  /// (cut_part): its owned particles, already in curve order, follow the lower ranks' ones, and
-  /// the ghosts' blocks are asked of their owners through a PETSc application ordering.
+  /// (cut_part, lattice_part): its owned particles, in the part's order (a compact patch), follow
+  /// the lower ranks' ones, and the ghosts' blocks are asked of their owners through a PETSc
+  /// application ordering.
   void number_blocks(const Model& m) {
     const long nodes = static_cast<long>(m.particles.size());
     part = m.part.active();
