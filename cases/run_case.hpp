@@ -50,8 +50,9 @@ struct GeometryCache {
   double seconds = 0; ///< spent building packings and forming networks
 };
 
-/// With `distribute` under mpirun, a triangle lattice with a fixed dGap comes as this rank's
-/// part (lattice_part), the walls and pins set on it collectively; the cache is not used then.
+/// With `distribute` under mpirun the model comes as this rank's part, built by parts (a
+/// lattice without the whole lattice; other packings built whole, then bonded by parts), with
+/// the walls and pins set on it collectively; bonds.floppy = "remove" builds the whole model.
 PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache = nullptr,
                         bool distribute = false);
 

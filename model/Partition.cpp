@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include "model/Model.hpp"
@@ -86,6 +87,70 @@ std::pair<int, int> block_grid(int ranks, double width, double height) {
 }
 } // namespace
 
+namespace {
+// A rank's part from its candidate disks (`ids` their whole ids; the first `owned` are the
+// rank's, each group in whole-id order; the others lie within a bond of the owned ones): the
+// bonds among them with an owned end, the ghosts those reach, renumbered owned first. Bonds point
+// from the smaller whole id to the larger, as find_bonds orients the whole model's.
+Model part_from_candidates(const Particles& cand, const std::vector<std::int64_t>& ids,
+                           std::size_t owned, double dgap) {
+  const Bonds found = find_bonds(cand, dgap);
+  std::vector<std::int64_t> local(cand.size(), -1);
+  for (std::size_t k = 0; k < owned; ++k)
+    local[k] = static_cast<std::int64_t>(k);
+  std::vector<std::size_t> ghosts;
+  for (std::size_t b = 0; b < found.size(); ++b) {
+    const std::size_t i = found.i[b], j = found.j[b];
+    if (i >= owned && j >= owned) continue;
+    for (std::size_t k : {i, j})
+      if (local[k] < 0) local[k] = -2, ghosts.push_back(k);
+  }
+  std::sort(ghosts.begin(), ghosts.end()); // whole-id order (the candidates are in it)
+  Model part;
+  Partition& P = part.part;
+  std::vector<std::size_t> from(owned);
+  std::iota(from.begin(), from.end(), std::size_t{0});
+  from.insert(from.end(), ghosts.begin(), ghosts.end());
+  for (std::size_t k : from) {
+    local[k] = static_cast<std::int64_t>(P.global_id.size());
+    P.global_id.push_back(ids[k]);
+    part.particles.x.push_back(cand.x[k]);
+    part.particles.y.push_back(cand.y[k]);
+    part.particles.radius.push_back(cand.radius[k]);
+    part.particles.mass.push_back(cand.mass[k]);
+    part.particles.inertia.push_back(cand.inertia[k]);
+  }
+  Bonds& pb = part.bonds;
+  for (std::size_t b = 0; b < found.size(); ++b) {
+    std::size_t i = found.i[b], j = found.j[b];
+    if (i >= owned && j >= owned) continue;
+    double nx = found.nx[b], ny = found.ny[b];
+    if (ids[i] > ids[j]) std::swap(i, j), nx = -nx, ny = -ny;
+    pb.i.push_back(static_cast<std::int32_t>(local[i]));
+    pb.j.push_back(static_cast<std::int32_t>(local[j]));
+    pb.nx.push_back(nx), pb.ny.push_back(ny);
+    pb.length.push_back(found.length[b]), pb.gap.push_back(found.gap[b]);
+    if (static_cast<std::size_t>(local[i]) < owned) ++P.bonds;
+  }
+  P.owned = owned;
+  part.bond_gap = dgap;
+  return part;
+}
+
+// The block of rank r in a px x py grid over `b` holding point (x, y): blocks split x and y
+// evenly; a point on a boundary goes to the upper block.
+struct BlockGrid {
+  Bounds b;
+  int px, py;
+  int column(double x) const {
+    return std::clamp(static_cast<int>((x - b.xmin) / b.width() * px), 0, px - 1);
+  }
+  int row(double y) const {
+    return std::clamp(static_cast<int>((y - b.ymin) / b.height() * py), 0, py - 1);
+  }
+};
+} // namespace
+
 Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks) {
   if (t.n < 2 || t.rows < 1)
     throw std::invalid_argument("triangle packing needs N >= 2 and rows >= 1");
@@ -103,12 +168,8 @@ Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks) {
   const int halo_rows = static_cast<int>(std::ceil(reach / dy)) + 1;
   const auto first_id = [&](long long r) { return (r / 2) * (2LL * t.n - 1) + (r % 2) * t.n; };
 
-  struct Disk {
-    std::int64_t id;
-    double x, y;
-    bool owned;
-  };
-  std::vector<Disk> disks;
+  Particles owned_p, halo_p;
+  std::vector<std::int64_t> owned_id, halo_id;
   for (int r = std::max(0, r0 - halo_rows); r < std::min(t.rows, r1 + halo_rows); ++r) {
     const bool even = r % 2 == 0;
     const int count = even ? t.n : t.n - 1;
@@ -118,62 +179,62 @@ Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks) {
     for (int c = c0; c < c1; ++c) {
       const double x = xs + c * d;
       const bool owned = r >= r0 && r < r1 && column_block(x) == bx;
-      disks.push_back({first_id(r) + c, x, y, owned});
+      (owned ? owned_p : halo_p).add(x, y, d / 2, t.density);
+      (owned ? owned_id : halo_id).push_back(first_id(r) + c);
     }
   }
-  // Owned first, each group in whole-id order.
-  std::stable_partition(disks.begin(), disks.end(), [](const Disk& k) { return k.owned; });
-  Particles all;
-  all.reserve(disks.size());
-  for (const Disk& k : disks)
-    all.add(k.x, k.y, d / 2, t.density);
-  const std::size_t owned = static_cast<std::size_t>(
-      std::count_if(disks.begin(), disks.end(), [](const Disk& k) { return k.owned; }));
-  const Bonds found = find_bonds(all, dgap);
-
-  // Keep the bonds with an owned end, and the ghosts they reach; renumber.
-  std::vector<std::int64_t> local(disks.size(), -1);
-  for (std::size_t k = 0; k < owned; ++k)
-    local[k] = static_cast<std::int64_t>(k);
-  std::vector<std::size_t> ghosts;
-  for (std::size_t b = 0; b < found.size(); ++b) {
-    const std::size_t i = found.i[b], j = found.j[b];
-    if (i >= owned && j >= owned) continue;
-    for (std::size_t k : {i, j})
-      if (local[k] < 0) local[k] = -2, ghosts.push_back(k);
-  }
-  std::sort(ghosts.begin(), ghosts.end()); // whole-id order (the disks are in it)
-  Model part;
+  for (auto [to, from] :
+       {std::pair{&owned_p.x, &halo_p.x}, std::pair{&owned_p.y, &halo_p.y},
+        std::pair{&owned_p.radius, &halo_p.radius}, std::pair{&owned_p.mass, &halo_p.mass},
+        std::pair{&owned_p.inertia, &halo_p.inertia}})
+    to->insert(to->end(), from->begin(), from->end());
+  owned_id.insert(owned_id.end(), halo_id.begin(), halo_id.end());
+  Model part = part_from_candidates(owned_p, owned_id, owned_id.size() - halo_id.size(), dgap);
   Partition& P = part.part;
-  for (std::size_t k = 0; k < owned; ++k)
-    P.global_id.push_back(disks[k].id);
-  for (std::size_t k : ghosts) {
-    local[k] = static_cast<std::int64_t>(P.global_id.size());
-    P.global_id.push_back(disks[k].id);
-  }
-  for (std::int64_t g = 0; g < static_cast<std::int64_t>(P.global_id.size()); ++g) {
-    const std::size_t k =
-        g < static_cast<std::int64_t>(owned) ? static_cast<std::size_t>(g) : ghosts[g - owned];
-    part.particles.add(disks[k].x, disks[k].y, d / 2, t.density);
-  }
-  Bonds& pb = part.bonds;
-  for (std::size_t b = 0; b < found.size(); ++b) {
-    std::size_t i = found.i[b], j = found.j[b];
-    if (i >= owned && j >= owned) continue;
-    double nx = found.nx[b], ny = found.ny[b];
-    if (disks[i].id > disks[j].id) std::swap(i, j), nx = -nx, ny = -ny;
-    pb.i.push_back(static_cast<std::int32_t>(local[i]));
-    pb.j.push_back(static_cast<std::int32_t>(local[j]));
-    pb.nx.push_back(nx), pb.ny.push_back(ny);
-    pb.length.push_back(found.length[b]), pb.gap.push_back(found.gap[b]);
-    if (static_cast<std::size_t>(local[i]) < owned) ++P.bonds;
-  }
-  P.owned = owned;
   P.particles = first_id(t.rows);
   P.bounds = {0.0, W, 0.0, t.height()};
   P.rank = rank;
   P.ranks = ranks;
-  part.bond_gap = dgap;
+  return part;
+}
+
+Model particles_part(const Particles& whole, double dgap, int rank, int ranks) {
+  const std::size_t n = whole.size();
+  if (n == 0) throw std::invalid_argument("no particles to distribute");
+  const Bounds b = disk_bounds(whole);
+  const auto [px, py] = block_grid(ranks, b.width(), b.height());
+  const BlockGrid grid{b, px, py};
+  const int bx = rank % px, by = rank / px;
+  const double rmax = *std::max_element(whole.radius.begin(), whole.radius.end());
+  // A bond spans at most 2 Rmax + dgap between centres: that far around the block is the halo.
+  const double reach = 2 * rmax + std::max(dgap, 0.0);
+  const double x0 = b.xmin + b.width() * bx / px, x1 = b.xmin + b.width() * (bx + 1) / px;
+  const double y0 = b.ymin + b.height() * by / py, y1 = b.ymin + b.height() * (by + 1) / py;
+  std::vector<std::int64_t> mine, near;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = whole.x[k], y = whole.y[k];
+    if (grid.column(x) == bx && grid.row(y) == by)
+      mine.push_back(static_cast<std::int64_t>(k));
+    else if (x > x0 - reach && x < x1 + reach && y > y0 - reach && y < y1 + reach)
+      near.push_back(static_cast<std::int64_t>(k));
+  }
+  const std::size_t owned = mine.size();
+  mine.insert(mine.end(), near.begin(), near.end());
+  Particles cand;
+  cand.reserve(mine.size());
+  for (std::int64_t k : mine) {
+    cand.x.push_back(whole.x[k]);
+    cand.y.push_back(whole.y[k]);
+    cand.radius.push_back(whole.radius[k]);
+    cand.mass.push_back(whole.mass[k]);
+    cand.inertia.push_back(whole.inertia[k]);
+  }
+  Model part = part_from_candidates(cand, mine, owned, dgap);
+  Partition& P = part.part;
+  P.particles = static_cast<std::int64_t>(n);
+  P.bounds = b;
+  P.rank = rank;
+  P.ranks = ranks;
   return part;
 }
 

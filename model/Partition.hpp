@@ -41,4 +41,10 @@ struct TrianglePacking;
 /// count of bonds whose i it owns; add it up over the ranks).
 Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks);
 
+/// The same from any packing's particles (the whole packing, held for the moment): blocks of a
+/// px x py grid over its disk bounds, owned by centre, a halo of 2 Rmax + dgap; bonds formed on
+/// the block and halo only, so the whole bond network never exists. Ids are the indices in
+/// `whole`; Partition::bonds is this rank's share, as for lattice_part.
+Model particles_part(const Particles& whole, double dgap, int rank, int ranks);
+
 } // namespace bdem

@@ -182,4 +182,17 @@ std::vector<double> mpi_allgather(const std::vector<double>& values) {
   return all;
 }
 
+std::vector<double> mpi_allgatherv(const std::vector<double>& values) {
+  if (!mpi_up()) return values;
+  const int ranks = mpi_world_size(), mine = static_cast<int>(values.size());
+  std::vector<int> count(ranks), start(ranks + 1, 0);
+  MPI_Allgather(&mine, 1, MPI_INT, count.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 0; r < ranks; ++r)
+    start[r + 1] = start[r] + count[r];
+  std::vector<double> all(start[ranks]);
+  MPI_Allgatherv(values.data(), mine, MPI_DOUBLE, all.data(), count.data(), start.data(),
+                 MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+}
+
 } // namespace bdem

@@ -34,6 +34,8 @@ void mpi_max(double* values, int n);
 void mpi_abort_others(int status);
 /// Every rank's `value`, in rank order (just `value` when MPI is not running).
 std::vector<double> mpi_allgather(double value);
+/// Every rank's `values` (any count per rank), concatenated in rank order.
+std::vector<double> mpi_allgatherv(const std::vector<double>& values);
 /// Every rank's `values` (the same count on every rank), concatenated in rank order.
 std::vector<double> mpi_allgather(const std::vector<double>& values);
 

@@ -47,13 +47,14 @@ for np in 1 2; do
   run mumps $np "-ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type mumps"
 done
 run gamg 3 "-ksp_rtol 1e-12"
-# A random packing is built whole on every rank and cut (the lattice is built by parts).
+# A random packing (CN target, rattlers removed) is built whole, then bonded by parts.
 random_sets="--set solver.type=petsc --set packing.width=600 --set packing.height=600"
-for np in 1 2; do
+for np in 1 2 3; do
   run random $np "-ksp_rtol 1e-12" "$src/cases/ucs_random.toml" "$random_sets"
 done
 compare random 1e-8 "$work/random_np1" "$work/random_np2"
-# The punch test (Sec. 3.1.2) is cut after its walls and pin are set on the whole model.
+compare random 1e-8 "$work/random_np1" "$work/random_np3" "nu E rattlers_removed particles bonds"
+# The punch test (Sec. 3.1.2) is built whole and cut after its walls and pin are set.
 for np in 1 2; do
   run punch $np "-ksp_rtol 1e-12" "$src/cases/punch_t100.toml" "--set solver.type=petsc"
 done
@@ -68,7 +69,7 @@ for p in /usr/bin/python3 python3; do
   if "$p" -c "import h5py" 2> /dev/null; then py=$p && break; fi
 done
 [ -n "$py" ] || { echo "FAIL: no python3 with h5py to read result.h5"; exit 1; }
-for d in gamg_np2 gamg_np3 random_np2 punch_np2; do
+for d in gamg_np2 gamg_np3 random_np2 random_np3 punch_np2; do
   "$py" "$src/tests/same_result_h5.py" "$work/${d%_np*}_np1/result.h5" "$work/$d/result.h5" 1e-8 || {
     echo "FAIL: $d/result.h5 differs from the 1-rank file"
     exit 1

@@ -145,3 +145,22 @@ TEST(Partition, OnePartOfOneHoldsTheWholeModelWithoutGhosts) {
   EXPECT_EQ(part.particles.size(), m.particles.size());
   EXPECT_EQ(part.bonds.size(), m.bonds.size());
 }
+
+// Any packing's particles, bonded by parts (particles_part): the same disks under their ids in
+// the whole packing, every bond of the whole network once, on grids of 2 x 1 up to 3 x 2 blocks.
+TEST(Partition, PackingBondedByPartsIsTheWholeNetworkCut) {
+  Model random = random_model();
+  random.walls.clear(); // the parts have none yet: the test sets them on the parts
+  random.wall_contacts.clear();
+  const DofMap dofs(random.particles.size(), true);
+  for (int ranks : {1, 2, 3, 4, 6}) {
+    std::int64_t bonds = 0;
+    check_parts(random, dofs, ranks, [&](int r) {
+      Model part = particles_part(random.particles, 1.0, r, ranks);
+      bonds += part.part.bonds;
+      EXPECT_EQ(part.part.bounds.xmin, disk_bounds(random.particles).xmin);
+      return part;
+    });
+    EXPECT_EQ(bonds, static_cast<std::int64_t>(random.bonds.size())) << ranks;
+  }
+}
