@@ -17,7 +17,6 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 struct Pick {
   double key = inf, x = 0, y = 0, r = 0;
   std::int64_t id = -1;
-  int local = -1; ///< index in this rank's model, -1 when another rank holds it
 };
 
 std::int64_t whole_id(const Model& m, std::size_t k) {
@@ -36,12 +35,11 @@ Pick over_ranks(const Model& m, Pick mine, Better better) {
   for (std::size_t q = 0; q < all.size(); q += 5)
     if (all[q + 4] >= 0)
       picks.push_back(
-          {all[q], all[q + 1], all[q + 2], all[q + 3], static_cast<std::int64_t>(all[q + 4]), -1});
+          {all[q], all[q + 1], all[q + 2], all[q + 3], static_cast<std::int64_t>(all[q + 4])});
   std::sort(picks.begin(), picks.end(), [](const Pick& a, const Pick& b) { return a.id < b.id; });
   Pick best;
   for (const Pick& c : picks)
     if (best.id < 0 || better(c, best)) best = c;
-  if (best.id == mine.id) best.local = mine.local;
   return best;
 }
 
@@ -55,8 +53,7 @@ Pick nearest(const Model& m, double x, double y, const std::vector<int>* among =
   };
   Pick best;
   auto consider = [&](int k) {
-    const Pick c{
-        std::hypot(p.x[k] - x, p.y[k] - y), p.x[k], p.y[k], p.radius[k], whole_id(m, k), k};
+    const Pick c{std::hypot(p.x[k] - x, p.y[k] - y), p.x[k], p.y[k], p.radius[k], whole_id(m, k)};
     if (best.id < 0 || better(c, best)) best = c;
   };
   if (among)
@@ -83,9 +80,7 @@ StrainFit fit_in(const Particles& p, std::size_t n, const Bounds& b, const std::
   const double hx = 0.5 * fraction * b.width(), hy = 0.5 * fraction * b.height();
   // Normal equations of [1, x, y] for ux and uy, centred for conditioning; 3x3, solved by
   // Cramer's rule: the central part holds hundreds of disks in any specimen worth fitting.
-  double sums[16] = {}; // S (9), rx (3), ry (3), count
-  double(*S)[3] = reinterpret_cast<double(*)[3]>(sums);
-  double *rx = sums + 9, *ry = sums + 12;
+  double S[3][3] = {}, rx[3] = {}, ry[3] = {}, count = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const double dx = p.x[k] - xc, dy = p.y[k] - yc;
     if (std::abs(dx) > hx || std::abs(dy) > hy) continue;
@@ -96,9 +91,17 @@ StrainFit fit_in(const Particles& p, std::size_t n, const Bounds& b, const std::
       rx[a] += phi[a] * u[3 * k];
       ry[a] += phi[a] * u[3 * k + 1];
     }
-    sums[15] += 1;
+    count += 1;
   }
+  double sums[16]; // added up over the ranks in one reduction
+  std::copy(&S[0][0], &S[0][0] + 9, sums);
+  std::copy(rx, rx + 3, sums + 9);
+  std::copy(ry, ry + 3, sums + 12);
+  sums[15] = count;
   reduce(sums, 16);
+  std::copy(sums, sums + 9, &S[0][0]);
+  std::copy(sums + 9, sums + 12, rx);
+  std::copy(sums + 12, sums + 15, ry);
   StrainFit f;
   f.particles = static_cast<int>(sums[15]);
   auto det3 = [](const double M[3][3]) {
@@ -207,8 +210,8 @@ static PointPicks pick_points(const Model& m, double row_y) {
     Pick A, B;
     for (int k = 0; k < static_cast<int>(m.owned()); ++k) {
       if (std::abs(p.y[k] - row_y) > 0.5 * p.radius[k]) continue;
-      const Pick a{p.x[k], p.x[k], p.y[k], p.radius[k], whole_id(m, k), k};
-      const Pick bk{-p.x[k], p.x[k], p.y[k], p.radius[k], whole_id(m, k), k};
+      const Pick a{p.x[k], p.x[k], p.y[k], p.radius[k], whole_id(m, k)};
+      const Pick bk{-p.x[k], p.x[k], p.y[k], p.radius[k], whole_id(m, k)};
       if (A.id < 0 || left(a, A)) A = a;
       if (B.id < 0 || left(bk, B)) B = bk;
     }

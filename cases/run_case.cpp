@@ -211,9 +211,8 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
   double bonds = static_cast<double>(m.part.bonds);
   mpi_sum(&bonds, 1);
   m.part.bonds = static_cast<std::int64_t>(bonds);
-  const std::size_t before = m.bonds.size();
   remove_rattlers_by_parts(c, m);
-  if (m.bonds.size() != before || m.rattlers_removed > 0) { // recount what is left
+  if (m.rattlers_removed > 0) { // their bonds went with them
     double left = 0;
     for (std::size_t b = 0; b < m.bonds.size(); ++b)
       left += static_cast<std::size_t>(m.bonds.i[b]) < m.part.owned;
