@@ -2,7 +2,8 @@
 # Usage: mpi_studies.sh BDEM MPIEXEC SOURCE_DIR WORK_DIR
 # Under mpirun every rank runs the command; one rank speaks. A sweep on 2 ranks prints its report
 # once, writes sweep.json once, and gives the 1-rank values; a command that runs one process's
-# work (explicit) is refused with a message that says so.
+# work (explicit) is refused with a message that says so; a failure on the ranks ends the job
+# with its reason.
 set -eu
 bdem=$1 mpiexec=$2 src=$3 work=$4
 case_file=$src/cases/ucs_t20.toml
@@ -45,4 +46,13 @@ fi
 grep -q "explicit runs on one process" "$work/explicit_np2.log" ||
   fail "the refusal does not say why" "$work/explicit_np2.log"
 [ ! -e "$work/explicit_np2" ] || fail "the refused run wrote $work/explicit_np2" "$work/explicit_np2.log"
+# A failure on the ranks of a distributed solve (here: result.h5's folder cannot be made) stops
+# the whole job with the reason, instead of leaving ranks waiting for each other.
+touch "$work/not_a_folder"
+if timeout 120 "$mpiexec" -n 2 --oversubscribe "$bdem" static "$case_file" --set packing.N=20 \
+  --set solver.type=petsc --out "$work/not_a_folder/out" > "$work/fail_np2.log" 2>&1; then
+  fail "a distributed write into a file's path succeeded" "$work/fail_np2.log"
+fi
+grep -q "cannot create output folder" "$work/fail_np2.log" ||
+  fail "the failed distributed write does not say why (or the job hung)" "$work/fail_np2.log"
 echo "PASS"
