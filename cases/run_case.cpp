@@ -182,6 +182,7 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
     }
     t_packing = since(t); // the lattice's bonds come with it
     t = Clock::now();
+    if (cache) ++cache->packings_built; // made anew for every case, never whole
   } else {
     Particles whole;
     if (cache && cache->packing_key == c.packing) {
@@ -207,6 +208,10 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
       }
     }
     m = particles_part(whole, dgap, rank, ranks);
+  }
+  if (cache) { // bonded anew for every case: parts are cheap to bond, whole networks are not kept
+    ++cache->networks_formed;
+    cache->seconds += t_packing + since(t);
   }
   double bonds = static_cast<double>(m.part.bonds);
   mpi_sum(&bonds, 1);
