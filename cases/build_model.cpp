@@ -75,11 +75,7 @@ Particles without(const Particles& p, const std::vector<Id>& drop) {
       ++next;
       continue;
     }
-    kept.x.push_back(p.x[k]);
-    kept.y.push_back(p.y[k]);
-    kept.radius.push_back(p.radius[k]);
-    kept.mass.push_back(p.mass[k]);
-    kept.inertia.push_back(p.inertia[k]);
+    kept.copy_from(p, k);
   }
   return kept;
 }

@@ -124,11 +124,7 @@ void remove_rattlers_by_parts(const CaseConfig& c, Model& m) {
       if (dropped(P.global_id[k])) continue;
       to[k] = static_cast<std::int64_t>(kept.part.global_id.size());
       kept.part.global_id.push_back(P.global_id[k]);
-      kept.particles.x.push_back(m.particles.x[k]);
-      kept.particles.y.push_back(m.particles.y[k]);
-      kept.particles.radius.push_back(m.particles.radius[k]);
-      kept.particles.mass.push_back(m.particles.mass[k]);
-      kept.particles.inertia.push_back(m.particles.inertia[k]);
+      kept.particles.copy_from(m.particles, k);
       owned += k < P.owned;
     }
     kept.part.owned = owned;

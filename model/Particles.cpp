@@ -21,6 +21,14 @@ void Particles::add(double px, double py, double r, double density) {
   inertia.push_back(0.5 * m * r * r);
 }
 
+void Particles::copy_from(const Particles& from, std::size_t k) {
+  x.push_back(from.x[k]);
+  y.push_back(from.y[k]);
+  radius.push_back(from.radius[k]);
+  mass.push_back(from.mass[k]);
+  inertia.push_back(from.inertia[k]);
+}
+
 Bounds disk_bounds(const Particles& p) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   Bounds b{inf, -inf, inf, -inf};

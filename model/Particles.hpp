@@ -15,6 +15,8 @@ struct Particles {
   std::size_t size() const { return x.size(); }
   void reserve(std::size_t n);
   void add(double px, double py, double r, double density);
+  /// Appends disk k of `from` as it is (mass and inertia included).
+  void copy_from(const Particles& from, std::size_t k);
 };
 
 /// Axis-aligned bounds of the disks (not of their centres).

@@ -43,11 +43,7 @@ Model cut_part(const Model& whole, int rank, int ranks) {
   const Particles& W = whole.particles;
   part.particles.reserve(P.global_id.size());
   for (std::int64_t g : P.global_id) {
-    part.particles.x.push_back(W.x[g]);
-    part.particles.y.push_back(W.y[g]);
-    part.particles.radius.push_back(W.radius[g]);
-    part.particles.mass.push_back(W.mass[g]);
-    part.particles.inertia.push_back(W.inertia[g]);
+    part.particles.copy_from(W, static_cast<std::size_t>(g));
   }
   for (std::size_t b = 0; b < B.size(); ++b) {
     if (!owned(B.i[b]) && !owned(B.j[b])) continue;
@@ -114,11 +110,7 @@ Model part_from_candidates(const Particles& cand, const std::vector<std::int64_t
   for (std::size_t k : from) {
     local[k] = static_cast<std::int64_t>(P.global_id.size());
     P.global_id.push_back(ids[k]);
-    part.particles.x.push_back(cand.x[k]);
-    part.particles.y.push_back(cand.y[k]);
-    part.particles.radius.push_back(cand.radius[k]);
-    part.particles.mass.push_back(cand.mass[k]);
-    part.particles.inertia.push_back(cand.inertia[k]);
+    part.particles.copy_from(cand, k);
   }
   Bonds& pb = part.bonds;
   for (std::size_t b = 0; b < found.size(); ++b) {
@@ -223,11 +215,7 @@ Model particles_part(const Particles& whole, double dgap, int rank, int ranks) {
   Particles cand;
   cand.reserve(mine.size());
   for (std::int64_t k : mine) {
-    cand.x.push_back(whole.x[k]);
-    cand.y.push_back(whole.y[k]);
-    cand.radius.push_back(whole.radius[k]);
-    cand.mass.push_back(whole.mass[k]);
-    cand.inertia.push_back(whole.inertia[k]);
+    cand.copy_from(whole, static_cast<std::size_t>(k));
   }
   Model part = part_from_candidates(cand, mine, owned, dgap);
   Partition& P = part.part;

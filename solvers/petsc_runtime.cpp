@@ -95,6 +95,14 @@ void petsc_clear_option(const std::string& name) {
   petsc_check(PetscOptionsClearValue(nullptr, name.c_str()), "options");
 }
 
+// MPI is up (PETSc started it) and not yet finished.
+static bool mpi_running() {
+  int init = 0, done = 0;
+  MPI_Initialized(&init);
+  MPI_Finalized(&done);
+  return init && !done;
+}
+
 // The launcher's variables let a process know its rank before MPI starts (PETSc starts MPI only
 // when a case asks for it), so the output policy is the same before and after.
 static int launcher_value(std::initializer_list<const char*> vars, int fallback) {
@@ -112,10 +120,7 @@ bool is_output_rank() {
 }
 
 int mpi_world_rank() {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  if (init && !done) {
+  if (mpi_running()) {
     int rank = 0;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     return rank;
@@ -124,23 +129,13 @@ int mpi_world_rank() {
 }
 
 int mpi_world_size() {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  if (init && !done) {
+  if (mpi_running()) {
     int size = 1;
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     return size;
   }
   const int size = launcher_value({"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"}, 1);
   return size > 0 ? size : 1;
-}
-
-static bool mpi_running() {
-  int init = 0, done = 0;
-  MPI_Initialized(&init);
-  MPI_Finalized(&done);
-  return init && !done;
 }
 
 // Under a launcher with several ranks MPI must be up before ranks can agree on anything; a
