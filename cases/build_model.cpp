@@ -9,37 +9,58 @@
 
 namespace bdem {
 
-Particles build_packing(const PackingConfig& p, int rows) {
-  if (p.type == "triangle") {
-    TrianglePacking t;
-    t.n = p.N;
-    t.rows = rows;
-    t.diameter = p.diameter;
-    t.density = p.density;
-    return t.build();
+namespace {
+TrianglePacking triangle_packing(const PackingConfig& p, int rows) {
+  TrianglePacking t;
+  t.n = p.N;
+  t.rows = rows;
+  t.diameter = p.diameter;
+  t.density = p.density;
+  return t;
+}
+
+RandomPacking random_packing(const PackingConfig& p) {
+  RandomPacking r;
+  r.width = p.width;
+  r.height = p.height;
+  r.rmin = p.rmin;
+  r.rmax = p.rmax;
+  r.seed = static_cast<std::uint64_t>(p.seed);
+  r.density = p.density;
+  r.fraction = p.fraction;
+  return r;
+}
+
+Particles read_packing(const PackingConfig& p) {
+  try {
+    return read_packing_file(p.file, p.density);
+  } catch (const PackingFileError& e) {
+    throw CaseError(e.what());
   }
+}
+} // namespace
+
+Particles build_packing(const PackingConfig& p, int rows) {
+  if (p.type == "triangle") return triangle_packing(p, rows).build();
   if (p.type == "random") {
-    RandomPacking r;
-    r.width = p.width;
-    r.height = p.height;
-    r.rmin = p.rmin;
-    r.rmax = p.rmax;
-    r.seed = static_cast<std::uint64_t>(p.seed);
-    r.density = p.density;
-    r.fraction = p.fraction;
     try {
-      return r.build();
+      return random_packing(p).build();
     } catch (const std::invalid_argument& e) {
       throw CaseError(std::string("packing: ") + e.what());
     }
   }
-  if (p.type == "file") {
-    try {
-      return read_packing_file(p.file, p.density);
-    } catch (const PackingFileError& e) {
-      throw CaseError(e.what());
-    }
+  if (p.type == "file") return read_packing(p);
+  throw CaseError("packing.type: unknown packing '" + p.type + "'");
+}
+
+PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
+  try {
+    if (p.type == "triangle") return triangle_packing(p, rows).build_piece(ex.rank(), ex.ranks());
+    if (p.type == "random") return random_packing(p).build_piece(ex);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(std::string("packing: ") + e.what());
   }
+  if (p.type == "file") return slice_piece(read_packing(p), ex.rank(), ex.ranks());
   throw CaseError("packing.type: unknown packing '" + p.type + "'");
 }
 

@@ -97,18 +97,28 @@ GapForContactNumber gap_for_contact_number(const Particles& p, double target_cn)
   }
   std::vector<double> gaps = b.gap;
   std::sort(gaps.begin(), gaps.end());
-  const double at = gaps[k - 1];
-  // The tie group of the k-th gap spans [lo, hi) in the sorted list; lattice shells come out of
-  // floating-point positions equal only to round-off, hence the tolerance.
-  const double tie = 1e-9 * dmean;
-  const auto lo =
-      static_cast<std::size_t>(std::lower_bound(gaps.begin(), gaps.end(), at - tie) - gaps.begin());
-  const auto hi =
-      static_cast<std::size_t>(std::upper_bound(gaps.begin(), gaps.end(), at + tie) - gaps.begin());
-  const double above = hi < gaps.size() ? 0.5 * (gaps[hi - 1] + gaps[hi]) : g; // takes the group
-  const double below = lo > 0 ? 0.5 * (gaps[lo - 1] + gaps[lo]) : at - 0.01 * dmean; // leaves it
-  const bool take = hi - k <= k - lo || lo == 0;
-  const std::size_t count = take ? hi : lo;
+  GapTies t;
+  t.pairs = gaps.size();
+  t.at = gaps[k - 1];
+  const double tie = gap_tie(dmean);
+  t.lo = static_cast<std::size_t>(std::lower_bound(gaps.begin(), gaps.end(), t.at - tie) -
+                                  gaps.begin());
+  t.hi = static_cast<std::size_t>(std::upper_bound(gaps.begin(), gaps.end(), t.at + tie) -
+                                  gaps.begin());
+  if (t.lo > 0) t.before_lo = gaps[t.lo - 1];
+  t.at_lo = gaps[t.lo];
+  t.last_in = gaps[t.hi - 1];
+  if (t.hi < gaps.size()) t.after_hi = gaps[t.hi];
+  return choose_gap(n, k, t, g, dmean);
+}
+
+GapForContactNumber choose_gap(std::size_t n, std::size_t k, const GapTies& t, double searched,
+                               double dmean) {
+  const double above =
+      t.hi < t.pairs ? 0.5 * (t.last_in + t.after_hi) : searched; // takes the group
+  const double below = t.lo > 0 ? 0.5 * (t.before_lo + t.at_lo) : t.at - 0.01 * dmean; // leaves it
+  const bool take = t.hi - k <= k - t.lo || t.lo == 0;
+  const std::size_t count = take ? t.hi : t.lo;
   return {take ? above : below, contact_number(n, count)};
 }
 

@@ -34,6 +34,24 @@ struct GapForContactNumber {
 };
 GapForContactNumber gap_for_contact_number(const Particles& p, double target_cn);
 
+/// How gap_for_contact_number decides, from the sorted gaps g_0 <= g_1 <= ... of the `pairs` pairs
+/// closer than `searched` (shared with the distributed search, which has no sorted list): `at` is
+/// g_(k-1), [lo, hi) its tie group (gaps within gap_tie of it), and the gaps around the group.
+struct GapTies {
+  std::size_t lo = 0, hi = 0, pairs = 0;
+  double at = 0;
+  double before_lo = 0, at_lo = 0;  ///< g_(lo-1) (when lo > 0), g_lo
+  double last_in = 0, after_hi = 0; ///< g_(hi-1), g_hi (when hi < pairs)
+};
+/// Lattice shells come out of floating-point positions equal only to round-off.
+inline double gap_tie(double dmean) {
+  return 1e-9 * dmean;
+}
+/// Takes the tie group whole or leaves it, whichever lands closer to k bonds; dGap midway to the
+/// next distinct gap.
+GapForContactNumber choose_gap(std::size_t n, std::size_t k, const GapTies& t, double searched,
+                               double dmean);
+
 /// Number of bonds incident on each particle.
 std::vector<int> bond_degree(std::size_t particles, const Bonds& b);
 

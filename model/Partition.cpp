@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "model/BlockGrid.hpp"
 #include "model/Model.hpp"
 #include "model/TrianglePacking.hpp"
 #include "model/spatial_order.hpp"
@@ -69,8 +70,6 @@ Model cut_part(const Model& whole, int rank, int ranks) {
   return part;
 }
 
-namespace {
-// px x py = ranks with blocks closest to square on a width x height specimen.
 std::pair<int, int> block_grid(int ranks, double width, double height) {
   int best = 1;
   double mismatch = INFINITY;
@@ -81,13 +80,7 @@ std::pair<int, int> block_grid(int ranks, double width, double height) {
   }
   return {best, ranks / best};
 }
-} // namespace
 
-namespace {
-// A rank's part from its candidate disks (`ids` their whole ids; the first `owned` are the
-// rank's, each group in whole-id order; the others lie within a bond of the owned ones): the
-// bonds among them with an owned end, the ghosts those reach, renumbered owned first. Bonds point
-// from the smaller whole id to the larger, as find_bonds orients the whole model's.
 Model part_from_candidates(const Particles& cand, const std::vector<std::int64_t>& ids,
                            std::size_t owned, double dgap) {
   const Bonds found = find_bonds(cand, dgap);
@@ -128,20 +121,6 @@ Model part_from_candidates(const Particles& cand, const std::vector<std::int64_t
   part.bond_gap = dgap;
   return part;
 }
-
-// The block of rank r in a px x py grid over `b` holding point (x, y): blocks split x and y
-// evenly; a point on a boundary goes to the upper block.
-struct BlockGrid {
-  Bounds b;
-  int px, py;
-  int column(double x) const {
-    return std::clamp(static_cast<int>((x - b.xmin) / b.width() * px), 0, px - 1);
-  }
-  int row(double y) const {
-    return std::clamp(static_cast<int>((y - b.ymin) / b.height() * py), 0, py - 1);
-  }
-};
-} // namespace
 
 Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks) {
   if (t.n < 2 || t.rows < 1)
@@ -194,20 +173,15 @@ Model particles_part(const Particles& whole, double dgap, int rank, int ranks) {
   const std::size_t n = whole.size();
   if (n == 0) throw std::invalid_argument("no particles to distribute");
   const Bounds b = disk_bounds(whole);
-  const auto [px, py] = block_grid(ranks, b.width(), b.height());
-  const BlockGrid grid{b, px, py};
-  const int bx = rank % px, by = rank / px;
   const double rmax = *std::max_element(whole.radius.begin(), whole.radius.end());
   // A bond spans at most 2 Rmax + dgap between centres: that far around the block is the halo.
-  const double reach = 2 * rmax + std::max(dgap, 0.0);
-  const double x0 = b.xmin + b.width() * bx / px, x1 = b.xmin + b.width() * (bx + 1) / px;
-  const double y0 = b.ymin + b.height() * by / py, y1 = b.ymin + b.height() * (by + 1) / py;
+  const BlockGrid grid = BlockGrid::over(b, ranks, 2 * rmax + std::max(dgap, 0.0));
   std::vector<std::int64_t> mine, near;
   for (std::size_t k = 0; k < n; ++k) {
     const double x = whole.x[k], y = whole.y[k];
-    if (grid.column(x) == bx && grid.row(y) == by)
+    if (grid.owner(x, y) == rank)
       mine.push_back(static_cast<std::int64_t>(k));
-    else if (x > x0 - reach && x < x1 + reach && y > y0 - reach && y < y1 + reach)
+    else if (grid.near(rank, x, y))
       near.push_back(static_cast<std::int64_t>(k));
   }
   const std::size_t owned = mine.size();

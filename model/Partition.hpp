@@ -6,11 +6,21 @@
 #include <cstdint>
 #include <vector>
 
+#include "model/Bonds.hpp"
+#include "model/Exchange.hpp"
 #include "model/Particles.hpp"
 
 namespace bdem {
 
 struct Model;
+
+/// A rank's share of a packing's disks: each with its id in the whole packing (0 .. total - 1),
+/// in no particular order.
+struct PackingPiece {
+  Particles particles;
+  std::vector<std::int64_t> id;
+  std::int64_t total = 0;
+};
 
 struct Partition {
   std::vector<std::int64_t> global_id; ///< local particle -> its id in the whole model
@@ -46,5 +56,18 @@ Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks);
 /// the block and halo only, so the whole bond network never exists. Ids are the indices in
 /// `whole`; Partition::bonds is this rank's share, as for lattice_part.
 Model particles_part(const Particles& whole, double dgap, int rank, int ranks);
+
+/// Collective: particles_part for a packing spread over the ranks as pieces. Each disk goes to
+/// the rank owning its block and to the ranks whose halo holds it, so the part is the one
+/// particles_part cuts from the whole packing, and no rank ever holds the whole.
+Model piece_part(const PackingPiece& piece, double dgap, Exchange& ex);
+
+/// Collective: gap_for_contact_number of the packing the ranks' pieces make up (the same answer:
+/// the k-th smallest pair gap is found by bisection on its bits, with sums of counts).
+GapForContactNumber gap_for_contact_number(const PackingPiece& piece, double target_cn,
+                                           Exchange& ex);
+
+/// Rank `rank` of `ranks`'s share of a whole packing: ids [n rank / ranks, n (rank + 1) / ranks).
+PackingPiece slice_piece(const Particles& whole, int rank, int ranks);
 
 } // namespace bdem

@@ -15,14 +15,14 @@
 // as plain Gauss-Seidel would.
 //
 // Speed: the pairs come from a Verlet list (pairs within reach + a skin of one mean radius),
-// rebuilt only when some disk may have moved or grown by half the skin; disks are renumbered in
-// cell order at each rebuild, so that neighbours are near in memory (they come out in the order
-// their radii were drawn). The box's longer side is cut into up to 32 strips, each at least a
-// cell wide; strips of one colour (alternating) share no disk, so they are swept in parallel
-// (OpenMP) and the packing is bit for bit the same on any number of threads.
+// rebuilt only when some disk may have moved or grown by half the skin, and the sweeps run by
+// strips in parallel, on threads and across ranks (PackingRelaxer.hpp); the packing is bit for
+// bit the same on any number of either.
 #include <cstdint>
 
+#include "model/Exchange.hpp"
 #include "model/Particles.hpp"
+#include "model/Partition.hpp"
 
 namespace bdem {
 
@@ -34,6 +34,9 @@ struct RandomPacking {
   double fraction = 0.825; ///< solid fraction (the disks' area over the box's), met exactly
 
   Particles build() const;
+  /// Collective: the same packing built by the ranks of `ex` together, each ending with the disks
+  /// of its strips (no rank holds them all).
+  PackingPiece build_piece(Exchange& ex) const;
 };
 
 /// How good a packing is. Overlaps are relative to the mean radius.

@@ -24,4 +24,24 @@ Particles TrianglePacking::build() const {
   return p;
 }
 
+PackingPiece TrianglePacking::build_piece(int rank, int ranks) const {
+  if (n < 2 || rows < 1) throw std::invalid_argument("triangle packing needs N >= 2 and rows >= 1");
+  const double d = diameter, dy = d * std::sqrt(3.0) / 2;
+  const long long pair = 2LL * n - 1; // disks in an even row and the odd row above it
+  const long long total = (rows / 2) * pair + (rows % 2) * n;
+  PackingPiece piece;
+  piece.total = total;
+  const long long k0 = total * rank / ranks, k1 = total * (rank + 1) / ranks;
+  piece.particles.reserve(static_cast<std::size_t>(k1 - k0));
+  for (long long k = k0; k < k1; ++k) {
+    const long long in = k % pair;
+    const bool even = in < n;
+    const long long r = 2 * (k / pair) + (even ? 0 : 1), c = even ? in : in - n;
+    piece.particles.add((even ? d / 2 : d) + static_cast<double>(c) * d,
+                        d / 2 + static_cast<double>(r) * dy, d / 2, density);
+    piece.id.push_back(k);
+  }
+  return piece;
+}
+
 } // namespace bdem

@@ -1,5 +1,6 @@
 #pragma once
 #include "model/Particles.hpp"
+#include "model/Partition.hpp"
 
 namespace bdem {
 
@@ -15,6 +16,8 @@ struct TrianglePacking {
   double width() const { return n * diameter; }
   double height() const;
   Particles build() const;
+  /// Disks [n rank / ranks, n (rank + 1) / ranks) of build()'s order, without the others.
+  PackingPiece build_piece(int rank, int ranks) const;
 };
 
 } // namespace bdem

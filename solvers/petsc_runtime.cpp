@@ -2,11 +2,14 @@
 
 #include <petscsys.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "solvers/petsc_check.hpp"
 
@@ -188,6 +191,73 @@ std::vector<double> mpi_allgatherv(const std::vector<double>& values) {
   MPI_Allgatherv(values.data(), mine, MPI_DOUBLE, all.data(), count.data(), start.data(),
                  MPI_DOUBLE, MPI_COMM_WORLD);
   return all;
+}
+
+namespace {
+// The model's collective steps over MPI_COMM_WORLD.
+class MpiExchange final : public Exchange {
+public:
+  int rank() const override { return mpi_world_rank(); }
+  int ranks() const override { return mpi_world_size(); }
+  void sum(double* v, int n) override {
+    MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+  }
+  void max(double* v, int n) override {
+    MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  }
+  std::vector<double> allgather(double value) override { return mpi_allgather(value); }
+  std::vector<std::vector<double>> alltoallv(const std::vector<std::vector<double>>& to) override {
+    const int ranks = this->ranks();
+    std::vector<int> send_count(ranks), recv_count(ranks), send_at(ranks + 1, 0),
+        recv_at(ranks + 1, 0);
+    for (int q = 0; q < ranks; ++q)
+      send_count[q] = counted(to[q].size());
+    MPI_Alltoall(send_count.data(), 1, MPI_INT, recv_count.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    for (int q = 0; q < ranks; ++q) {
+      send_at[q + 1] = counted(static_cast<std::size_t>(send_at[q]) + send_count[q]);
+      recv_at[q + 1] = counted(static_cast<std::size_t>(recv_at[q]) + recv_count[q]);
+    }
+    std::vector<double> send(static_cast<std::size_t>(send_at[ranks]));
+    for (int q = 0; q < ranks; ++q)
+      std::copy(to[q].begin(), to[q].end(), send.begin() + send_at[q]);
+    std::vector<double> recv(static_cast<std::size_t>(recv_at[ranks]));
+    MPI_Alltoallv(send.data(), send_count.data(), send_at.data(), MPI_DOUBLE, recv.data(),
+                  recv_count.data(), recv_at.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+    std::vector<std::vector<double>> from(ranks);
+    for (int q = 0; q < ranks; ++q)
+      from[q].assign(recv.begin() + recv_at[q], recv.begin() + recv_at[q + 1]);
+    return from;
+  }
+  std::vector<double> sendrecv(int dest, const std::vector<double>& send, int source) override {
+    const int to = dest >= 0 ? dest : MPI_PROC_NULL, from = source >= 0 ? source : MPI_PROC_NULL;
+    long long out = static_cast<long long>(send.size()), in = 0;
+    MPI_Sendrecv(&out, 1, MPI_LONG_LONG, to, 0, &in, 1, MPI_LONG_LONG, from, 0, MPI_COMM_WORLD,
+                 MPI_STATUS_IGNORE);
+    std::vector<double> recv(source >= 0 ? static_cast<std::size_t>(in) : 0);
+    MPI_Sendrecv(send.data(), dest >= 0 ? counted(send.size()) : 0, MPI_DOUBLE, to, 1, recv.data(),
+                 counted(recv.size()), MPI_DOUBLE, from, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return recv;
+  }
+
+private:
+  // MPI counts are ints: 2^31 doubles (16 GiB) in one message is past any rank's memory here,
+  // but a count that wrapped would be silent garbage.
+  static int counted(std::size_t n) {
+    if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw std::runtime_error("MPI message of " + std::to_string(n) +
+                               " values: more than one call can carry");
+    return static_cast<int>(n);
+  }
+};
+} // namespace
+
+Exchange& mpi_exchange() {
+  if (!mpi_up()) {
+    static OneRank alone;
+    return alone;
+  }
+  static MpiExchange world;
+  return world;
 }
 
 } // namespace bdem

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "model/Exchange.hpp"
+
 namespace bdem {
 
 /// Hand the program's argc/argv to PETSc's initialisation (which happens on first use, so runs
@@ -38,5 +40,9 @@ std::vector<double> mpi_allgather(double value);
 std::vector<double> mpi_allgatherv(const std::vector<double>& values);
 /// Every rank's `values` (the same count on every rank), concatenated in rank order.
 std::vector<double> mpi_allgather(const std::vector<double>& values);
+
+/// The model's collective steps (model/Exchange.hpp) over MPI_COMM_WORLD, starting MPI when a
+/// launcher gave several ranks; a process on its own gets the one-rank exchange.
+Exchange& mpi_exchange();
 
 } // namespace bdem

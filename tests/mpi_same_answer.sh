@@ -47,7 +47,8 @@ for np in 1 2; do
   run mumps $np "-ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type mumps"
 done
 run gamg 3 "-ksp_rtol 1e-12"
-# A random packing (CN target, rattlers removed) is built whole, then bonded by parts.
+# A random packing (CN target, rattlers removed) is relaxed by strips across the ranks, its dGap
+# found over them and each block bonded: nothing whole on any rank.
 random_sets="--set solver.type=petsc --set packing.width=600 --set packing.height=600"
 for np in 1 2 3; do
   run random $np "-ksp_rtol 1e-12" "$src/cases/ucs_random.toml" "$random_sets"

@@ -13,6 +13,7 @@
 #include "model/Partition.hpp"
 #include "model/RandomPacking.hpp"
 #include "model/TrianglePacking.hpp"
+#include "tests/ThreadRanks.hpp"
 #include "triangle_model.hpp"
 
 using namespace bdem;
@@ -162,5 +163,88 @@ TEST(Partition, PackingBondedByPartsIsTheWholeNetworkCut) {
       return part;
     });
     EXPECT_EQ(bonds, static_cast<std::int64_t>(random.bonds.size())) << ranks;
+  }
+}
+
+namespace {
+// Parts are equal when they hold the same disks under the same ids in the same order, and the
+// same bonds with the same geometry.
+void expect_same_part(const Model& a, const Model& b, int rank) {
+  SCOPED_TRACE("rank " + std::to_string(rank));
+  EXPECT_EQ(a.part.global_id, b.part.global_id);
+  EXPECT_EQ(a.part.owned, b.part.owned);
+  EXPECT_EQ(a.part.particles, b.part.particles);
+  EXPECT_EQ(a.part.bonds, b.part.bonds);
+  EXPECT_EQ(a.part.bounds.xmin, b.part.bounds.xmin);
+  EXPECT_EQ(a.part.bounds.ymax, b.part.bounds.ymax);
+  EXPECT_EQ(a.particles.x, b.particles.x);
+  EXPECT_EQ(a.particles.y, b.particles.y);
+  EXPECT_EQ(a.particles.inertia, b.particles.inertia);
+  EXPECT_EQ(a.bonds.i, b.bonds.i);
+  EXPECT_EQ(a.bonds.j, b.bonds.j);
+  EXPECT_EQ(a.bonds.length, b.bonds.length);
+}
+} // namespace
+
+// A packing built by the ranks together (each holding the disks of its strips) and bonded by
+// parts gives each rank the part particles_part cuts from the whole packing.
+TEST(Partition, PackingSpreadOverRanksGivesTheSameParts) {
+  RandomPacking r;
+  r.width = 500, r.height = 300;
+  r.seed = 4;
+  const Particles whole = r.build();
+  for (int ranks : {2, 3, 4}) {
+    std::vector<Model> parts(ranks);
+    test::ThreadRanks::run(
+        ranks, [&](Exchange& ex) { parts[ex.rank()] = piece_part(r.build_piece(ex), 1.0, ex); });
+    for (int q = 0; q < ranks; ++q)
+      expect_same_part(parts[q], particles_part(whole, 1.0, q, ranks), q);
+  }
+}
+
+// The dGap of a CN target found over the ranks' pieces is the one found on the whole packing:
+// random disks (every gap distinct) and the lattice (shells of equal gaps, taken or left whole).
+TEST(Partition, ContactNumberTargetOverRanksFindsTheSameGap) {
+  RandomPacking r;
+  r.width = 400, r.height = 350;
+  const Particles random = r.build();
+  TrianglePacking t;
+  t.n = 15, t.rows = 14;
+  const Particles lattice = t.build();
+  for (const auto& [whole, cn] : {std::pair{&random, 4.5}, std::pair{&random, 5.7},
+                                  std::pair{&lattice, 6.0}, std::pair{&lattice, 9.0}}) {
+    const GapForContactNumber serial = gap_for_contact_number(*whole, cn);
+    for (int ranks : {1, 2, 3}) {
+      std::vector<GapForContactNumber> got(ranks);
+      test::ThreadRanks::run(ranks, [&](Exchange& ex) {
+        const PackingPiece piece = whole == &lattice ? t.build_piece(ex.rank(), ex.ranks())
+                                                     : slice_piece(*whole, ex.rank(), ex.ranks());
+        got[ex.rank()] = gap_for_contact_number(piece, cn, ex);
+      });
+      for (const GapForContactNumber& g : got) {
+        EXPECT_EQ(g.gap, serial.gap) << "CN " << cn << ", " << ranks << " ranks";
+        EXPECT_EQ(g.cn, serial.cn);
+      }
+    }
+  }
+}
+
+// A lattice piece is that slice of the whole lattice, bit for bit.
+TEST(Partition, LatticePieceIsASliceOfTheLattice) {
+  TrianglePacking t;
+  t.n = 7, t.rows = 5;
+  const Particles whole = t.build();
+  for (int ranks : {1, 2, 3, 7}) {
+    std::size_t seen = 0;
+    for (int q = 0; q < ranks; ++q) {
+      const PackingPiece a = t.build_piece(q, ranks), b = slice_piece(whole, q, ranks);
+      EXPECT_EQ(a.total, static_cast<std::int64_t>(whole.size()));
+      EXPECT_EQ(a.id, b.id);
+      EXPECT_EQ(a.particles.x, b.particles.x);
+      EXPECT_EQ(a.particles.y, b.particles.y);
+      EXPECT_EQ(a.particles.mass, b.particles.mass);
+      seen += a.id.size();
+    }
+    EXPECT_EQ(seen, whole.size());
   }
 }

@@ -5,6 +5,7 @@
 #include "cases/build_model.hpp"
 #include "cases/run_case.hpp"
 #include "model/RandomPacking.hpp"
+#include "tests/ThreadRanks.hpp"
 
 using namespace bdem;
 
@@ -52,6 +53,46 @@ TEST(RandomPacking, SameOnOneAndTwoThreads) {
   EXPECT_EQ(a.x, b.x);
   EXPECT_EQ(a.y, b.y);
   EXPECT_EQ(a.radius, b.radius);
+}
+
+// The relaxation shared by ranks moves every disk as one process does: each rank ends with the
+// disks of its strips, and together they are the serial packing bit for bit. Boxes wide, tall and
+// small enough that some ranks hold one strip, or none.
+TEST(RandomPacking, SameOnAnyNumberOfRanks) {
+  struct Box {
+    double w, h;
+    std::uint64_t seed;
+  };
+  for (const Box box : {Box{800, 300, 3}, Box{300, 900, 5}, Box{150, 150, 2}}) {
+    RandomPacking r;
+    r.width = box.w;
+    r.height = box.h;
+    r.seed = box.seed;
+    const Particles whole = r.build();
+    for (int ranks : {2, 3, 5, 12}) {
+      if (ranks == 12 && box.w > 150) continue; // 12 ranks on 5 strips: most hold none
+      std::vector<PackingPiece> pieces(ranks);
+      test::ThreadRanks::run(ranks, [&](Exchange& ex) { pieces[ex.rank()] = r.build_piece(ex); });
+      std::vector<int> seen(whole.size(), 0);
+      std::size_t holding = 0;
+      for (const PackingPiece& piece : pieces) {
+        ASSERT_EQ(piece.total, static_cast<std::int64_t>(whole.size()));
+        holding += piece.particles.size() > 0;
+        for (std::size_t k = 0; k < piece.particles.size(); ++k) {
+          const auto id = static_cast<std::size_t>(piece.id[k]);
+          ASSERT_LT(id, whole.size());
+          ++seen[id];
+          ASSERT_EQ(piece.particles.x[k], whole.x[id])
+              << box.w << " x " << box.h << ", " << ranks << " ranks, disk " << id;
+          ASSERT_EQ(piece.particles.y[k], whole.y[id]);
+          ASSERT_EQ(piece.particles.radius[k], whole.radius[id]);
+          ASSERT_EQ(piece.particles.mass[k], whole.mass[id]);
+        }
+      }
+      EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(whole.size()));
+      EXPECT_GE(holding, 2u) << "the disks were not shared out";
+    }
+  }
 }
 
 TEST(RandomPacking, TallBoxIsDenseAndInside) {
