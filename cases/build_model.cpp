@@ -60,7 +60,13 @@ PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
   } catch (const std::invalid_argument& e) {
     throw CaseError(std::string("packing: ") + e.what());
   }
-  if (p.type == "file") return slice_piece(read_packing(p), ex.rank(), ex.ranks());
+  if (p.type == "file") {
+    try {
+      return read_packing_piece(p.file, p.density, ex);
+    } catch (const PackingFileError& e) {
+      throw CaseError(e.what());
+    }
+  }
   throw CaseError("packing.type: unknown packing '" + p.type + "'");
 }
 

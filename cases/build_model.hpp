@@ -8,7 +8,7 @@ namespace bdem {
 
 Particles build_packing(const PackingConfig& p, int rows);
 /// Collective: this rank's share of the same packing (a random one relaxed by all the ranks
-/// together; a packing file is still read whole by every rank and sliced).
+/// together, a packing file read by parts).
 PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex);
 BondLawParams bond_law_params(const BondsConfig& b);
 /// Bonds by Eq. 12 with bonds.gap, or with the gap that gives bonds.target_cn; sets m.bond_gap.

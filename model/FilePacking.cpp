@@ -19,9 +19,10 @@
 #include <vector>
 
 #include "io/Hdf5File.hpp"
+#include "model/packing_file_rows.hpp"
 
 namespace bdem {
-namespace {
+namespace packing_file {
 
 // --- shared --------------------------------------------------------------------------------------
 
@@ -169,13 +170,9 @@ std::string quote(std::string_view s) {
   return q + "\"";
 }
 
-constexpr std::size_t max_fields = 3;
+namespace {
 constexpr const char* field_name[max_fields] = {"x", "y", "r"};
-
-struct Fields {
-  std::string_view text[max_fields];
-  std::size_t count = 0; ///< all fields on the line, also those beyond max_fields
-};
+} // namespace
 
 Fields split(std::string_view line) {
   Fields f;
@@ -226,6 +223,11 @@ std::string check_row(std::string_view line, const Fields& f, double (&v)[max_fi
   if (!(v[2] > 0)) return "radius must be > 0, got " + quote(f.text[2]);
   return {};
 }
+
+} // namespace packing_file
+
+namespace {
+using namespace packing_file;
 
 Particles read_csv(const std::string& path, double density) {
   const std::string text = slurp(path);

@@ -3,7 +3,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/Exchange.hpp"
 #include "model/Particles.hpp"
+#include "model/Partition.hpp"
 
 namespace bdem {
 
@@ -22,5 +24,12 @@ struct PackingFileError : std::runtime_error {
 /// there are several, so one edit can fix them all. Throws PackingFileError for anything wrong
 /// with the file, std::invalid_argument for a density that is not finite and > 0.
 Particles read_packing_file(const std::string& path, double density);
+
+/// Collective: this rank's share of the same packing, read by parts: each rank reads and checks
+/// the lines that start in its share of a CSV file's bytes (its share of an HDF5 file's rows);
+/// ids are the file order, and shared centres are looked for over the ranks' blocks. No rank
+/// reads the whole of a good file. A file with anything wrong is then read whole by every rank
+/// after all, so that every rank throws read_packing_file's message, word for word.
+PackingPiece read_packing_piece(const std::string& path, double density, Exchange& ex);
 
 } // namespace bdem

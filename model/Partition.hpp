@@ -57,6 +57,9 @@ Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks);
 /// `whole`; Partition::bonds is this rank's share, as for lattice_part.
 Model particles_part(const Particles& whole, double dgap, int rank, int ranks);
 
+/// Collective: the disk bounds of the whole packing the ranks' pieces make up.
+Bounds piece_bounds(const PackingPiece& piece, Exchange& ex);
+
 /// Collective: particles_part for a packing spread over the ranks as pieces. Each disk goes to
 /// the rank owning its block and to the ranks whose halo holds it, so the part is the one
 /// particles_part cuts from the whole packing, and no rank ever holds the whole.

@@ -23,13 +23,11 @@ struct Extent {
 };
 
 Extent extent(const PackingPiece& piece, Exchange& ex) {
-  const Bounds mine = disk_bounds(piece.particles); // +-inf when the piece is empty
   double rmax = -inf;
   for (double r : piece.particles.radius)
     rmax = std::max(rmax, r);
-  double v[5] = {-mine.xmin, mine.xmax, -mine.ymin, mine.ymax, rmax};
-  ex.max(v, 5);
-  return {{-v[0], v[1], -v[2], v[3]}, v[4]};
+  const Bounds b = piece_bounds(piece, ex);
+  return {b, ex.max(rmax)};
 }
 
 struct Candidates {
@@ -88,6 +86,13 @@ double from_ordered(std::uint64_t k) {
 }
 
 } // namespace
+
+Bounds piece_bounds(const PackingPiece& piece, Exchange& ex) {
+  const Bounds mine = disk_bounds(piece.particles); // +-inf when the piece is empty
+  double v[4] = {-mine.xmin, mine.xmax, -mine.ymin, mine.ymax};
+  ex.max(v, 4);
+  return {-v[0], v[1], -v[2], v[3]};
+}
 
 Model piece_part(const PackingPiece& piece, double dgap, Exchange& ex) {
   if (piece.total == 0) throw std::invalid_argument("no particles to distribute");

@@ -55,6 +55,13 @@ for np in 1 2 3; do
 done
 compare random 1e-8 "$work/random_np1" "$work/random_np2"
 compare random 1e-8 "$work/random_np1" "$work/random_np3" "nu E rattlers_removed particles bonds"
+# That packing as a packing file (its result.h5), read by parts: each rank reads its own rows.
+file_sets="--set solver.type=petsc --set packing.type=file --set packing.file=$work/random_np1/result.h5"
+for np in 1 2 3; do
+  run file $np "-ksp_rtol 1e-12" "$src/cases/ucs_random.toml" "$file_sets"
+done
+compare file 1e-8 "$work/file_np1" "$work/file_np2" "nu E particles bonds"
+compare file 1e-8 "$work/file_np1" "$work/file_np3" "nu E particles bonds"
 # The punch test (Sec. 3.1.2) is built whole and cut after its walls and pin are set.
 for np in 1 2; do
   run punch $np "-ksp_rtol 1e-12" "$src/cases/punch_t100.toml" "--set solver.type=petsc"
@@ -70,7 +77,7 @@ for p in /usr/bin/python3 python3; do
   if "$p" -c "import h5py" 2> /dev/null; then py=$p && break; fi
 done
 [ -n "$py" ] || { echo "FAIL: no python3 with h5py to read result.h5"; exit 1; }
-for d in gamg_np2 gamg_np3 random_np2 random_np3 punch_np2; do
+for d in gamg_np2 gamg_np3 random_np2 random_np3 file_np2 file_np3 punch_np2; do
   "$py" "$src/tests/same_result_h5.py" "$work/${d%_np*}_np1/result.h5" "$work/$d/result.h5" 1e-8 || {
     echo "FAIL: $d/result.h5 differs from the 1-rank file"
     exit 1

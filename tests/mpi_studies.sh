@@ -55,4 +55,14 @@ if timeout 120 "$mpiexec" -n 2 --oversubscribe "$bdem" static "$case_file" --set
 fi
 grep -q "cannot create output folder" "$work/fail_np2.log" ||
   fail "the failed distributed write does not say why (or the job hung)" "$work/fail_np2.log"
+# A bad packing file read by parts: every rank stops with the one-process message (line and
+# fault), wherever the bad line lies, and the job ends instead of waiting.
+printf 'x,y,r\n0,0,1\n3,0,1\n6,0,1\n0,3,1\n3,3\n6,3,1\n' > "$work/bad.csv"
+if timeout 120 "$mpiexec" -n 3 --oversubscribe "$bdem" static "$src/cases/ucs_random.toml" \
+  --set packing.type=file --set packing.file="$work/bad.csv" --set solver.type=petsc \
+  --out "$work/bad_file" > "$work/bad_file.log" 2>&1; then
+  fail "a bad packing file was read on 3 ranks" "$work/bad_file.log"
+fi
+grep -q "bad.csv:6: expected 3 fields x, y, r, got 2" "$work/bad_file.log" ||
+  fail "the bad packing file's message is not the one-process message" "$work/bad_file.log"
 echo "PASS"

@@ -17,6 +17,7 @@
 #include "io/Hdf5File.hpp"
 #include "io/ResultWriter.hpp"
 #include "model/FilePacking.hpp"
+#include "tests/ThreadRanks.hpp"
 #include "tests/hdf5_read.hpp"
 
 using namespace bdem;
@@ -350,3 +351,104 @@ TEST_F(FilePacking, BadValuesInHdf5AreNamedByParticle) {
 }
 
 } // namespace
+
+// --- read by parts (read_packing_piece), ranks as threads ----------------------------------------
+
+namespace {
+// Each rank's piece, or each rank's message.
+struct PieceRead {
+  std::vector<PackingPiece> pieces;
+  std::vector<std::string> errors;
+};
+PieceRead read_by_parts(const std::string& path, int ranks, double density = 2600) {
+  PieceRead out{std::vector<PackingPiece>(ranks), std::vector<std::string>(ranks)};
+  test::ThreadRanks::run(ranks, [&](Exchange& ex) {
+    try {
+      out.pieces[ex.rank()] = read_packing_piece(path, density, ex);
+    } catch (const PackingFileError& e) {
+      out.errors[ex.rank()] = e.what();
+    }
+  });
+  return out;
+}
+
+void expect_pieces_are_the_file(const std::string& path, int ranks) {
+  SCOPED_TRACE(std::to_string(ranks) + " ranks");
+  const Particles whole = read_packing_file(path, 2600);
+  const PieceRead got = read_by_parts(path, ranks);
+  std::size_t seen = 0, holding = 0;
+  for (const PackingPiece& piece : got.pieces) {
+    holding += piece.particles.size() > 0;
+    EXPECT_EQ(piece.total, static_cast<std::int64_t>(whole.size()));
+    for (std::size_t k = 0; k < piece.particles.size(); ++k) {
+      const auto id = static_cast<std::size_t>(piece.id[k]);
+      ASSERT_EQ(id, seen + k) << "ids run in file order, rank after rank";
+      EXPECT_EQ(piece.particles.x[k], whole.x[id]);
+      EXPECT_EQ(piece.particles.y[k], whole.y[id]);
+      EXPECT_EQ(piece.particles.radius[k], whole.radius[id]);
+      EXPECT_EQ(piece.particles.mass[k], whole.mass[id]);
+    }
+    seen += piece.particles.size();
+  }
+  EXPECT_EQ(seen, whole.size());
+  if (whole.size() > 30 && ranks > 1) {
+    EXPECT_GE(holding, 2u) << "one rank read it all";
+  }
+}
+} // namespace
+
+// Each rank reads the lines that start in its share of the bytes: a header, comments, blank
+// lines, a byte order mark and CRLF ends are read as one process reads them, also when the first
+// line with content lies in a later rank's share.
+TEST_F(FilePacking, ReadByPartsIsTheFileInOrder) {
+  std::string many = "\xEF\xBB\xBFx, y, r\r\n";
+  for (int k = 0; k < 40; ++k)
+    many += std::to_string(k) + ".5, " + std::to_string(k % 7) + ", 0.25\r\n" +
+            (k % 9 ? "" : "# c\n\n");
+  const std::string late_header =
+      std::string(300, '#') + "\n# long preamble\nx,y,r\n1,2,0.5\n3,4,0.5\n";
+  for (const std::string& path :
+       {write("many.csv", many), write("late.csv", late_header), write("one.csv", "7,8,9")})
+    for (int ranks : {1, 2, 3, 5, 8})
+      expect_pieces_are_the_file(path, ranks);
+}
+
+// A bad file, whichever rank's share holds the fault, gives every rank the one-process message.
+TEST_F(FilePacking, ReadByPartsFailsWithTheOneProcessMessage) {
+  std::string rows;
+  for (int k = 0; k < 30; ++k)
+    rows += std::to_string(k) + ",0,0.4\n";
+  const std::string cases[] = {
+      rows + "1,2\n",               // a short row in the last share
+      "x,y,r\n" + rows + "x,y,r\n", // a second header is a bad row
+      "29,0,1\n" + rows,            // a centre repeated far apart (first and last rows)
+      "# only a comment\n",
+      rows + "5,5,-1\n" + rows.substr(0, 12),
+  };
+  int n = 0;
+  for (const std::string& text : cases) {
+    const std::string path = write("bad" + std::to_string(n++) + ".csv", text);
+    const std::string expected = error_of(path);
+    for (int ranks : {2, 3, 6}) {
+      const PieceRead got = read_by_parts(path, ranks);
+      for (const std::string& e : got.errors)
+        EXPECT_EQ(e, expected) << ranks << " ranks";
+    }
+  }
+}
+
+// An HDF5 file's rows are shared out the same way; a bad value anywhere gives the one message.
+TEST_F(FilePacking, ReadByPartsSharesHdf5Rows) {
+  std::vector<double> xy, r;
+  for (int k = 0; k < 17; ++k) {
+    xy.push_back(k * 1.5), xy.push_back(k % 4), r.push_back(0.5 + 0.01 * k);
+  }
+  const std::string good = write_h5("good.h5", {17, 2}, xy, {17}, r);
+  for (int ranks : {1, 2, 3, 4})
+    expect_pieces_are_the_file(good, ranks);
+  r[15] = std::nan("");
+  const std::string bad = write_h5("bad.h5", {17, 2}, xy, {17}, r);
+  const std::string expected = error_of(bad);
+  for (const std::string& e : read_by_parts(bad, 3).errors)
+    EXPECT_EQ(e, expected);
+}
