@@ -1,6 +1,7 @@
 #include "cases/build_model.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <string>
 
 #include "model/FilePacking.hpp"
@@ -76,6 +77,9 @@ BondLawParams bond_law_params(const BondsConfig& b) {
   law.ks = b.ks_ratio * b.kn;
   law.dwr = b.dwr;
   law.lever = b.shear_lever == "radius" ? ShearLever::Radius : ShearLever::MidGap;
+  if (b.tensile_strength) law.tensile_strength = *b.tensile_strength;
+  if (b.cohesion) law.cohesion = *b.cohesion;
+  law.friction_angle = b.friction_angle * std::numbers::pi / 180;
   return law;
 }
 

@@ -19,6 +19,12 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   p.damping = c.explicit_.damping;
   p.safety = c.explicit_.safety;
   p.dt = c.explicit_.dt;
+  if (c.contacts_on()) {
+    const double kn = c.contacts.kn.value_or(c.bonds.kn);
+    p.contacts =
+        ContactParams{kn, kn * c.contacts.ks_ratio.value_or(c.bonds.ks_ratio), c.contacts.friction};
+    p.skin = c.contacts.skin.value_or(0.0);
+  }
   ExplicitSolver s(m, prep.dofs, p);
   const int top = prep.ucs.top_wall(m);
   const double U = c.test.displacement, v = c.test.velocity, tol = c.explicit_.tolerance;
@@ -77,6 +83,11 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   j["converged"] = run.converged;
   j["stopped_by"] = run.converged ? "tolerance" : "max_steps";
   j["unbalanced_ratio"] = s.unbalanced_ratio();
+  j["broken_bonds"] = s.broken_count();
+  if (const Contacts* k = s.contacts())
+    j["contacts"] = {{"touching", k->touching()},
+                     {"rebuilds", k->rebuilds()},
+                     {"friction_work", k->dissipated()}};
   j["kinetic_energy"] = s.kinetic_energy();
   j["explicit"] = {{"damping", p.damping},
                    {"safety", p.safety},

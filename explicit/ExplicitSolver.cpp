@@ -10,9 +10,10 @@
 namespace bdem {
 namespace {
 
-// Gershgorin's bound on lambda_max(M^-1 K): max over rows of sum |K_rc| / M_r.
-double gershgorin_bound(const SymmetricMatrix& K, const std::vector<double>& mass_of_unknown) {
-  std::vector<double> row(K.n, 0.0);
+// Gershgorin's bound on lambda_max(M^-1 K): max over rows of (sum |K_rc| + extra_r) / M_r.
+double gershgorin_bound(const SymmetricMatrix& K, const std::vector<double>& mass_of_unknown,
+                        std::vector<double> row) {
+  row.resize(K.n, 0.0);
   for (long c = 0; c < K.n; ++c)
     for (long k = K.colptr[c]; k < K.colptr[c + 1]; ++k) {
       const double a = std::abs(K.values[k]);
@@ -80,6 +81,11 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   for (auto* v : {&fn_, &fs_, &mo_})
     v->assign(m_, 0.0);
   nodal_.assign(m_, Nodal{0, 0, 0, 0});
+  broken_.assign(m_, BondBreak::none);
+  width_.resize(m_);
+  for (std::size_t b = 0; b < m_; ++b)
+    width_[b] = 2 * std::min(P.radius[bi_[b]], P.radius[bj_[b]]);
+  radius_ = P.radius;
   if (2 * m_ + 1 > UINT32_MAX) throw std::length_error("explicit solver: too many bonds");
   inc_ptr_.assign(n_ + 1, 0);
   for (std::size_t b = 0; b < m_; ++b)
@@ -109,7 +115,51 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   for (std::size_t k = 0; k < n_; ++k)
     for (int c = 0; c < 3; ++c)
       if (free.active(k, c)) mass[free.index(k, c)] = c < 2 ? P.mass[k] : P.inertia[k];
-  const double lam = gershgorin_bound(a.matrix(), mass);
+  // Contacts add stiffness where disks touch: the pairs within reach now, each with the contact
+  // springs (a lever of its radius on each disk), enter the bound as well.
+  std::vector<double> extra(free.size(), 0.0);
+  if (p.contacts) {
+    double rmean = 0;
+    for (double r : P.radius)
+      rmean += r / static_cast<double>(std::max<std::size_t>(1, n_));
+    contacts_.emplace(*p.contacts, p.skin > 0 ? p.skin : 0.5 * rmean);
+    const DiskState st = disk_state();
+    contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
+    BondLawParams cp;
+    cp.kn = p.contacts->kn;
+    cp.ks = p.contacts->ks;
+    const BondLaw contact_law(cp);
+    for (const auto& c : contacts_->all_pairs()) {
+      const double dx = P.x[c.second] - P.x[c.first], dy = P.y[c.second] - P.y[c.first];
+      const double l = std::sqrt(dx * dx + dy * dy);
+      if (!(l > 0)) continue;
+      const BondFrame f{dx / l, dy / l, P.radius[c.first], P.radius[c.second], 0.0};
+      const Matrix6 Kc = contact_law.stiffness(f);
+      const int end[2] = {c.first, c.second};
+      for (int r = 0; r < 6; ++r) {
+        const int k = end[r / 3], comp = r % 3;
+        if (!free.active(k, comp)) continue;
+        double sum = 0;
+        for (int q = 0; q < 6; ++q)
+          sum += std::abs(Kc(r, q));
+        extra[free.index(k, comp)] += sum;
+      }
+    }
+    // A disk alone now may meet another later: each is bounded as touching at least one of its
+    // own size, along the diagonal (where |nx| + |ny| is largest).
+    for (std::size_t k = 0; k < n_; ++k) {
+      const double h = std::sqrt(0.5);
+      const Matrix6 Kc = contact_law.stiffness(BondFrame{h, h, P.radius[k], P.radius[k], 0.0});
+      for (int comp = 0; comp < 3; ++comp) {
+        if (!free.active(k, comp)) continue;
+        double sum = 0;
+        for (int q = 0; q < 6; ++q)
+          sum += std::abs(Kc(comp, q));
+        extra[free.index(k, comp)] = std::max(extra[free.index(k, comp)], sum);
+      }
+    }
+  }
+  const double lam = gershgorin_bound(a.matrix(), mass, extra);
   dt_crit_ = lam > 0 ? 2 / std::sqrt(lam) : INFINITY;
   if (p.dt) {
     if (!(*p.dt > 0) || !std::isfinite(*p.dt))
@@ -171,6 +221,7 @@ void ExplicitSolver::step() {
           f[2] += g.mj;
         }
       }
+      if (contacts_) contacts_->gather(static_cast<std::size_t>(p), f);
       double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
       double* u[3] = {&ux_[p], &uy_[p], &th_[p]};
       const double inv[3] = {inv_m_[p], inv_m_[p], inv_i_[p]};
@@ -191,7 +242,7 @@ void ExplicitSolver::step() {
   }
   kinetic_ = part.total();
   const double fmax = part.maximum();
-  potential_ = wall_energy_n + bond_pass();
+  potential_ = wall_energy_n + bond_pass() + contact_pass();
   unbalanced_ = mean_bond_force_ > 0 ? fmax / mean_bond_force_ : (fmax > 0 ? INFINITY : 0.0);
   time_ += dt;
   ++steps_;
@@ -213,7 +264,7 @@ void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
     vy_[k] = v_half[3 * k + 1];
     w_[k] = v_half[3 * k + 2];
   }
-  potential_ = bond_pass();
+  potential_ = bond_pass() + contact_pass();
   time_ += dt_;
   ++steps_;
 }
@@ -221,14 +272,19 @@ void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
 double ExplicitSolver::bond_pass() {
   const double dt = dt_;
   const BondLaw law(model_.law);
+  const bool breakable = model_.law.breakable();
   const int threads = omp_get_max_threads();
   Partials part(threads);
+  std::vector<double> released(threads, 0.0);
+  std::vector<std::size_t> breaks(threads, 0);
 #pragma omp parallel if (m_ > 8192)
   {
     const int t = omp_get_thread_num();
-    double sum = 0, energy = 0;
+    double sum = 0, energy = 0, lost = 0;
+    std::size_t now_broken = 0;
 #pragma omp for schedule(static)
     for (long b = 0; b < static_cast<long>(m_); ++b) {
+      if (broken_[b] != BondBreak::none) continue; // its pair is a contact now
       const int i = bi_[b], j = bj_[b];
       energy += (kn_ > 0 ? 0.5 * fn_[b] * fn_[b] / kn_ : 0.0) +
                 (ks_ > 0 ? 0.5 * fs_[b] * fs_[b] / ks_ : 0.0) +
@@ -243,19 +299,63 @@ double ExplicitSolver::bond_pass() {
       const BondForce inc =
           law.force(mid, BondStrain{rate.normal * dt, rate.shear * dt, rate.rotation * dt});
       const BondForce F{fn_[b] + inc.normal, fs_[b] + inc.shear, mo_[b] + inc.moment};
+      const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
+      if (breakable) {
+        if (const BondBreak how = law.breaks(now, F, width_[b]); how != BondBreak::none) {
+          broken_[b] = how;
+          ++now_broken;
+          lost += (kn_ > 0 ? 0.5 * F.normal * F.normal / kn_ : 0.0) +
+                  (ks_ > 0 ? 0.5 * F.shear * F.shear / ks_ : 0.0) +
+                  (db_[b] > 0 ? 2 * F.moment * F.moment / (kn_ * db_[b] * db_[b]) : 0.0);
+          fn_[b] = fs_[b] = mo_[b] = 0;
+          nodal_[b] = Nodal{0, 0, 0, 0};
+          continue;
+        }
+      }
       fn_[b] = F.normal;
       fs_[b] = F.shear;
       mo_[b] = F.moment;
       double gi[3], gj[3];
-      BondLaw::internal_forces(BondFrame{dx / l, dy / l, li_[b], lj_[b], db_[b]}, F, gi, gj);
+      BondLaw::internal_forces(now, F, gi, gj);
       nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]}; // on i; j gets -fx, -fy and its moment
       sum += std::sqrt(F.normal * F.normal + F.shear * F.shear);
     }
     part.sum[t] = sum;
     part.sum2[t] = energy;
+    released[t] = lost;
+    breaks[t] = now_broken;
   }
-  mean_bond_force_ = m_ ? part.total() / static_cast<double>(m_) : 0.0;
+  std::size_t newly = 0;
+  for (int t = 0; t < threads; ++t) {
+    breakage_energy_ += released[t];
+    newly += breaks[t];
+  }
+  broken_count_ += newly;
+  if (newly && contacts_) contacts_->invalidate(); // the broken bonds' pairs are candidates now
+  const std::size_t intact = m_ - broken_count_;
+  mean_bond_force_ = intact ? part.total() / static_cast<double>(intact) : 0.0;
   return part.total2();
+}
+
+double ExplicitSolver::contact_pass() {
+  if (!contacts_) return 0;
+  const DiskState st = disk_state();
+  if (contacts_->stale(st)) contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
+  return contacts_->pass(st, dt_);
+}
+
+DiskState ExplicitSolver::disk_state() const {
+  return {x0_.data(), y0_.data(), ux_.data(), uy_.data(), radius_.data(),
+          vx_.data(), vy_.data(), w_.data(),  n_};
+}
+
+bool ExplicitSolver::bonded(int a, int b) const {
+  for (long e = inc_ptr_[a]; e < inc_ptr_[a + 1]; ++e) {
+    const std::size_t bond = inc_[e] >> 1;
+    if (broken_[bond] != BondBreak::none) continue;
+    if (bi_[bond] == b || bj_[bond] == b) return true;
+  }
+  return false;
 }
 
 namespace {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "assembly/DofMap.hpp"
+#include "explicit/Contacts.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -23,6 +24,10 @@ struct ExplicitParams {
   double damping = 0.5;     ///< Cundall local damping coefficient (paper Sec. 3.1)
   double safety = 0.8;      ///< dt = safety * the stability limit, unless dt is given
   std::optional<double> dt; ///< user time step; refused above the limit
+  /// Contacts between disks without an intact bond (broken bonds' pairs among them); none when
+  /// not set. The bonds break when the law has a strength (BondLawParams::breakable).
+  std::optional<ContactParams> contacts;
+  double skin = 0; ///< the contacts' Verlet skin (m); 0: half the mean radius
 };
 
 /// A time step the model cannot take stably.
@@ -68,8 +73,19 @@ public:
   /// max |net force| on a free translational DOF / mean |bond force|, at the last step.
   double unbalanced_ratio() const { return unbalanced_; }
 
+  /// Per bond: BondBreak::none while intact, else how it broke.
+  const std::vector<BondBreak>& broken() const { return broken_; }
+  std::size_t broken_count() const { return broken_count_; }
+  /// Elastic energy the bonds held when they broke (lost with them), since the start.
+  double breakage_energy() const { return breakage_energy_; }
+  /// The contacts, when the run has them.
+  const Contacts* contacts() const { return contacts_ ? &*contacts_ : nullptr; }
+
 private:
   double bond_pass();
+  double contact_pass();
+  DiskState disk_state() const;
+  bool bonded(int a, int b) const;
   const Model& model_;
   ExplicitParams params_;
   std::vector<Wall> walls_;
@@ -90,6 +106,12 @@ private:
     double fx, fy, mi, mj;
   };
   std::vector<Nodal> nodal_;
+  std::vector<double> width_; // 2 min(Ri, Rj): the breakage criterion's bond width
+  std::vector<BondBreak> broken_;
+  std::size_t broken_count_ = 0;
+  double breakage_energy_ = 0;
+  std::optional<Contacts> contacts_;
+  std::vector<double> radius_;
   // walls
   std::vector<int> wall_particle_, wall_id_;
   std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)

@@ -96,6 +96,38 @@ const std::map<std::string, Key>& schema() {
         "error (default), removed (repeatedly), or zero: the static answer orthogonal to them",
         {},
         {"error", "remove", "zero"}}},
+      {"bonds.tensile_strength",
+       {Kind::Number,
+        "explicit runs: tension cut-off of a sub-spring (Pa, docs/breakage.md); default: none",
+        positive(),
+        {}}},
+      {"bonds.cohesion",
+       {Kind::Number,
+        "explicit runs: Mohr-Coulomb cohesion of a sub-spring (Pa); default: none",
+        positive(),
+        {}}},
+      {"bonds.friction_angle",
+       {Kind::Number,
+        "explicit runs: Mohr-Coulomb friction angle (degrees), default 0",
+        within_open(0, 90),
+        {}}},
+      {"contacts.enabled",
+       {Kind::String,
+        "explicit runs: disk-disk contacts (broken bonds' pairs and any disks that meet): auto "
+        "(default: when bonds can break), yes or no",
+        {},
+        {"auto", "yes", "no"}}},
+      {"contacts.kn",
+       {Kind::Number, "contact normal stiffness (N/m), default bonds.kn", positive(), {}}},
+      {"contacts.ks_ratio",
+       {Kind::Number,
+        "contact shear stiffness ratio ks/kn, default bonds.ks_ratio",
+        at_least(0),
+        {}}},
+      {"contacts.friction",
+       {Kind::Number, "contact Coulomb friction coefficient, default 0.5", at_least(0), {}}},
+      {"contacts.skin",
+       {Kind::Number, "contacts' Verlet skin (m), default half the mean radius", positive(), {}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
       {"test.type", {Kind::String, "loading test", {}, {"ucs", "punch"}}},
@@ -373,6 +405,14 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("bonds.shear_lever", c.bonds.shear_lever);
   r.get("bonds.rattlers", c.bonds.rattlers);
   r.get("bonds.floppy", c.bonds.floppy);
+  r.get("bonds.tensile_strength", c.bonds.tensile_strength);
+  r.get("bonds.cohesion", c.bonds.cohesion);
+  r.get("bonds.friction_angle", c.bonds.friction_angle);
+  r.get("contacts.enabled", c.contacts.enabled);
+  r.get("contacts.kn", c.contacts.kn);
+  r.get("contacts.ks_ratio", c.contacts.ks_ratio);
+  r.get("contacts.friction", c.contacts.friction);
+  r.get("contacts.skin", c.contacts.skin);
   r.get("walls.kn", c.walls.kn);
   r.get("test.type", c.test.type);
   r.get("test.displacement", c.test.displacement);

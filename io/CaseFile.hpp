@@ -38,7 +38,23 @@ struct BondsConfig {
   std::string shear_lever = "mid_gap"; ///< or "radius" (Eq. 11's literal lever arms)
   std::string rattlers = "remove";     ///< particles held by fewer than 2 bonds: remove or error
   std::string floppy = "error";        ///< mechanisms after that: "error", "remove" or "zero"
+  // Strength, for explicit runs (model/BondLaw.hpp, docs/breakage.md); unset: unbreakable.
+  std::optional<double> tensile_strength; ///< Pa
+  std::optional<double> cohesion;         ///< Pa
+  double friction_angle = 0;              ///< degrees
+  bool breakable() const { return tensile_strength || cohesion; }
   bool operator==(const BondsConfig&) const = default;
+};
+
+/// Contacts of explicit runs (explicit/Contacts.hpp): broken bonds' pairs and any disks that
+/// meet without a bond.
+struct ContactsConfig {
+  std::string enabled = "auto";   ///< "auto" (when bonds can break), "yes" or "no"
+  std::optional<double> kn;       ///< default bonds.kn
+  std::optional<double> ks_ratio; ///< default bonds.ks_ratio
+  double friction = 0.5;          ///< Coulomb coefficient
+  std::optional<double> skin;     ///< Verlet skin (m), default half the mean radius
+  bool operator==(const ContactsConfig&) const = default;
 };
 
 struct WallsConfig {
@@ -91,6 +107,7 @@ struct CaseConfig {
   PackingConfig packing;
   BondsConfig bonds;
   WallsConfig walls;
+  ContactsConfig contacts;
   TestConfig test;
   SolverConfig solver;
   ExplicitConfig explicit_;
@@ -103,6 +120,9 @@ struct CaseConfig {
         0.01 * (packing.type == "random" ? packing.rmin + packing.rmax : packing.diameter));
   }
   double wall_kn() const { return walls.kn.value_or(bonds.kn); }
+  bool contacts_on() const {
+    return contacts.enabled == "yes" || (contacts.enabled == "auto" && bonds.breakable());
+  }
   int rows() const { return packing.rows > 0 ? packing.rows : packing.N; }
 };
 

@@ -66,6 +66,15 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
   str("shear_lever", c.bonds.shear_lever);
   str("rattlers", c.bonds.rattlers);
   str("floppy", c.bonds.floppy);
+  if (c.bonds.tensile_strength) num("tensile_strength", *c.bonds.tensile_strength);
+  if (c.bonds.cohesion) num("cohesion", *c.bonds.cohesion);
+  num("friction_angle", c.bonds.friction_angle);
+  s << "\n[contacts]\n";
+  str("enabled", c.contacts.enabled);
+  if (c.contacts.kn) num("kn", *c.contacts.kn);
+  if (c.contacts.ks_ratio) num("ks_ratio", *c.contacts.ks_ratio);
+  num("friction", c.contacts.friction);
+  if (c.contacts.skin) num("skin", *c.contacts.skin);
   if (c.walls.kn) {
     s << "\n[walls]\n";
     num("kn", *c.walls.kn);

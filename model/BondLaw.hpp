@@ -6,6 +6,8 @@
 // static answer and the dynamic one are answers to the same model.
 #include <Eigen/Core>
 
+#include <cmath>
+
 namespace bdem {
 
 /// Lever arms of the shear spring's rotation terms in Eq. 11.
@@ -20,7 +22,16 @@ struct BondLawParams {
   double ks = 0;   ///< shear stiffness, ks = r * kn
   double dwr = 0;  ///< Eq. 1: sub-spring spacing d_b = dwr * min(Ri, Rj)
   ShearLever lever = ShearLever::MidGap;
+  // Strength (explicit runs; the static solve is linear elastic). Stresses on a sub-spring's
+  // share of the bond's width (see breaks()); infinite: the bond never breaks.
+  double tensile_strength = INFINITY; ///< sigma_t (Pa)
+  double cohesion = INFINITY;         ///< c (Pa)
+  double friction_angle = 0;          ///< phi (radians)
+  bool breakable() const { return tensile_strength < INFINITY || cohesion < INFINITY; }
 };
+
+/// How a bond failed.
+enum class BondBreak { none, tension, shear };
 
 /// What the law needs to know about one bond's geometry.
 struct BondFrame {
@@ -75,6 +86,13 @@ public:
   /// Forces of the two sub-springs (Eq. 9 integrated): normal/2 +- moment/d_b.
   static void sub_spring_forces(const BondFrame& f, const BondForce& F, double& plus,
                                 double& minus);
+
+  /// The modified Mohr-Coulomb criterion (Mohr-Coulomb with a tension cut-off) on each
+  /// sub-spring (docs/breakage.md): a bond of width w = 2 min(Ri, Rj) (per unit thickness) gives
+  /// each sub-spring w/2, so sigma = F_sub / (w/2) (tension positive) and both carry half the
+  /// shear force, tau = |F_shear| / w. A sub-spring fails in tension when sigma >= sigma_t, in
+  /// shear when tau >= c - sigma tan(phi); the bond breaks when either sub-spring fails.
+  BondBreak breaks(const BondFrame& f, const BondForce& F, double width) const;
 
   /// B^T F: the generalised forces the bond exerts *against* the DOFs (internal force vector); the
   /// force acting on the particles is its negative.

@@ -65,7 +65,8 @@ TEST(CaseFile, OutOfRangeValues) {
   EXPECT_HAS(error_of("[explicit]\ndt = -1\n"), "explicit.dt: must be > 0");
   EXPECT_HAS(error_of("[explicit]\nmax_steps = 0\n"), "explicit.max_steps: must be >= 1");
   EXPECT_HAS(error_of("[test]\nvelocity = 0\n"), "test.velocity: must be > 0");
-  EXPECT_HAS(error_of("[bonds]\ngap = 0.2\ntarget_cn = 5\n"), "bonds.gap and bonds.target_cn both given");
+  EXPECT_HAS(error_of("[bonds]\ngap = 0.2\ntarget_cn = 5\n"),
+             "bonds.gap and bonds.target_cn both given");
 }
 
 TEST(CaseFile, MalformedToml) {
@@ -73,4 +74,24 @@ TEST(CaseFile, MalformedToml) {
   EXPECT_HAS(m, "case.toml:2");
   EXPECT_HAS(m, "malformed TOML");
   EXPECT_HAS(error_of("", {"novalue"}), "expected key=value");
+}
+
+TEST(CaseFile, StrengthAndContactKeys) {
+  const CaseConfig c = parse_case(
+      "[bonds]\ntensile_strength = 2e6\nfriction_angle = 30\n[contacts]\nfriction = 0.3\n",
+      "case.toml");
+  EXPECT_TRUE(c.bonds.breakable());
+  EXPECT_TRUE(c.contacts_on()) << "auto: on when bonds can break";
+  EXPECT_DOUBLE_EQ(c.contacts.friction, 0.3);
+  EXPECT_FALSE(parse_case("", "case.toml").contacts_on());
+  EXPECT_TRUE(parse_case("[contacts]\nenabled = \"yes\"\n", "case.toml").contacts_on());
+  const CaseConfig again = parse_case(to_toml(c), "again.toml");
+  EXPECT_EQ(again.bonds.tensile_strength, c.bonds.tensile_strength);
+  EXPECT_EQ(again.bonds.cohesion, c.bonds.cohesion);
+  EXPECT_EQ(again.bonds.friction_angle, c.bonds.friction_angle);
+  EXPECT_EQ(again.contacts, c.contacts);
+  EXPECT_HAS(error_of("[bonds]\nfriction_angle = 90\n"), "bonds.friction_angle");
+  EXPECT_HAS(error_of("[bonds]\ncohesion = -1\n"), "bonds.cohesion");
+  EXPECT_HAS(error_of("[contacts]\nenabled = \"maybe\"\n"), "contacts.enabled");
+  EXPECT_HAS(error_of("[contacts]\nstiffness = 1\n"), "unknown key");
 }

@@ -1,0 +1,181 @@
+#include "explicit/Contacts.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "model/BondLaw.hpp"
+
+namespace bdem {
+namespace {
+constexpr long parallel_min = 8192; // pairs; below, one thread's pass beats waking the others
+}
+
+void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& bonded) {
+  const std::size_t n = s.n;
+  std::vector<double> x(n), y(n);
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY, rmax = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    x[k] = s.x0[k] + s.ux[k];
+    y[k] = s.y0[k] + s.uy[k];
+    if (!std::isfinite(x[k]) || !std::isfinite(y[k]))
+      throw std::runtime_error("explicit run: disk " + std::to_string(k) +
+                               " has a non-finite position (the run blew up)");
+    xmin = std::min(xmin, x[k]), xmax = std::max(xmax, x[k]);
+    ymin = std::min(ymin, y[k]), ymax = std::max(ymax, y[k]);
+    rmax = std::max(rmax, s.r[k]);
+  }
+  // Cells at least a pair's reach wide, and no more cells than about 4 per disk however far a
+  // fragment flies.
+  const double reach = 2 * rmax + skin_;
+  const double span = std::max(xmax - xmin, ymax - ymin) + reach;
+  const double cell =
+      std::max(reach, span / std::max(1.0, std::sqrt(4.0 * static_cast<double>(n))));
+  const long nx = static_cast<long>((xmax - xmin) / cell) + 1;
+  const long ny = static_cast<long>((ymax - ymin) / cell) + 1;
+  std::vector<long> start(nx * ny + 1, 0), cell_of(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const long cx = std::min(nx - 1, static_cast<long>((x[k] - xmin) / cell));
+    const long cy = std::min(ny - 1, static_cast<long>((y[k] - ymin) / cell));
+    cell_of[k] = cy * nx + cx;
+    ++start[cell_of[k] + 1];
+  }
+  for (long c = 0; c < nx * ny; ++c)
+    start[c + 1] += start[c];
+  std::vector<std::int32_t> members(n);
+  {
+    std::vector<long> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+      members[fill[cell_of[k]]++] = static_cast<std::int32_t>(k);
+  }
+  std::vector<std::int32_t> ni, nj;
+  std::vector<std::int32_t> found;
+  for (std::size_t a = 0; a < n; ++a) {
+    const long cx = cell_of[a] % nx, cy = cell_of[a] / nx;
+    found.clear();
+    for (long yy = std::max(0L, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
+      for (long xx = std::max(0L, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx)
+        for (long m = start[yy * nx + xx]; m < start[yy * nx + xx + 1]; ++m) {
+          const std::int32_t b = members[m];
+          if (static_cast<std::size_t>(b) <= a) continue;
+          const double dx = x[b] - x[a], dy = y[b] - y[a], lim = s.r[a] + s.r[b] + skin_;
+          if (dx * dx + dy * dy < lim * lim && !bonded(static_cast<int>(a), b)) found.push_back(b);
+        }
+    std::sort(found.begin(), found.end());
+    for (std::int32_t b : found) {
+      ni.push_back(static_cast<std::int32_t>(a));
+      nj.push_back(b);
+    }
+  }
+  // The shear force of every pair still listed carries over (both lists are sorted by (i, j)).
+  std::vector<double> fs(ni.size(), 0.0);
+  for (std::size_t o = 0, c = 0; o < pi_.size() && c < ni.size();) {
+    if (pi_[o] == ni[c] && pj_[o] == nj[c])
+      fs[c++] = fs_[o++];
+    else if (pi_[o] < ni[c] || (pi_[o] == ni[c] && pj_[o] < nj[c]))
+      ++o;
+    else
+      ++c;
+  }
+  pi_.swap(ni);
+  pj_.swap(nj);
+  fs_.swap(fs);
+  fn_.assign(pi_.size(), 0.0);
+  nodal_.assign(pi_.size(), Nodal{0, 0, 0, 0});
+  if (2 * pi_.size() + 1 > UINT32_MAX) throw std::length_error("explicit run: too many contacts");
+  inc_ptr_.assign(n + 1, 0);
+  for (std::size_t c = 0; c < pi_.size(); ++c)
+    ++inc_ptr_[pi_[c] + 1], ++inc_ptr_[pj_[c] + 1];
+  for (std::size_t k = 0; k < n; ++k)
+    inc_ptr_[k + 1] += inc_ptr_[k];
+  inc_.resize(inc_ptr_[n]);
+  {
+    std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+    for (std::size_t c = 0; c < pi_.size(); ++c) {
+      inc_[fill[pi_[c]]++] = static_cast<std::uint32_t>(2 * c);
+      inc_[fill[pj_[c]]++] = static_cast<std::uint32_t>(2 * c + 1);
+    }
+  }
+  xb_.swap(x);
+  yb_.swap(y);
+  valid_ = true;
+  ++rebuilds_;
+}
+
+bool Contacts::stale(const DiskState& s) const {
+  if (!valid_ || xb_.size() != s.n) return true;
+  double d2 = 0;
+  const long n = static_cast<long>(s.n);
+#pragma omp parallel for reduction(max : d2) schedule(static) if (n > 4 * parallel_min)
+  for (long k = 0; k < n; ++k) {
+    const double ex = s.x0[k] + s.ux[k] - xb_[k], ey = s.y0[k] + s.uy[k] - yb_[k];
+    d2 = std::max(d2, ex * ex + ey * ey);
+  }
+  // Two disks each moving half the skin towards each other close the whole skin.
+  return std::sqrt(d2) >= 0.5 * skin_;
+}
+
+double Contacts::pass(const DiskState& s, double dt) {
+  const long m = static_cast<long>(pi_.size());
+  const int threads = omp_get_max_threads();
+  std::vector<double> energy(threads, 0.0), slip(threads, 0.0);
+  std::vector<std::size_t> touch(threads, 0);
+  const double kn = p_.kn, ks = p_.ks, mu = p_.friction;
+#pragma omp parallel if (m > parallel_min)
+  {
+    const int t = omp_get_thread_num();
+    double e = 0, work = 0;
+    std::size_t on = 0;
+#pragma omp for schedule(static)
+    for (long c = 0; c < m; ++c) {
+      e +=
+          (kn > 0 ? 0.5 * fn_[c] * fn_[c] / kn : 0.0) + (ks > 0 ? 0.5 * fs_[c] * fs_[c] / ks : 0.0);
+      const int i = pi_[c], j = pj_[c];
+      const double dx = (s.x0[j] + s.ux[j]) - (s.x0[i] + s.ux[i]);
+      const double dy = (s.y0[j] + s.uy[j]) - (s.y0[i] + s.uy[i]);
+      const double d = std::sqrt(dx * dx + dy * dy), overlap = s.r[i] + s.r[j] - d;
+      if (overlap <= 0 || !(d > 0)) { // apart: no force, and the shear history ends
+        fn_[c] = fs_[c] = 0;
+        nodal_[c] = Nodal{0, 0, 0, 0};
+        continue;
+      }
+      ++on;
+      const BondFrame f{dx / d, dy / d, s.r[i] - 0.5 * overlap, s.r[j] - 0.5 * overlap, 0.0};
+      const double qi[3] = {s.vx[i], s.vy[i], s.w[i]}, qj[3] = {s.vx[j], s.vy[j], s.w[j]};
+      const double normal = kn * overlap;
+      double shear = fs_[c] + ks * BondLaw::strain(f, qi, qj).shear * dt;
+      const double cap = mu * normal;
+      if (std::abs(shear) > cap) { // sliding: the excess is friction's work
+        work += ks > 0 ? (std::abs(shear) - cap) * cap / ks : 0.0;
+        shear = std::copysign(cap, shear);
+      }
+      fn_[c] = normal;
+      fs_[c] = shear;
+      double gi[3], gj[3];
+      BondLaw::internal_forces(f, BondForce{-normal, shear, 0.0}, gi, gj);
+      nodal_[c] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
+    }
+    energy[t] = e;
+    slip[t] = work;
+    touch[t] = on;
+  }
+  double total = 0;
+  touching_ = 0;
+  for (int t = 0; t < threads; ++t) {
+    total += energy[t];
+    dissipated_ += slip[t];
+    touching_ += touch[t];
+  }
+  return total;
+}
+
+std::vector<Contacts::PairForce> Contacts::forces() const {
+  std::vector<PairForce> out;
+  for (std::size_t c = 0; c < pi_.size(); ++c)
+    if (fn_[c] > 0) out.push_back({pi_[c], pj_[c], fn_[c], fs_[c]});
+  return out;
+}
+
+} // namespace bdem

@@ -1,0 +1,97 @@
+#pragma once
+// Contacts between disks not joined by an intact bond, as in classical DEM (paper Sec. 2.1: a
+// broken bond "turns into a contact pair"): a linear normal spring that only pushes, and a shear
+// spring whose force grows incrementally and is capped by Coulomb friction; no cohesion. The
+// kinematics are the bond law's (BondLaw::strain and internal_forces) with the contact point in
+// the middle of the overlap, so a contact and a bond see the same relative motion.
+//
+// Pairs come from a Verlet list: every pair closer than Ri + Rj + skin when the list was built,
+// found with a cell grid (O(n)); it stays complete until some disk has moved by half the skin,
+// or a bond broke (its pair becomes a candidate). A pair's shear force survives rebuilds while
+// the pair stays listed. The force pass runs over pairs in parallel, each writing its own record,
+// and each disk gathers its pairs' records through a CSR built with the list: no atomics, and
+// the same thread count gives bit-identical runs.
+#include <cstdint>
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace bdem {
+
+struct ContactParams {
+  double kn = 1e9;       ///< normal stiffness (N/m per unit thickness)
+  double ks = 0;         ///< shear stiffness
+  double friction = 0.5; ///< Coulomb coefficient: |shear| <= friction * normal force
+};
+
+/// The disks' current state, as the explicit solver keeps it (structure of arrays).
+struct DiskState {
+  const double *x0, *y0, *ux, *uy, *r; ///< reference centre, displacement, radius
+  const double *vx, *vy, *w;           ///< velocities at the half step
+  std::size_t n;
+};
+
+class Contacts {
+public:
+  Contacts(const ContactParams& p, double skin) : p_(p), skin_(skin) {}
+
+  /// Lists the candidate pairs of the current positions; `bonded(i, j)` (i < j) says whether an
+  /// intact bond joins them (then they are not a contact).
+  void rebuild(const DiskState& s, const std::function<bool(int, int)>& bonded);
+  /// Whether the list may miss a touching pair now (or was never built, or must take a broken
+  /// bond's pair in).
+  bool stale(const DiskState& s) const;
+  void invalidate() { valid_ = false; }
+
+  /// Forces from positions at n+1 and velocities at n+1/2 (shear increments over dt). Returns
+  /// the contacts' elastic energy before the update; friction's work adds to dissipated().
+  double pass(const DiskState& s, double dt);
+  /// Adds the contact forces on disk p to f (fx, fy, moment).
+  void gather(std::size_t p, double f[3]) const {
+    for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
+      const Nodal& g = nodal_[inc_[e] >> 1];
+      const double sign = (inc_[e] & 1) ? -1.0 : 1.0;
+      f[0] += sign * g.fx;
+      f[1] += sign * g.fy;
+      f[2] += (inc_[e] & 1) ? g.mj : g.mi;
+    }
+  }
+
+  std::size_t candidates() const { return pi_.size(); }
+  /// The listed pairs (i < j).
+  std::vector<std::pair<int, int>> all_pairs() const {
+    std::vector<std::pair<int, int>> out(pi_.size());
+    for (std::size_t c = 0; c < pi_.size(); ++c)
+      out[c] = {pi_[c], pj_[c]};
+    return out;
+  }
+  std::size_t touching() const { return touching_; }
+  long rebuilds() const { return rebuilds_; }
+  double dissipated() const { return dissipated_; } ///< by friction, since the start
+  double skin() const { return skin_; }
+  /// Normal (compression positive) and shear force of each listed pair, with its disks.
+  struct PairForce {
+    int i, j;
+    double normal, shear;
+  };
+  std::vector<PairForce> forces() const;
+
+private:
+  struct Nodal {
+    double fx, fy, mi, mj; // on i; j gets -fx, -fy and mj
+  };
+  ContactParams p_;
+  double skin_;
+  bool valid_ = false;
+  std::vector<std::int32_t> pi_, pj_;
+  std::vector<double> fs_, fn_; // shear (history) and normal force of each pair
+  std::vector<Nodal> nodal_;
+  std::vector<long> inc_ptr_;
+  std::vector<std::uint32_t> inc_;
+  std::vector<double> xb_, yb_; // positions at the last rebuild
+  std::size_t touching_ = 0;
+  long rebuilds_ = 0;
+  double dissipated_ = 0;
+};
+
+} // namespace bdem
