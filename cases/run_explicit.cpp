@@ -38,7 +38,9 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     history = std::make_unique<HistoryCsv>(
         (dir / "history.csv").string(),
         std::vector<std::string>{"step", "time", "wall_force", "wall_displacement", "nu", "E",
-                                 "unbalanced_ratio", "kinetic_energy"});
+                                 "unbalanced_ratio", "kinetic_energy", "elastic_energy",
+                                 "wall_work", "damping_work", "friction_work", "breakage_energy",
+                                 "broken_bonds", "energy_unaccounted"});
     frames->write_frame(0, 0.0, s.displacement(), s.velocity(), s.bond_forces());
   }
   auto wall_disp = [&](double t) { return std::min(v * t, U); };
@@ -46,9 +48,11 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     const auto u = s.displacement();
     const double Ut = wall_disp(s.time());
     const UcsMeasures me = prep.ucs.measure_at(m, u, s.wall_reactions(), Ut);
+    const EnergyBalance e = s.energy();
     history->row({static_cast<double>(s.steps()), s.time(), me.force, Ut,
-                  std::isfinite(me.nu) ? me.nu : 0.0, me.E, s.unbalanced_ratio(),
-                  s.kinetic_energy()});
+                  std::isfinite(me.nu) ? me.nu : 0.0, me.E, s.unbalanced_ratio(), e.kinetic,
+                  e.elastic, e.work, e.damping, e.friction, e.breakage,
+                  static_cast<double>(s.broken_count()), e.unaccounted()});
   };
   ExplicitRun run;
   const long report = std::max(1L, std::min(max_steps / 200, 2000L));
@@ -84,6 +88,11 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   j["stopped_by"] = run.converged ? "tolerance" : "max_steps";
   j["unbalanced_ratio"] = s.unbalanced_ratio();
   j["broken_bonds"] = s.broken_count();
+  const EnergyBalance e = s.energy();
+  j["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
+                 {"wall_work", e.work},           {"damping", e.damping},
+                 {"friction", e.friction},        {"breakage", e.breakage},
+                 {"unaccounted", e.unaccounted()}};
   if (const Contacts* k = s.contacts())
     j["contacts"] = {{"touching", k->touching()},
                      {"rebuilds", k->rebuilds()},

@@ -108,6 +108,9 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
     ext_x_.assign(n_, 0.0);
     ext_y_.assign(n_, 0.0);
   }
+  for (const Wall& w : walls_)
+    wall_prev_.emplace_back(w.ux, w.uy);
+  wall_comp_prev_.assign(wall_particle_.size(), 0.0);
   // Stability limit from the assembled stiffness of the same unknowns.
   StiffnessAssembler a(model, free);
   a.assemble();
@@ -182,6 +185,8 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
 void ExplicitSolver::set_wall_displacement(std::size_t wall, double ux, double uy) {
   walls_.at(wall).ux = ux;
   walls_.at(wall).uy = uy;
+  // Before the first step this places the wall (the start state), it does not move it.
+  if (steps_ == 0) wall_prev_.at(wall) = {ux, uy};
 }
 
 void ExplicitSolver::step() {
@@ -197,7 +202,18 @@ void ExplicitSolver::step() {
     ext_x_[p] += w.kn * comp * w.nx;
     ext_y_[p] += w.kn * comp * w.ny;
     wall_energy_n += 0.5 * w.kn * comp * comp;
+    // The wall's work as the leapfrog's books have it: a wall moved by `move` since the last
+    // step does kn move (comp(n) + comp(n-1)) / 2 on a spring, with the compressions this step
+    // and the last one used (then work = change of kinetic + elastic energy exactly, for these
+    // linear springs, undamped).
+    const double move = w.nx * (w.ux - wall_prev_[wall_id_[c]].first) +
+                        w.ny * (w.uy - wall_prev_[wall_id_[c]].second);
+    if (steps_ == 0) wall_comp_prev_[c] = comp - move; // the start: placed, not yet moved
+    wall_work_ += w.kn * move * 0.5 * (comp + wall_comp_prev_[c]);
+    wall_comp_prev_[c] = comp;
   }
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    wall_prev_[k] = {walls_[k].ux, walls_[k].uy};
   const bool has_ext = !ext_x_.empty();
   const int threads = omp_get_max_threads();
   Partials part(threads);
@@ -205,7 +221,7 @@ void ExplicitSolver::step() {
 #pragma omp parallel if (n_ > 4096)
   {
     const int t = omp_get_thread_num();
-    double ke = 0, fmax = 0;
+    double ke = 0, fmax = 0, damped = 0;
 #pragma omp for schedule(static)
     for (long p = 0; p < static_cast<long>(n_); ++p) {
       double f[3] = {has_ext ? ext_x_[p] : 0.0, has_ext ? ext_y_[p] : 0.0, 0.0};
@@ -230,19 +246,23 @@ void ExplicitSolver::step() {
         if (c < 2) fmax = std::max(fmax, std::abs(f[c]));
         const double vold = *v[c];
         // Cundall's local damping: a force share alpha*|f| always against the motion.
-        const double fd = f[c] - alpha * std::abs(f[c]) * (vold > 0 ? 1.0 : vold < 0 ? -1.0 : 0.0);
-        const double vnew = vold + dt * fd * inv[c];
+        const double drag = alpha * std::abs(f[c]) * (vold > 0 ? 1.0 : vold < 0 ? -1.0 : 0.0);
+        const double vnew = vold + dt * (f[c] - drag) * inv[c];
         ke += 0.5 * vold * vnew / inv[c];
+        damped += drag * 0.5 * (vold + vnew) * dt; // the damping force's work, at mid-step speed
         *v[c] = vnew;
         *u[c] += dt * vnew;
       }
     }
     part.sum[t] = ke;
+    part.sum2[t] = damped;
     part.max[t] = fmax;
   }
   kinetic_ = part.total();
+  damping_work_ += part.total2();
   const double fmax = part.maximum();
   potential_ = wall_energy_n + bond_pass() + contact_pass();
+  if (steps_ == 0) initial_elastic_ = potential_;
   unbalanced_ = mean_bond_force_ > 0 ? fmax / mean_bond_force_ : (fmax > 0 ? INFINITY : 0.0);
   time_ += dt;
   ++steps_;
@@ -342,6 +362,18 @@ double ExplicitSolver::contact_pass() {
   const DiskState st = disk_state();
   if (contacts_->stale(st)) contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
   return contacts_->pass(st, dt_);
+}
+
+EnergyBalance ExplicitSolver::energy() const {
+  EnergyBalance e;
+  e.kinetic = kinetic_;
+  e.elastic = potential_;
+  e.initial = initial_elastic_;
+  e.work = wall_work_;
+  e.damping = damping_work_;
+  e.friction = contacts_ ? contacts_->dissipated() : 0.0;
+  e.breakage = breakage_energy_;
+  return e;
 }
 
 DiskState ExplicitSolver::disk_state() const {

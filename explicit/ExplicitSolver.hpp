@@ -35,6 +35,20 @@ struct UnstableTimeStep : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Where the work done on the model went, up to the start n of the last step: the walls' work
+/// equals the energy held (kinetic, elastic in bonds, contacts and wall springs) plus what
+/// damping, friction and breakage took, up to the integration's error.
+struct EnergyBalance {
+  double kinetic = 0, elastic = 0;
+  double initial = 0; ///< elastic energy at the start (walls placed into the disks)
+  double work = 0;    ///< done on the model by the walls' motion since
+  double damping = 0, friction = 0, breakage = 0;
+  /// initial + work - (held + dissipated): what the books do not account for.
+  double unaccounted() const {
+    return initial + work - (kinetic + elastic + damping + friction + breakage);
+  }
+};
+
 class ExplicitSolver {
 public:
   /// DOFs that `free` does not list as unknowns are held at zero (the same pins as the static
@@ -49,6 +63,8 @@ public:
   double time() const { return time_; }
   long steps() const { return steps_; }
 
+  /// Before the first step: where the wall starts; after: where it has moved to by this step's
+  /// end (the work it does on the disks counts).
   void set_wall_displacement(std::size_t wall, double ux, double uy);
   const std::vector<Wall>& walls() const { return walls_; }
 
@@ -78,6 +94,7 @@ public:
   std::size_t broken_count() const { return broken_count_; }
   /// Elastic energy the bonds held when they broke (lost with them), since the start.
   double breakage_energy() const { return breakage_energy_; }
+  EnergyBalance energy() const;
   /// The contacts, when the run has them.
   const Contacts* contacts() const { return contacts_ ? &*contacts_ : nullptr; }
 
@@ -112,6 +129,9 @@ private:
   double breakage_energy_ = 0;
   std::optional<Contacts> contacts_;
   std::vector<double> radius_;
+  std::vector<std::pair<double, double>> wall_prev_; // each wall's displacement at the last step
+  std::vector<double> wall_comp_prev_;               // each wall spring's last compression
+  double wall_work_ = 0, damping_work_ = 0, initial_elastic_ = 0;
   // walls
   std::vector<int> wall_particle_, wall_id_;
   std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)

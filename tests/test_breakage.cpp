@@ -265,3 +265,33 @@ TEST(Breakage, CaseWithStrengthsBreaksBondsAndReportsThem) {
   EXPECT_EQ(e.summary.at("broken_bonds").get<std::size_t>(), 0u);
   EXPECT_FALSE(e.summary.contains("contacts"));
 }
+
+// The books close: the walls' work equals the energy held plus what damping, friction and
+// breakage took, within 2% (the bar), on a damped UCS loading without breakage and on one
+// driven past failure.
+TEST(Breakage, EnergyBalanceClosesWithAndWithoutBreakage) {
+  const std::string base =
+      "[packing]\nN = 10\n[bonds]\nks_ratio = 0.2\n[test]\ndisplacement = 0.5\nvelocity = 1.0\n"
+      "[explicit]\nmax_steps = 3000\n";
+  for (const std::string extra : {"", "breaking"}) {
+    std::vector<std::string> sets;
+    if (!extra.empty())
+      sets = {"bonds.tensile_strength=2e5", "bonds.cohesion=4e5", "bonds.friction_angle=30"};
+    const std::string& text = base;
+    const ExplicitRun run = run_explicit_case(parse_case(text, "energy.toml", sets), {});
+    const auto& e = run.summary.at("energy");
+    const double work = e.at("wall_work").get<double>();
+    ASSERT_GT(work, 0);
+    // Without breakage the books close to round-off and the bonds' small geometric
+    // nonlinearity (measured 8e-7); with it, to 0.5% (measured): breaking releases a bond's
+    // energy of the step it breaks in, and contacts start within a step.
+    const double bar = extra.empty() ? 1e-4 : 0.02;
+    EXPECT_LT(std::abs(e.at("unaccounted").get<double>()), bar * work) << e.dump();
+    EXPECT_GT(e.at("damping").get<double>(), 0);
+    if (!extra.empty()) {
+      EXPECT_GT(run.summary.at("broken_bonds").get<std::size_t>(), 0u);
+      EXPECT_GT(e.at("breakage").get<double>(), 0);
+      EXPECT_GT(e.at("friction").get<double>(), 0);
+    }
+  }
+}
