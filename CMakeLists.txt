@@ -74,7 +74,7 @@ add_library(bdem_core STATIC
   io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp
   cases/build_model.cpp cases/UcsTest.cpp cases/PunchTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp cases/run_punch.cpp cases/run_compare.cpp
   app/process.cpp
-  explicit/ExplicitSolver.cpp explicit/Contacts.cpp
+  explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp
   reference/HyperElastic.cpp
   reference/fem/Element.cpp reference/fem/Mesh.cpp reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp
 )

@@ -121,11 +121,26 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   // Contacts add stiffness where disks touch: the pairs within reach now, each with the contact
   // springs (a lever of its radius on each disk), enter the bound as well.
   std::vector<double> extra(free.size(), 0.0);
+  double rmean = 0;
+  for (double r : P.radius)
+    rmean += r / static_cast<double>(std::max<std::size_t>(1, n_));
+  const double skin = p.skin > 0 ? p.skin : 0.5 * rmean;
+  if (!model.segments.empty()) {
+    segments_.emplace(model.segments, skin);
+    segments_->rebuild(disk_state(), 0.0);
+    // Any disk may come to touch every wall: each wall's contact stiffness on each disk.
+    for (std::size_t k = 0; k < n_; ++k)
+      for (const SegmentWall& w : model.segments) {
+        const double R = P.radius[k];
+        const double rows[3] = {std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
+                                std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
+                                w.ks * R * (std::sqrt(2.0) + R)};
+        for (int comp = 0; comp < 3; ++comp)
+          if (free.active(k, comp)) extra[free.index(k, comp)] += rows[comp];
+      }
+  }
   if (p.contacts) {
-    double rmean = 0;
-    for (double r : P.radius)
-      rmean += r / static_cast<double>(std::max<std::size_t>(1, n_));
-    contacts_.emplace(*p.contacts, p.skin > 0 ? p.skin : 0.5 * rmean);
+    contacts_.emplace(*p.contacts, skin);
     const DiskState st = disk_state();
     contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
     BondLawParams cp;
@@ -238,6 +253,7 @@ void ExplicitSolver::step() {
         }
       }
       if (contacts_) contacts_->gather(static_cast<std::size_t>(p), f);
+      if (segments_) segments_->gather(static_cast<std::size_t>(p), f);
       double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
       double* u[3] = {&ux_[p], &uy_[p], &th_[p]};
       const double inv[3] = {inv_m_[p], inv_m_[p], inv_i_[p]};
@@ -261,7 +277,7 @@ void ExplicitSolver::step() {
   kinetic_ = part.total();
   damping_work_ += part.total2();
   const double fmax = part.maximum();
-  potential_ = wall_energy_n + bond_pass() + contact_pass();
+  potential_ = wall_energy_n + bond_pass() + contact_pass() + segment_pass();
   if (steps_ == 0) initial_elastic_ = potential_;
   unbalanced_ = mean_bond_force_ > 0 ? fmax / mean_bond_force_ : (fmax > 0 ? INFINITY : 0.0);
   time_ += dt;
@@ -284,7 +300,7 @@ void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
     vy_[k] = v_half[3 * k + 1];
     w_[k] = v_half[3 * k + 2];
   }
-  potential_ = bond_pass() + contact_pass();
+  potential_ = bond_pass() + contact_pass() + segment_pass();
   time_ += dt_;
   ++steps_;
 }
@@ -369,11 +385,20 @@ EnergyBalance ExplicitSolver::energy() const {
   e.kinetic = kinetic_;
   e.elastic = potential_;
   e.initial = initial_elastic_;
-  e.work = wall_work_;
+  e.work = wall_work_ + (segments_ ? segments_->work() : 0.0);
   e.damping = damping_work_;
-  e.friction = contacts_ ? contacts_->dissipated() : 0.0;
+  e.friction =
+      (contacts_ ? contacts_->dissipated() : 0.0) + (segments_ ? segments_->dissipated() : 0.0);
   e.breakage = breakage_energy_;
   return e;
+}
+
+double ExplicitSolver::segment_pass() {
+  if (!segments_) return 0;
+  const DiskState st = disk_state();
+  const double t = time_ + dt_; // the positions are those at the step's end
+  if (segments_->stale(st, t)) segments_->rebuild(st, t);
+  return segments_->pass(st, dt_, t);
 }
 
 DiskState ExplicitSolver::disk_state() const {

@@ -16,6 +16,7 @@
 
 #include "assembly/DofMap.hpp"
 #include "explicit/Contacts.hpp"
+#include "explicit/SegmentContacts.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -27,7 +28,7 @@ struct ExplicitParams {
   /// Contacts between disks without an intact bond (broken bonds' pairs among them); none when
   /// not set. The bonds break when the law has a strength (BondLawParams::breakable).
   std::optional<ContactParams> contacts;
-  double skin = 0; ///< the contacts' Verlet skin (m); 0: half the mean radius
+  double skin = 0; ///< the contacts' (and segment walls') Verlet skin (m); 0: half the mean radius
 };
 
 /// A time step the model cannot take stably.
@@ -97,10 +98,13 @@ public:
   EnergyBalance energy() const;
   /// The contacts, when the run has them.
   const Contacts* contacts() const { return contacts_ ? &*contacts_ : nullptr; }
+  /// The model's segment walls (their forces and work), when it has any.
+  const SegmentContacts* segment_walls() const { return segments_ ? &*segments_ : nullptr; }
 
 private:
   double bond_pass();
   double contact_pass();
+  double segment_pass();
   DiskState disk_state() const;
   bool bonded(int a, int b) const;
   const Model& model_;
@@ -128,6 +132,7 @@ private:
   std::size_t broken_count_ = 0;
   double breakage_energy_ = 0;
   std::optional<Contacts> contacts_;
+  std::optional<SegmentContacts> segments_;
   std::vector<double> radius_;
   std::vector<std::pair<double, double>> wall_prev_; // each wall's displacement at the last step
   std::vector<double> wall_comp_prev_;               // each wall spring's last compression

@@ -20,6 +20,7 @@ struct Model {
   BondLawParams law;
   std::vector<Wall> walls;
   std::vector<WallContact> wall_contacts;
+  std::vector<SegmentWall> segments; ///< explicit runs only: moving walls disks touch and leave
   /// Set on a rank's part of a distributed model (cut_part); inactive on a whole model.
   Partition part;
 

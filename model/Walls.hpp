@@ -16,6 +16,17 @@ struct Wall {
   double ux = 0, uy = 0; ///< prescribed displacement
 };
 
+/// A wall of explicit runs: the segment a-b (any orientation) moving at a constant velocity,
+/// pushing disks that touch it (compression only) with friction. A cutter is one, inclined.
+struct SegmentWall {
+  std::string name;
+  double ax = 0, ay = 0, bx = 1, by = 0; ///< ends at time 0 (m)
+  double vx = 0, vy = 0;                 ///< velocity (m/s)
+  double kn = 1e9;                       ///< normal stiffness of a disk-wall contact (N/m)
+  double ks = 0;                         ///< its shear stiffness
+  double friction = 0;                   ///< Coulomb coefficient
+};
+
 struct WallContact {
   int wall;
   int particle;

@@ -1,0 +1,146 @@
+#include "explicit/SegmentContacts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace bdem {
+namespace {
+// The point of segment a-b nearest to (x, y).
+void nearest(double ax, double ay, double bx, double by, double x, double y, double& qx,
+             double& qy) {
+  const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+  const double s = l2 > 0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / l2, 0.0, 1.0) : 0.0;
+  qx = ax + s * ex;
+  qy = ay + s * ey;
+}
+} // namespace
+
+SegmentContacts::SegmentContacts(std::vector<SegmentWall> walls, double skin)
+    : walls_(std::move(walls)), skin_(skin), force_(walls_.size()), force_before_(walls_.size()) {
+  for (const SegmentWall& w : walls_) {
+    const double v[] = {w.ax, w.ay, w.bx, w.by, w.vx, w.vy, w.kn, w.ks, w.friction};
+    for (double x : v)
+      if (!std::isfinite(x))
+        throw std::invalid_argument("wall '" + w.name + "': a value is not finite");
+    if (!(w.kn > 0) || w.ks < 0 || w.friction < 0)
+      throw std::invalid_argument("wall '" + w.name + "': needs kn > 0, ks >= 0 and friction >= 0");
+  }
+}
+
+void SegmentContacts::ends(std::size_t w, double t, double& ax, double& ay, double& bx,
+                           double& by) const {
+  const SegmentWall& s = walls_[w];
+  ax = s.ax + s.vx * t, ay = s.ay + s.vy * t;
+  bx = s.bx + s.vx * t, by = s.by + s.vy * t;
+}
+
+void SegmentContacts::rebuild(const DiskState& s, double t) {
+  std::vector<std::int32_t> nw, nd;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    double ax, ay, bx, by;
+    ends(w, t, ax, ay, bx, by);
+    for (std::size_t k = 0; k < s.n; ++k) {
+      const double x = s.x0[k] + s.ux[k], y = s.y0[k] + s.uy[k];
+      double qx, qy;
+      nearest(ax, ay, bx, by, x, y, qx, qy);
+      const double reach = s.r[k] + skin_;
+      if ((x - qx) * (x - qx) + (y - qy) * (y - qy) < reach * reach) {
+        nw.push_back(static_cast<std::int32_t>(w));
+        nd.push_back(static_cast<std::int32_t>(k));
+      }
+    }
+  }
+  std::vector<double> fs(nw.size(), 0.0); // carried over for pairs still listed
+  for (std::size_t o = 0, c = 0; o < wall_.size() && c < nw.size();) {
+    if (wall_[o] == nw[c] && disk_[o] == nd[c])
+      fs[c++] = fs_[o++];
+    else if (wall_[o] < nw[c] || (wall_[o] == nw[c] && disk_[o] < nd[c]))
+      ++o;
+    else
+      ++c;
+  }
+  wall_.swap(nw);
+  disk_.swap(nd);
+  fs_.swap(fs);
+  fn_.assign(wall_.size(), 0.0);
+  nodal_.assign(wall_.size(), Nodal{0, 0, 0});
+  inc_ptr_.assign(s.n + 1, 0);
+  for (std::int32_t k : disk_)
+    ++inc_ptr_[k + 1];
+  for (std::size_t k = 0; k < s.n; ++k)
+    inc_ptr_[k + 1] += inc_ptr_[k];
+  inc_.resize(wall_.size());
+  std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+  for (std::size_t c = 0; c < disk_.size(); ++c)
+    inc_[fill[disk_[c]]++] = static_cast<std::uint32_t>(c);
+  xb_.resize(s.n);
+  yb_.resize(s.n);
+  for (std::size_t k = 0; k < s.n; ++k) {
+    xb_[k] = s.x0[k] + s.ux[k];
+    yb_[k] = s.y0[k] + s.uy[k];
+  }
+  t_built_ = t;
+  valid_ = true;
+}
+
+bool SegmentContacts::stale(const DiskState& s, double t) const {
+  if (!valid_ || xb_.size() != s.n) return true;
+  double d2 = 0, wall = 0;
+  for (std::size_t k = 0; k < s.n; ++k) {
+    const double ex = s.x0[k] + s.ux[k] - xb_[k], ey = s.y0[k] + s.uy[k] - yb_[k];
+    d2 = std::max(d2, ex * ex + ey * ey);
+  }
+  for (const SegmentWall& w : walls_)
+    wall = std::max(wall, std::hypot(w.vx, w.vy) * std::abs(t - t_built_));
+  return std::sqrt(d2) + wall >= 0.5 * skin_;
+}
+
+double SegmentContacts::pass(const DiskState& s, double dt, double t) {
+  double energy = 0;
+  touching_ = 0;
+  force_before_.swap(force_);
+  std::fill(force_.begin(), force_.end(), WallForce{});
+  for (std::size_t c = 0; c < wall_.size(); ++c) {
+    const SegmentWall& w = walls_[wall_[c]];
+    const int k = disk_[c];
+    energy += 0.5 * fn_[c] * fn_[c] / w.kn + (w.ks > 0 ? 0.5 * fs_[c] * fs_[c] / w.ks : 0.0);
+    double ax, ay, bx, by, qx, qy;
+    ends(static_cast<std::size_t>(wall_[c]), t, ax, ay, bx, by);
+    const double x = s.x0[k] + s.ux[k], y = s.y0[k] + s.uy[k], R = s.r[k];
+    nearest(ax, ay, bx, by, x, y, qx, qy);
+    const double d = std::hypot(x - qx, y - qy), overlap = R - d;
+    if (overlap <= 0 || !(d > 0)) { // apart: no force, the shear history ends
+      fn_[c] = fs_[c] = 0;
+      nodal_[c] = Nodal{0, 0, 0};
+      continue;
+    }
+    ++touching_;
+    const double nx = (x - qx) / d, ny = (y - qy) / d, tx = -ny, ty = nx;
+    // The disk's surface point at the contact, -R n from its centre, against the wall.
+    const double px = s.vx[k] + s.w[k] * R * ny - w.vx, py = s.vy[k] - s.w[k] * R * nx - w.vy;
+    const double normal = w.kn * overlap;
+    double shear = fs_[c] - w.ks * (px * tx + py * ty) * dt;
+    const double cap = w.friction * normal;
+    if (std::abs(shear) > cap) {
+      if (w.ks > 0) dissipated_ += (std::abs(shear) - cap) * cap / w.ks;
+      shear = std::copysign(cap, shear);
+    }
+    fn_[c] = normal;
+    fs_[c] = shear;
+    const double fx = normal * nx + shear * tx, fy = normal * ny + shear * ty;
+    nodal_[c] = Nodal{fx, fy, -R * shear}; // moment of the force at -R n about the centre
+    force_[wall_[c]].fx -= fx;
+    force_[wall_[c]].fy -= fy;
+  }
+  // What moves a wall pushes against the disks' push on it.
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    work_ -= 0.5 *
+             ((force_[w].fx + force_before_[w].fx) * walls_[w].vx +
+              (force_[w].fy + force_before_[w].fy) * walls_[w].vy) *
+             dt;
+  return energy;
+}
+
+} // namespace bdem
