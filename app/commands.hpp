@@ -18,9 +18,12 @@ struct ExplicitArgs : StaticArgs {
   long every = 0;          ///< frames every K steps (0: first and last)
   long history_every = 10; ///< history rows every K steps
   bool quiet = false;
+  long checkpoint_every = 0; ///< DIR/checkpoint.h5 every K steps (0: none)
 };
 
 int run_explicit(const ExplicitArgs& a);
+/// `bdem resume DIR`: an explicit run from DIR/checkpoint.h5 on, into DIR (a.out_dir).
+int run_resume(const ExplicitArgs& a);
 int run_crosscheck(const ExplicitArgs& a);
 int run_analyze(const StaticArgs& a);
 

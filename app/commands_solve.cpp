@@ -9,6 +9,8 @@
 #include "app/commands.hpp"
 #include "cases/run_analyze.hpp"
 #include "cases/run_case.hpp"
+#include <filesystem>
+
 #include "cases/run_explicit.hpp"
 #include "cases/run_punch.hpp"
 #include "solvers/PetscSolver.hpp"
@@ -22,6 +24,7 @@ ExplicitRunOptions explicit_options(const ExplicitArgs& a, const std::string& ou
   o.out_dir = out;
   o.every = a.every;
   o.history_every = std::max(1L, a.history_every);
+  o.checkpoint_every = a.checkpoint_every;
   // Loading is the first fifth of the bar; relaxing the rest, on a log scale of the unbalanced
   // ratio from where loading ended down to the tolerance, extrapolated for the time left.
   struct Track {
@@ -79,6 +82,39 @@ int run_explicit(const ExplicitArgs& a) {
                 r.model.particles.size(), r.model.bonds.size(), r.summary["CN"].get<double>());
     print_explicit(r);
     std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+    return r.converged ? 0 : 4;
+  });
+}
+
+int run_resume(const ExplicitArgs& a) {
+  const std::string where = (std::filesystem::path(a.out_dir) / "checkpoint.h5").string();
+  return guarded(where, [&] {
+    const Checkpoint cp = read_checkpoint(where);
+    CaseConfig c = parse_case(cp.case_toml, where);
+    if (!cp.case_name.empty()) c.name = cp.case_name;
+    if (!cp.case_file.empty()) c.file = cp.case_file;
+    ExplicitArgs args = a;
+    // Frames, history rows and checkpoints as the interrupted run had them, unless given.
+    const auto& d = cp.state.integer;
+    if (args.every < 0 && d.count("driver/every")) args.every = cp.state.count("driver/every");
+    if (args.history_every < 0 && d.count("driver/history_every"))
+      args.history_every = cp.state.count("driver/history_every");
+    if (args.checkpoint_every < 0 && d.count("driver/checkpoint_every"))
+      args.checkpoint_every = cp.state.count("driver/checkpoint_every");
+    args.every = std::max(0L, args.every);
+    args.history_every = args.history_every < 0 ? 10 : args.history_every;
+    args.checkpoint_every = std::max(0L, args.checkpoint_every);
+    Progress progress(a.quiet);
+    ExplicitRunOptions o = explicit_options(args, a.out_dir, progress);
+    o.resume = &cp;
+    const ExplicitRun r = run_explicit_case(c, o);
+    progress.done();
+    std::printf("case %s resumed at step %lld: %zu particles, %zu bonds\n", c.name.c_str(),
+                static_cast<long long>(cp.state.count("run/steps")), r.model.particles.size(),
+                r.model.bonds.size());
+    print_explicit(r);
+    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n",
+                a.out_dir.c_str());
     return r.converged ? 0 : 4;
   });
 }

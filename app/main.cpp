@@ -55,13 +55,29 @@ int main(int argc, char** argv) {
   ex->add_option("--history-every", e.history_every,
                  "Write a row of history.csv every K steps (default 10)")
       ->check(CLI::PositiveNumber);
+  ex->add_option("--checkpoint-every", e.checkpoint_every,
+                 "Write the whole state to OUT/checkpoint.h5 every K steps (atomically: a run "
+                 "killed while writing keeps the previous one); `bdem resume OUT` goes on from it")
+      ->check(CLI::PositiveNumber);
+
+  bdem::app::ExplicitArgs re;
+  re.every = re.history_every = re.checkpoint_every = -1; // -1: as the interrupted run had them
+  auto* rs = app.add_subcommand(
+      "resume", "Continue an explicit run from DIR/checkpoint.h5 (written with "
+                "--checkpoint-every), into DIR: bit for bit the run that was interrupted");
+  rs->add_option("dir", re.out_dir, "The interrupted run's output folder")->required();
+  rs->add_option("--every", re.every, "Frames every K steps (default: as the run had them)");
+  rs->add_option("--history-every", re.history_every, "History rows every K steps");
+  rs->add_option("--checkpoint-every", re.checkpoint_every, "Checkpoints every K steps");
+  rs->add_flag("--quiet", re.quiet, "No progress output");
   const std::string exit_codes =
       "\nExit status: 0 done; 2 bad case file or option (or a time step above the stability "
       "limit); 3 model cannot be solved; 4 explicit run stopped by explicit.max_steps before "
       "static equilibrium; 5 crosscheck disagrees beyond its tolerances; 1 other failure.";
   ex->footer(
       "Outputs: summary.json, history.csv (step, time, wall_force, wall_displacement, nu, E, "
-      "unbalanced_ratio, kinetic_energy), result.h5 + result.xdmf (frames)." +
+      "unbalanced_ratio, the energy books and broken bonds), result.h5 + result.xdmf (frames), "
+      "checkpoint.h5 with --checkpoint-every." +
       exit_codes);
   cc->footer("Tolerances: |nu_explicit - nu_static| <= 0.002, |E_explicit/E_static - 1| <= 0.005, "
              "||u_explicit - u_static|| / ||u_static|| <= 0.01, and the explicit run must reach "
@@ -150,6 +166,7 @@ int main(int argc, char** argv) {
   if (st->parsed()) return bdem::app::run_static(s);
   if (ex->parsed()) return bdem::app::run_explicit(e);
   if (cc->parsed()) return bdem::app::run_crosscheck(e);
+  if (rs->parsed()) return bdem::app::run_resume(re);
   if (az->parsed()) return bdem::app::run_analyze(an);
   if (sp->parsed()) return bdem::app::run_sweep(sw);
   if (cb->parsed()) return bdem::app::run_calibrate(ca);

@@ -26,6 +26,14 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     p.skin = c.contacts.skin.value_or(0.0);
   }
   ExplicitSolver s(m, prep.dofs, p);
+  // The history so far travels in the checkpoints, so a resumed run's history.csv is whole.
+  std::vector<double> history_rows;
+  if (o.resume) {
+    s.restore(o.resume->state);
+    history_rows = o.resume->state.reals("driver/history");
+  }
+  if (o.checkpoint_every > 0 && o.out_dir.empty())
+    throw std::invalid_argument("--checkpoint-every needs an output folder (--out)");
   const int top = prep.ucs.top_wall(m);
   const double U = c.test.displacement, v = c.test.velocity, tol = c.explicit_.tolerance;
   const long max_steps = c.explicit_.max_steps;
@@ -35,13 +43,27 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   std::unique_ptr<HistoryCsv> history;
   if (write) {
     frames = std::make_unique<FrameWriter>(o.out_dir, m);
-    history = std::make_unique<HistoryCsv>(
-        (dir / "history.csv").string(),
-        std::vector<std::string>{"step", "time", "wall_force", "wall_displacement", "nu", "E",
-                                 "unbalanced_ratio", "kinetic_energy", "elastic_energy",
-                                 "wall_work", "damping_work", "friction_work", "breakage_energy",
-                                 "broken_bonds", "energy_unaccounted"});
-    frames->write_frame(0, 0.0, s.displacement(), s.velocity(), s.bond_forces());
+    const std::vector<std::string> names{"step",
+                                         "time",
+                                         "wall_force",
+                                         "wall_displacement",
+                                         "nu",
+                                         "E",
+                                         "unbalanced_ratio",
+                                         "kinetic_energy",
+                                         "elastic_energy",
+                                         "wall_work",
+                                         "damping_work",
+                                         "friction_work",
+                                         "breakage_energy",
+                                         "broken_bonds",
+                                         "energy_unaccounted"};
+    history = std::make_unique<HistoryCsv>((dir / "history.csv").string(), names);
+    frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+    const std::size_t columns = names.size();
+    for (std::size_t r = 0; r + columns <= history_rows.size(); r += columns)
+      history->row(std::vector<double>(history_rows.begin() + static_cast<long>(r),
+                                       history_rows.begin() + static_cast<long>(r + columns)));
   }
   auto wall_disp = [&](double t) { return std::min(v * t, U); };
   auto record = [&] {
@@ -49,10 +71,36 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     const double Ut = wall_disp(s.time());
     const UcsMeasures me = prep.ucs.measure_at(m, u, s.wall_reactions(), Ut);
     const EnergyBalance e = s.energy();
-    history->row({static_cast<double>(s.steps()), s.time(), me.force, Ut,
-                  std::isfinite(me.nu) ? me.nu : 0.0, me.E, s.unbalanced_ratio(), e.kinetic,
-                  e.elastic, e.work, e.damping, e.friction, e.breakage,
-                  static_cast<double>(s.broken_count()), e.unaccounted()});
+    const std::vector<double> row = {static_cast<double>(s.steps()),
+                                     s.time(),
+                                     me.force,
+                                     Ut,
+                                     std::isfinite(me.nu) ? me.nu : 0.0,
+                                     me.E,
+                                     s.unbalanced_ratio(),
+                                     e.kinetic,
+                                     e.elastic,
+                                     e.work,
+                                     e.damping,
+                                     e.friction,
+                                     e.breakage,
+                                     static_cast<double>(s.broken_count()),
+                                     e.unaccounted()};
+    history->row(row);
+    history_rows.insert(history_rows.end(), row.begin(), row.end());
+  };
+  const std::string case_text = to_toml(c, "the case of this checkpoint (bdem resume runs it)");
+  auto checkpoint = [&] {
+    Checkpoint cp;
+    s.save(cp.state);
+    cp.state.put("driver/history", history_rows);
+    cp.state.put_count("driver/every", o.every);
+    cp.state.put_count("driver/history_every", o.history_every);
+    cp.state.put_count("driver/checkpoint_every", o.checkpoint_every);
+    cp.case_toml = case_text;
+    cp.case_name = c.name;
+    cp.case_file = c.file;
+    write_checkpoint(dir, cp);
   };
   ExplicitRun run;
   const long report = std::max(1L, std::min(max_steps / 200, 2000L));
@@ -63,6 +111,13 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     s.step();
     const bool loading = v * s.time() < U;
     if (write && s.steps() % o.history_every == 0) record();
+    if (o.checkpoint_every > 0 && s.steps() % o.checkpoint_every == 0) checkpoint();
+    if (o.stop_after > 0 && s.steps() >= o.stop_after) {
+      ExplicitRun stopped;
+      stopped.u = s.displacement();
+      stopped.steps = s.steps();
+      return stopped; // as if killed: the temporaries go, the checkpoints stay
+    }
     if (write && o.every > 0 && s.steps() % o.every == 0)
       frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
     if (o.progress && s.steps() % report == 0)

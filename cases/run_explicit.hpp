@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cases/run_case.hpp"
+#include "io/Checkpoint.hpp"
 
 namespace bdem {
 
@@ -23,6 +24,13 @@ struct ExplicitRunOptions {
   long every = 0;          ///< a frame every `every` steps (0: first and last only)
   long history_every = 10; ///< a history row every this many steps
   std::function<void(const ExplicitProgress&)> progress; ///< called now and then
+  /// DIR/checkpoint.h5 every this many steps (0: never); needs out_dir.
+  long checkpoint_every = 0;
+  /// Go on from this checkpoint (`bdem resume`): the same case, from its step on.
+  const Checkpoint* resume = nullptr;
+  /// Stop after this step as if killed there, nothing written but the checkpoints (for tests of
+  /// resuming; 0: run to the end).
+  long stop_after = 0;
 };
 
 struct ExplicitRun {

@@ -84,6 +84,14 @@ void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& 
   fs_.swap(fs);
   fn_.assign(pi_.size(), 0.0);
   nodal_.assign(pi_.size(), Nodal{0, 0, 0, 0});
+  index_pairs(n);
+  xb_.swap(x);
+  yb_.swap(y);
+  valid_ = true;
+  ++rebuilds_;
+}
+
+void Contacts::index_pairs(std::size_t n) {
   if (2 * pi_.size() + 1 > UINT32_MAX) throw std::length_error("explicit run: too many contacts");
   inc_ptr_.assign(n + 1, 0);
   for (std::size_t c = 0; c < pi_.size(); ++c)
@@ -91,17 +99,51 @@ void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& 
   for (std::size_t k = 0; k < n; ++k)
     inc_ptr_[k + 1] += inc_ptr_[k];
   inc_.resize(inc_ptr_[n]);
-  {
-    std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
-    for (std::size_t c = 0; c < pi_.size(); ++c) {
-      inc_[fill[pi_[c]]++] = static_cast<std::uint32_t>(2 * c);
-      inc_[fill[pj_[c]]++] = static_cast<std::uint32_t>(2 * c + 1);
-    }
+  std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+  for (std::size_t c = 0; c < pi_.size(); ++c) {
+    inc_[fill[pi_[c]]++] = static_cast<std::uint32_t>(2 * c);
+    inc_[fill[pj_[c]]++] = static_cast<std::uint32_t>(2 * c + 1);
   }
-  xb_.swap(x);
-  yb_.swap(y);
-  valid_ = true;
-  ++rebuilds_;
+}
+
+void Contacts::save(SavedState& out) const {
+  out.put("contacts/i", pi_);
+  out.put("contacts/j", pj_);
+  out.put("contacts/shear", fs_);
+  out.put("contacts/normal", fn_);
+  std::vector<double> nodal;
+  for (const Nodal& g : nodal_)
+    nodal.insert(nodal.end(), {g.fx, g.fy, g.mi, g.mj});
+  out.put("contacts/nodal", nodal);
+  out.put("contacts/x_built", xb_);
+  out.put("contacts/y_built", yb_);
+  out.put_count("contacts/valid", valid_);
+  out.put_count("contacts/touching", static_cast<std::int64_t>(touching_));
+  out.put_count("contacts/rebuilds", rebuilds_);
+  out.put("contacts/dissipated", dissipated_);
+}
+
+void Contacts::restore(const SavedState& in, std::size_t disks) {
+  const std::size_t m = in.ints("contacts/i").size();
+  in.take("contacts/i", pi_, m);
+  in.take("contacts/j", pj_, m);
+  in.take("contacts/shear", fs_, m);
+  in.take("contacts/normal", fn_, m);
+  std::vector<double> nodal;
+  in.take("contacts/nodal", nodal, 4 * m);
+  nodal_.resize(m);
+  for (std::size_t c = 0; c < m; ++c)
+    nodal_[c] = {nodal[4 * c], nodal[4 * c + 1], nodal[4 * c + 2], nodal[4 * c + 3]};
+  in.take("contacts/x_built", xb_, in.reals("contacts/x_built").size());
+  in.take("contacts/y_built", yb_, xb_.size());
+  for (std::size_t c = 0; c < m; ++c)
+    if (pi_[c] < 0 || pj_[c] < 0 || static_cast<std::size_t>(std::max(pi_[c], pj_[c])) >= disks)
+      throw std::runtime_error("checkpoint: a contact names a disk the model does not have");
+  valid_ = in.count("contacts/valid") != 0;
+  touching_ = static_cast<std::size_t>(in.count("contacts/touching"));
+  rebuilds_ = in.count("contacts/rebuilds");
+  dissipated_ = in.scalar("contacts/dissipated");
+  index_pairs(disks);
 }
 
 bool Contacts::stale(const DiskState& s) const {

@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "explicit/SavedState.hpp"
+
 namespace bdem {
 
 struct ContactParams {
@@ -76,7 +78,12 @@ public:
   };
   std::vector<PairForce> forces() const;
 
+  /// The list and its history, for a checkpoint; restore() needs the same disks.
+  void save(SavedState& out) const;
+  void restore(const SavedState& in, std::size_t disks);
+
 private:
+  void index_pairs(std::size_t disks);
   struct Nodal {
     double fx, fy, mi, mj; // on i; j gets -fx, -fy and mj
   };

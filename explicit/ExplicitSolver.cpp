@@ -380,6 +380,69 @@ double ExplicitSolver::contact_pass() {
   return contacts_->pass(st, dt_);
 }
 
+void ExplicitSolver::save(SavedState& out) const {
+  out.put("disks/ux", ux_), out.put("disks/uy", uy_), out.put("disks/theta", th_);
+  out.put("disks/vx", vx_), out.put("disks/vy", vy_), out.put("disks/omega", w_);
+  out.put("bonds/normal", fn_), out.put("bonds/shear", fs_), out.put("bonds/moment", mo_);
+  std::vector<double> nodal, walls, prev;
+  for (const Nodal& g : nodal_)
+    nodal.insert(nodal.end(), {g.fx, g.fy, g.mi, g.mj});
+  out.put("bonds/nodal", nodal);
+  std::vector<std::int64_t> broken(m_);
+  for (std::size_t b = 0; b < m_; ++b)
+    broken[b] = static_cast<std::int64_t>(broken_[b]);
+  out.put("bonds/broken", broken);
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    walls.insert(walls.end(),
+                 {walls_[w].ux, walls_[w].uy, wall_prev_[w].first, wall_prev_[w].second});
+  out.put("walls/displacement", walls);
+  out.put("walls/spring_compression", wall_comp_prev_);
+  out.put("run/dt", dt_);
+  out.put("run/time", time_);
+  out.put_count("run/steps", steps_);
+  out.put("run/energies",
+          std::vector<double>{kinetic_, potential_, unbalanced_, mean_bond_force_, breakage_energy_,
+                              wall_work_, damping_work_, initial_elastic_});
+  out.put_count("bonds/broken_count", static_cast<std::int64_t>(broken_count_));
+  if (contacts_) contacts_->save(out);
+  if (segments_) segments_->save(out);
+}
+
+void ExplicitSolver::restore(const SavedState& in) {
+  if (in.scalar("run/dt") != dt_)
+    throw std::runtime_error("checkpoint: its time step differs from this run's (another model "
+                             "or other explicit parameters)");
+  in.take("disks/ux", ux_, n_), in.take("disks/uy", uy_, n_), in.take("disks/theta", th_, n_);
+  in.take("disks/vx", vx_, n_), in.take("disks/vy", vy_, n_), in.take("disks/omega", w_, n_);
+  in.take("bonds/normal", fn_, m_), in.take("bonds/shear", fs_, m_);
+  in.take("bonds/moment", mo_, m_);
+  std::vector<double> nodal, walls;
+  in.take("bonds/nodal", nodal, 4 * m_);
+  for (std::size_t b = 0; b < m_; ++b)
+    nodal_[b] = {nodal[4 * b], nodal[4 * b + 1], nodal[4 * b + 2], nodal[4 * b + 3]};
+  std::vector<std::int64_t> broken;
+  in.take("bonds/broken", broken, m_);
+  for (std::size_t b = 0; b < m_; ++b) {
+    if (broken[b] < 0 || broken[b] > 2) throw std::runtime_error("checkpoint: bad broken flag");
+    broken_[b] = static_cast<BondBreak>(broken[b]);
+  }
+  in.take("walls/displacement", walls, 4 * walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    walls_[w].ux = walls[4 * w], walls_[w].uy = walls[4 * w + 1];
+    wall_prev_[w] = {walls[4 * w + 2], walls[4 * w + 3]};
+  }
+  in.take("walls/spring_compression", wall_comp_prev_, wall_particle_.size());
+  time_ = in.scalar("run/time");
+  steps_ = static_cast<long>(in.count("run/steps"));
+  std::vector<double> e;
+  in.take("run/energies", e, 8);
+  kinetic_ = e[0], potential_ = e[1], unbalanced_ = e[2], mean_bond_force_ = e[3];
+  breakage_energy_ = e[4], wall_work_ = e[5], damping_work_ = e[6], initial_elastic_ = e[7];
+  broken_count_ = static_cast<std::size_t>(in.count("bonds/broken_count"));
+  if (contacts_) contacts_->restore(in, n_);
+  if (segments_) segments_->restore(in, n_);
+}
+
 EnergyBalance ExplicitSolver::energy() const {
   EnergyBalance e;
   e.kinetic = kinetic_;

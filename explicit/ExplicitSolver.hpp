@@ -96,6 +96,12 @@ public:
   /// Elastic energy the bonds held when they broke (lost with them), since the start.
   double breakage_energy() const { return breakage_energy_; }
   EnergyBalance energy() const;
+
+  /// The whole state after the last step (disks, walls, bonds with their broken flags and
+  /// forces, contacts with their shear history, the energy books), for a checkpoint; restore()
+  /// on a solver of the same model and parameters continues bit for bit.
+  void save(SavedState& out) const;
+  void restore(const SavedState& in);
   /// The contacts, when the run has them.
   const Contacts* contacts() const { return contacts_ ? &*contacts_ : nullptr; }
   /// The model's segment walls (their forces and work), when it has any.

@@ -66,15 +66,7 @@ void SegmentContacts::rebuild(const DiskState& s, double t) {
   fs_.swap(fs);
   fn_.assign(wall_.size(), 0.0);
   nodal_.assign(wall_.size(), Nodal{0, 0, 0});
-  inc_ptr_.assign(s.n + 1, 0);
-  for (std::int32_t k : disk_)
-    ++inc_ptr_[k + 1];
-  for (std::size_t k = 0; k < s.n; ++k)
-    inc_ptr_[k + 1] += inc_ptr_[k];
-  inc_.resize(wall_.size());
-  std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
-  for (std::size_t c = 0; c < disk_.size(); ++c)
-    inc_[fill[disk_[c]]++] = static_cast<std::uint32_t>(c);
+  index_pairs(s.n);
   xb_.resize(s.n);
   yb_.resize(s.n);
   for (std::size_t k = 0; k < s.n; ++k) {
@@ -83,6 +75,70 @@ void SegmentContacts::rebuild(const DiskState& s, double t) {
   }
   t_built_ = t;
   valid_ = true;
+}
+
+void SegmentContacts::index_pairs(std::size_t n) {
+  inc_ptr_.assign(n + 1, 0);
+  for (std::int32_t k : disk_)
+    ++inc_ptr_[k + 1];
+  for (std::size_t k = 0; k < n; ++k)
+    inc_ptr_[k + 1] += inc_ptr_[k];
+  inc_.resize(wall_.size());
+  std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+  for (std::size_t c = 0; c < disk_.size(); ++c)
+    inc_[fill[disk_[c]]++] = static_cast<std::uint32_t>(c);
+}
+
+void SegmentContacts::save(SavedState& out) const {
+  out.put("segments/wall", wall_);
+  out.put("segments/disk", disk_);
+  out.put("segments/shear", fs_);
+  out.put("segments/normal", fn_);
+  std::vector<double> nodal, force;
+  for (const Nodal& g : nodal_)
+    nodal.insert(nodal.end(), {g.fx, g.fy, g.m});
+  for (std::size_t w = 0; w < force_.size(); ++w)
+    force.insert(force.end(),
+                 {force_[w].fx, force_[w].fy, force_before_[w].fx, force_before_[w].fy});
+  out.put("segments/nodal", nodal);
+  out.put("segments/force", force);
+  out.put("segments/x_built", xb_);
+  out.put("segments/y_built", yb_);
+  out.put("segments/t_built", t_built_);
+  out.put_count("segments/valid", valid_);
+  out.put_count("segments/touching", static_cast<std::int64_t>(touching_));
+  out.put("segments/work", work_);
+  out.put("segments/dissipated", dissipated_);
+}
+
+void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
+  const std::size_t m = in.ints("segments/wall").size();
+  in.take("segments/wall", wall_, m);
+  in.take("segments/disk", disk_, m);
+  for (std::size_t c = 0; c < m; ++c)
+    if (wall_[c] < 0 || static_cast<std::size_t>(wall_[c]) >= walls_.size() || disk_[c] < 0 ||
+        static_cast<std::size_t>(disk_[c]) >= disks)
+      throw std::runtime_error("checkpoint: a wall contact names a wall or disk not in the model");
+  in.take("segments/shear", fs_, m);
+  in.take("segments/normal", fn_, m);
+  std::vector<double> nodal, force;
+  in.take("segments/nodal", nodal, 3 * m);
+  in.take("segments/force", force, 4 * walls_.size());
+  nodal_.resize(m);
+  for (std::size_t c = 0; c < m; ++c)
+    nodal_[c] = {nodal[3 * c], nodal[3 * c + 1], nodal[3 * c + 2]};
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    force_[w] = {force[4 * w], force[4 * w + 1]};
+    force_before_[w] = {force[4 * w + 2], force[4 * w + 3]};
+  }
+  in.take("segments/x_built", xb_, in.reals("segments/x_built").size());
+  in.take("segments/y_built", yb_, xb_.size());
+  t_built_ = in.scalar("segments/t_built");
+  valid_ = in.count("segments/valid") != 0;
+  touching_ = static_cast<std::size_t>(in.count("segments/touching"));
+  work_ = in.scalar("segments/work");
+  dissipated_ = in.scalar("segments/dissipated");
+  index_pairs(disks);
 }
 
 bool SegmentContacts::stale(const DiskState& s, double t) const {

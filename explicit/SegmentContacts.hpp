@@ -46,7 +46,11 @@ public:
   double dissipated() const { return dissipated_; } ///< by friction, since the start
   std::size_t touching() const { return touching_; }
 
+  void save(SavedState& out) const;
+  void restore(const SavedState& in, std::size_t disks);
+
 private:
+  void index_pairs(std::size_t disks);
   struct Nodal {
     double fx, fy, m; // on the disk
   };

@@ -301,3 +301,32 @@ TEST(Cli, CompareWritesTheLinesAndSummary) {
   EXPECT_EQ(e.status, 2) << e.output;
   EXPECT_HAS(e.output, "UCS test only");
 }
+
+// `bdem explicit --checkpoint-every` and `bdem resume DIR`: resuming from the last checkpoint
+// (step 2800 of 3000) ends exactly where the run ended, in summary.json and history.csv.
+TEST(Cli, ResumeFromTheLastCheckpointEndsWhereTheRunEnded) {
+  const fs::path d = scratch("resume");
+  const fs::path c = write_case(d, "c.toml", good);
+  const std::string sets = " --set packing.N=10 --set bonds.tensile_strength=2e5 "
+                           "--set test.displacement=0.5 --set test.velocity=1 "
+                           "--set explicit.max_steps=3000 --quiet";
+  const CliRun run =
+      bdem("explicit " + c.string() + sets + " --checkpoint-every 700 --out " + (d / "o").string());
+  ASSERT_EQ(run.status, 4) << run.output; // stopped by max_steps, as asked
+  ASSERT_TRUE(fs::exists(d / "o" / "checkpoint.h5"));
+  const std::string summary = slurp(d / "o" / "summary.json");
+  const std::string history = slurp(d / "o" / "history.csv");
+  const CliRun again = bdem("resume " + (d / "o").string() + " --quiet");
+  EXPECT_EQ(again.status, 4) << again.output;
+  EXPECT_HAS(again.output, "resumed at step 2800");
+  EXPECT_EQ(slurp(d / "o" / "history.csv"), history);
+  // The summary is the same but for the run's wall-clock seconds.
+  const auto strip = [](std::string s) {
+    const auto at = s.find("\"seconds\"");
+    return at == std::string::npos ? s : s.substr(0, at);
+  };
+  EXPECT_EQ(strip(slurp(d / "o" / "summary.json")), strip(summary));
+  const CliRun none = bdem("resume " + (d / "nothing").string());
+  EXPECT_NE(none.status, 0);
+  EXPECT_HAS(none.output, "no such checkpoint");
+}
