@@ -67,7 +67,7 @@ target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARS
 # --- the library: one folder per concept -----------------------------------------------------------
 add_library(bdem_core STATIC
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp model/FilePacking.cpp model/FilePackingPiece.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
-  model/Model.cpp model/spatial_order.cpp model/Partition.cpp model/PiecePart.cpp
+  model/Model.cpp model/spatial_order.cpp model/Partition.cpp model/PiecePart.cpp model/Fragments.cpp
   assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_runtime.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp

@@ -10,7 +10,9 @@
 #include "cases/run_explicit.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
+#include "model/Fragments.hpp"
 #include "model/RandomPacking.hpp"
+#include "model/TrianglePacking.hpp"
 
 using namespace bdem;
 
@@ -257,6 +259,9 @@ TEST(Breakage, CaseWithStrengthsBreaksBondsAndReportsThem) {
   EXPECT_GT(broken, 0u);
   EXPECT_LT(broken, run.summary.at("bonds").get<std::size_t>());
   EXPECT_GT(run.summary.at("contacts").at("rebuilds").get<long>(), 1);
+  // Equal disks of d = 20 m: each broken bond's cross-section is 20 m.
+  EXPECT_DOUBLE_EQ(run.summary.at("fracture_length").get<double>(), 20.0 * broken);
+  EXPECT_GE(run.summary.at("fragments").at("count").get<std::size_t>(), 1u);
   // Without strengths nothing breaks and there are no contacts.
   const CaseConfig elastic = parse_case("[packing]\nN = 10\n[test]\ndisplacement = 0.5\nvelocity = "
                                         "1.0\n[explicit]\nmax_steps = 400\n",
@@ -294,4 +299,51 @@ TEST(Breakage, EnergyBalanceClosesWithAndWithoutBreakage) {
       EXPECT_GT(e.at("friction").get<double>(), 0);
     }
   }
+}
+
+// Fragments are the connected components of the intact bonds; the fracture length sums the broken
+// bonds' widths. Checked on a lattice cut in two, a bonded pair (aspect ratio sqrt 5 from the
+// second moments of two touching disks) and a fully broken lattice.
+TEST(Fragments, ComponentsAreasAspectAndFractureLength) {
+  Model two = pair(true);
+  FragmentStats s = find_fragments(two.particles, two.bonds, {BondBreak::none});
+  ASSERT_EQ(s.fragments.size(), 1u);
+  EXPECT_NEAR(s.fragments[0].aspect_ratio, std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(s.fragments[0].cx, 1.0, 1e-12);
+  EXPECT_NEAR(s.fragments[0].area, 2 * std::numbers::pi, 1e-12);
+  EXPECT_EQ(s.fracture_length, 0.0);
+
+  TrianglePacking t;
+  t.n = 8, t.rows = 6;
+  const Particles P = t.build();
+  const Bonds B = find_bonds(P, 0.2);
+  const double cut = 0.5 * t.width();
+  std::vector<BondBreak> broken(B.size(), BondBreak::none);
+  std::size_t left = 0, cuts = 0;
+  for (std::size_t k = 0; k < P.size(); ++k)
+    left += P.x[k] < cut;
+  for (std::size_t b = 0; b < B.size(); ++b)
+    if ((P.x[B.i[b]] < cut) != (P.x[B.j[b]] < cut)) broken[b] = BondBreak::tension, ++cuts;
+  // Moved apart: the right half's centroid follows its displacement.
+  std::vector<double> u(3 * P.size(), 0.0);
+  for (std::size_t k = 0; k < P.size(); ++k)
+    if (P.x[k] >= cut) u[3 * k] = 100;
+  s = find_fragments(P, B, broken, u);
+  ASSERT_EQ(s.fragments.size(), 2u);
+  EXPECT_EQ(s.fragments[0].disks + s.fragments[1].disks, P.size());
+  EXPECT_TRUE(s.fragments[0].disks == left || s.fragments[1].disks == left);
+  EXPECT_EQ(s.broken, cuts);
+  EXPECT_NEAR(s.fracture_length, cuts * t.diameter, 1e-9);
+  const int left_fragment = s.of_disk[0], right_fragment = s.of_disk[P.size() - 1];
+  EXPECT_NE(left_fragment, right_fragment);
+  for (std::size_t k = 0; k < P.size(); ++k)
+    EXPECT_EQ(s.of_disk[k], P.x[k] < cut ? left_fragment : right_fragment) << k;
+  const Fragment& right = s.fragments[s.of_disk[P.size() - 1]];
+  EXPECT_GT(right.cx, cut + 100);
+
+  std::vector<BondBreak> all(B.size(), BondBreak::shear);
+  s = find_fragments(P, B, all);
+  EXPECT_EQ(s.fragments.size(), P.size());
+  for (const Fragment& f : s.fragments)
+    EXPECT_NEAR(f.aspect_ratio, 1.0, 1e-9);
 }
