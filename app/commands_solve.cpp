@@ -11,6 +11,7 @@
 #include "cases/run_case.hpp"
 #include <filesystem>
 
+#include "cases/run_cutting.hpp"
 #include "cases/run_explicit.hpp"
 #include "cases/run_punch.hpp"
 #include "solvers/PetscSolver.hpp"
@@ -76,6 +77,25 @@ int run_explicit(const ExplicitArgs& a) {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
     Progress progress(a.quiet);
+    if (c.test.type == "cutting") {
+      if (a.checkpoint_every > 0)
+        throw CaseError("--checkpoint-every: cutting runs have no checkpoints yet");
+      const CuttingRun r = run_cutting_case(c, explicit_options(a, out, progress));
+      progress.done();
+      const auto& j = r.summary;
+      std::printf("case %s (cutting): %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
+                  r.model.particles.size(), r.model.bonds.size(), j["CN"].get<double>());
+      std::printf("  %ld steps of dt %.4g s; cutter travelled %.4g m\n", r.steps, r.dt,
+                  c.test.cutter_speed * j["time"].get<double>());
+      std::printf("  cutting force x: peak %.6e N/m, mean %.6e N/m\n",
+                  j["cutting"]["peak_force_x"].get<double>(),
+                  j["cutting"]["mean_force_x"].get<double>());
+      std::printf("  broken bonds %zu, fragments %zu, fracture length %.6g m\n",
+                  j["broken_bonds"].get<std::size_t>(), j["fragments"]["count"].get<std::size_t>(),
+                  j["fracture_length"].get<double>());
+      std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+      return 0;
+    }
     const ExplicitRun r = run_explicit_case(c, explicit_options(a, out, progress));
     progress.done();
     std::printf("case %s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),

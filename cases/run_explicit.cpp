@@ -12,6 +12,32 @@
 
 namespace bdem {
 
+void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j) {
+  j["broken_bonds"] = s.broken_count();
+  const EnergyBalance e = s.energy();
+  j["energy"] = {{"kinetic", e.kinetic},   {"elastic", e.elastic},   {"wall_work", e.work},
+                 {"damping", e.damping},   {"friction", e.friction}, {"breakage", e.breakage},
+                 {"unaccounted", e.unaccounted()}};
+  if (const Contacts* k = s.contacts())
+    j["contacts"] = {{"touching", k->touching()},
+                     {"rebuilds", k->rebuilds()},
+                     {"friction_work", k->dissipated()}};
+  if (!m.law.breakable()) return;
+  // What breakage left: fragments (largest first; a chip is any but the largest) and the
+  // fracture length.
+  const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), s.displacement());
+  nlohmann::json sizes = nlohmann::json::array();
+  for (std::size_t k = 0; k < std::min<std::size_t>(20, f.fragments.size()); ++k)
+    sizes.push_back(f.fragments[k].disks);
+  const auto describe = [](const Fragment& g) {
+    return nlohmann::json{{"disks", g.disks}, {"area", g.area}, {"aspect_ratio", g.aspect_ratio}};
+  };
+  j["fragments"] = {
+      {"count", f.fragments.size()}, {"largest", describe(f.fragments.front())}, {"sizes", sizes}};
+  if (f.fragments.size() > 1) j["fragments"]["largest_chip"] = describe(f.fragments[1]);
+  j["fracture_length"] = f.fracture_length;
+}
+
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   const auto t_start = Clock::now();
   PreparedUcs prep = prepare_ucs(c);
@@ -143,33 +169,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   j["converged"] = run.converged;
   j["stopped_by"] = run.converged ? "tolerance" : "max_steps";
   j["unbalanced_ratio"] = s.unbalanced_ratio();
-  j["broken_bonds"] = s.broken_count();
-  if (m.law.breakable()) {
-    // What breakage left: fragments (largest first; a chip is any but the largest) and the
-    // fracture length.
-    const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), s.displacement());
-    nlohmann::json sizes = nlohmann::json::array();
-    for (std::size_t k = 0; k < std::min<std::size_t>(20, f.fragments.size()); ++k)
-      sizes.push_back(f.fragments[k].disks);
-    const auto describe = [](const Fragment& g) {
-      return nlohmann::json{{"disks", g.disks}, {"area", g.area}, {"aspect_ratio", g.aspect_ratio}};
-    };
-    j["fragments"] = {{"count", f.fragments.size()},
-                      {"largest", describe(f.fragments.front())},
-                      {"sizes", sizes}};
-    if (f.fragments.size() > 1) j["fragments"]["largest_chip"] = describe(f.fragments[1]);
-    j["fracture_length"] = f.fracture_length;
-  }
-  const EnergyBalance e = s.energy();
-  j["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
-                 {"wall_work", e.work},           {"damping", e.damping},
-                 {"friction", e.friction},        {"breakage", e.breakage},
-                 {"unaccounted", e.unaccounted()}};
-  if (const Contacts* k = s.contacts())
-    j["contacts"] = {{"touching", k->touching()},
-                     {"rebuilds", k->rebuilds()},
-                     {"friction_work", k->dissipated()}};
-  j["kinetic_energy"] = s.kinetic_energy();
+  add_breakage_summary(m, s, j);
   j["explicit"] = {{"damping", p.damping},
                    {"safety", p.safety},
                    {"tolerance", tol},

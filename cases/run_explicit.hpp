@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cases/run_case.hpp"
+#include "explicit/ExplicitSolver.hpp"
 #include "io/Checkpoint.hpp"
 
 namespace bdem {
@@ -44,6 +45,10 @@ struct ExplicitRun {
 };
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o);
+
+/// summary.json's `broken_bonds`, `energy`, `contacts` and, with breakable bonds, `fragments`
+/// and `fracture_length` at the solver's last step.
+void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j);
 
 /// Agreement the cross-check demands (documented in docs/explicit.md).
 struct CrosscheckTolerance {

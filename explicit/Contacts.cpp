@@ -83,6 +83,12 @@ void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& 
   pj_.swap(nj);
   fs_.swap(fs);
   fn_.assign(pi_.size(), 0.0);
+  ref_.resize(pi_.size());
+  for (std::size_t c = 0; c < pi_.size(); ++c) {
+    const int i = pi_[c], j = pj_[c];
+    const double d0 = std::hypot(s.x0[j] - s.x0[i], s.y0[j] - s.y0[i]);
+    ref_[c] = std::max(0.0, s.r[i] + s.r[j] - d0);
+  }
   nodal_.assign(pi_.size(), Nodal{0, 0, 0, 0});
   index_pairs(n);
   xb_.swap(x);
@@ -111,6 +117,7 @@ void Contacts::save(SavedState& out) const {
   out.put("contacts/j", pj_);
   out.put("contacts/shear", fs_);
   out.put("contacts/normal", fn_);
+  out.put("contacts/reference_overlap", ref_);
   std::vector<double> nodal;
   for (const Nodal& g : nodal_)
     nodal.insert(nodal.end(), {g.fx, g.fy, g.mi, g.mj});
@@ -129,6 +136,7 @@ void Contacts::restore(const SavedState& in, std::size_t disks) {
   in.take("contacts/j", pj_, m);
   in.take("contacts/shear", fs_, m);
   in.take("contacts/normal", fn_, m);
+  in.take("contacts/reference_overlap", ref_, m);
   std::vector<double> nodal;
   in.take("contacts/nodal", nodal, 4 * m);
   nodal_.resize(m);
@@ -177,20 +185,26 @@ double Contacts::pass(const DiskState& s, double dt) {
       const int i = pi_[c], j = pj_[c];
       const double dx = (s.x0[j] + s.ux[j]) - (s.x0[i] + s.ux[i]);
       const double dy = (s.y0[j] + s.uy[j]) - (s.y0[i] + s.uy[i]);
-      const double d = std::sqrt(dx * dx + dy * dy), overlap = s.r[i] + s.r[j] - d;
+      // Overlap beyond the reference packing's: a packing's overlapping neighbours (a random
+      // packing keeps up to 1% of the mean radius) start unloaded, as their bonds do.
+      const double d = std::sqrt(dx * dx + dy * dy);
+      const double overlap = s.r[i] + s.r[j] - d - ref_[c];
       if (overlap <= 0 || !(d > 0)) { // apart: no force, and the shear history ends
         fn_[c] = fs_[c] = 0;
         nodal_[c] = Nodal{0, 0, 0, 0};
         continue;
       }
       ++on;
-      const BondFrame f{dx / d, dy / d, s.r[i] - 0.5 * overlap, s.r[j] - 0.5 * overlap, 0.0};
+      const double depth = s.r[i] + s.r[j] - d; // the contact point is mid-overlap
+      const BondFrame f{dx / d, dy / d, s.r[i] - 0.5 * depth, s.r[j] - 0.5 * depth, 0.0};
       const double qi[3] = {s.vx[i], s.vy[i], s.w[i]}, qj[3] = {s.vx[j], s.vy[j], s.w[j]};
       const double normal = kn * overlap;
       double shear = fs_[c] + ks * BondLaw::strain(f, qi, qj).shear * dt;
       const double cap = mu * normal;
       if (std::abs(shear) > cap) { // sliding: the excess is friction's work
-        work += ks > 0 ? (std::abs(shear) - cap) * cap / ks : 0.0;
+        // Friction's work: the disks' work on the spring (trapezoidal in its force, from the
+        // last step's to the cap) less the energy it keeps.
+        work += ks > 0 ? 0.5 * (std::abs(fs_[c]) + cap) * (std::abs(shear) - cap) / ks : 0.0;
         shear = std::copysign(cap, shear);
       }
       fn_[c] = normal;

@@ -92,6 +92,7 @@ private:
   bool valid_ = false;
   std::vector<std::int32_t> pi_, pj_;
   std::vector<double> fs_, fn_; // shear (history) and normal force of each pair
+  std::vector<double> ref_;     // each pair's overlap in the reference packing (force-free)
   std::vector<Nodal> nodal_;
   std::vector<long> inc_ptr_;
   std::vector<std::uint32_t> inc_;

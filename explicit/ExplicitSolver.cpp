@@ -340,9 +340,12 @@ double ExplicitSolver::bond_pass() {
         if (const BondBreak how = law.breaks(now, F, width_[b]); how != BondBreak::none) {
           broken_[b] = how;
           ++now_broken;
-          lost += (kn_ > 0 ? 0.5 * F.normal * F.normal / kn_ : 0.0) +
-                  (ks_ > 0 ? 0.5 * F.shear * F.shear / ks_ : 0.0) +
-                  (db_[b] > 0 ? 2 * F.moment * F.moment / (kn_ * db_[b] * db_[b]) : 0.0);
+          // What the books held for it at the step's start (the increment to F never acts on
+          // the disks), less a compressed bond's normal part: the contact its pair becomes
+          // takes that compression over (exactly for bonds formed touching).
+          lost += (kn_ > 0 && fn_[b] > 0 ? 0.5 * fn_[b] * fn_[b] / kn_ : 0.0) +
+                  (ks_ > 0 ? 0.5 * fs_[b] * fs_[b] / ks_ : 0.0) +
+                  (db_[b] > 0 ? 2 * mo_[b] * mo_[b] / (kn_ * db_[b] * db_[b]) : 0.0);
           fn_[b] = fs_[b] = mo_[b] = 0;
           nodal_[b] = Nodal{0, 0, 0, 0};
           continue;

@@ -180,7 +180,9 @@ double SegmentContacts::pass(const DiskState& s, double dt, double t) {
     double shear = fs_[c] - w.ks * (px * tx + py * ty) * dt;
     const double cap = w.friction * normal;
     if (std::abs(shear) > cap) {
-      if (w.ks > 0) dissipated_ += (std::abs(shear) - cap) * cap / w.ks;
+      // Friction's work: the disk's work on the spring (trapezoidal in its force) less what it
+      // keeps.
+      if (w.ks > 0) dissipated_ += 0.5 * (std::abs(fs_[c]) + cap) * (std::abs(shear) - cap) / w.ks;
       shear = std::copysign(cap, shear);
     }
     fn_[c] = normal;

@@ -130,7 +130,18 @@ const std::map<std::string, Key>& schema() {
        {Kind::Number, "contacts' Verlet skin (m), default half the mean radius", positive(), {}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
-      {"test.type", {Kind::String, "loading test", {}, {"ucs", "punch"}}},
+      {"test.type", {Kind::String, "loading test", {}, {"ucs", "punch", "cutting"}}},
+      {"test.cut_depth",
+       {Kind::Number, "cutting: depth of cut below the block's top (m), default H/10", positive(),
+        {}}},
+      {"test.cutter_angle",
+       {Kind::Number, "cutting: the cutter face's inclination from the vertical (degrees), "
+        "default 30", within_open(0, 80), {}}},
+      {"test.cutter_speed", {Kind::Number, "cutting: cutter speed along +x (m/s), default 3",
+                             positive(), {}}},
+      {"test.cut_length",
+       {Kind::Number, "cutting: distance the cutter's tip travels past the block's left face "
+        "(m), default W/2", positive(), {}}},
       {"test.punch_width",
        {Kind::Number, "punch: width of the rigid punch (m), default W/5", positive(), {}}},
       {"test.punch_center",
@@ -420,6 +431,10 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("test.punch_width", c.test.punch_width);
   r.get("test.punch_center", c.test.punch_center);
   r.get("test.supports", c.test.supports);
+  r.get("test.cut_depth", c.test.cut_depth);
+  r.get("test.cutter_angle", c.test.cutter_angle);
+  r.get("test.cutter_speed", c.test.cutter_speed);
+  r.get("test.cut_length", c.test.cut_length);
   if (std::find(c.test.supports.begin(), c.test.supports.end(), "bottom") == c.test.supports.end())
     throw CaseError(origin + ": test.supports must include \"bottom\" (the punch pushes down)");
   r.get("fem.element_size", c.fem.element_size);

@@ -70,6 +70,12 @@ struct TestConfig {
   std::optional<double> punch_width;              ///< default: a fifth of the specimen's width
   std::optional<double> punch_center;             ///< default: the specimen's middle
   std::vector<std::string> supports = {"bottom"}; ///< frictionless walls: bottom, left, right
+  // cutting (explicit runs; paper Sec. 3.4, Fig. 16)
+  std::optional<double> cut_depth;  ///< depth of cut below the block's top (m), default H/10
+  double cutter_angle = 30;         ///< the cutter face's inclination from the vertical (degrees)
+  double cutter_speed = 3;          ///< m/s, along +x
+  std::optional<double> cut_length; ///< how far the tip travels past the block's left face (m),
+                                    ///< default W/2
   bool operator==(const TestConfig&) const = default;
 };
 

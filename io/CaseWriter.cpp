@@ -92,6 +92,10 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
     s << "]\n";
   };
   list("supports", c.test.supports);
+  if (c.test.cut_depth) num("cut_depth", *c.test.cut_depth);
+  num("cutter_angle", c.test.cutter_angle);
+  num("cutter_speed", c.test.cutter_speed);
+  if (c.test.cut_length) num("cut_length", *c.test.cut_length);
   s << "\n[fem]\n";
   if (c.fem.element_size) num("element_size", *c.fem.element_size);
   str("element", c.fem.element);

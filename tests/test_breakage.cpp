@@ -165,10 +165,10 @@ TEST(Breakage, BrokenBondPushesButDoesNotPull) {
 // times the distance slid beyond the elastic part.
 TEST(Breakage, CoulombFrictionCapsTheShearForce) {
   const double mu = 0.3, overlap = 1e-4;
-  Model m = pair(false);
-  m.particles.x[1] = 2 - overlap;
+  Model m = pair(false); // touching in the reference packing: pressed in by the first step
   ExplicitSolver s(m, DofMap(2, true), with_contacts(mu));
   Drive drive(s);
+  drive.step(-overlap, 0, 0);
   const double step = 1e-6;
   const double cap = mu * kn * overlap, ks = 0.5 * kn;
   for (int k = 0; k < 200; ++k)
@@ -237,7 +237,10 @@ TEST(Breakage, VerletListMissesNoContact) {
     for (std::size_t j = i + 1; j < n; ++j) {
       const double dx = P.x[j] + u[3 * j] - P.x[i] - u[3 * i];
       const double dy = P.y[j] + u[3 * j + 1] - P.y[i] - u[3 * i + 1];
-      touching += std::sqrt(dx * dx + dy * dy) < P.radius[i] + P.radius[j];
+      // Overlap counts beyond the packing's own (its overlapping neighbours start unloaded).
+      const double d0 = std::hypot(P.x[j] - P.x[i], P.y[j] - P.y[i]);
+      const double ref = std::max(0.0, P.radius[i] + P.radius[j] - d0);
+      touching += std::sqrt(dx * dx + dy * dy) < P.radius[i] + P.radius[j] - ref;
     }
   ASSERT_GT(touching, n / 2);
   EXPECT_EQ(s.contacts()->touching(), touching);

@@ -1,0 +1,27 @@
+#pragma once
+// Rock cutting (paper Sec. 3.4, Fig. 16A): the block held by three walls, the bottom, the right
+// face and the left face below the depth of cut, and a cutter coming from the left at a constant
+// speed, its face inclined from the vertical (the rake angle) and a flank behind its tip, both
+// segment walls (explicit runs only).
+#include <vector>
+
+#include "io/CaseFile.hpp"
+#include "model/Model.hpp"
+
+namespace bdem {
+
+struct CuttingGeometry {
+  Bounds block;
+  double depth, angle, speed, length; ///< m, radians, m/s, m
+  double tip_x, tip_y;                ///< the cutter's tip at time 0
+  /// Time for the tip to travel `length` past the block's left face.
+  double duration() const { return (block.xmin + length - tip_x) / speed; }
+};
+
+/// The geometry a case asks for on this block of disks.
+CuttingGeometry cutting_geometry(const CaseConfig& c, const Particles& p);
+/// Its walls: bottom, right, left (below the cut), cutter_face, cutter_flank (the last two move);
+/// kn = walls.kn (default bonds.kn), ks = contacts.ks_ratio kn, friction = contacts.friction.
+std::vector<SegmentWall> cutting_walls(const CaseConfig& c, const CuttingGeometry& g);
+
+} // namespace bdem

@@ -1,0 +1,124 @@
+#include "cases/run_cutting.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "cases/CuttingTest.hpp"
+#include "cases/build_model.hpp"
+#include "explicit/ExplicitSolver.hpp"
+#include "io/FrameWriter.hpp"
+#include "io/History.hpp"
+#include "io/Summary.hpp"
+
+namespace bdem {
+
+CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
+  const auto t_start = Clock::now();
+  double t_packing = 0, t_bonds = 0;
+  Model m = build_network(c, nullptr, t_packing, t_bonds);
+  const CuttingGeometry g = cutting_geometry(c, m.particles);
+  m.segments = cutting_walls(c, g);
+  const std::size_t face = 3, flank = 4;
+  ExplicitParams p;
+  p.damping = c.explicit_.damping;
+  p.safety = c.explicit_.safety;
+  p.dt = c.explicit_.dt;
+  if (c.contacts.enabled != "no") {
+    const double kn = c.contacts.kn.value_or(c.bonds.kn);
+    p.contacts = ContactParams{kn, kn * c.contacts.ks_ratio.value_or(c.bonds.ks_ratio),
+                               c.contacts.friction};
+  }
+  p.skin = c.contacts.skin.value_or(0.0);
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), p);
+  const long steps = std::min(c.explicit_.max_steps,
+                              static_cast<long>(std::ceil(g.duration() / s.dt())));
+  const bool write = !o.out_dir.empty();
+  const std::filesystem::path dir(o.out_dir);
+  std::unique_ptr<FrameWriter> frames;
+  std::unique_ptr<HistoryCsv> history;
+  auto record = [&] {
+    const auto& f = s.segment_walls()->wall_forces();
+    const EnergyBalance e = s.energy();
+    // The cutting force: what the disks push back on the cutter, both components.
+    history->row({static_cast<double>(s.steps()), s.time(), g.speed * s.time(),
+                  -(f[face].fx + f[flank].fx), -(f[face].fy + f[flank].fy),
+                  static_cast<double>(s.broken_count()), e.kinetic, e.elastic, e.work, e.damping,
+                  e.friction, e.breakage, e.unaccounted()});
+  };
+  if (write) {
+    frames = std::make_unique<FrameWriter>(o.out_dir, m);
+    history = std::make_unique<HistoryCsv>(
+        (dir / "history.csv").string(),
+        std::vector<std::string>{"step", "time", "cutter_travel", "cutting_force_x",
+                                 "cutting_force_y", "broken_bonds", "kinetic_energy",
+                                 "elastic_energy", "wall_work", "damping_work", "friction_work",
+                                 "breakage_energy", "energy_unaccounted"});
+    frames->write_frame(0, 0.0, s.displacement(), s.velocity(), s.bond_forces());
+  }
+  double peak_fx = 0, sum_fx = 0;
+  while (s.steps() < steps) {
+    s.step();
+    const auto& f = s.segment_walls()->wall_forces();
+    const double fx = -(f[face].fx + f[flank].fx);
+    peak_fx = std::max(peak_fx, fx);
+    sum_fx += fx;
+    if (write && s.steps() % o.history_every == 0) record();
+    if (write && o.every > 0 && s.steps() % o.every == 0)
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+    if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
+      o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
+                  g.speed * g.duration(), 0});
+  }
+  CuttingRun run;
+  nlohmann::json j;
+  j["case"] = c.name;
+  j["file"] = c.file;
+  j["test"] = "cutting";
+  j["particles"] = m.particles.size();
+  j["bonds"] = m.bonds.size();
+  j["CN"] = contact_number(m.particles.size(), m.bonds.size());
+  j["parameters"] = run_parameters(c, m);
+  j["cutting"] = {{"depth", g.depth},
+                  {"cutter_angle_deg", c.test.cutter_angle},
+                  {"speed", g.speed},
+                  {"cut_length", g.length},
+                  {"peak_force_x", peak_fx},
+                  {"mean_force_x", steps > 0 ? sum_fx / static_cast<double>(s.steps()) : 0.0}};
+  j["solver"] = "explicit";
+  j["steps"] = s.steps();
+  j["time"] = s.time();
+  j["dt"] = s.dt();
+  j["critical_dt"] = s.critical_dt();
+  j["stopped_by"] = s.steps() < std::ceil(g.duration() / s.dt()) ? "max_steps" : "cut_length";
+  add_breakage_summary(m, s, j);
+  run.seconds = since(t_start);
+  j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
+  if (write) {
+    if (s.steps() % o.history_every != 0) record();
+    if (o.every <= 0 || s.steps() % o.every != 0)
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+    std::map<std::string, double> num;
+    std::map<std::string, std::string> text;
+    for (const auto& [k, val] : j["parameters"].items()) {
+      if (val.is_number())
+        num[k] = val.get<double>();
+      else
+        text[k] = val.get<std::string>();
+    }
+    text["case"] = c.name;
+    num["dt"] = s.dt();
+    frames->finish(num, text);
+    history->finish();
+    j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}};
+    write_json_atomic((dir / "summary.json").string(), j);
+  }
+  run.u = s.displacement();
+  run.steps = s.steps();
+  run.dt = s.dt();
+  run.summary = std::move(j);
+  run.model = std::move(m);
+  return run;
+}
+
+} // namespace bdem
