@@ -1,6 +1,7 @@
 #include "explicit/ExplicitSolver.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <omp.h>
 #include <sstream>
@@ -232,6 +233,7 @@ void ExplicitSolver::step() {
   const bool has_ext = !ext_x_.empty();
   const int threads = omp_get_max_threads();
   Partials part(threads);
+  const auto t0 = std::chrono::steady_clock::now();
   // Waking threads costs more than small models' whole step.
 #pragma omp parallel if (n_ > 4096)
   {
@@ -277,7 +279,12 @@ void ExplicitSolver::step() {
   kinetic_ = part.total();
   damping_work_ += part.total2();
   const double fmax = part.maximum();
-  potential_ = wall_energy_n + bond_pass() + contact_pass() + segment_pass();
+  const auto t1 = std::chrono::steady_clock::now();
+  const double bonds = bond_pass();
+  const auto t2 = std::chrono::steady_clock::now();
+  potential_ = wall_energy_n + bonds + contact_pass() + segment_pass();
+  timings_.particles += std::chrono::duration<double>(t1 - t0).count();
+  timings_.bonds += std::chrono::duration<double>(t2 - t1).count();
   if (steps_ == 0) initial_elastic_ = potential_;
   unbalanced_ = mean_bond_force_ > 0 ? fmax / mean_bond_force_ : (fmax > 0 ? INFINITY : 0.0);
   time_ += dt;
@@ -379,8 +386,13 @@ double ExplicitSolver::bond_pass() {
 double ExplicitSolver::contact_pass() {
   if (!contacts_) return 0;
   const DiskState st = disk_state();
+  const auto t0 = std::chrono::steady_clock::now();
   if (contacts_->stale(st)) contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
-  return contacts_->pass(st, dt_);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double e = contacts_->pass(st, dt_);
+  timings_.detection += std::chrono::duration<double>(t1 - t0).count();
+  timings_.contacts += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  return e;
 }
 
 void ExplicitSolver::save(SavedState& out) const {
@@ -463,8 +475,13 @@ double ExplicitSolver::segment_pass() {
   if (!segments_) return 0;
   const DiskState st = disk_state();
   const double t = time_ + dt_; // the positions are those at the step's end
+  const auto t0 = std::chrono::steady_clock::now();
   if (segments_->stale(st, t)) segments_->rebuild(st, t);
-  return segments_->pass(st, dt_, t);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double e = segments_->pass(st, dt_, t);
+  timings_.detection += std::chrono::duration<double>(t1 - t0).count();
+  timings_.contacts += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  return e;
 }
 
 DiskState ExplicitSolver::disk_state() const {

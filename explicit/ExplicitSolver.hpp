@@ -50,6 +50,13 @@ struct EnergyBalance {
   }
 };
 
+/// Where the steps' time went (seconds, since the start): the particle pass (gather and
+/// integrate), the bond pass, the contact and segment-wall force passes, and contact detection
+/// (Verlet checks and rebuilds).
+struct ExplicitTimings {
+  double particles = 0, bonds = 0, contacts = 0, detection = 0;
+};
+
 class ExplicitSolver {
 public:
   /// DOFs that `free` does not list as unknowns are held at zero (the same pins as the static
@@ -96,6 +103,7 @@ public:
   /// Elastic energy the bonds held when they broke (lost with them), since the start.
   double breakage_energy() const { return breakage_energy_; }
   EnergyBalance energy() const;
+  const ExplicitTimings& timings() const { return timings_; }
 
   /// The whole state after the last step (disks, walls, bonds with their broken flags and
   /// forces, contacts with their shear history, the energy books), for a checkpoint; restore()
@@ -143,6 +151,7 @@ private:
   std::vector<std::pair<double, double>> wall_prev_; // each wall's displacement at the last step
   std::vector<double> wall_comp_prev_;               // each wall spring's last compression
   double wall_work_ = 0, damping_work_ = 0, initial_elastic_ = 0;
+  ExplicitTimings timings_;
   // walls
   std::vector<int> wall_particle_, wall_id_;
   std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)

@@ -17,19 +17,6 @@ void BondLaw::sub_spring_forces(const BondFrame& f, const BondForce& F, double& 
   minus = 0.5 * F.normal - m;
 }
 
-BondBreak BondLaw::breaks(const BondFrame& f, const BondForce& F, double width) const {
-  double plus = 0, minus = 0;
-  sub_spring_forces(f, F, plus, minus);
-  const double half = 0.5 * width, tau = std::abs(F.shear) / width;
-  const double tan_phi = std::tan(p_.friction_angle);
-  for (double sub : {plus, minus}) {
-    const double sigma = sub / half;
-    if (sigma >= p_.tensile_strength) return BondBreak::tension;
-    if (tau >= p_.cohesion - sigma * tan_phi) return BondBreak::shear;
-  }
-  return BondBreak::none;
-}
-
 Matrix6 BondLaw::stiffness(const BondFrame& f) const {
   const auto B = kinematics(f);
   const Eigen::Vector3d D(p_.kn, p_.ks, bending_stiffness(f));

@@ -57,7 +57,7 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 class BondLaw {
 public:
-  explicit BondLaw(const BondLawParams& p) : p_(p) {}
+  explicit BondLaw(const BondLawParams& p) : p_(p), tan_phi_(std::tan(p.friction_angle)) {}
   const BondLawParams& params() const { return p_; }
 
   BondFrame frame(double nx, double ny, double ri, double rj, double gap) const {
@@ -92,7 +92,17 @@ public:
   /// each sub-spring w/2, so sigma = F_sub / (w/2) (tension positive) and both carry half the
   /// shear force, tau = |F_shear| / w. A sub-spring fails in tension when sigma >= sigma_t, in
   /// shear when tau >= c - sigma tan(phi); the bond breaks when either sub-spring fails.
-  BondBreak breaks(const BondFrame& f, const BondForce& F, double width) const;
+  /// Inline: the explicit solver asks it of every bond every step.
+  BondBreak breaks(const BondFrame& f, const BondForce& F, double width) const {
+    const double m = f.db > 0 ? F.moment / f.db : 0.0;
+    const double to_sigma = 2 / width, tau = std::abs(F.shear) / width;
+    for (const double sub : {0.5 * F.normal + m, 0.5 * F.normal - m}) {
+      const double sigma = sub * to_sigma;
+      if (sigma >= p_.tensile_strength) return BondBreak::tension;
+      if (tau >= p_.cohesion - sigma * tan_phi_) return BondBreak::shear;
+    }
+    return BondBreak::none;
+  }
 
   /// B^T F: the generalised forces the bond exerts *against* the DOFs (internal force vector); the
   /// force acting on the particles is its negative.
@@ -112,6 +122,7 @@ public:
 
 private:
   BondLawParams p_;
+  double tan_phi_; // of the friction angle, once: breaks() runs for every bond every step
 };
 
 } // namespace bdem
