@@ -90,9 +90,12 @@ int run_explicit(const ExplicitArgs& a) {
       std::printf("  cutting force x: peak %.6e N/m, mean %.6e N/m\n",
                   j["cutting"]["peak_force_x"].get<double>(),
                   j["cutting"]["mean_force_x"].get<double>());
-      std::printf("  broken bonds %zu, fragments %zu, fracture length %.6g m\n",
-                  j["broken_bonds"].get<std::size_t>(), j["fragments"]["count"].get<std::size_t>(),
-                  j["fracture_length"].get<double>());
+      if (j.contains("fragments"))
+        std::printf("  broken bonds %zu, fragments %zu, fracture length %.6g m\n",
+                    j["broken_bonds"].get<std::size_t>(),
+                    j["fragments"]["count"].get<std::size_t>(), j["fracture_length"].get<double>());
+      else
+        std::printf("  bonds unbreakable (no bonds.tensile_strength or bonds.cohesion)\n");
       std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
       return 0;
     }

@@ -26,13 +26,13 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   p.dt = c.explicit_.dt;
   if (c.contacts.enabled != "no") {
     const double kn = c.contacts.kn.value_or(c.bonds.kn);
-    p.contacts = ContactParams{kn, kn * c.contacts.ks_ratio.value_or(c.bonds.ks_ratio),
-                               c.contacts.friction};
+    p.contacts =
+        ContactParams{kn, kn * c.contacts.ks_ratio.value_or(c.bonds.ks_ratio), c.contacts.friction};
   }
   p.skin = c.contacts.skin.value_or(0.0);
   ExplicitSolver s(m, DofMap(m.particles.size(), true), p);
-  const long steps = std::min(c.explicit_.max_steps,
-                              static_cast<long>(std::ceil(g.duration() / s.dt())));
+  const long steps =
+      std::min(c.explicit_.max_steps, static_cast<long>(std::ceil(g.duration() / s.dt())));
   const bool write = !o.out_dir.empty();
   const std::filesystem::path dir(o.out_dir);
   std::unique_ptr<FrameWriter> frames;
@@ -98,20 +98,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
     if (s.steps() % o.history_every != 0) record();
     if (o.every <= 0 || s.steps() % o.every != 0)
       frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
-    std::map<std::string, double> num;
-    std::map<std::string, std::string> text;
-    for (const auto& [k, val] : j["parameters"].items()) {
-      if (val.is_number())
-        num[k] = val.get<double>();
-      else
-        text[k] = val.get<std::string>();
-    }
-    text["case"] = c.name;
-    num["dt"] = s.dt();
-    frames->finish(num, text);
-    history->finish();
-    j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}};
-    write_json_atomic((dir / "summary.json").string(), j);
+    finish_explicit_files(*frames, *history, c.name, s.dt(), dir, j);
   }
   run.u = s.displacement();
   run.steps = s.steps();

@@ -15,8 +15,9 @@ namespace bdem {
 void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j) {
   j["broken_bonds"] = s.broken_count();
   const EnergyBalance e = s.energy();
-  j["energy"] = {{"kinetic", e.kinetic},   {"elastic", e.elastic},   {"wall_work", e.work},
-                 {"damping", e.damping},   {"friction", e.friction}, {"breakage", e.breakage},
+  j["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
+                 {"wall_work", e.work},           {"damping", e.damping},
+                 {"friction", e.friction},        {"breakage", e.breakage},
                  {"unaccounted", e.unaccounted()}};
   if (const Contacts* k = s.contacts())
     j["contacts"] = {{"touching", k->touching()},
@@ -36,6 +37,24 @@ void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::jso
       {"count", f.fragments.size()}, {"largest", describe(f.fragments.front())}, {"sizes", sizes}};
   if (f.fragments.size() > 1) j["fragments"]["largest_chip"] = describe(f.fragments[1]);
   j["fracture_length"] = f.fracture_length;
+}
+
+void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,
+                           double dt, const std::filesystem::path& dir, nlohmann::json& j) {
+  std::map<std::string, double> num;
+  std::map<std::string, std::string> text;
+  for (const auto& [k, val] : j["parameters"].items()) {
+    if (val.is_number())
+      num[k] = val.get<double>();
+    else
+      text[k] = val.get<std::string>();
+  }
+  text["case"] = name;
+  num["dt"] = dt;
+  frames.finish(num, text);
+  history.finish();
+  j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}};
+  write_json_atomic((dir / "summary.json").string(), j);
 }
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) {
@@ -181,20 +200,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     if (s.steps() % o.history_every != 0) record();
     if (o.every <= 0 || s.steps() % o.every != 0)
       frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
-    std::map<std::string, double> num;
-    std::map<std::string, std::string> text;
-    for (const auto& [k, val] : j["parameters"].items()) {
-      if (val.is_number())
-        num[k] = val.get<double>();
-      else
-        text[k] = val.get<std::string>();
-    }
-    text["case"] = c.name;
-    num["dt"] = run.dt;
-    frames->finish(num, text);
-    history->finish();
-    j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}};
-    write_json_atomic((dir / "summary.json").string(), j);
+    finish_explicit_files(*frames, *history, c.name, run.dt, dir, j);
   }
   run.summary = std::move(j);
   run.model = std::move(prep.model);

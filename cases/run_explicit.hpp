@@ -3,6 +3,7 @@
 // test.displacement, then holds, and the run stops at static equilibrium (unbalanced-force ratio
 // and kinetic energy over stored energy below explicit.tolerance) or at explicit.max_steps, which
 // the result says. And the cross-check of that against the static solve of the same model.
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -45,6 +46,13 @@ struct ExplicitRun {
 };
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o);
+
+class FrameWriter;
+class HistoryCsv;
+/// The end of an explicit run's files: result.h5 (with summary j's parameters) and history.csv
+/// renamed into place, then summary.json (with its `outputs`).
+void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,
+                           double dt, const std::filesystem::path& dir, nlohmann::json& j);
 
 /// summary.json's `broken_bonds`, `energy`, `contacts` and, with breakable bonds, `fragments`
 /// and `fracture_length` at the solver's last step.

@@ -330,3 +330,19 @@ TEST(Cli, ResumeFromTheLastCheckpointEndsWhereTheRunEnded) {
   EXPECT_NE(none.status, 0);
   EXPECT_HAS(none.output, "no such checkpoint");
 }
+
+// The shipped cutting case runs through `bdem explicit` (here on a small block) and reports the
+// cutting force, broken bonds and fragments.
+TEST(Cli, ShippedCuttingCaseRuns) {
+  const fs::path d = scratch("cutting");
+  const CliRun r = bdem("explicit " + std::string(BDEM_SOURCE_DIR) +
+                        "/cases/cutting_ks02.toml --set packing.width=120 --set packing.height=60 "
+                        "--set test.cut_depth=10 --set test.cut_length=20 --quiet --out " +
+                        (d / "o").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "cutting force x: peak");
+  EXPECT_HAS(r.output, "fragments");
+  const std::string summary = slurp(d / "o" / "summary.json");
+  EXPECT_HAS(summary, "\"fracture_length\"");
+  EXPECT_HAS(slurp(d / "o" / "history.csv"), "cutting_force_x");
+}
