@@ -20,17 +20,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   const CuttingGeometry g = cutting_geometry(c, m.particles);
   m.segments = cutting_walls(c, g);
   const std::size_t face = 3, flank = 4;
-  ExplicitParams p;
-  p.damping = c.explicit_.damping;
-  p.safety = c.explicit_.safety;
-  p.dt = c.explicit_.dt;
-  if (c.contacts.enabled != "no") {
-    const double kn = c.contacts.kn.value_or(c.bonds.kn);
-    p.contacts =
-        ContactParams{kn, kn * c.contacts.ks_ratio.value_or(c.bonds.ks_ratio), c.contacts.friction};
-  }
-  p.skin = c.contacts.skin.value_or(0.0);
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), p);
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
   const long steps =
       std::min(c.explicit_.max_steps, static_cast<long>(std::ceil(g.duration() / s.dt())));
   const bool write = !o.out_dir.empty();

@@ -12,6 +12,20 @@
 
 namespace bdem {
 
+ExplicitParams explicit_params(const CaseConfig& c) {
+  ExplicitParams p;
+  p.damping = c.explicit_.damping;
+  p.safety = c.explicit_.safety;
+  p.dt = c.explicit_.dt;
+  if (c.contacts_on()) {
+    const double kn = c.contacts.kn.value_or(c.bonds.kn);
+    p.contacts =
+        ContactParams{kn, kn * c.contacts.ks_ratio.value_or(c.bonds.ks_ratio), c.contacts.friction};
+    p.skin = c.contacts.skin.value_or(0.0);
+  }
+  return p;
+}
+
 void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j) {
   j["broken_bonds"] = s.broken_count();
   const EnergyBalance e = s.energy();
@@ -61,16 +75,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   const auto t_start = Clock::now();
   PreparedUcs prep = prepare_ucs(c);
   const Model& m = prep.model;
-  ExplicitParams p;
-  p.damping = c.explicit_.damping;
-  p.safety = c.explicit_.safety;
-  p.dt = c.explicit_.dt;
-  if (c.contacts_on()) {
-    const double kn = c.contacts.kn.value_or(c.bonds.kn);
-    p.contacts =
-        ContactParams{kn, kn * c.contacts.ks_ratio.value_or(c.bonds.ks_ratio), c.contacts.friction};
-    p.skin = c.contacts.skin.value_or(0.0);
-  }
+  const ExplicitParams p = explicit_params(c);
   ExplicitSolver s(m, prep.dofs, p);
   // The history so far travels in the checkpoints, so a resumed run's history.csv is whole.
   std::vector<double> history_rows;

@@ -47,6 +47,9 @@ struct ExplicitRun {
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o);
 
+/// The case's explicit parameters: damping, time step, and contacts when contacts_on().
+ExplicitParams explicit_params(const CaseConfig& c);
+
 class FrameWriter;
 class HistoryCsv;
 /// The end of an explicit run's files: result.h5 (with summary j's parameters) and history.csv

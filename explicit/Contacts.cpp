@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "model/BondLaw.hpp"
+#include "model/Bonds.hpp"
 
 namespace bdem {
 namespace {
@@ -15,60 +16,22 @@ constexpr long parallel_min = 8192; // pairs; below, one thread's pass beats wak
 
 void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& bonded) {
   const std::size_t n = s.n;
-  std::vector<double> x(n), y(n);
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY, rmax = 0;
+  Particles now; // where the disks are: find_bonds lists every pair within the skin
+  now.x.resize(n), now.y.resize(n), now.radius.assign(s.r, s.r + n);
   for (std::size_t k = 0; k < n; ++k) {
-    x[k] = s.x0[k] + s.ux[k];
-    y[k] = s.y0[k] + s.uy[k];
-    if (!std::isfinite(x[k]) || !std::isfinite(y[k]))
+    now.x[k] = s.x0[k] + s.ux[k];
+    now.y[k] = s.y0[k] + s.uy[k];
+    if (!std::isfinite(now.x[k]) || !std::isfinite(now.y[k]))
       throw std::runtime_error("explicit run: disk " + std::to_string(k) +
                                " has a non-finite position (the run blew up)");
-    xmin = std::min(xmin, x[k]), xmax = std::max(xmax, x[k]);
-    ymin = std::min(ymin, y[k]), ymax = std::max(ymax, y[k]);
-    rmax = std::max(rmax, s.r[k]);
   }
-  // Cells at least a pair's reach wide, and no more cells than about 4 per disk however far a
-  // fragment flies.
-  const double reach = 2 * rmax + skin_;
-  const double span = std::max(xmax - xmin, ymax - ymin) + reach;
-  const double cell =
-      std::max(reach, span / std::max(1.0, std::sqrt(4.0 * static_cast<double>(n))));
-  const long nx = static_cast<long>((xmax - xmin) / cell) + 1;
-  const long ny = static_cast<long>((ymax - ymin) / cell) + 1;
-  std::vector<long> start(nx * ny + 1, 0), cell_of(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const long cx = std::min(nx - 1, static_cast<long>((x[k] - xmin) / cell));
-    const long cy = std::min(ny - 1, static_cast<long>((y[k] - ymin) / cell));
-    cell_of[k] = cy * nx + cx;
-    ++start[cell_of[k] + 1];
-  }
-  for (long c = 0; c < nx * ny; ++c)
-    start[c + 1] += start[c];
-  std::vector<std::int32_t> members(n);
-  {
-    std::vector<long> fill(start.begin(), start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k)
-      members[fill[cell_of[k]]++] = static_cast<std::int32_t>(k);
-  }
+  const Bonds near = find_bonds(now, skin_); // sorted by (i, j)
   std::vector<std::int32_t> ni, nj;
-  std::vector<std::int32_t> found;
-  for (std::size_t a = 0; a < n; ++a) {
-    const long cx = cell_of[a] % nx, cy = cell_of[a] / nx;
-    found.clear();
-    for (long yy = std::max(0L, cy - 1); yy <= std::min(ny - 1, cy + 1); ++yy)
-      for (long xx = std::max(0L, cx - 1); xx <= std::min(nx - 1, cx + 1); ++xx)
-        for (long m = start[yy * nx + xx]; m < start[yy * nx + xx + 1]; ++m) {
-          const std::int32_t b = members[m];
-          if (static_cast<std::size_t>(b) <= a) continue;
-          const double dx = x[b] - x[a], dy = y[b] - y[a], lim = s.r[a] + s.r[b] + skin_;
-          if (dx * dx + dy * dy < lim * lim && !bonded(static_cast<int>(a), b)) found.push_back(b);
-        }
-    std::sort(found.begin(), found.end());
-    for (std::int32_t b : found) {
-      ni.push_back(static_cast<std::int32_t>(a));
-      nj.push_back(b);
+  for (std::size_t c = 0; c < near.size(); ++c)
+    if (!bonded(near.i[c], near.j[c])) {
+      ni.push_back(near.i[c]);
+      nj.push_back(near.j[c]);
     }
-  }
   // The shear force of every pair still listed carries over (both lists are sorted by (i, j)).
   std::vector<double> fs(ni.size(), 0.0);
   for (std::size_t o = 0, c = 0; o < pi_.size() && c < ni.size();) {
@@ -91,8 +54,8 @@ void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& 
   }
   nodal_.assign(pi_.size(), Nodal{0, 0, 0, 0});
   index_pairs(n);
-  xb_.swap(x);
-  yb_.swap(y);
+  xb_.swap(now.x);
+  yb_.swap(now.y);
   valid_ = true;
   ++rebuilds_;
 }

@@ -12,8 +12,12 @@ Bonds find_bonds(const Particles& p, double dgap) {
   if (n < 2) return b;
   const Bounds box = disk_bounds(p);
   const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
-  const double cell = 2 * rmax + std::max(dgap, 0.0);
-  if (!(cell > 0)) throw std::invalid_argument("find_bonds: radii must be positive");
+  // Cells at least a pair's reach wide, and no more than about 4 per disk however spread the
+  // disks are (a fragment flown far in an explicit run would otherwise ask for a huge grid).
+  const double reach = 2 * rmax + std::max(dgap, 0.0);
+  if (!(reach > 0)) throw std::invalid_argument("find_bonds: radii must be positive");
+  const double span = std::max(box.width(), box.height());
+  const double cell = std::max(reach, span / std::sqrt(4.0 * static_cast<double>(n)));
   const auto nxc = static_cast<long>(std::floor(box.width() / cell)) + 1;
   const auto nyc = static_cast<long>(std::floor(box.height() / cell)) + 1;
   auto cell_of = [&](std::size_t k, long& cx, long& cy) {
