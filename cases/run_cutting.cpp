@@ -44,7 +44,8 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
                                  "cutting_force_y", "broken_bonds", "kinetic_energy",
                                  "elastic_energy", "wall_work", "damping_work", "friction_work",
                                  "breakage_energy", "energy_unaccounted"});
-    frames->write_frame(0, 0.0, s.displacement(), s.velocity(), s.bond_forces());
+    frames->write_frame(0, 0.0, s.displacement(), s.velocity(), s.bond_forces(),
+                        m.law.breakable() ? &s.broken() : nullptr);
   }
   double peak_fx = 0, sum_fx = 0;
   while (s.steps() < steps) {
@@ -55,7 +56,8 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
     sum_fx += fx;
     if (write && s.steps() % o.history_every == 0) record();
     if (write && o.every > 0 && s.steps() % o.every == 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
+                          m.law.breakable() ? &s.broken() : nullptr);
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
       o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
                   g.speed * g.duration(), 0});
@@ -87,7 +89,8 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   if (write) {
     if (s.steps() % o.history_every != 0) record();
     if (o.every <= 0 || s.steps() % o.every != 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
+                          m.law.breakable() ? &s.broken() : nullptr);
     finish_explicit_files(*frames, *history, c.name, s.dt(), dir, j);
   }
   run.u = s.displacement();

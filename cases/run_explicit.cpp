@@ -110,7 +110,8 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                                          "broken_bonds",
                                          "energy_unaccounted"};
     history = std::make_unique<HistoryCsv>((dir / "history.csv").string(), names);
-    frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+    frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
+                        m.law.breakable() ? &s.broken() : nullptr);
     const std::size_t columns = names.size();
     for (std::size_t r = 0; r + columns <= history_rows.size(); r += columns)
       history->row(std::vector<double>(history_rows.begin() + static_cast<long>(r),
@@ -170,7 +171,8 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
       return stopped; // as if killed: the temporaries go, the checkpoints stay
     }
     if (write && o.every > 0 && s.steps() % o.every == 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
+                          m.law.breakable() ? &s.broken() : nullptr);
     if (o.progress && s.steps() % report == 0)
       o.progress({s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(),
                   loading, U, tol});
@@ -204,7 +206,8 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   if (write) {
     if (s.steps() % o.history_every != 0) record();
     if (o.every <= 0 || s.steps() % o.every != 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces());
+      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
+                          m.law.breakable() ? &s.broken() : nullptr);
     finish_explicit_files(*frames, *history, c.name, run.dt, dir, j);
   }
   run.summary = std::move(j);

@@ -91,7 +91,8 @@ struct FrameWriter::Impl {
 
   Impl(const std::string& dir, const Model& model);
   void write_frame(long step, double time, const std::vector<double>& displacement,
-                   const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces);
+                   const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces,
+                   const std::vector<BondBreak>* broken);
   void finish_hdf5(const std::map<std::string, double>& numeric,
                    const std::map<std::string, std::string>& text);
 
@@ -145,7 +146,8 @@ FrameWriter::Impl::Impl(const std::string& dir, const Model& model) {
 
 void FrameWriter::Impl::write_frame(long step, double time, const std::vector<double>& displacement,
                                     const std::vector<double>& velocity,
-                                    const std::vector<BondForce>& bond_forces) {
+                                    const std::vector<BondForce>& bond_forces,
+                                    const std::vector<BondBreak>* broken) {
   const hid_t f = file->get();
   const std::string name = "/frames/" + std::to_string(steps.size());
   Handle group(H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
@@ -172,6 +174,12 @@ void FrameWriter::Impl::write_frame(long step, double time, const std::vector<do
     buffer[3 * k + 2] = bond_forces[k].moment;
   }
   hdf5::write_dataset(g, "bond_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {m, 3}, buffer.data());
+  if (broken) {
+    std::vector<std::int8_t> flags(m);
+    for (std::size_t k = 0; k < m; ++k)
+      flags[k] = static_cast<std::int8_t>((*broken)[k]);
+    hdf5::write_dataset(g, "bond_broken", H5T_STD_I8LE, H5T_NATIVE_INT8, {m}, flags.data());
+  }
 
   const std::int64_t step64 = step;
   hdf5::write_scalar_attribute(g, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &step64, "attribute");
@@ -207,7 +215,8 @@ FrameWriter::~FrameWriter() {
 
 void FrameWriter::write_frame(long step, double time, const std::vector<double>& displacement,
                               const std::vector<double>& velocity,
-                              const std::vector<BondForce>& bond_forces) {
+                              const std::vector<BondForce>& bond_forces,
+                              const std::vector<BondBreak>* broken) {
   Impl& w = *impl_;
   w.require_open();
   // Checked before anything is written, so a bad frame costs neither the file nor the writer.
@@ -219,6 +228,9 @@ void FrameWriter::write_frame(long step, double time, const std::vector<double>&
   if (velocity.size() != 3 * w.n)
     throw failed(w.h5_final, frame + "velocity has " + std::to_string(velocity.size()) +
                                  " values, expected 3 per particle = " + std::to_string(3 * w.n));
+  if (broken && broken->size() != w.m)
+    throw failed(w.h5_final, frame + "broken has " + std::to_string(broken->size()) +
+                                 " flags, expected one per bond = " + std::to_string(w.m));
   if (bond_forces.size() != w.m)
     throw failed(w.h5_final, frame + "bond_forces has " + std::to_string(bond_forces.size()) +
                                  " entries, expected one per bond = " + std::to_string(w.m));
@@ -228,7 +240,7 @@ void FrameWriter::write_frame(long step, double time, const std::vector<double>&
 
   try {
     const hdf5::QuietErrors quiet;
-    w.write_frame(step, time, displacement, velocity, bond_forces);
+    w.write_frame(step, time, displacement, velocity, bond_forces, broken);
   } catch (const std::exception& e) {
     w.abandon();
     throw failed(w.h5_final, e.what());

@@ -26,8 +26,11 @@ public:
   ///   displacement n x 3 (ux, uy, theta), displacement_xyz n x 3 (ux, uy, 0),
   ///   velocity n x 3 (vx, vy, omega), bond_force m x 3 (normal, shear, moment)
   /// and attributes step (int64) and time (double) on the group.
+  /// With `broken` (one flag per bond, BondBreak as an int: 0 intact, 1 tension, 2 shear) the
+  /// frame also holds bond_broken m (int8).
   void write_frame(long step, double time, const std::vector<double>& displacement,
-                   const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces);
+                   const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces,
+                   const std::vector<BondBreak>* broken = nullptr);
 
   /// Writes /frames/step (int64) and /frames/time (double) arrays over all frames, the parameters
   /// as attributes of "/", then the XDMF (a Temporal collection, one Grid per frame with its Time,

@@ -10,6 +10,7 @@
 #include "cases/run_explicit.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
+#include "io/FrameWriter.hpp"
 #include "model/Fragments.hpp"
 #include "model/RandomPacking.hpp"
 #include "model/TrianglePacking.hpp"
@@ -349,4 +350,16 @@ TEST(Fragments, ComponentsAreasAspectAndFractureLength) {
   EXPECT_EQ(s.fragments.size(), P.size());
   for (const Fragment& f : s.fragments)
     EXPECT_NEAR(f.aspect_ratio, 1.0, 1e-9);
+}
+
+// A frame's broken flags must number the bonds: a wrong count is refused before anything is
+// written.
+TEST(Breakage, FrameWithTheWrongNumberOfBrokenFlagsIsRefused) {
+  const Model m = pair(true);
+  const std::string dir = ::testing::TempDir() + "bdem_broken_flags";
+  FrameWriter w(dir, m);
+  const std::vector<double> zero(6, 0.0);
+  const std::vector<BondForce> forces(m.bonds.size(), BondForce{0, 0, 0});
+  const std::vector<BondBreak> none;
+  EXPECT_THROW(w.write_frame(0, 0.0, zero, zero, forces, &none), std::runtime_error);
 }

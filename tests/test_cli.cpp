@@ -345,4 +345,6 @@ TEST(Cli, ShippedCuttingCaseRuns) {
   const std::string summary = slurp(d / "o" / "summary.json");
   EXPECT_HAS(summary, "\"fracture_length\"");
   EXPECT_HAS(slurp(d / "o" / "history.csv"), "cutting_force_x");
+  // Frames carry the broken flags (scripts/plot_fragments draws them).
+  EXPECT_HAS(slurp(d / "o" / "result.h5"), "bond_broken");
 }
