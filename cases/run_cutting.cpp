@@ -21,8 +21,8 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   m.segments = cutting_walls(c, g);
   const std::size_t face = 3, flank = 4;
   ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
-  const long steps =
-      std::min(c.explicit_.max_steps, static_cast<long>(std::ceil(g.duration() / s.dt())));
+  const long needed = static_cast<long>(std::ceil(g.duration() / s.dt())); // to the cut length
+  const long steps = std::min(c.explicit_.max_steps, needed);
   const bool write = !o.out_dir.empty();
   const std::filesystem::path dir(o.out_dir);
   std::unique_ptr<FrameWriter> frames;
@@ -82,7 +82,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   j["time"] = s.time();
   j["dt"] = s.dt();
   j["critical_dt"] = s.critical_dt();
-  j["stopped_by"] = s.steps() < std::ceil(g.duration() / s.dt()) ? "max_steps" : "cut_length";
+  j["stopped_by"] = s.steps() < needed ? "max_steps" : "cut_length";
   add_breakage_summary(m, s, j);
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};

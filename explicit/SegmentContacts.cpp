@@ -143,8 +143,12 @@ void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
 
 bool SegmentContacts::stale(const DiskState& s, double t) const {
   if (!valid_ || xb_.size() != s.n) return true;
+  // Every step, over every disk: in parallel as the contacts' check is (a max: the same on any
+  // thread count).
   double d2 = 0, wall = 0;
-  for (std::size_t k = 0; k < s.n; ++k) {
+  const long n = static_cast<long>(s.n);
+#pragma omp parallel for reduction(max : d2) schedule(static) if (n > 32768)
+  for (long k = 0; k < n; ++k) {
     const double ex = s.x0[k] + s.ux[k] - xb_[k], ey = s.y0[k] + s.uy[k] - yb_[k];
     d2 = std::max(d2, ex * ex + ey * ey);
   }
