@@ -25,6 +25,8 @@ int run_explicit(const ExplicitArgs& a);
 /// `bdem resume DIR`: an explicit run from DIR/checkpoint.h5 on, into DIR (a.out_dir).
 int run_resume(const ExplicitArgs& a);
 int run_crosscheck(const ExplicitArgs& a);
+/// `bdem strength CASE`: the case as a UCS to failure and as a Brazilian test, and the ratio.
+int run_strength(const ExplicitArgs& a);
 int run_analyze(const StaticArgs& a);
 
 struct CompareArgs : StaticArgs {

@@ -14,6 +14,7 @@
 #include "cases/run_cutting.hpp"
 #include "cases/run_explicit.hpp"
 #include "cases/run_punch.hpp"
+#include "cases/run_strength.hpp"
 #include "solvers/PetscSolver.hpp"
 
 namespace bdem::app {
@@ -70,7 +71,46 @@ void print_explicit(const ExplicitRun& r) {
   std::printf("  seconds %.3f\n", r.seconds);
 }
 
+void print_strength(const nlohmann::json& j) {
+  const auto& st = j["strength"];
+  const bool brazilian = j["test"] == "brazilian";
+  std::printf("case %s (%s): %zu particles, %zu bonds (CN %.4f)\n",
+              j["case"].get<std::string>().c_str(), j["test"].get<std::string>().c_str(),
+              j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),
+              j["CN"].get<double>());
+  std::printf("  %ld steps of dt %.4g s, stopped by %s at strain %.4g\n", j["steps"].get<long>(),
+              j["dt"].get<double>(), j["stopped_by"].get<std::string>().c_str(),
+              st["velocity"].get<double>() * j["time"].get<double>() /
+                  (brazilian ? st["diameter"] : st["height"]).get<double>());
+  std::printf("  %s %.6e Pa (%s) at strain %.4g\n",
+              brazilian ? "tensile strength" : "peak strength (UCS)",
+              st["peak_stress"].get<double>(), st["formula"].get<std::string>().c_str(),
+              st["strain_at_peak"].get<double>());
+  if (!brazilian) std::printf("  E50 %.6e Pa\n", st["E50"].get<double>());
+  std::printf("  broken bonds %zu (%zu at the peak; tension %zu, shear %zu), fragments %zu\n",
+              j["broken_bonds"].get<std::size_t>(), st["broken_at_peak"].get<std::size_t>(),
+              st["broken_tension"].get<std::size_t>(), st["broken_shear"].get<std::size_t>(),
+              j["fragments"]["count"].get<std::size_t>());
+}
+
 } // namespace
+
+int run_strength(const ExplicitArgs& a) {
+  return guarded(a.case_file, [&] {
+    const CaseConfig c = load_case(a.case_file, a.overrides);
+    const std::string out = a.out_dir.empty() ? "out/" + c.name + "_strength" : a.out_dir;
+    Progress progress(a.quiet);
+    const nlohmann::json j = run_strength_pair(c, explicit_options(a, out, progress));
+    progress.done();
+    print_strength(j["ucs_failure"]);
+    print_strength(j["brazilian"]);
+    std::printf("compressive / tensile strength = %.6e / %.6e = %.4f\n",
+                j["compressive_strength"].get<double>(), j["tensile_strength"].get<double>(),
+                j["ratio"].get<double>());
+    std::printf("  written: %s/summary.json, ucs_failure/, brazilian/\n", out.c_str());
+    return 0;
+  });
+}
 
 int run_explicit(const ExplicitArgs& a) {
   return guarded(a.case_file, [&] {
@@ -96,6 +136,13 @@ int run_explicit(const ExplicitArgs& a) {
                     j["fragments"]["count"].get<std::size_t>(), j["fracture_length"].get<double>());
       else
         std::printf("  bonds unbreakable (no bonds.tensile_strength or bonds.cohesion)\n");
+      std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+      return 0;
+    }
+    if (c.test.type == "ucs_failure" || c.test.type == "brazilian") {
+      const StrengthRun r = run_strength_case(c, explicit_options(a, out, progress));
+      progress.done();
+      print_strength(r.summary);
       std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
       return 0;
     }

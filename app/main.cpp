@@ -84,6 +84,22 @@ int main(int argc, char** argv) {
              "its static tolerance. Writes summary.json with a crosscheck section." +
              exit_codes);
 
+  bdem::app::ExplicitArgs sg;
+  auto* sr = app.add_subcommand(
+      "strength", "Run the case's material as a UCS to failure and as a Brazilian test (explicit, "
+                  "bonds with a strength) and report both strengths and their ratio");
+  sr->add_option("case", sg.case_file, "TOML case file (see cases/ucs_failure.toml)")->required();
+  sr->add_option("--set", sg.overrides, "Override a case key (repeatable), as for `static`");
+  sr->add_option("--out", sg.out_dir, "Output folder (default out/<case name>_strength)");
+  sr->add_option("--every", sg.every, "Frames every K steps (default: first and last only)")
+      ->check(CLI::NonNegativeNumber);
+  sr->add_option("--history-every", sg.history_every, "History rows every K steps (default 10)")
+      ->check(CLI::PositiveNumber);
+  sr->add_flag("--quiet", sg.quiet, "No progress output");
+  sr->footer("Outputs: summary.json (compressive_strength, tensile_strength, ratio, and each "
+             "run's summary), ucs_failure/ and brazilian/ (each a `bdem explicit` output folder)." +
+             exit_codes);
+
   bdem::app::StaticArgs an;
   auto* az = app.add_subcommand("analyze", "Hyper-elastic (affine) analysis of the case's packing "
                                            "and bonds: elasticity tensor, isotropic part, closed "
@@ -166,6 +182,7 @@ int main(int argc, char** argv) {
   if (st->parsed()) return bdem::app::run_static(s);
   if (ex->parsed()) return bdem::app::run_explicit(e);
   if (cc->parsed()) return bdem::app::run_crosscheck(e);
+  if (sr->parsed()) return bdem::app::run_strength(sg);
   if (rs->parsed()) return bdem::app::run_resume(re);
   if (az->parsed()) return bdem::app::run_analyze(an);
   if (sp->parsed()) return bdem::app::run_sweep(sw);

@@ -130,7 +130,26 @@ const std::map<std::string, Key>& schema() {
        {Kind::Number, "contacts' Verlet skin (m), default half the mean radius", positive(), {}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
-      {"test.type", {Kind::String, "loading test", {}, {"ucs", "punch", "cutting"}}},
+      {"test.type",
+       {Kind::String, "loading test", {}, {"ucs", "punch", "cutting", "ucs_failure", "brazilian"}}},
+      {"test.max_strain",
+       {Kind::Number,
+        "ucs_failure, brazilian: platen travel over specimen height (diameter) at which the run "
+        "stops, default 0.05",
+        within_left_open(0, 1),
+        {}}},
+      {"test.post_peak",
+       {Kind::Number,
+        "ucs_failure, brazilian: the run stops once the stress has fallen below this fraction "
+        "of its peak, default 0.5",
+        within_open(0, 1),
+        {}}},
+      {"test.platen_friction",
+       {Kind::Number,
+        "ucs_failure, brazilian: Coulomb coefficient of the platens, default 0 (ucs_failure) "
+        "or 0.5 (brazilian)",
+        at_least(0),
+        {}}},
       {"test.cut_depth",
        {Kind::Number,
         "cutting: depth of cut below the block's top (m), default H/10",
@@ -443,6 +462,9 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("test.cutter_angle", c.test.cutter_angle);
   r.get("test.cutter_speed", c.test.cutter_speed);
   r.get("test.cut_length", c.test.cut_length);
+  r.get("test.max_strain", c.test.max_strain);
+  r.get("test.post_peak", c.test.post_peak);
+  r.get("test.platen_friction", c.test.platen_friction);
   if (std::find(c.test.supports.begin(), c.test.supports.end(), "bottom") == c.test.supports.end())
     throw CaseError(origin + ": test.supports must include \"bottom\" (the punch pushes down)");
   r.get("fem.element_size", c.fem.element_size);

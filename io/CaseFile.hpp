@@ -76,6 +76,13 @@ struct TestConfig {
   double cutter_speed = 3;          ///< m/s, along +x
   std::optional<double> cut_length; ///< how far the tip travels past the block's left face (m),
                                     ///< default W/2
+  // strength tests driven past the peak (explicit runs): ucs_failure, brazilian
+  double max_strain = 0.05; ///< stop when the platens' travel over the specimen's height
+                            ///< (diameter) reaches this
+  double post_peak = 0.5;   ///< stop once the stress has fallen below this fraction of its peak
+  /// Coulomb coefficient of the platens; default 0 for ucs_failure (frictionless ends), 0.5 for
+  /// brazilian (a disk pressed at two points is neutral to rolling; friction holds it)
+  std::optional<double> platen_friction;
   bool operator==(const TestConfig&) const = default;
 };
 

@@ -96,6 +96,9 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
   num("cutter_angle", c.test.cutter_angle);
   num("cutter_speed", c.test.cutter_speed);
   if (c.test.cut_length) num("cut_length", *c.test.cut_length);
+  num("max_strain", c.test.max_strain);
+  num("post_peak", c.test.post_peak);
+  if (c.test.platen_friction) num("platen_friction", *c.test.platen_friction);
   s << "\n[fem]\n";
   if (c.fem.element_size) num("element_size", *c.fem.element_size);
   str("element", c.fem.element);

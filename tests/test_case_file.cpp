@@ -57,7 +57,7 @@ TEST(CaseFile, OutOfRangeValues) {
   EXPECT_HAS(error_of("[bonds]\nkn = nan\n"), "bonds.kn: must be a finite number");
   EXPECT_HAS(error_of("[bonds]\ngap = inf\n"), "bonds.gap: must be a finite number");
   EXPECT_HAS(error_of("[walls]\nkn = 0\n"), "walls.kn: must be > 0");
-  EXPECT_HAS(error_of("[test]\ntype = \"brazilian\"\n"), "'brazilian' is not one of: ucs");
+  EXPECT_HAS(error_of("[test]\ntype = \"triaxial\"\n"), "'triaxial' is not one of: ucs");
   EXPECT_HAS(error_of("", {"bonds.kn=-5"}), "--set: bonds.kn: must be > 0");
   EXPECT_HAS(error_of("", {"bonds.dwr=nan"}), "--set: bonds.dwr: must be a finite number");
   EXPECT_HAS(error_of("[explicit]\ndamping = 1.0\n"), "explicit.damping: must lie in [0, 1)");

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -347,4 +348,29 @@ TEST(Cli, ShippedCuttingCaseRuns) {
   EXPECT_HAS(slurp(d / "o" / "history.csv"), "cutting_force_x");
   // Frames carry the broken flags (scripts/plot_fragments draws them).
   EXPECT_HAS(slurp(d / "o" / "result.h5"), "bond_broken");
+}
+
+TEST(Cli, StrengthRunsBothTestsAndGivesTheirRatio) {
+  const fs::path d = scratch("strength");
+  const CliRun r = bdem("strength " + std::string(BDEM_SOURCE_DIR) +
+                        "/cases/ucs_failure.toml --set packing.width=60 --set packing.height=120 "
+                        "--set test.velocity=0.0075 --quiet --out " +
+                        (d / "o").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_HAS(r.output, "peak strength (UCS)");
+  EXPECT_HAS(r.output, "tensile strength");
+  const auto j = nlohmann::json::parse(slurp(d / "o" / "summary.json"));
+  const double c = j.at("compressive_strength"), t = j.at("tensile_strength");
+  EXPECT_GT(t, 0);
+  EXPECT_DOUBLE_EQ(j.at("ratio").get<double>(), c / t);
+  EXPECT_EQ(j.at("ucs_failure").at("strength").at("peak_stress").get<double>(), c);
+  EXPECT_EQ(j.at("brazilian").at("test"), "brazilian");
+  for (const char* test : {"ucs_failure", "brazilian"}) {
+    EXPECT_HAS(slurp(d / "o" / test / "history.csv"), "stress,top_force,bottom_force,broken_bonds");
+    EXPECT_TRUE(fs::exists(d / "o" / test / "result.h5")) << test;
+  }
+  // A static solve of a failure test is refused with the reason.
+  const CliRun s = bdem("static " + std::string(BDEM_SOURCE_DIR) + "/cases/ucs_failure.toml");
+  EXPECT_EQ(s.status, 2) << s.output;
+  EXPECT_HAS(s.output, "ucs_failure");
 }

@@ -1,0 +1,232 @@
+#include "cases/run_strength.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "cases/StrengthTest.hpp"
+#include "cases/build_model.hpp"
+#include "explicit/ExplicitSolver.hpp"
+#include "io/FrameWriter.hpp"
+#include "io/History.hpp"
+#include "io/Summary.hpp"
+
+namespace bdem {
+namespace {
+
+// The packing, cut to a disk for the Brazilian test before the bonds are formed, so the bond
+// gap a contact number target asks for is the disk's own.
+Model build_specimen(const CaseConfig& c, double& t_packing, double& t_bonds) {
+  auto t = Clock::now();
+  Model m;
+  m.particles = build_packing(c.packing, c.rows());
+  if (c.test.type == "brazilian") {
+    double diameter = 0;
+    m.particles = cut_disk_specimen(m.particles, diameter);
+    if (m.particles.size() < 3)
+      throw CaseError(c.file + ": the Brazilian disk cut from this packing holds " +
+                      std::to_string(m.particles.size()) + " disks");
+  }
+  t_packing = since(t);
+  t = Clock::now();
+  form_bonds(c, m);
+  t_bonds = since(t);
+  m.law = bond_law_params(c.bonds);
+  return m;
+}
+
+struct BreakCounts {
+  std::size_t tension = 0, shear = 0;
+};
+BreakCounts count_breaks(const std::vector<BondBreak>& b) {
+  BreakCounts n;
+  for (BondBreak k : b) {
+    n.tension += k == BondBreak::tension;
+    n.shear += k == BondBreak::shear;
+  }
+  return n;
+}
+
+} // namespace
+
+StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) {
+  const auto t_start = Clock::now();
+  if (c.test.type != "ucs_failure" && c.test.type != "brazilian")
+    throw CaseError(c.file + ": test.type = \"" + c.test.type + "\" is not a strength test");
+  if (!bond_law_params(c.bonds).breakable())
+    throw CaseError(c.file + ": test.type = \"" + c.test.type +
+                    "\" needs bonds that can break (bonds.tensile_strength or bonds.cohesion): "
+                    "unbreakable bonds have no peak");
+  if (o.checkpoint_every > 0 || o.resume)
+    throw CaseError("--checkpoint-every: strength tests have no checkpoints yet");
+  double t_packing = 0, t_bonds = 0;
+  Model m = build_specimen(c, t_packing, t_bonds);
+  const StrengthGeometry g = strength_geometry(c, m.particles);
+  m.segments = strength_platens(c, g);
+  const std::size_t bottom = 0, top = 1;
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
+  const double max_travel = c.test.max_strain * g.length;
+  const long needed = static_cast<long>(std::ceil(max_travel / (g.speed * s.dt())));
+  const long steps = std::min(c.explicit_.max_steps, needed);
+  const bool write = !o.out_dir.empty();
+  const std::filesystem::path dir(o.out_dir);
+  std::unique_ptr<FrameWriter> frames;
+  std::unique_ptr<HistoryCsv> history;
+  // The platens' mean push: what the specimen carries, with the inertia of its wave halved.
+  auto platen_forces = [&](double& ft, double& fb) {
+    const auto& f = s.segment_walls()->wall_forces();
+    ft = f[top].fy, fb = -f[bottom].fy;
+  };
+  auto record = [&] {
+    double ft = 0, fb = 0;
+    platen_forces(ft, fb);
+    const double travel = g.speed * s.time();
+    const BreakCounts b = count_breaks(s.broken());
+    const EnergyBalance e = s.energy();
+    history->row({static_cast<double>(s.steps()), s.time(), travel, g.strain(travel),
+                  g.stress(0.5 * (ft + fb)), ft, fb, static_cast<double>(s.broken_count()),
+                  static_cast<double>(b.tension), static_cast<double>(b.shear), e.kinetic,
+                  e.elastic, e.work, e.damping, e.friction, e.breakage, e.unaccounted()});
+  };
+  auto frame = [&] {
+    frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
+                        &s.broken());
+  };
+  if (write) {
+    frames = std::make_unique<FrameWriter>(o.out_dir, m);
+    history = std::make_unique<HistoryCsv>(
+        (dir / "history.csv").string(),
+        std::vector<std::string>{"step", "time", "platen_travel", "strain", "stress", "top_force",
+                                 "bottom_force", "broken_bonds", "broken_tension", "broken_shear",
+                                 "kinetic_energy", "elastic_energy", "wall_work", "damping_work",
+                                 "friction_work", "breakage_energy", "energy_unaccounted"});
+    frame();
+  }
+  // The curve up to the peak, for the secant modulus at half of it.
+  std::vector<double> curve_strain, curve_stress;
+  double peak = 0, peak_strain = 0, peak_force = 0;
+  long peak_step = 0;
+  std::size_t broken_at_peak = 0;
+  double first_break_stress = 0, first_break_strain = 0; // crack initiation
+  std::string stopped_by = s.steps() < needed ? "max_steps" : "max_strain";
+  while (s.steps() < steps) {
+    s.step();
+    double ft = 0, fb = 0;
+    platen_forces(ft, fb);
+    const double force = 0.5 * (ft + fb), stress = g.stress(force);
+    const double strain = g.strain(g.speed * s.time());
+    if (stress > peak) {
+      peak = stress, peak_strain = strain, peak_force = force;
+      peak_step = s.steps();
+      broken_at_peak = s.broken_count();
+    }
+    if (s.broken_count() > 0 && first_break_strain == 0)
+      first_break_stress = stress, first_break_strain = strain;
+    if (peak_step == s.steps()) {
+      curve_strain.push_back(strain);
+      curve_stress.push_back(stress);
+    }
+    if (write && s.steps() % o.history_every == 0) record();
+    if (write && o.every > 0 && s.steps() % o.every == 0) frame();
+    if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
+      o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
+                  max_travel, 0});
+    // Past the peak: bonds have broken and the stress has dropped, not a dip of the first touch.
+    if (c.test.post_peak > 0 && s.broken_count() > 0 && s.steps() > peak_step &&
+        stress < c.test.post_peak * peak) {
+      stopped_by = "post_peak";
+      break;
+    }
+  }
+  if (stopped_by != "post_peak") stopped_by = s.steps() < needed ? "max_steps" : "max_strain";
+  // E50: the secant to the first point of the rising curve at half the peak.
+  double e50 = 0;
+  for (std::size_t k = 0; k < curve_stress.size(); ++k)
+    if (curve_stress[k] >= 0.5 * peak) {
+      const double s0 = k ? curve_stress[k - 1] : 0, e0 = k ? curve_strain[k - 1] : 0;
+      const double w = (0.5 * peak - s0) / (curve_stress[k] - s0);
+      const double e = e0 + w * (curve_strain[k] - e0);
+      e50 = e > 0 ? 0.5 * peak / e : 0;
+      break;
+    }
+  StrengthRun run;
+  nlohmann::json j;
+  j["case"] = c.name;
+  j["file"] = c.file;
+  j["test"] = c.test.type;
+  j["particles"] = m.particles.size();
+  j["bonds"] = m.bonds.size();
+  j["CN"] = contact_number(m.particles.size(), m.bonds.size());
+  j["parameters"] = run_parameters(c, m);
+  const BreakCounts b = count_breaks(s.broken());
+  nlohmann::json st = {{"peak_stress", peak},
+                       {"peak_force", peak_force},
+                       {"strain_at_peak", peak_strain},
+                       {"broken_at_peak", broken_at_peak},
+                       {"first_break_stress", first_break_stress},
+                       {"first_break_strain", first_break_strain},
+                       {"broken_tension", b.tension},
+                       {"broken_shear", b.shear},
+                       {"velocity", g.speed},
+                       {"strain_rate", g.speed / g.length},
+                       {"platen_friction", platen_friction(c)},
+                       {"post_peak", c.test.post_peak},
+                       {"max_strain", c.test.max_strain}};
+  if (g.brazilian) {
+    st["diameter"] = g.breadth;
+    st["formula"] = "2 F / (pi D)";
+  } else {
+    st["width"] = g.breadth;
+    st["height"] = g.length;
+    st["E50"] = e50;
+    st["formula"] = "F / W";
+  }
+  j["strength"] = st;
+  j["solver"] = "explicit";
+  j["steps"] = s.steps();
+  j["time"] = s.time();
+  j["dt"] = s.dt();
+  j["critical_dt"] = s.critical_dt();
+  j["stopped_by"] = stopped_by;
+  add_breakage_summary(m, s, j);
+  run.seconds = since(t_start);
+  j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
+  if (write) {
+    if (s.steps() % o.history_every != 0) record();
+    if (o.every <= 0 || s.steps() % o.every != 0) frame();
+    finish_explicit_files(*frames, *history, c.name, s.dt(), dir, j);
+  }
+  run.u = s.displacement();
+  run.broken = s.broken();
+  run.steps = s.steps();
+  run.dt = s.dt();
+  run.peak_stress = peak;
+  run.summary = std::move(j);
+  run.model = std::move(m);
+  return run;
+}
+
+nlohmann::json run_strength_pair(const CaseConfig& c, const ExplicitRunOptions& o) {
+  const std::filesystem::path dir(o.out_dir);
+  nlohmann::json j;
+  j["case"] = c.name;
+  j["file"] = c.file;
+  double strength[2] = {0, 0};
+  const char* tests[2] = {"ucs_failure", "brazilian"};
+  for (int k = 0; k < 2; ++k) {
+    CaseConfig t = c;
+    t.test.type = tests[k];
+    ExplicitRunOptions to = o;
+    if (!o.out_dir.empty()) to.out_dir = (dir / tests[k]).string();
+    const StrengthRun r = run_strength_case(t, to);
+    strength[k] = r.peak_stress;
+    j[tests[k]] = r.summary;
+  }
+  j["compressive_strength"] = strength[0];
+  j["tensile_strength"] = strength[1];
+  j["ratio"] = strength[1] > 0 ? strength[0] / strength[1] : 0.0;
+  if (!o.out_dir.empty()) write_json_atomic((dir / "summary.json").string(), j);
+  return j;
+}
+
+} // namespace bdem
