@@ -112,47 +112,58 @@ int run_strength(const ExplicitArgs& a) {
   });
 }
 
+namespace {
+
+// The explicit run a case's test asks for (UCS to rest, cutting, strength test), printed.
+int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress& progress,
+                     const std::string& resumed) {
+  const std::string& out = o.out_dir;
+  if (c.test.type == "cutting") {
+    const CuttingRun r = run_cutting_case(c, o);
+    progress.done();
+    const auto& j = r.summary;
+    std::printf("case %s (cutting)%s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
+                resumed.c_str(), r.model.particles.size(), r.model.bonds.size(),
+                j["CN"].get<double>());
+    std::printf("  %ld steps of dt %.4g s; cutter travelled %.4g m\n", r.steps, r.dt,
+                c.test.cutter_speed * j["time"].get<double>());
+    std::printf("  cutting force x: peak %.6e N/m, mean %.6e N/m\n",
+                j["cutting"]["peak_force_x"].get<double>(),
+                j["cutting"]["mean_force_x"].get<double>());
+    if (j.contains("fragments"))
+      std::printf("  broken bonds %zu, fragments %zu, fracture length %.6g m\n",
+                  j["broken_bonds"].get<std::size_t>(), j["fragments"]["count"].get<std::size_t>(),
+                  j["fracture_length"].get<double>());
+    else
+      std::printf("  bonds unbreakable (no bonds.tensile_strength or bonds.cohesion)\n");
+    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+    return 0;
+  }
+  if (c.test.type == "ucs_failure" || c.test.type == "brazilian") {
+    const StrengthRun r = run_strength_case(c, o);
+    progress.done();
+    if (!resumed.empty()) std::printf("case %s%s\n", c.name.c_str(), resumed.c_str());
+    print_strength(r.summary);
+    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+    return 0;
+  }
+  const ExplicitRun r = run_explicit_case(c, o);
+  progress.done();
+  std::printf("case %s%s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(), resumed.c_str(),
+              r.model.particles.size(), r.model.bonds.size(), r.summary["CN"].get<double>());
+  print_explicit(r);
+  std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+  return r.converged ? 0 : 4;
+}
+
+} // namespace
+
 int run_explicit(const ExplicitArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
     Progress progress(a.quiet);
-    if (c.test.type == "cutting") {
-      if (a.checkpoint_every > 0)
-        throw CaseError("--checkpoint-every: cutting runs have no checkpoints yet");
-      const CuttingRun r = run_cutting_case(c, explicit_options(a, out, progress));
-      progress.done();
-      const auto& j = r.summary;
-      std::printf("case %s (cutting): %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
-                  r.model.particles.size(), r.model.bonds.size(), j["CN"].get<double>());
-      std::printf("  %ld steps of dt %.4g s; cutter travelled %.4g m\n", r.steps, r.dt,
-                  c.test.cutter_speed * j["time"].get<double>());
-      std::printf("  cutting force x: peak %.6e N/m, mean %.6e N/m\n",
-                  j["cutting"]["peak_force_x"].get<double>(),
-                  j["cutting"]["mean_force_x"].get<double>());
-      if (j.contains("fragments"))
-        std::printf("  broken bonds %zu, fragments %zu, fracture length %.6g m\n",
-                    j["broken_bonds"].get<std::size_t>(),
-                    j["fragments"]["count"].get<std::size_t>(), j["fracture_length"].get<double>());
-      else
-        std::printf("  bonds unbreakable (no bonds.tensile_strength or bonds.cohesion)\n");
-      std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
-      return 0;
-    }
-    if (c.test.type == "ucs_failure" || c.test.type == "brazilian") {
-      const StrengthRun r = run_strength_case(c, explicit_options(a, out, progress));
-      progress.done();
-      print_strength(r.summary);
-      std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
-      return 0;
-    }
-    const ExplicitRun r = run_explicit_case(c, explicit_options(a, out, progress));
-    progress.done();
-    std::printf("case %s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
-                r.model.particles.size(), r.model.bonds.size(), r.summary["CN"].get<double>());
-    print_explicit(r);
-    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
-    return r.converged ? 0 : 4;
+    return explicit_of_test(c, explicit_options(a, out, progress), progress, "");
   });
 }
 
@@ -177,15 +188,9 @@ int run_resume(const ExplicitArgs& a) {
     Progress progress(a.quiet);
     ExplicitRunOptions o = explicit_options(args, a.out_dir, progress);
     o.resume = &cp;
-    const ExplicitRun r = run_explicit_case(c, o);
-    progress.done();
-    std::printf("case %s resumed at step %lld: %zu particles, %zu bonds\n", c.name.c_str(),
-                static_cast<long long>(cp.state.count("run/steps")), r.model.particles.size(),
-                r.model.bonds.size());
-    print_explicit(r);
-    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n",
-                a.out_dir.c_str());
-    return r.converged ? 0 : 4;
+    return explicit_of_test(
+        c, o, progress,
+        " resumed at step " + std::to_string(static_cast<long long>(cp.state.count("run/steps"))));
   });
 }
 

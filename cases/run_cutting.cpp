@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cases/CuttingTest.hpp"
+#include "cases/ExplicitOutputs.hpp"
 #include "cases/build_model.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
@@ -23,41 +24,49 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
   const long needed = static_cast<long>(std::ceil(g.duration() / s.dt())); // to the cut length
   const long steps = std::min(c.explicit_.max_steps, needed);
-  const bool write = !o.out_dir.empty();
-  const std::filesystem::path dir(o.out_dir);
-  std::unique_ptr<FrameWriter> frames;
-  std::unique_ptr<HistoryCsv> history;
-  auto record = [&] {
+  double peak_fx = 0, sum_fx = 0; // over the steps so far
+  auto row = [&] {
     const auto& f = s.segment_walls()->wall_forces();
     const EnergyBalance e = s.energy();
     // The cutting force: what the disks push back on the cutter, both components.
-    history->row({static_cast<double>(s.steps()), s.time(), g.speed * s.time(),
-                  -(f[face].fx + f[flank].fx), -(f[face].fy + f[flank].fy),
-                  static_cast<double>(s.broken_count()), e.kinetic, e.elastic, e.work, e.damping,
-                  e.friction, e.breakage, e.unaccounted()});
+    return std::vector<double>{static_cast<double>(s.steps()),
+                               s.time(),
+                               g.speed * s.time(),
+                               -(f[face].fx + f[flank].fx),
+                               -(f[face].fy + f[flank].fy),
+                               static_cast<double>(s.broken_count()),
+                               e.kinetic,
+                               e.elastic,
+                               e.work,
+                               e.damping,
+                               e.friction,
+                               e.breakage,
+                               e.unaccounted()};
   };
-  if (write) {
-    frames = std::make_unique<FrameWriter>(o.out_dir, m);
-    history = std::make_unique<HistoryCsv>(
-        (dir / "history.csv").string(),
-        std::vector<std::string>{"step", "time", "cutter_travel", "cutting_force_x",
-                                 "cutting_force_y", "broken_bonds", "kinetic_energy",
-                                 "elastic_energy", "wall_work", "damping_work", "friction_work",
-                                 "breakage_energy", "energy_unaccounted"});
-    frames->write_frame(0, 0.0, s.displacement(), s.velocity(), s.bond_forces(),
-                        m.law.breakable() ? &s.broken() : nullptr);
+  ExplicitOutputs out(c, o, m, s,
+                      {"step", "time", "cutter_travel", "cutting_force_x", "cutting_force_y",
+                       "broken_bonds", "kinetic_energy", "elastic_energy", "wall_work",
+                       "damping_work", "friction_work", "breakage_energy", "energy_unaccounted"},
+                      row, [&](SavedState& st) {
+                        st.put("driver/peak_force_x", peak_fx);
+                        st.put("driver/sum_force_x", sum_fx);
+                      });
+  if (const SavedState* r = out.resumed()) {
+    peak_fx = r->scalar("driver/peak_force_x");
+    sum_fx = r->scalar("driver/sum_force_x");
   }
-  double peak_fx = 0, sum_fx = 0;
   while (s.steps() < steps) {
     s.step();
     const auto& f = s.segment_walls()->wall_forces();
     const double fx = -(f[face].fx + f[flank].fx);
     peak_fx = std::max(peak_fx, fx);
     sum_fx += fx;
-    if (write && s.steps() % o.history_every == 0) record();
-    if (write && o.every > 0 && s.steps() % o.every == 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
-                          m.law.breakable() ? &s.broken() : nullptr);
+    if (out.after_step()) {
+      CuttingRun stopped;
+      stopped.u = s.displacement();
+      stopped.steps = s.steps();
+      return stopped; // as if killed: the temporaries go, the checkpoints stay
+    }
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
       o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
                   g.speed * g.duration(), 0});
@@ -86,13 +95,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   add_breakage_summary(m, s, j);
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
-  if (write) {
-    if (s.steps() % o.history_every != 0) record();
-    if (o.every <= 0 || s.steps() % o.every != 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
-                          m.law.breakable() ? &s.broken() : nullptr);
-    finish_explicit_files(*frames, *history, c.name, s.dt(), dir, j);
-  }
+  out.finish(c.name, j);
   run.u = s.displacement();
   run.steps = s.steps();
   run.dt = s.dt();

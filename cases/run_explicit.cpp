@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "cases/ExplicitOutputs.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
@@ -77,83 +78,37 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   const Model& m = prep.model;
   const ExplicitParams p = explicit_params(c);
   ExplicitSolver s(m, prep.dofs, p);
-  // The history so far travels in the checkpoints, so a resumed run's history.csv is whole.
-  std::vector<double> history_rows;
-  if (o.resume) {
-    s.restore(o.resume->state);
-    history_rows = o.resume->state.reals("driver/history");
-  }
-  if (o.checkpoint_every > 0 && o.out_dir.empty())
-    throw std::invalid_argument("--checkpoint-every needs an output folder (--out)");
   const int top = prep.ucs.top_wall(m);
   const double U = c.test.displacement, v = c.test.velocity, tol = c.explicit_.tolerance;
   const long max_steps = c.explicit_.max_steps;
-  const bool write = !o.out_dir.empty();
-  const std::filesystem::path dir(o.out_dir);
-  std::unique_ptr<FrameWriter> frames;
-  std::unique_ptr<HistoryCsv> history;
-  if (write) {
-    frames = std::make_unique<FrameWriter>(o.out_dir, m);
-    const std::vector<std::string> names{"step",
-                                         "time",
-                                         "wall_force",
-                                         "wall_displacement",
-                                         "nu",
-                                         "E",
-                                         "unbalanced_ratio",
-                                         "kinetic_energy",
-                                         "elastic_energy",
-                                         "wall_work",
-                                         "damping_work",
-                                         "friction_work",
-                                         "breakage_energy",
-                                         "broken_bonds",
-                                         "energy_unaccounted"};
-    history = std::make_unique<HistoryCsv>((dir / "history.csv").string(), names);
-    frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
-                        m.law.breakable() ? &s.broken() : nullptr);
-    const std::size_t columns = names.size();
-    for (std::size_t r = 0; r + columns <= history_rows.size(); r += columns)
-      history->row(std::vector<double>(history_rows.begin() + static_cast<long>(r),
-                                       history_rows.begin() + static_cast<long>(r + columns)));
-  }
   auto wall_disp = [&](double t) { return std::min(v * t, U); };
-  auto record = [&] {
+  auto row = [&] {
     const auto u = s.displacement();
     const double Ut = wall_disp(s.time());
     const UcsMeasures me = prep.ucs.measure_at(m, u, s.wall_reactions(), Ut);
     const EnergyBalance e = s.energy();
-    const std::vector<double> row = {static_cast<double>(s.steps()),
-                                     s.time(),
-                                     me.force,
-                                     Ut,
-                                     std::isfinite(me.nu) ? me.nu : 0.0,
-                                     me.E,
-                                     s.unbalanced_ratio(),
-                                     e.kinetic,
-                                     e.elastic,
-                                     e.work,
-                                     e.damping,
-                                     e.friction,
-                                     e.breakage,
-                                     static_cast<double>(s.broken_count()),
-                                     e.unaccounted()};
-    history->row(row);
-    history_rows.insert(history_rows.end(), row.begin(), row.end());
+    return std::vector<double>{static_cast<double>(s.steps()),
+                               s.time(),
+                               me.force,
+                               Ut,
+                               std::isfinite(me.nu) ? me.nu : 0.0,
+                               me.E,
+                               s.unbalanced_ratio(),
+                               e.kinetic,
+                               e.elastic,
+                               e.work,
+                               e.damping,
+                               e.friction,
+                               e.breakage,
+                               static_cast<double>(s.broken_count()),
+                               e.unaccounted()};
   };
-  const std::string case_text = to_toml(c, "the case of this checkpoint (bdem resume runs it)");
-  auto checkpoint = [&] {
-    Checkpoint cp;
-    s.save(cp.state);
-    cp.state.put("driver/history", history_rows);
-    cp.state.put_count("driver/every", o.every);
-    cp.state.put_count("driver/history_every", o.history_every);
-    cp.state.put_count("driver/checkpoint_every", o.checkpoint_every);
-    cp.case_toml = case_text;
-    cp.case_name = c.name;
-    cp.case_file = c.file;
-    write_checkpoint(dir, cp);
-  };
+  ExplicitOutputs out(c, o, m, s,
+                      {"step", "time", "wall_force", "wall_displacement", "nu", "E",
+                       "unbalanced_ratio", "kinetic_energy", "elastic_energy", "wall_work",
+                       "damping_work", "friction_work", "breakage_energy", "broken_bonds",
+                       "energy_unaccounted"},
+                      row, [](SavedState&) {});
   ExplicitRun run;
   const long report = std::max(1L, std::min(max_steps / 200, 2000L));
   while (s.steps() < max_steps) {
@@ -162,17 +117,12 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     s.set_wall_displacement(top, 0.0, -Ut);
     s.step();
     const bool loading = v * s.time() < U;
-    if (write && s.steps() % o.history_every == 0) record();
-    if (o.checkpoint_every > 0 && s.steps() % o.checkpoint_every == 0) checkpoint();
-    if (o.stop_after > 0 && s.steps() >= o.stop_after) {
+    if (out.after_step()) {
       ExplicitRun stopped;
       stopped.u = s.displacement();
       stopped.steps = s.steps();
       return stopped; // as if killed: the temporaries go, the checkpoints stay
     }
-    if (write && o.every > 0 && s.steps() % o.every == 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
-                          m.law.breakable() ? &s.broken() : nullptr);
     if (o.progress && s.steps() % report == 0)
       o.progress({s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(),
                   loading, U, tol});
@@ -203,13 +153,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                    {"velocity", v}};
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}};
-  if (write) {
-    if (s.steps() % o.history_every != 0) record();
-    if (o.every <= 0 || s.steps() % o.every != 0)
-      frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
-                          m.law.breakable() ? &s.broken() : nullptr);
-    finish_explicit_files(*frames, *history, c.name, run.dt, dir, j);
-  }
+  out.finish(c.name, j);
   run.summary = std::move(j);
   run.model = std::move(prep.model);
   return run;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "cases/ExplicitOutputs.hpp"
 #include "cases/StrengthTest.hpp"
 #include "cases/build_model.hpp"
 #include "explicit/ExplicitSolver.hpp"
@@ -57,8 +58,6 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     throw CaseError(c.file + ": test.type = \"" + c.test.type +
                     "\" needs bonds that can break (bonds.tensile_strength or bonds.cohesion): "
                     "unbreakable bonds have no peak");
-  if (o.checkpoint_every > 0 || o.resume)
-    throw CaseError("--checkpoint-every: strength tests have no checkpoints yet");
   double t_packing = 0, t_bonds = 0;
   Model m = build_specimen(c, t_packing, t_bonds);
   const StrengthGeometry g = strength_geometry(c, m.particles);
@@ -68,46 +67,59 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   const double max_travel = c.test.max_strain * g.length;
   const long needed = static_cast<long>(std::ceil(max_travel / (g.speed * s.dt())));
   const long steps = std::min(c.explicit_.max_steps, needed);
-  const bool write = !o.out_dir.empty();
-  const std::filesystem::path dir(o.out_dir);
-  std::unique_ptr<FrameWriter> frames;
-  std::unique_ptr<HistoryCsv> history;
   // The platens' mean push: what the specimen carries, with the inertia of its wave halved.
   auto platen_forces = [&](double& ft, double& fb) {
     const auto& f = s.segment_walls()->wall_forces();
     ft = f[top].fy, fb = -f[bottom].fy;
   };
-  auto record = [&] {
+  auto row = [&] {
     double ft = 0, fb = 0;
     platen_forces(ft, fb);
     const double travel = g.speed * s.time();
     const BreakCounts b = count_breaks(s.broken());
     const EnergyBalance e = s.energy();
-    history->row({static_cast<double>(s.steps()), s.time(), travel, g.strain(travel),
-                  g.stress(0.5 * (ft + fb)), ft, fb, static_cast<double>(s.broken_count()),
-                  static_cast<double>(b.tension), static_cast<double>(b.shear), e.kinetic,
-                  e.elastic, e.work, e.damping, e.friction, e.breakage, e.unaccounted()});
+    return std::vector<double>{static_cast<double>(s.steps()),
+                               s.time(),
+                               travel,
+                               g.strain(travel),
+                               g.stress(0.5 * (ft + fb)),
+                               ft,
+                               fb,
+                               static_cast<double>(s.broken_count()),
+                               static_cast<double>(b.tension),
+                               static_cast<double>(b.shear),
+                               e.kinetic,
+                               e.elastic,
+                               e.work,
+                               e.damping,
+                               e.friction,
+                               e.breakage,
+                               e.unaccounted()};
   };
-  auto frame = [&] {
-    frames->write_frame(s.steps(), s.time(), s.displacement(), s.velocity(), s.bond_forces(),
-                        &s.broken());
-  };
-  if (write) {
-    frames = std::make_unique<FrameWriter>(o.out_dir, m);
-    history = std::make_unique<HistoryCsv>(
-        (dir / "history.csv").string(),
-        std::vector<std::string>{"step", "time", "platen_travel", "strain", "stress", "top_force",
-                                 "bottom_force", "broken_bonds", "broken_tension", "broken_shear",
-                                 "kinetic_energy", "elastic_energy", "wall_work", "damping_work",
-                                 "friction_work", "breakage_energy", "energy_unaccounted"});
-    frame();
-  }
-  // The curve up to the peak, for the secant modulus at half of it.
+  // The curve up to the peak (for the secant modulus at half of it), the peak, the first break.
   std::vector<double> curve_strain, curve_stress;
-  double peak = 0, peak_strain = 0, peak_force = 0;
-  long peak_step = 0;
-  std::size_t broken_at_peak = 0;
-  double first_break_stress = 0, first_break_strain = 0; // crack initiation
+  // peak stress, its strain and force, the first break's stress and strain
+  std::vector<double> marks(5, 0.0);
+  double &peak = marks[0], &peak_strain = marks[1], &peak_force = marks[2];
+  double &first_break_stress = marks[3], &first_break_strain = marks[4];
+  std::vector<std::int64_t> counts(2, 0); // the peak's step and the bonds broken by then
+  ExplicitOutputs out(c, o, m, s,
+                      {"step", "time", "platen_travel", "strain", "stress", "top_force",
+                       "bottom_force", "broken_bonds", "broken_tension", "broken_shear",
+                       "kinetic_energy", "elastic_energy", "wall_work", "damping_work",
+                       "friction_work", "breakage_energy", "energy_unaccounted"},
+                      row, [&](SavedState& st) {
+                        st.put("driver/curve_strain", curve_strain);
+                        st.put("driver/curve_stress", curve_stress);
+                        st.put("driver/marks", marks);
+                        st.put("driver/counts", counts);
+                      });
+  if (const SavedState* r = out.resumed()) {
+    curve_strain = r->reals("driver/curve_strain");
+    r->take("driver/curve_stress", curve_stress, curve_strain.size());
+    r->take("driver/marks", marks, marks.size());
+    r->take("driver/counts", counts, counts.size());
+  }
   std::string stopped_by = s.steps() < needed ? "max_steps" : "max_strain";
   while (s.steps() < steps) {
     s.step();
@@ -117,22 +129,25 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     const double strain = g.strain(g.speed * s.time());
     if (stress > peak) {
       peak = stress, peak_strain = strain, peak_force = force;
-      peak_step = s.steps();
-      broken_at_peak = s.broken_count();
+      counts = {s.steps(), static_cast<std::int64_t>(s.broken_count())};
     }
     if (s.broken_count() > 0 && first_break_strain == 0)
       first_break_stress = stress, first_break_strain = strain;
-    if (peak_step == s.steps()) {
+    if (counts[0] == s.steps()) {
       curve_strain.push_back(strain);
       curve_stress.push_back(stress);
     }
-    if (write && s.steps() % o.history_every == 0) record();
-    if (write && o.every > 0 && s.steps() % o.every == 0) frame();
+    if (out.after_step()) {
+      StrengthRun stopped;
+      stopped.u = s.displacement();
+      stopped.steps = s.steps();
+      return stopped; // as if killed: the temporaries go, the checkpoints stay
+    }
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
       o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
                   max_travel, 0});
     // Past the peak: bonds have broken and the stress has dropped, not a dip of the first touch.
-    if (c.test.post_peak > 0 && s.broken_count() > 0 && s.steps() > peak_step &&
+    if (c.test.post_peak > 0 && s.broken_count() > 0 && s.steps() > counts[0] &&
         stress < c.test.post_peak * peak) {
       stopped_by = "post_peak";
       break;
@@ -162,7 +177,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   nlohmann::json st = {{"peak_stress", peak},
                        {"peak_force", peak_force},
                        {"strain_at_peak", peak_strain},
-                       {"broken_at_peak", broken_at_peak},
+                       {"broken_at_peak", counts[1]},
                        {"first_break_stress", first_break_stress},
                        {"first_break_strain", first_break_strain},
                        {"broken_tension", b.tension},
@@ -191,11 +206,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   add_breakage_summary(m, s, j);
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
-  if (write) {
-    if (s.steps() % o.history_every != 0) record();
-    if (o.every <= 0 || s.steps() % o.every != 0) frame();
-    finish_explicit_files(*frames, *history, c.name, s.dt(), dir, j);
-  }
+  out.finish(c.name, j);
   run.u = s.displacement();
   run.broken = s.broken();
   run.steps = s.steps();

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "cases/run_cutting.hpp"
 #include "cases/run_explicit.hpp"
+#include "cases/run_strength.hpp"
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
 
@@ -62,6 +64,56 @@ TEST_F(CheckpointTest, ResumedRunIsTheUninterruptedRunBitForBit) {
   EXPECT_EQ(b.summary.at("energy"), a.summary.at("energy"));
   EXPECT_EQ(b.summary.at("contacts"), a.summary.at("contacts"));
   EXPECT_EQ(slurp(base_ / "split" / "history.csv"), slurp(base_ / "whole" / "history.csv"));
+}
+
+// The cutting and strength drivers keep state of their own (the peak and mean cutting force; the
+// peak, the curve to it, the first break): it travels in the checkpoint too.
+template <class Run, class Runner>
+void expect_resume_is_whole(const fs::path& base, const CaseConfig& c, Runner run, long every,
+                            long stop, const std::vector<std::string>& keys) {
+  ExplicitRunOptions whole;
+  whole.out_dir = (base / "whole").string();
+  const Run a = run(c, whole);
+  ASSERT_GT(a.steps, stop) << "the run ends before it is stopped";
+  ExplicitRunOptions first;
+  first.out_dir = (base / "split").string();
+  first.checkpoint_every = every;
+  first.stop_after = stop;
+  run(c, first);
+  const Checkpoint cp = read_checkpoint(base / "split" / "checkpoint.h5");
+  ExplicitRunOptions rest;
+  rest.out_dir = first.out_dir;
+  rest.resume = &cp;
+  const Run b = run(parse_case(cp.case_toml, "checkpoint.h5"), rest);
+  EXPECT_EQ(b.steps, a.steps);
+  EXPECT_EQ(b.u, a.u) << "the resumed run drifted from the uninterrupted one";
+  for (const auto& k : keys)
+    EXPECT_EQ(b.summary.at(k), a.summary.at(k)) << k;
+  EXPECT_EQ(slurp(base / "split" / "history.csv"), slurp(base / "whole" / "history.csv"));
+}
+
+TEST_F(CheckpointTest, ResumedCuttingRunIsTheUninterruptedRun) {
+  const CaseConfig c = parse_case(
+      "[packing]\ntype = \"random\"\nwidth = 60.0\nheight = 30.0\nrmin = 2.0\nrmax = 4.0\n"
+      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
+      "cohesion = 4e6\nfriction_angle = 30.0\n[test]\ntype = \"cutting\"\ncut_depth = 6.0\n"
+      "cut_length = 10.0\n[explicit]\ndamping = 0.1\nsafety = 0.25\n",
+      "cut.toml");
+  expect_resume_is_whole<CuttingRun>(base_, c, run_cutting_case, 3000, 7000,
+                                     {"cutting", "broken_bonds", "energy", "fragments"});
+}
+
+TEST_F(CheckpointTest, ResumedStrengthRunIsTheUninterruptedRun) {
+  const CaseConfig c = parse_case(
+      "[packing]\ntype = \"random\"\nwidth = 40.0\nheight = 80.0\nrmin = 2.0\nrmax = 4.0\n"
+      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
+      "cohesion = 4e6\nfriction_angle = 30.0\n[test]\ntype = \"ucs_failure\"\n"
+      "velocity = 0.005\n[explicit]\ndamping = 0.7\n",
+      "ucs.toml");
+  // Stopped after the first break and before the peak: the curve, the peak so far and the first
+  // break come back from the checkpoint.
+  expect_resume_is_whole<StrengthRun>(base_, c, run_strength_case, 4000, 30000,
+                                      {"strength", "broken_bonds", "energy", "stopped_by"});
 }
 
 TEST_F(CheckpointTest, FailedWriteKeepsThePreviousCheckpoint) {

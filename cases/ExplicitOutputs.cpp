@@ -1,0 +1,80 @@
+#include "cases/ExplicitOutputs.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "io/CaseFile.hpp"
+#include "io/FrameWriter.hpp"
+#include "io/History.hpp"
+
+namespace bdem {
+
+ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& o, const Model& m,
+                                 ExplicitSolver& s, std::vector<std::string> columns,
+                                 std::function<std::vector<double>()> row,
+                                 std::function<void(SavedState&)> save_driver)
+    : c_(c), o_(o), m_(m), s_(s), columns_(columns.size()), row_(std::move(row)),
+      save_driver_(std::move(save_driver)) {
+  if (o_.checkpoint_every > 0 && o_.out_dir.empty())
+    throw std::invalid_argument("--checkpoint-every needs an output folder (--out)");
+  if (o_.resume) {
+    s_.restore(o_.resume->state);
+    history_rows_ = o_.resume->state.reals("driver/history");
+  }
+  if (o_.checkpoint_every > 0)
+    case_text_ = to_toml(c_, "the case of this checkpoint (bdem resume runs it)");
+  if (!writes()) return;
+  frames_ = std::make_unique<FrameWriter>(o_.out_dir, m_);
+  history_ = std::make_unique<HistoryCsv>(
+      (std::filesystem::path(o_.out_dir) / "history.csv").string(), std::move(columns));
+  frame();
+  for (std::size_t r = 0; r + columns_ <= history_rows_.size(); r += columns_)
+    history_->row(std::vector<double>(history_rows_.begin() + static_cast<long>(r),
+                                      history_rows_.begin() + static_cast<long>(r + columns_)));
+}
+
+ExplicitOutputs::~ExplicitOutputs() = default;
+
+void ExplicitOutputs::record() {
+  const std::vector<double> r = row_();
+  history_->row(r);
+  if (o_.checkpoint_every > 0) history_rows_.insert(history_rows_.end(), r.begin(), r.end());
+}
+
+void ExplicitOutputs::frame() {
+  frames_->write_frame(s_.steps(), s_.time(), s_.displacement(), s_.velocity(), s_.bond_forces(),
+                       m_.law.breakable() ? &s_.broken() : nullptr);
+}
+
+void ExplicitOutputs::checkpoint() {
+  Checkpoint cp;
+  s_.save(cp.state);
+  save_driver_(cp.state);
+  cp.state.put("driver/history", history_rows_);
+  cp.state.put_count("driver/every", o_.every);
+  cp.state.put_count("driver/history_every", o_.history_every);
+  cp.state.put_count("driver/checkpoint_every", o_.checkpoint_every);
+  cp.case_toml = case_text_;
+  cp.case_name = c_.name;
+  cp.case_file = c_.file;
+  write_checkpoint(o_.out_dir, cp);
+}
+
+bool ExplicitOutputs::after_step() {
+  const long n = s_.steps();
+  if (writes() && n % o_.history_every == 0) record();
+  if (o_.checkpoint_every > 0 && n % o_.checkpoint_every == 0) checkpoint();
+  if (o_.stop_after > 0 && n >= o_.stop_after) return true;
+  if (writes() && o_.every > 0 && n % o_.every == 0) frame();
+  return false;
+}
+
+void ExplicitOutputs::finish(const std::string& name, nlohmann::json& j) {
+  if (!writes()) return;
+  const long n = s_.steps();
+  if (n % o_.history_every != 0) record();
+  if (o_.every <= 0 || n % o_.every != 0) frame();
+  finish_explicit_files(*frames_, *history_, name, s_.dt(), o_.out_dir, j);
+}
+
+} // namespace bdem

@@ -1,0 +1,56 @@
+#pragma once
+// What every explicit driver (UCS, cutting, strength tests) writes as it runs, in one place: the
+// frames of result.h5 (with the broken flags when bonds can break), history.csv, and the
+// checkpoints `bdem resume` goes on from, which hold the solver's state, the history so far and
+// whatever the driver adds of its own (peaks, sums), so a resumed run ends bit for bit where the
+// uninterrupted one does.
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cases/run_explicit.hpp"
+
+namespace bdem {
+
+class ExplicitOutputs {
+public:
+  /// Restores the solver from o.resume (its history rows too), opens the files when o.out_dir is
+  /// set and writes the first frame. `row` gives a history row of `columns` now; `save_driver`
+  /// puts the driver's own state into a checkpoint (under "driver/...").
+  ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& o, const Model& m,
+                  ExplicitSolver& s, std::vector<std::string> columns,
+                  std::function<std::vector<double>()> row,
+                  std::function<void(SavedState&)> save_driver);
+  ~ExplicitOutputs();
+
+  /// The checkpoint resumed from (the driver takes its "driver/..." state back), or null.
+  const SavedState* resumed() const { return o_.resume ? &o_.resume->state : nullptr; }
+  bool writes() const { return !o_.out_dir.empty(); }
+
+  /// After each step: the history row, checkpoint and frame the options' cadences ask for.
+  /// True when the run must stop here as if killed (ExplicitRunOptions::stop_after).
+  bool after_step();
+  /// The last row and frame when the cadences missed them, then result.h5, history.csv and
+  /// summary.json (j, with its `outputs`) into place.
+  void finish(const std::string& name, nlohmann::json& j);
+
+private:
+  void record();
+  void frame();
+  void checkpoint();
+  const CaseConfig& c_;
+  ExplicitRunOptions o_;
+  const Model& m_;
+  ExplicitSolver& s_;
+  std::size_t columns_;
+  std::function<std::vector<double>()> row_;
+  std::function<void(SavedState&)> save_driver_;
+  std::vector<double> history_rows_; ///< every row so far, for the checkpoints
+  std::string case_text_;
+  std::unique_ptr<FrameWriter> frames_;
+  std::unique_ptr<HistoryCsv> history_;
+};
+
+} // namespace bdem
