@@ -114,6 +114,19 @@ int run_strength(const ExplicitArgs& a) {
 
 namespace {
 
+// How a run with explicit.start = "static" began.
+void print_start(const nlohmann::json& j) {
+  if (!j.contains("start") || j["start"]["from"] != "static" || j["start"].contains("resumed"))
+    return;
+  const auto& s = j["start"];
+  std::printf("  started from the static equilibrium: %zu disks pressing the walls, %d solves\n",
+              s["wall_contacts"].get<std::size_t>(), s["solves"].get<int>());
+  if (s["overstressed_bonds"].get<std::size_t>() > 0)
+    std::printf("  WARNING: %zu bonds are loaded past their strength in that equilibrium and break "
+                "at the first step\n",
+                s["overstressed_bonds"].get<std::size_t>());
+}
+
 // The explicit run a case's test asks for (UCS to rest, cutting, strength test), printed.
 int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress& progress,
                      const std::string& resumed) {
@@ -125,6 +138,7 @@ int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress&
     std::printf("case %s (cutting)%s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
                 resumed.c_str(), r.model.particles.size(), r.model.bonds.size(),
                 j["CN"].get<double>());
+    print_start(j);
     std::printf("  %ld steps of dt %.4g s; cutter travelled %.4g m\n", r.steps, r.dt,
                 c.test.cutter_speed * j["time"].get<double>());
     std::printf("  cutting force x: peak %.6e N/m, mean %.6e N/m\n",
@@ -144,6 +158,7 @@ int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress&
     progress.done();
     if (!resumed.empty()) std::printf("case %s%s\n", c.name.c_str(), resumed.c_str());
     print_strength(r.summary);
+    print_start(r.summary);
     std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
     return 0;
   }

@@ -126,6 +126,10 @@ std::vector<double> wall_load(const Model& model, const DofMap& dofs) {
     u3[3 * c.particle] += w.kn * un * w.nx;
     u3[3 * c.particle + 1] += w.kn * un * w.ny;
   }
+  // Weights: of the owned particles only, so a rank's part adds up to the whole.
+  if (model.gravity != 0)
+    for (std::size_t p = 0; p < model.owned(); ++p)
+      u3[3 * p + 1] -= model.particles.mass[p] * model.gravity;
   return dofs.restrict_to_unknowns(u3);
 }
 

@@ -20,7 +20,7 @@ public:
   const SymmetricMatrix& matrix() const { return K_; }
   SymmetricMatrix& matrix() { return K_; }
 
-  /// Load from prescribed wall displacements, in unknowns.
+  /// Load from prescribed wall displacements and the weights, in unknowns.
   std::vector<double> wall_load() const;
 
 private:
@@ -32,7 +32,8 @@ private:
   std::vector<long> degree_rows_; ///< rows below the diagonal block in each of particle p's columns
 };
 
-/// Load from the prescribed wall displacements (the wall springs pulled by them), in unknowns.
+/// Load from the prescribed wall displacements (the wall springs pulled by them) and the disks'
+/// weights (Model::gravity), in unknowns.
 std::vector<double> wall_load(const Model& model, const DofMap& dofs);
 
 } // namespace bdem

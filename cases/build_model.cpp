@@ -148,6 +148,7 @@ Model build_model(const CaseConfig& c) {
   m.particles = build_packing(c.packing, c.rows());
   form_bonds(c, m);
   m.law = bond_law_params(c.bonds);
+  m.gravity = c.loads.gravity;
   return m;
 }
 

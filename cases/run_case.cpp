@@ -84,6 +84,7 @@ Model build_network(const CaseConfig& c, GeometryCache* cache, double& t_packing
   t_bonds = since(t);
   if (cache) cache->seconds += t_packing + t_bonds;
   model.law = bond_law_params(c.bonds);
+  model.gravity = c.loads.gravity;
   return model;
 }
 
@@ -224,6 +225,7 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
   }
   t_bonds += since(t);
   m.law = bond_law_params(c.bonds);
+  m.gravity = c.loads.gravity;
   return m;
 }
 } // namespace

@@ -7,6 +7,7 @@
 #include "cases/CuttingTest.hpp"
 #include "cases/ExplicitOutputs.hpp"
 #include "cases/build_model.hpp"
+#include "cases/static_start.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
@@ -38,15 +39,18 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
                                e.kinetic,
                                e.elastic,
                                e.work,
+                               e.gravity,
                                e.damping,
                                e.friction,
                                e.breakage,
                                e.unaccounted()};
   };
+  const nlohmann::json start = begin_run(c, m, s, o.resume != nullptr);
   ExplicitOutputs out(c, o, m, s,
                       {"step", "time", "cutter_travel", "cutting_force_x", "cutting_force_y",
                        "broken_bonds", "kinetic_energy", "elastic_energy", "wall_work",
-                       "damping_work", "friction_work", "breakage_energy", "energy_unaccounted"},
+                       "gravity_work", "damping_work", "friction_work", "breakage_energy",
+                       "energy_unaccounted"},
                       row, [&](SavedState& st) {
                         st.put("driver/peak_force_x", peak_fx);
                         st.put("driver/sum_force_x", sum_fx);
@@ -87,6 +91,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
                   {"peak_force_x", peak_fx},
                   {"mean_force_x", steps > 0 ? sum_fx / static_cast<double>(s.steps()) : 0.0}};
   j["solver"] = "explicit";
+  j["start"] = start;
   j["steps"] = s.steps();
   j["time"] = s.time();
   j["dt"] = s.dt();

@@ -30,10 +30,10 @@ ExplicitParams explicit_params(const CaseConfig& c) {
 void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j) {
   j["broken_bonds"] = s.broken_count();
   const EnergyBalance e = s.energy();
-  j["energy"] = {{"kinetic", e.kinetic},          {"elastic", e.elastic},
-                 {"wall_work", e.work},           {"damping", e.damping},
-                 {"friction", e.friction},        {"breakage", e.breakage},
-                 {"unaccounted", e.unaccounted()}};
+  j["energy"] = {{"kinetic", e.kinetic},   {"elastic", e.elastic},
+                 {"wall_work", e.work},    {"gravity_work", e.gravity},
+                 {"damping", e.damping},   {"friction", e.friction},
+                 {"breakage", e.breakage}, {"unaccounted", e.unaccounted()}};
   if (const Contacts* k = s.contacts())
     j["contacts"] = {{"touching", k->touching()},
                      {"rebuilds", k->rebuilds()},
@@ -74,6 +74,10 @@ void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   const auto t_start = Clock::now();
+  if (c.explicit_.start != "rest")
+    throw CaseError(c.file + ": explicit.start = \"" + c.explicit_.start +
+                    "\" is for tests with segment walls (cutting, ucs_failure, brazilian); the "
+                    "UCS's explicit run loads from rest to compare with the static solve");
   PreparedUcs prep = prepare_ucs(c);
   const Model& m = prep.model;
   const ExplicitParams p = explicit_params(c);
@@ -97,6 +101,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                                e.kinetic,
                                e.elastic,
                                e.work,
+                               e.gravity,
                                e.damping,
                                e.friction,
                                e.breakage,
@@ -106,8 +111,8 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   ExplicitOutputs out(c, o, m, s,
                       {"step", "time", "wall_force", "wall_displacement", "nu", "E",
                        "unbalanced_ratio", "kinetic_energy", "elastic_energy", "wall_work",
-                       "damping_work", "friction_work", "breakage_energy", "broken_bonds",
-                       "energy_unaccounted"},
+                       "gravity_work", "damping_work", "friction_work", "breakage_energy",
+                       "broken_bonds", "energy_unaccounted"},
                       row, [](SavedState&) {});
   ExplicitRun run;
   const long report = std::max(1L, std::min(max_steps / 200, 2000L));

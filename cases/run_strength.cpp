@@ -7,6 +7,7 @@
 #include "cases/ExplicitOutputs.hpp"
 #include "cases/StrengthTest.hpp"
 #include "cases/build_model.hpp"
+#include "cases/static_start.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
@@ -33,6 +34,7 @@ Model build_specimen(const CaseConfig& c, double& t_packing, double& t_bonds) {
   form_bonds(c, m);
   t_bonds = since(t);
   m.law = bond_law_params(c.bonds);
+  m.gravity = c.loads.gravity;
   return m;
 }
 
@@ -91,6 +93,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                                e.kinetic,
                                e.elastic,
                                e.work,
+                               e.gravity,
                                e.damping,
                                e.friction,
                                e.breakage,
@@ -103,11 +106,12 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   double &peak = marks[0], &peak_strain = marks[1], &peak_force = marks[2];
   double &first_break_stress = marks[3], &first_break_strain = marks[4];
   std::vector<std::int64_t> counts(2, 0); // the peak's step and the bonds broken by then
+  const nlohmann::json start = begin_run(c, m, s, o.resume != nullptr);
   ExplicitOutputs out(c, o, m, s,
                       {"step", "time", "platen_travel", "strain", "stress", "top_force",
                        "bottom_force", "broken_bonds", "broken_tension", "broken_shear",
-                       "kinetic_energy", "elastic_energy", "wall_work", "damping_work",
-                       "friction_work", "breakage_energy", "energy_unaccounted"},
+                       "kinetic_energy", "elastic_energy", "wall_work", "gravity_work",
+                       "damping_work", "friction_work", "breakage_energy", "energy_unaccounted"},
                       row, [&](SavedState& st) {
                         st.put("driver/curve_strain", curve_strain);
                         st.put("driver/curve_stress", curve_stress);
@@ -198,6 +202,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   }
   j["strength"] = st;
   j["solver"] = "explicit";
+  j["start"] = start;
   j["steps"] = s.steps();
   j["time"] = s.time();
   j["dt"] = s.dt();

@@ -30,8 +30,9 @@ double gershgorin_bound(const SymmetricMatrix& K, const std::vector<double>& mas
 // Deterministic parallel sum and max: static schedule, per-thread partials combined in thread
 // order, so a given thread count always adds in the same order.
 struct Partials {
-  std::vector<double> sum, sum2, max;
-  explicit Partials(int threads) : sum(threads, 0.0), sum2(threads, 0.0), max(threads, 0.0) {}
+  std::vector<double> sum, sum2, sum3, max;
+  explicit Partials(int threads)
+      : sum(threads, 0.0), sum2(threads, 0.0), sum3(threads, 0.0), max(threads, 0.0) {}
   static double add(const std::vector<double>& v) {
     double s = 0;
     for (double x : v)
@@ -40,6 +41,7 @@ struct Partials {
   }
   double total() const { return add(sum); }
   double total2() const { return add(sum2); }
+  double total3() const { return add(sum3); }
   double maximum() const { return *std::max_element(max.begin(), max.end()); }
 };
 
@@ -198,6 +200,35 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   }
 }
 
+void ExplicitSolver::start_from(const std::vector<double>& u, const std::vector<BondForce>& F) {
+  if (steps_ != 0) throw std::logic_error("start_from: the run has begun");
+  if (u.size() != 3 * n_ || F.size() != m_)
+    throw std::invalid_argument("start_from: expected 3n displacements and a force per bond");
+  for (std::size_t k = 0; k < n_; ++k) {
+    ux_[k] = u[3 * k], uy_[k] = u[3 * k + 1], th_[k] = u[3 * k + 2];
+    vx_[k] = vy_[k] = w_[k] = 0;
+  }
+  // The bonds carry the static forces along their normals at u, as a bond pass would leave them.
+  for (std::size_t b = 0; b < m_; ++b) {
+    const int i = bi_[b], j = bj_[b];
+    const double dx = (x0_[j] + ux_[j]) - (x0_[i] + ux_[i]);
+    const double dy = (y0_[j] + uy_[j]) - (y0_[i] + uy_[i]);
+    const double l = std::sqrt(dx * dx + dy * dy);
+    const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
+    fn_[b] = F[b].normal, fs_[b] = F[b].shear, mo_[b] = F[b].moment;
+    double gi[3], gj[3];
+    BondLaw::internal_forces(now, F[b], gi, gj);
+    nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
+  }
+  // The segment walls press as the overlaps at u say, without shear (the static walls had
+  // none): a pass of no duration, which does no work and leaves no shear.
+  if (segments_) {
+    segments_->rebuild(disk_state(), 0.0);
+    segments_->pass(disk_state(), 0.0, 0.0);
+  }
+  if (contacts_) contacts_->invalidate();
+}
+
 void ExplicitSolver::set_wall_displacement(std::size_t wall, double ux, double uy) {
   walls_.at(wall).ux = ux;
   walls_.at(wall).uy = uy;
@@ -206,7 +237,7 @@ void ExplicitSolver::set_wall_displacement(std::size_t wall, double ux, double u
 }
 
 void ExplicitSolver::step() {
-  const double dt = dt_, alpha = params_.damping;
+  const double dt = dt_, alpha = params_.damping, gravity = model_.gravity;
   // Wall springs act on few particles: add them up first, serially.
   for (int p : wall_particle_)
     ext_x_[p] = ext_y_[p] = 0.0;
@@ -238,7 +269,7 @@ void ExplicitSolver::step() {
 #pragma omp parallel if (n_ > 4096)
   {
     const int t = omp_get_thread_num();
-    double ke = 0, fmax = 0, damped = 0;
+    double ke = 0, fmax = 0, damped = 0, weight_height = 0;
 #pragma omp for schedule(static)
     for (long p = 0; p < static_cast<long>(n_); ++p) {
       double f[3] = {has_ext ? ext_x_[p] : 0.0, has_ext ? ext_y_[p] : 0.0, 0.0};
@@ -256,6 +287,10 @@ void ExplicitSolver::step() {
       }
       if (contacts_) contacts_->gather(static_cast<std::size_t>(p), f);
       if (segments_) segments_->gather(static_cast<std::size_t>(p), f);
+      if (gravity) {
+        f[1] -= gravity / inv_m_[p];
+        weight_height += uy_[p] / inv_m_[p]; // sum m uy(n): gravity's work so far
+      }
       double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
       double* u[3] = {&ux_[p], &uy_[p], &th_[p]};
       const double inv[3] = {inv_m_[p], inv_m_[p], inv_i_[p]};
@@ -274,10 +309,15 @@ void ExplicitSolver::step() {
     }
     part.sum[t] = ke;
     part.sum2[t] = damped;
+    part.sum3[t] = weight_height;
     part.max[t] = fmax;
   }
   kinetic_ = part.total();
   damping_work_ += part.total2();
+  if (gravity) {
+    if (steps_ == 0) mass_uy_start_ = part.total3();
+    gravity_work_ = gravity * (mass_uy_start_ - part.total3()); // exact: the weight is constant
+  }
   const double fmax = part.maximum();
   const auto t1 = std::chrono::steady_clock::now();
   const double bonds = bond_pass();
@@ -415,9 +455,9 @@ void ExplicitSolver::save(SavedState& out) const {
   out.put("run/dt", dt_);
   out.put("run/time", time_);
   out.put_count("run/steps", steps_);
-  out.put("run/energies",
-          std::vector<double>{kinetic_, potential_, unbalanced_, mean_bond_force_, breakage_energy_,
-                              wall_work_, damping_work_, initial_elastic_});
+  out.put("run/energies", std::vector<double>{kinetic_, potential_, unbalanced_, mean_bond_force_,
+                                              breakage_energy_, wall_work_, damping_work_,
+                                              initial_elastic_, gravity_work_, mass_uy_start_});
   out.put_count("bonds/broken_count", static_cast<std::int64_t>(broken_count_));
   if (contacts_) contacts_->save(out);
   if (segments_) segments_->save(out);
@@ -450,9 +490,10 @@ void ExplicitSolver::restore(const SavedState& in) {
   time_ = in.scalar("run/time");
   steps_ = static_cast<long>(in.count("run/steps"));
   std::vector<double> e;
-  in.take("run/energies", e, 8);
+  in.take("run/energies", e, 10);
   kinetic_ = e[0], potential_ = e[1], unbalanced_ = e[2], mean_bond_force_ = e[3];
   breakage_energy_ = e[4], wall_work_ = e[5], damping_work_ = e[6], initial_elastic_ = e[7];
+  gravity_work_ = e[8], mass_uy_start_ = e[9];
   broken_count_ = static_cast<std::size_t>(in.count("bonds/broken_count"));
   if (contacts_) contacts_->restore(in, n_);
   if (segments_) segments_->restore(in, n_);
@@ -464,6 +505,7 @@ EnergyBalance ExplicitSolver::energy() const {
   e.elastic = potential_;
   e.initial = initial_elastic_;
   e.work = wall_work_ + (segments_ ? segments_->work() : 0.0);
+  e.gravity = gravity_work_;
   e.damping = damping_work_;
   e.friction =
       (contacts_ ? contacts_->dissipated() : 0.0) + (segments_ ? segments_->dissipated() : 0.0);

@@ -43,10 +43,11 @@ struct EnergyBalance {
   double kinetic = 0, elastic = 0;
   double initial = 0; ///< elastic energy at the start (walls placed into the disks)
   double work = 0;    ///< done on the model by the walls' motion since
+  double gravity = 0; ///< done by the disks' weights since the start
   double damping = 0, friction = 0, breakage = 0;
-  /// initial + work - (held + dissipated): what the books do not account for.
+  /// initial + work + gravity - (held + dissipated): what the books do not account for.
   double unaccounted() const {
-    return initial + work - (kinetic + elastic + damping + friction + breakage);
+    return initial + work + gravity - (kinetic + elastic + damping + friction + breakage);
   }
 };
 
@@ -74,6 +75,10 @@ public:
   /// Before the first step: where the wall starts; after: where it has moved to by this step's
   /// end (the work it does on the disks counts).
   void set_wall_displacement(std::size_t wall, double ux, double uy);
+  /// Before the first step: begin at displacements u (3n, at rest) with bond forces F (one per
+  /// bond, as the static solve's bond_forces gives them), e.g. a static equilibrium, instead of
+  /// the unloaded reference. Segment walls press on the disks as their overlaps at u say.
+  void start_from(const std::vector<double>& u, const std::vector<BondForce>& F);
   const std::vector<Wall>& walls() const { return walls_; }
 
   /// Advance one step: u(n) -> u(n+1), v(n-1/2) -> v(n+1/2), bond forces to n+1.
@@ -151,6 +156,7 @@ private:
   std::vector<std::pair<double, double>> wall_prev_; // each wall's displacement at the last step
   std::vector<double> wall_comp_prev_;               // each wall spring's last compression
   double wall_work_ = 0, damping_work_ = 0, initial_elastic_ = 0;
+  double gravity_work_ = 0, mass_uy_start_ = 0; // the weights' work, and sum m uy at step 0
   ExplicitTimings timings_;
   // walls
   std::vector<int> wall_particle_, wall_id_;

@@ -7,14 +7,7 @@
 
 namespace bdem {
 namespace {
-// The point of segment a-b nearest to (x, y).
-void nearest(double ax, double ay, double bx, double by, double x, double y, double& qx,
-             double& qy) {
-  const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
-  const double s = l2 > 0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / l2, 0.0, 1.0) : 0.0;
-  qx = ax + s * ex;
-  qy = ay + s * ey;
-}
+const auto nearest = nearest_on_segment;
 } // namespace
 
 SegmentContacts::SegmentContacts(std::vector<SegmentWall> walls, double skin)

@@ -128,6 +128,14 @@ const std::map<std::string, Key>& schema() {
        {Kind::Number, "contact Coulomb friction coefficient, default 0.5", at_least(0), {}}},
       {"contacts.skin",
        {Kind::Number, "contacts' Verlet skin (m), default half the mean radius", positive(), {}}},
+      {"loads.gravity",
+       {Kind::Number, "gravitational acceleration along -y (m/s^2), default 0", at_least(0), {}}},
+      {"explicit.start",
+       {Kind::String,
+        "explicit runs with segment walls (cutting, ucs_failure, brazilian): begin at rest "
+        "(default) or from the static equilibrium under the loads at time 0",
+        {},
+        {"rest", "static"}}},
       {"walls.kn",
        {Kind::Number, "disk-wall spring stiffness (N/m), default bonds.kn", positive(), {}}},
       {"test.type",
@@ -452,6 +460,8 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("contacts.friction", c.contacts.friction);
   r.get("contacts.skin", c.contacts.skin);
   r.get("walls.kn", c.walls.kn);
+  r.get("loads.gravity", c.loads.gravity);
+  r.get("explicit.start", c.explicit_.start);
   r.get("test.type", c.test.type);
   r.get("test.displacement", c.test.displacement);
   r.get("test.velocity", c.test.velocity);

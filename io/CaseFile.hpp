@@ -62,6 +62,11 @@ struct WallsConfig {
   bool operator==(const WallsConfig&) const = default;
 };
 
+struct LoadsConfig {
+  double gravity = 0; ///< m/s^2, along -y: every disk's weight (static and explicit runs)
+  bool operator==(const LoadsConfig&) const = default;
+};
+
 struct TestConfig {
   std::string type = "ucs";
   double displacement = 0.01; ///< top-wall displacement, downwards (m)
@@ -87,7 +92,10 @@ struct TestConfig {
 };
 
 struct ExplicitConfig {
-  double damping = 0.5;     ///< Cundall local damping
+  double damping = 0.5; ///< Cundall local damping
+  /// "rest" (default) or "static": tests with segment walls begin from the static equilibrium
+  /// under the loads at time 0, found by the implicit solver
+  std::string start = "rest";
   double safety = 0.8;      ///< fraction of the stability limit taken as dt
   std::optional<double> dt; ///< user time step (refused above the limit)
   double tolerance = 1e-6;  ///< static when unbalanced-force ratio and KE/energy fall below it
@@ -121,6 +129,7 @@ struct CaseConfig {
   BondsConfig bonds;
   WallsConfig walls;
   ContactsConfig contacts;
+  LoadsConfig loads;
   TestConfig test;
   SolverConfig solver;
   ExplicitConfig explicit_;

@@ -79,6 +79,8 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
     s << "\n[walls]\n";
     num("kn", *c.walls.kn);
   }
+  s << "\n[loads]\n";
+  num("gravity", c.loads.gravity);
   s << "\n[test]\n";
   str("type", c.test.type);
   num("displacement", c.test.displacement);

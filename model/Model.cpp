@@ -26,6 +26,9 @@ std::vector<double> residual_forces(const Model& m, const std::vector<double>& u
       r[3 * j + c] -= gj[c];
     }
   }
+  if (m.gravity != 0)
+    for (std::size_t p = 0; p < m.particles.size(); ++p)
+      r[3 * p + 1] -= m.particles.mass[p] * m.gravity;
   for (const auto& c : m.wall_contacts) {
     const Wall& w = m.walls[c.wall];
     const double comp = w.nx * (w.ux - u[3 * c.particle]) + w.ny * (w.uy - u[3 * c.particle + 1]);

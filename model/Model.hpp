@@ -21,6 +21,8 @@ struct Model {
   std::vector<Wall> walls;
   std::vector<WallContact> wall_contacts;
   std::vector<SegmentWall> segments; ///< explicit runs only: moving walls disks touch and leave
+  double gravity =
+      0; ///< m/s^2 along -y: each disk's weight, a load of the static and explicit runs
   /// Set on a rank's part of a distributed model (cut_part); inactive on a whole model.
   Partition part;
 
@@ -36,9 +38,9 @@ struct Model {
 /// Bond forces (normal, shear, moment per bond) for displacements u (ux, uy, theta per particle).
 std::vector<BondForce> bond_forces(const Model& m, const std::vector<double>& u);
 
-/// Net generalised force on every particle (3n): external wall-spring forces minus the bonds'
-/// internal forces, evaluated from the bond law directly (not from an assembled matrix), so it is
-/// an independent check of a solve.
+/// Net generalised force on every particle (3n): external wall-spring forces and weights minus the
+/// bonds' internal forces, evaluated from the bond law directly (not from an assembled matrix), so
+/// it is an independent check of a solve.
 std::vector<double> residual_forces(const Model& m, const std::vector<double>& u);
 
 } // namespace bdem

@@ -27,6 +27,16 @@ struct SegmentWall {
   double friction = 0;                   ///< Coulomb coefficient
 };
 
+/// The point of segment a-b nearest to (x, y).
+inline void nearest_on_segment(double ax, double ay, double bx, double by, double x, double y,
+                               double& qx, double& qy) {
+  const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+  double s = l2 > 0 ? ((x - ax) * ex + (y - ay) * ey) / l2 : 0.0;
+  s = s < 0 ? 0.0 : s > 1 ? 1.0 : s;
+  qx = ax + s * ex;
+  qy = ay + s * ey;
+}
+
 struct WallContact {
   int wall;
   int particle;

@@ -103,7 +103,8 @@ std::vector<double> load_of(const Model& model, const DofMap& dofs) {
   double f2 = norm(f) * norm(f);
   if (model.part.active()) mpi_sum(&f2, 1);
   if (f2 == 0)
-    throw ModelError("nothing loads the model: every prescribed wall displacement is zero");
+    throw ModelError("nothing loads the model: every prescribed wall displacement is zero and "
+                     "there is no gravity");
   return f;
 }
 } // namespace
