@@ -18,7 +18,8 @@ struct ExplicitArgs : StaticArgs {
   long every = 0;          ///< frames every K steps (0: first and last)
   long history_every = 10; ///< history rows every K steps
   bool quiet = false;
-  long checkpoint_every = 0; ///< DIR/checkpoint.h5 every K steps (0: none)
+  long checkpoint_every = 0;       ///< DIR/checkpoint.h5 every K steps (0: none)
+  std::vector<double> frame_times; ///< frames also at the first step reaching each (s)
 };
 
 int run_explicit(const ExplicitArgs& a);

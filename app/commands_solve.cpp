@@ -27,6 +27,8 @@ ExplicitRunOptions explicit_options(const ExplicitArgs& a, const std::string& ou
   o.every = a.every;
   o.history_every = std::max(1L, a.history_every);
   o.checkpoint_every = a.checkpoint_every;
+  o.frame_times = a.frame_times;
+  std::sort(o.frame_times.begin(), o.frame_times.end());
   // Loading is the first fifth of the bar; relaxing the rest, on a log scale of the unbalanced
   // ratio from where loading ended down to the tolerance, extrapolated for the time left.
   struct Track {

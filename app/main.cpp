@@ -52,6 +52,11 @@ int main(int argc, char** argv) {
   ex->add_option("--every", e.every,
                  "Write a frame to result.h5 every K steps (default: first and last only)")
       ->check(CLI::NonNegativeNumber);
+  ex->add_option("--frame-times", e.frame_times,
+                 "Also write a frame at the first step reaching each of these times (s), e.g. "
+                 "--frame-times 10,25,50 (snapshots at set times: scripts/plot_fragments)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   ex->add_option("--history-every", e.history_every,
                  "Write a row of history.csv every K steps (default 10)")
       ->check(CLI::PositiveNumber);

@@ -20,7 +20,12 @@ ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& 
   if (o_.resume) {
     s_.restore(o_.resume->state);
     history_rows_ = o_.resume->state.reals("driver/history");
+    if (o_.frame_times.empty() && o_.resume->state.real.count("driver/frame_times"))
+      o_.frame_times = o_.resume->state.reals("driver/frame_times");
   }
+  // Times already reached (a resumed run's) have had their frames.
+  while (next_time_ < o_.frame_times.size() && o_.frame_times[next_time_] <= s_.time())
+    ++next_time_;
   if (o_.checkpoint_every > 0)
     case_text_ = to_toml(c_, "the case of this checkpoint (bdem resume runs it)");
   if (!writes()) return;
@@ -42,6 +47,7 @@ void ExplicitOutputs::record() {
 }
 
 void ExplicitOutputs::frame() {
+  last_frame_ = s_.steps();
   frames_->write_frame(s_.steps(), s_.time(), s_.displacement(), s_.velocity(), s_.bond_forces(),
                        m_.law.breakable() ? &s_.broken() : nullptr);
 }
@@ -54,6 +60,7 @@ void ExplicitOutputs::checkpoint() {
   cp.state.put_count("driver/every", o_.every);
   cp.state.put_count("driver/history_every", o_.history_every);
   cp.state.put_count("driver/checkpoint_every", o_.checkpoint_every);
+  cp.state.put("driver/frame_times", o_.frame_times);
   cp.case_toml = case_text_;
   cp.case_name = c_.name;
   cp.case_file = c_.file;
@@ -65,7 +72,10 @@ bool ExplicitOutputs::after_step() {
   if (writes() && n % o_.history_every == 0) record();
   if (o_.checkpoint_every > 0 && n % o_.checkpoint_every == 0) checkpoint();
   if (o_.stop_after > 0 && n >= o_.stop_after) return true;
-  if (writes() && o_.every > 0 && n % o_.every == 0) frame();
+  bool at_time = false;
+  while (next_time_ < o_.frame_times.size() && o_.frame_times[next_time_] <= s_.time())
+    ++next_time_, at_time = true;
+  if (writes() && ((o_.every > 0 && n % o_.every == 0) || at_time)) frame();
   return false;
 }
 
@@ -73,7 +83,7 @@ void ExplicitOutputs::finish(const std::string& name, nlohmann::json& j) {
   if (!writes()) return;
   const long n = s_.steps();
   if (n % o_.history_every != 0) record();
-  if (o_.every <= 0 || n % o_.every != 0) frame();
+  if (last_frame_ != n) frame();
   finish_explicit_files(*frames_, *history_, name, s_.dt(), o_.out_dir, j);
 }
 

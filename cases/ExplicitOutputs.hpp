@@ -48,6 +48,8 @@ private:
   std::function<std::vector<double>()> row_;
   std::function<void(SavedState&)> save_driver_;
   std::vector<double> history_rows_; ///< every row so far, for the checkpoints
+  std::size_t next_time_ = 0;        ///< the first of o_.frame_times not yet reached
+  long last_frame_ = -1;             ///< the step of the last frame written
   std::string case_text_;
   std::unique_ptr<FrameWriter> frames_;
   std::unique_ptr<HistoryCsv> history_;

@@ -22,9 +22,10 @@ struct ExplicitProgress {
 };
 
 struct ExplicitRunOptions {
-  std::string out_dir;     ///< empty: write nothing
-  long every = 0;          ///< a frame every `every` steps (0: first and last only)
-  long history_every = 10; ///< a history row every this many steps
+  std::string out_dir;             ///< empty: write nothing
+  long every = 0;                  ///< a frame every `every` steps (0: first and last only)
+  long history_every = 10;         ///< a history row every this many steps
+  std::vector<double> frame_times; ///< frames also at the first step reaching each (s, ascending)
   std::function<void(const ExplicitProgress&)> progress; ///< called now and then
   /// DIR/checkpoint.h5 every this many steps (0: never); needs out_dir.
   long checkpoint_every = 0;

@@ -7,8 +7,11 @@
 #include "cases/CuttingTest.hpp"
 #include "cases/run_cutting.hpp"
 #include "io/CaseFile.hpp"
+#include "tests/hdf5_read.hpp"
 
 using namespace bdem;
+using namespace h5read;
+namespace fs = std::filesystem;
 
 TEST(Cutting, CutterCutsAndTheWallsHoldTheBlock) {
   const CaseConfig c = parse_case(
@@ -47,4 +50,36 @@ TEST(Cutting, CutterCutsAndTheWallsHoldTheBlock) {
   }
   EXPECT_GT(moved_above, 0u);
   EXPECT_EQ(above, moved_above) << "a disk well below the depth of cut was carried off";
+}
+
+TEST(Cutting, FramesAtSetTimes) {
+  // --frame-times: a frame at the first step reaching each time, besides the first and last.
+  const CaseConfig c = parse_case(
+      "[packing]\ntype = \"random\"\nwidth = 60.0\nheight = 30.0\nrmin = 2.0\nrmax = 4.0\n"
+      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
+      "[test]\ntype = \"cutting\"\ncut_depth = 6.0\ncut_length = 6.0\n[explicit]\nsafety = 0.25\n",
+      "cut.toml");
+  const fs::path dir =
+      fs::temp_directory_path() / ("bdem_frame_times_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ExplicitRunOptions o;
+  o.out_dir = dir.string();
+  o.frame_times = {0.5, 1.0, 1.0, 2.5}; // two in one step give one frame
+  const CuttingRun run = run_cutting_case(c, o);
+  ASSERT_GT(run.dt * static_cast<double>(run.steps), 2.5 + run.dt) << "the run ends too soon";
+  std::vector<double> times;
+  {
+    H5 file(H5Fopen((dir / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+    ASSERT_TRUE(file.ok());
+    times = read_all<double>(file.get(), "/frames/time", H5T_NATIVE_DOUBLE);
+  }
+  ASSERT_EQ(times.size(), 5u) << "first, 0.5, 1.0, 2.5, last";
+  EXPECT_EQ(times.front(), 0.0);
+  const double want[] = {0.5, 1.0, 2.5};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_GE(times[k + 1], want[k]);
+    EXPECT_LT(times[k + 1], want[k] + 1.0001 * run.dt) << "not the first step reaching it";
+  }
+  EXPECT_NEAR(times.back(), run.dt * static_cast<double>(run.steps), 1e-9);
+  fs::remove_all(dir);
 }
