@@ -29,6 +29,13 @@ ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& 
   if (o_.checkpoint_every > 0)
     case_text_ = to_toml(c_, "the case of this checkpoint (bdem resume runs it)");
   if (!writes()) return;
+  // Every segment wall's force (the disks' push on it) in every row, after the driver's columns.
+  if (const SegmentContacts* w = s_.segment_walls())
+    for (const SegmentWall& sw : w->walls()) {
+      columns.push_back(sw.name + "_fx");
+      columns.push_back(sw.name + "_fy");
+    }
+  columns_ = columns.size();
   frames_ = std::make_unique<FrameWriter>(o_.out_dir, m_);
   history_ = std::make_unique<HistoryCsv>(
       (std::filesystem::path(o_.out_dir) / "history.csv").string(), std::move(columns));
@@ -41,7 +48,10 @@ ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& 
 ExplicitOutputs::~ExplicitOutputs() = default;
 
 void ExplicitOutputs::record() {
-  const std::vector<double> r = row_();
+  std::vector<double> r = row_();
+  if (const SegmentContacts* w = s_.segment_walls())
+    for (const auto& f : w->wall_forces())
+      r.insert(r.end(), {f.fx, f.fy});
   history_->row(r);
   if (o_.checkpoint_every > 0) history_rows_.insert(history_rows_.end(), r.begin(), r.end());
 }

@@ -17,7 +17,8 @@ namespace bdem {
 class ExplicitOutputs {
 public:
   /// Restores the solver from o.resume (its history rows too), opens the files when o.out_dir is
-  /// set and writes the first frame. `row` gives a history row of `columns` now; `save_driver`
+  /// set and writes the first frame. `row` gives a history row of `columns` now (each segment
+  /// wall's force, `<name>_fx` and `<name>_fy`, follows in every row); `save_driver`
   /// puts the driver's own state into a checkpoint (under "driver/...").
   ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& o, const Model& m,
                   ExplicitSolver& s, std::vector<std::string> columns,

@@ -90,7 +90,7 @@ void Contacts::save(SavedState& out) const {
   out.put_count("contacts/valid", valid_);
   out.put_count("contacts/touching", static_cast<std::int64_t>(touching_));
   out.put_count("contacts/rebuilds", rebuilds_);
-  out.put("contacts/dissipated", dissipated_);
+  out.put("contacts/dissipated", std::vector<double>{dissipated_, pending_});
 }
 
 void Contacts::restore(const SavedState& in, std::size_t disks) {
@@ -113,7 +113,9 @@ void Contacts::restore(const SavedState& in, std::size_t disks) {
   valid_ = in.count("contacts/valid") != 0;
   touching_ = static_cast<std::size_t>(in.count("contacts/touching"));
   rebuilds_ = in.count("contacts/rebuilds");
-  dissipated_ = in.scalar("contacts/dissipated");
+  std::vector<double> d;
+  in.take("contacts/dissipated", d, 2);
+  dissipated_ = d[0], pending_ = d[1];
   index_pairs(disks);
 }
 
@@ -182,9 +184,13 @@ double Contacts::pass(const DiskState& s, double dt) {
   }
   double total = 0;
   touching_ = 0;
+  // Friction's work over [n, n+1] joins the books at the next pass, which holds the energies at
+  // n + 1 (this pass returns those at n).
+  dissipated_ += pending_;
+  pending_ = 0;
   for (int t = 0; t < threads; ++t) {
     total += energy[t];
-    dissipated_ += slip[t];
+    pending_ += slip[t];
     touching_ += touch[t];
   }
   return total;

@@ -69,7 +69,9 @@ public:
   }
   std::size_t touching() const { return touching_; }
   long rebuilds() const { return rebuilds_; }
-  double dissipated() const { return dissipated_; } ///< by friction, since the start
+  /// By friction, from the start to the step before the last pass's positions (as the
+  /// energies the pass returns).
+  double dissipated() const { return dissipated_; }
   double skin() const { return skin_; }
   /// Normal (compression positive) and shear force of each listed pair, with its disks.
   struct PairForce {
@@ -99,7 +101,7 @@ private:
   std::vector<double> xb_, yb_; // positions at the last rebuild
   std::size_t touching_ = 0;
   long rebuilds_ = 0;
-  double dissipated_ = 0;
+  double dissipated_ = 0, pending_ = 0;
 };
 
 } // namespace bdem

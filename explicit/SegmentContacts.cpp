@@ -100,8 +100,8 @@ void SegmentContacts::save(SavedState& out) const {
   out.put("segments/t_built", t_built_);
   out.put_count("segments/valid", valid_);
   out.put_count("segments/touching", static_cast<std::int64_t>(touching_));
-  out.put("segments/work", work_);
-  out.put("segments/dissipated", dissipated_);
+  out.put("segments/work", std::vector<double>{work_, work_pending_});
+  out.put("segments/dissipated", std::vector<double>{dissipated_, slip_pending_});
 }
 
 void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
@@ -129,8 +129,12 @@ void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
   t_built_ = in.scalar("segments/t_built");
   valid_ = in.count("segments/valid") != 0;
   touching_ = static_cast<std::size_t>(in.count("segments/touching"));
-  work_ = in.scalar("segments/work");
-  dissipated_ = in.scalar("segments/dissipated");
+  std::vector<double> work;
+  in.take("segments/work", work, 2);
+  work_ = work[0], work_pending_ = work[1];
+  std::vector<double> slip;
+  in.take("segments/dissipated", slip, 2);
+  dissipated_ = slip[0], slip_pending_ = slip[1];
   index_pairs(disks);
 }
 
@@ -151,7 +155,7 @@ bool SegmentContacts::stale(const DiskState& s, double t) const {
 }
 
 double SegmentContacts::pass(const DiskState& s, double dt, double t) {
-  double energy = 0;
+  double energy = 0, slip = 0;
   touching_ = 0;
   force_before_.swap(force_);
   std::fill(force_.begin(), force_.end(), WallForce{});
@@ -179,7 +183,7 @@ double SegmentContacts::pass(const DiskState& s, double dt, double t) {
     if (std::abs(shear) > cap) {
       // Friction's work: the disk's work on the spring (trapezoidal in its force) less what it
       // keeps.
-      if (w.ks > 0) dissipated_ += 0.5 * (std::abs(fs_[c]) + cap) * (std::abs(shear) - cap) / w.ks;
+      if (w.ks > 0) slip += 0.5 * (std::abs(fs_[c]) + cap) * (std::abs(shear) - cap) / w.ks;
       shear = std::copysign(cap, shear);
     }
     fn_[c] = normal;
@@ -190,11 +194,15 @@ double SegmentContacts::pass(const DiskState& s, double dt, double t) {
     force_[wall_[c]].fy -= fy;
   }
   // What moves a wall pushes against the disks' push on it.
+  work_ += work_pending_;
+  work_pending_ = 0;
+  dissipated_ += slip_pending_;
+  slip_pending_ = slip;
   for (std::size_t w = 0; w < walls_.size(); ++w)
-    work_ -= 0.5 *
-             ((force_[w].fx + force_before_[w].fx) * walls_[w].vx +
-              (force_[w].fy + force_before_[w].fy) * walls_[w].vy) *
-             dt;
+    work_pending_ -= 0.5 *
+                     ((force_[w].fx + force_before_[w].fx) * walls_[w].vx +
+                      (force_[w].fy + force_before_[w].fy) * walls_[w].vy) *
+                     dt;
   return energy;
 }
 

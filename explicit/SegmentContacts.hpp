@@ -42,8 +42,11 @@ public:
     double fx = 0, fy = 0; ///< the disks' push on the wall, at the last pass
   };
   const std::vector<WallForce>& wall_forces() const { return force_; }
-  double work() const { return work_; }             ///< done by the walls' motion, since the start
-  double dissipated() const { return dissipated_; } ///< by friction, since the start
+  /// Done by the walls' motion from the start to the last pass's positions' step before: the
+  /// pass at step n+1's positions adds the work over [n, n+1], which the books, holding the
+  /// energies at n, take at the next pass.
+  double work() const { return work_; }
+  double dissipated() const { return dissipated_; } ///< by friction, to the same step as work()
   std::size_t touching() const { return touching_; }
 
   void save(SavedState& out) const;
@@ -65,7 +68,7 @@ private:
   std::vector<std::uint32_t> inc_;
   std::vector<double> xb_, yb_;
   std::vector<WallForce> force_, force_before_;
-  double work_ = 0, dissipated_ = 0;
+  double work_ = 0, work_pending_ = 0, dissipated_ = 0, slip_pending_ = 0;
   std::size_t touching_ = 0;
 };
 

@@ -179,7 +179,8 @@ TEST(Breakage, CoulombFrictionCapsTheShearForce) {
   // Sliding 2e-4 past each other eases the overlap by 1e-8 (1e-4 of it), hence the tolerances.
   EXPECT_NEAR(f[0].normal, kn * overlap, 2e-4 * kn * overlap);
   EXPECT_NEAR(std::abs(f[0].shear), mu * f[0].normal, 1e-12 * cap) << "not at the friction cap";
-  const double slid = 200 * step - cap / ks;
+  // Friction's work joins the books a pass late, with the energies the pass returns: through 199.
+  const double slid = 199 * step - cap / ks;
   EXPECT_NEAR(s.contacts()->dissipated(), cap * slid, 1e-3 * cap * slid);
 }
 

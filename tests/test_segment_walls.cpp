@@ -112,5 +112,29 @@ TEST(SegmentWalls, FrictionAndTheForceOnTheWall) {
   const double cap = mu * kn * overlap;
   EXPECT_NEAR(f.fy, -kn * overlap, 1e-9 * kn * overlap) << "the disk pushes the floor down";
   EXPECT_NEAR(f.fx, cap, 1e-9 * cap) << "and drags it along +x";
-  EXPECT_NEAR(s.segment_walls()->dissipated(), cap * (100 * step - cap / ks), 1e-6 * cap * 1e-4);
+  // Friction's work joins the books a pass late, with the energies the pass returns: through 99.
+  EXPECT_NEAR(s.segment_walls()->dissipated(), cap * (99 * step - cap / ks), 1e-6 * cap * 1e-4);
+}
+
+// A disk squeezed between a fixed floor and a ceiling coming down at a constant speed: the
+// ceiling's work is the energy held at every step (undamped, both contacts linear while they
+// press), not only once the contact is over; the books hold the energies and the work at the
+// same step.
+TEST(SegmentWalls, WorkIsTheEnergyHeldAtEveryStep) {
+  Model m = one_disk(0, 1);
+  SegmentWall floor, ceiling;
+  floor.ax = -10, floor.ay = 0, floor.bx = 10, floor.by = 0, floor.kn = 1e9;
+  ceiling = floor;
+  ceiling.ay = ceiling.by = 2;
+  ceiling.vy = -0.01;
+  m.segments = {floor, ceiling};
+  ExplicitSolver s(m, DofMap(1, true), undamped());
+  double worst = 0;
+  for (int k = 0; k < 2000; ++k) {
+    s.step();
+    const EnergyBalance e = s.energy();
+    if (k >= 10) worst = std::max(worst, std::abs(e.unaccounted()) / e.work);
+  }
+  EXPECT_GT(s.energy().work, 0);
+  EXPECT_LT(worst, 1e-9);
 }
