@@ -26,6 +26,45 @@ CuttingGeometry cutting_geometry(const CaseConfig& c, const Particles& p) {
   return g;
 }
 
+CutSurface cut_surface(const Particles& p, const std::vector<double>& u,
+                       const std::vector<int>& fragment_of_disk, const CuttingGeometry& g,
+                       double tip_x) {
+  CutSurface s;
+  double dmean = 0;
+  for (double r : p.radius)
+    dmean += 2 * r / static_cast<double>(p.size());
+  s.bin_width = dmean;
+  s.from_x = g.block.xmin;
+  s.to_x = std::min(tip_x, g.block.xmax) - 2 * dmean;
+  if (!(s.to_x > s.from_x)) return s;
+  const std::size_t bins = static_cast<std::size_t>(std::ceil((s.to_x - s.from_x) / dmean));
+  std::vector<double> top(bins, -INFINITY);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (fragment_of_disk[k] != 0) continue;
+    const double x = p.x[k] + u[3 * k], y = p.y[k] + u[3 * k + 1] + p.radius[k];
+    if (x < s.from_x || x >= s.to_x) continue;
+    const auto b = std::min(bins - 1, static_cast<std::size_t>((x - s.from_x) / dmean));
+    top[b] = std::max(top[b], y);
+  }
+  for (std::size_t b = 0; b < bins; ++b)
+    if (std::isfinite(top[b])) {
+      s.x.push_back(s.from_x + (static_cast<double>(b) + 0.5) * dmean);
+      s.height.push_back(top[b]);
+    }
+  if (s.height.empty()) return s;
+  double mean = 0;
+  for (double h : s.height)
+    mean += h / static_cast<double>(s.height.size());
+  double sq = 0;
+  for (double h : s.height)
+    sq += (h - mean) * (h - mean) / static_cast<double>(s.height.size());
+  s.mean_depth = g.block.ymax - mean;
+  s.rms_roughness = std::sqrt(sq);
+  const auto [lo, hi] = std::minmax_element(s.height.begin(), s.height.end());
+  s.peak_to_valley = *hi - *lo;
+  return s;
+}
+
 std::vector<SegmentWall> cutting_walls(const CaseConfig& c, const CuttingGeometry& g) {
   const double kn = c.wall_kn(), ks = c.contacts.ks_ratio.value_or(c.bonds.ks_ratio) * kn;
   const double mu = c.contacts.friction;

@@ -12,6 +12,7 @@
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
 #include "io/Summary.hpp"
+#include "model/Fragments.hpp"
 
 namespace bdem {
 
@@ -98,8 +99,32 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   j["critical_dt"] = s.critical_dt();
   j["stopped_by"] = s.steps() < needed ? "max_steps" : "cut_length";
   add_breakage_summary(m, s, j);
+  std::unique_ptr<HistoryCsv> profile;
+  if (m.law.breakable()) {
+    const std::vector<double> u = s.displacement();
+    const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), u);
+    const CutSurface cs = cut_surface(m.particles, u, f.of_disk, g, g.tip_x + g.speed * s.time());
+    j["cut_surface"] = {{"bins", cs.height.size()},
+                        {"bin_width", cs.bin_width},
+                        {"from_x", cs.from_x},
+                        {"to_x", cs.to_x},
+                        {"mean_depth", cs.mean_depth},
+                        {"rms_roughness", cs.rms_roughness},
+                        {"peak_to_valley", cs.peak_to_valley}};
+    if (!o.out_dir.empty()) {
+      profile = std::make_unique<HistoryCsv>(
+          (std::filesystem::path(o.out_dir) / "cut_surface.csv").string(),
+          std::vector<std::string>{"x", "height"});
+      for (std::size_t k = 0; k < cs.x.size(); ++k)
+        profile->row({cs.x[k], cs.height[k]});
+    }
+  }
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
+  if (profile) {
+    profile->finish(); // before summary.json, which is written last
+    j["cut_surface"]["csv"] = "cut_surface.csv";
+  }
   out.finish(c.name, j);
   run.u = s.displacement();
   run.steps = s.steps();

@@ -50,6 +50,12 @@ TEST(Cutting, CutterCutsAndTheWallsHoldTheBlock) {
   }
   EXPECT_GT(moved_above, 0u);
   EXPECT_EQ(above, moved_above) << "a disk well below the depth of cut was carried off";
+  // The surface left lies, on average, no higher than the tip's path plus a largest radius (the
+  // cutter took what was above; at ks/kn = 0.2 chips break out deeper); it is rough.
+  const auto& cs = j.at("cut_surface");
+  EXPECT_GE(cs.at("bins").get<std::size_t>(), 2u);
+  EXPECT_GT(cs.at("mean_depth").get<double>(), 10.0 - 4.0) << cs.dump();
+  EXPECT_GT(cs.at("rms_roughness").get<double>(), 0);
 }
 
 TEST(Cutting, FramesAtSetTimes) {
@@ -82,4 +88,30 @@ TEST(Cutting, FramesAtSetTimes) {
   }
   EXPECT_NEAR(times.back(), run.dt * static_cast<double>(run.steps), 1e-9);
   fs::remove_all(dir);
+}
+
+TEST(Cutting, CutSurfaceIsTheTopOfTheIntactBlock) {
+  // Disks of radius 1 along x, every 2 m, tops at known heights; the third belongs to a chip.
+  Particles p;
+  const double ys[] = {9, 8, 20, 7, 9, 6, 9};
+  for (int k = 0; k < 7; ++k)
+    p.add(1 + 2 * k, ys[k], 1, 2700);
+  p.add(15, 12, 1, 2700); // the top of its block, but past the stretch the cut is read over
+  const std::vector<int> of = {0, 0, 1, 0, 0, 0, 0, 0};
+  CuttingGeometry g;
+  g.block = {0, 18, 0, 13};
+  // The tip at the block's right face: read to two diameters short of it, x < 14.
+  const CutSurface s = cut_surface(p, std::vector<double>(3 * p.size(), 0.0), of, g, 18);
+  // Bins 2 m wide from 0 to 14: one disk each, the chip's bin (4-6 m) skipped.
+  ASSERT_EQ(s.height.size(), 6u);
+  const std::vector<double> want = {10, 9, 8, 10, 7, 10};
+  EXPECT_EQ(s.height, want);
+  double mean = 0, sq = 0;
+  for (double h : want)
+    mean += h / 6;
+  for (double h : want)
+    sq += (h - mean) * (h - mean) / 6;
+  EXPECT_DOUBLE_EQ(s.mean_depth, 13 - mean);
+  EXPECT_DOUBLE_EQ(s.rms_roughness, std::sqrt(sq));
+  EXPECT_DOUBLE_EQ(s.peak_to_valley, 3);
 }
