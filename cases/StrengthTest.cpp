@@ -36,14 +36,34 @@ StrengthGeometry strength_geometry(const CaseConfig& c, const Particles& p) {
   // The disk cut from a packing is round to a disk's size: its diameter the mean of its extents.
   g.breadth = g.brazilian ? 0.5 * (g.specimen.width() + g.specimen.height()) : g.specimen.width();
   g.length = g.specimen.height();
+  g.top_y = g.specimen.ymax, g.bottom_y = g.specimen.ymin;
   g.speed = c.test.velocity;
   g.cx = 0.5 * (g.specimen.xmin + g.specimen.xmax);
+  if (g.brazilian && c.test.jaw_width) {
+    const double jaw = *c.test.jaw_width;
+    if (!(jaw < g.breadth))
+      throw CaseError(c.file + ": test.jaw_width = " + std::to_string(jaw) +
+                      " m is not less than the disk's diameter " + std::to_string(g.breadth) +
+                      " m");
+    g.platen_half_width = 0.5 * jaw;
+    // The jaws start touching: at the lowest and highest rim within their reach.
+    g.top_y = -INFINITY, g.bottom_y = INFINITY;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const double dx = std::max(0.0, std::abs(p.x[k] - g.cx) - g.platen_half_width);
+      if (dx >= p.radius[k]) continue;
+      const double h = std::sqrt(p.radius[k] * p.radius[k] - dx * dx);
+      g.top_y = std::max(g.top_y, p.y[k] + h);
+      g.bottom_y = std::min(g.bottom_y, p.y[k] - h);
+    }
+  } else {
+    g.platen_half_width = 1.5 * g.specimen.width();
+  }
   return g;
 }
 
 std::vector<SegmentWall> strength_platens(const CaseConfig& c, const StrengthGeometry& g) {
   const double kn = c.wall_kn(), ks = c.contacts.ks_ratio.value_or(c.bonds.ks_ratio) * kn;
-  const double half = 1.5 * g.specimen.width();
+  const double half = g.platen_half_width;
   auto platen = [&](const char* name, double y, double vy) {
     SegmentWall w;
     w.name = name;
@@ -52,7 +72,7 @@ std::vector<SegmentWall> strength_platens(const CaseConfig& c, const StrengthGeo
     w.kn = kn, w.ks = ks, w.friction = platen_friction(c);
     return w;
   };
-  return {platen("bottom", g.specimen.ymin, 0), platen("top", g.specimen.ymax, -g.speed)};
+  return {platen("bottom", g.bottom_y, 0), platen("top", g.top_y, -g.speed)};
 }
 
 } // namespace bdem

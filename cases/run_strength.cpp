@@ -193,6 +193,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                        {"max_strain", c.test.max_strain}};
   if (g.brazilian) {
     st["diameter"] = g.breadth;
+    st["jaw_width"] = 2 * g.platen_half_width;
     st["formula"] = "2 F / (pi D)";
   } else {
     st["width"] = g.breadth;

@@ -152,6 +152,11 @@ const std::map<std::string, Key>& schema() {
         "of its peak, default 0.5",
         within_open(0, 1),
         {}}},
+      {"test.jaw_width",
+       {Kind::Number,
+        "brazilian: flat jaws this wide (m), centred on the disk, instead of full-width platens",
+        positive(),
+        {}}},
       {"test.platen_friction",
        {Kind::Number,
         "ucs_failure, brazilian: Coulomb coefficient of the platens, default 0 (ucs_failure) "
@@ -475,6 +480,7 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
   r.get("test.max_strain", c.test.max_strain);
   r.get("test.post_peak", c.test.post_peak);
   r.get("test.platen_friction", c.test.platen_friction);
+  r.get("test.jaw_width", c.test.jaw_width);
   if (std::find(c.test.supports.begin(), c.test.supports.end(), "bottom") == c.test.supports.end())
     throw CaseError(origin + ": test.supports must include \"bottom\" (the punch pushes down)");
   r.get("fem.element_size", c.fem.element_size);

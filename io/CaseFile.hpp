@@ -88,6 +88,9 @@ struct TestConfig {
   /// Coulomb coefficient of the platens; default 0 for ucs_failure (frictionless ends), 0.5 for
   /// brazilian (a disk pressed at two points is neutral to rolling; friction holds it)
   std::optional<double> platen_friction;
+  /// brazilian: flat jaws this wide (m), centred on the disk, instead of full-width platens, so
+  /// the load goes in near the vertical diameter whatever disks form the rim
+  std::optional<double> jaw_width;
   bool operator==(const TestConfig&) const = default;
 };
 

@@ -101,6 +101,7 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
   num("max_strain", c.test.max_strain);
   num("post_peak", c.test.post_peak);
   if (c.test.platen_friction) num("platen_friction", *c.test.platen_friction);
+  if (c.test.jaw_width) num("jaw_width", *c.test.jaw_width);
   s << "\n[fem]\n";
   if (c.fem.element_size) num("element_size", *c.fem.element_size);
   str("element", c.fem.element);

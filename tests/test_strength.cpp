@@ -133,6 +133,31 @@ TEST(Strength, BrazilianDiskIsCutWhole) {
   EXPECT_GT(next, 100u);
 }
 
+TEST(Strength, BrazilianJawsAreCentredAndTouchTheRim) {
+  const CaseConfig c = parse_case(material("brazilian", 1, "jaw_width = 10.0\n"), "bz.toml");
+  const Particles p = build_packing(c.packing, c.rows());
+  double D = 0;
+  const Particles disk = cut_disk_specimen(p, D);
+  const StrengthGeometry g = strength_geometry(c, disk);
+  const auto jaws = strength_platens(c, g);
+  ASSERT_EQ(jaws.size(), 2u);
+  for (const SegmentWall& w : jaws) {
+    EXPECT_DOUBLE_EQ(w.bx - w.ax, 10.0);
+    EXPECT_DOUBLE_EQ(0.5 * (w.ax + w.bx), g.cx);
+    // No disk inside the jaw, one touching it.
+    double closest = INFINITY;
+    for (std::size_t k = 0; k < disk.size(); ++k) {
+      double qx, qy;
+      nearest_on_segment(w.ax, w.ay, w.bx, w.by, disk.x[k], disk.y[k], qx, qy);
+      closest = std::min(closest, std::hypot(disk.x[k] - qx, disk.y[k] - qy) - disk.radius[k]);
+    }
+    EXPECT_NEAR(closest, 0.0, 1e-9) << w.name;
+  }
+  EXPECT_THROW(strength_geometry(
+                   parse_case(material("brazilian", 1, "jaw_width = 500.0\n"), "bz.toml"), disk),
+               CaseError);
+}
+
 TEST(Strength, RefusesWhatItCannotRun) {
   auto message = [](const std::string& text, auto run) {
     try {
