@@ -1,6 +1,8 @@
 // Case files: defaults, overrides, and every kind of bad input named with its key and place.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "io/CaseFile.hpp"
 
 using namespace bdem;
@@ -94,4 +96,20 @@ TEST(CaseFile, StrengthAndContactKeys) {
   EXPECT_HAS(error_of("[bonds]\ncohesion = -1\n"), "bonds.cohesion");
   EXPECT_HAS(error_of("[contacts]\nenabled = \"maybe\"\n"), "contacts.enabled");
   EXPECT_HAS(error_of("[contacts]\nstiffness = 1\n"), "unknown key");
+}
+
+TEST(CaseFile, EveryShippedCaseLoads) {
+  // The case files under cases/ are documentation users copy: each must load as it is.
+  std::size_t n = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(BDEM_SOURCE_DIR) + "/cases")) {
+    if (e.path().extension() != ".toml") continue;
+    ++n;
+    bdem::CaseConfig c;
+    EXPECT_NO_THROW(c = bdem::load_case(e.path().string(), {})) << e.path();
+    if (c.test.type == "cutting" || c.test.type == "ucs_failure" || c.test.type == "brazilian") {
+      EXPECT_TRUE(c.bonds.breakable()) << e.path();
+    }
+  }
+  EXPECT_GE(n, 11u);
 }
