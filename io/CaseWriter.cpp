@@ -114,6 +114,7 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment) {
   str("ordering", c.solver.ordering);
   s << "\n[explicit]\n";
   num("damping", c.explicit_.damping);
+  str("start", c.explicit_.start);
   num("safety", c.explicit_.safety);
   if (c.explicit_.dt) num("dt", *c.explicit_.dt);
   num("tolerance", c.explicit_.tolerance);

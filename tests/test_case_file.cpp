@@ -113,3 +113,20 @@ TEST(CaseFile, EveryShippedCaseLoads) {
   }
   EXPECT_GE(n, 11u);
 }
+
+TEST(CaseFile, StrengthLoadAndStartKeysRoundTrip) {
+  // What a checkpoint stores of its case must come back whole (bdem resume runs it).
+  const bdem::CaseConfig c = bdem::parse_case(
+      "[loads]\ngravity = 9.81\n[test]\ntype = \"brazilian\"\nmax_strain = 0.03\n"
+      "post_peak = 0.4\nplaten_friction = 0.2\njaw_width = 12.5\n[explicit]\nstart = \"static\"\n",
+      "case.toml");
+  EXPECT_EQ(c.loads.gravity, 9.81);
+  EXPECT_EQ(c.explicit_.start, "static");
+  EXPECT_EQ(c.test.jaw_width, 12.5);
+  const bdem::CaseConfig again = bdem::parse_case(bdem::to_toml(c), "again.toml");
+  EXPECT_EQ(again.loads, c.loads);
+  EXPECT_EQ(again.test, c.test);
+  EXPECT_EQ(again.explicit_, c.explicit_);
+  EXPECT_HAS(error_of("[test]\njaw_width = 0\n"), "test.jaw_width");
+  EXPECT_HAS(error_of("[test]\npost_peak = 1\n"), "test.post_peak");
+}
