@@ -230,10 +230,19 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
 }
 } // namespace
 
+std::string test_runs_where(const std::string& type) {
+  if (type == "punch")
+    return "the punch test runs with bdem static and bdem compare";
+  if (type == "cutting" || type == "ucs_failure" || type == "brazilian")
+    return "an explicit test (bonds breaking, walls that push only): run it with bdem explicit" +
+           std::string(type == "cutting" ? "" : " or bdem strength");
+  return "this command runs the UCS only";
+}
+
 PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache, bool distribute) {
   if (c.test.type != "ucs")
     throw CaseError(c.file + ": test.type = \"" + c.test.type +
-                    "\": this command runs the UCS test only (bdem static runs every test)");
+                    "\": " + test_runs_where(c.test.type));
   UcsTest test(c.test.displacement, c.wall_kn(),
                c.packing.type == "triangle" ? triangle_measure_row_y(c.packing.diameter, c.rows())
                                             : std::nan(""));

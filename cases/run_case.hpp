@@ -55,6 +55,8 @@ struct GeometryCache {
 /// With `distribute` under mpirun the model comes as this rank's part, built by parts (a
 /// lattice without the whole lattice; other packings built whole, then bonded by parts), with
 /// the walls and pins set on it collectively; bonds.floppy = "remove" builds the whole model.
+/// Which commands run a test of this type, for a command that does not.
+std::string test_runs_where(const std::string& type);
 PreparedUcs prepare_ucs(const CaseConfig& c, GeometryCache* cache = nullptr,
                         bool distribute = false);
 

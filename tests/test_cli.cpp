@@ -300,7 +300,7 @@ TEST(Cli, CompareWritesTheLinesAndSummary) {
   EXPECT_HAS(s.output, "punch test");
   const CliRun e = bdem("explicit " + f.string() + " --quiet --out " + (dir / "ex").string());
   EXPECT_EQ(e.status, 2) << e.output;
-  EXPECT_HAS(e.output, "UCS test only");
+  EXPECT_HAS(e.output, "the punch test runs with bdem static and bdem compare");
 }
 
 // `bdem explicit --checkpoint-every` and `bdem resume DIR`: resuming from the last checkpoint
