@@ -26,8 +26,12 @@ int run_explicit(const ExplicitArgs& a);
 /// `bdem resume DIR`: an explicit run from DIR/checkpoint.h5 on, into DIR (a.out_dir).
 int run_resume(const ExplicitArgs& a);
 int run_crosscheck(const ExplicitArgs& a);
+struct StrengthArgs : ExplicitArgs {
+  bool plot = true;        ///< strength.png by scripts/plot_strength when matplotlib is there
+  std::string plot_script; ///< the script's path
+};
 /// `bdem strength CASE`: the case as a UCS to failure and as a Brazilian test, and the ratio.
-int run_strength(const ExplicitArgs& a);
+int run_strength(const StrengthArgs& a);
 int run_analyze(const StaticArgs& a);
 
 struct CompareArgs : StaticArgs {

@@ -97,7 +97,7 @@ void print_strength(const nlohmann::json& j) {
 
 } // namespace
 
-int run_strength(const ExplicitArgs& a) {
+int run_strength(const StrengthArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     const std::string out = a.out_dir.empty() ? "out/" + c.name + "_strength" : a.out_dir;
@@ -109,7 +109,9 @@ int run_strength(const ExplicitArgs& a) {
     std::printf("compressive / tensile strength = %.6e / %.6e = %.4f\n",
                 j["compressive_strength"].get<double>(), j["tensile_strength"].get<double>(),
                 j["ratio"].get<double>());
-    std::printf("  written: %s/summary.json, ucs_failure/, brazilian/\n", out.c_str());
+    std::printf("  written: %s/summary.json, ucs_failure/, brazilian/, strength.png\n",
+                out.c_str());
+    if (a.plot) plot(a.plot_script, out, "the summary");
     return 0;
   });
 }

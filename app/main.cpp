@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
              "its static tolerance. Writes summary.json with a crosscheck section." +
              exit_codes);
 
-  bdem::app::ExplicitArgs sg;
+  bdem::app::StrengthArgs sg;
   auto* sr = app.add_subcommand(
       "strength", "Run the case's material as a UCS to failure and as a Brazilian test (explicit, "
                   "bonds with a strength) and report both strengths and their ratio");
@@ -101,8 +101,11 @@ int main(int argc, char** argv) {
   sr->add_option("--history-every", sg.history_every, "History rows every K steps (default 10)")
       ->check(CLI::PositiveNumber);
   sr->add_flag("--quiet", sg.quiet, "No progress output");
+  sr->add_flag("!--no-plot", sg.plot, "Do not call scripts/plot_strength");
+  sg.plot_script = bdem::app::plot_script_path(argv[0], "plot_strength");
   sr->footer("Outputs: summary.json (compressive_strength, tensile_strength, ratio, and each "
-             "run's summary), ucs_failure/ and brazilian/ (each a `bdem explicit` output folder)." +
+             "run's summary), ucs_failure/ and brazilian/ (each a `bdem explicit` output folder), "
+             "strength.png (stress-strain and broken bonds of both, by scripts/plot_strength)." +
              exit_codes);
 
   bdem::app::StaticArgs an;

@@ -373,4 +373,8 @@ TEST(Cli, StrengthRunsBothTestsAndGivesTheirRatio) {
   const CliRun s = bdem("static " + std::string(BDEM_SOURCE_DIR) + "/cases/ucs_failure.toml");
   EXPECT_EQ(s.status, 2) << s.output;
   EXPECT_HAS(s.output, "ucs_failure");
+  EXPECT_EQ(r.output.find("plotting failed"), std::string::npos) << r.output;
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib is not installed (scripts/setup installs it)";
+  EXPECT_GT(fs::file_size(d / "o" / "strength.png"), 1000u) << r.output;
 }
