@@ -29,7 +29,11 @@ ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& 
   if (o_.checkpoint_every > 0)
     case_text_ = to_toml(c_, "the case of this checkpoint (bdem resume runs it)");
   if (!writes()) return;
-  // Every segment wall's force (the disks' push on it) in every row, after the driver's columns.
+  // After the driver's columns, the energy books and every segment wall's force (the disks'
+  // push on it), in every row.
+  for (const char* b : {"kinetic_energy", "elastic_energy", "wall_work", "gravity_work",
+                        "damping_work", "friction_work", "breakage_energy", "energy_unaccounted"})
+    columns.push_back(b);
   if (const SegmentContacts* w = s_.segment_walls())
     for (const SegmentWall& sw : w->walls()) {
       columns.push_back(sw.name + "_fx");
@@ -49,6 +53,9 @@ ExplicitOutputs::~ExplicitOutputs() = default;
 
 void ExplicitOutputs::record() {
   std::vector<double> r = row_();
+  const EnergyBalance e = s_.energy();
+  r.insert(r.end(), {e.kinetic, e.elastic, e.work, e.gravity, e.damping, e.friction, e.breakage,
+                     e.unaccounted()});
   if (const SegmentContacts* w = s_.segment_walls())
     for (const auto& f : w->wall_forces())
       r.insert(r.end(), {f.fx, f.fy});

@@ -14,11 +14,21 @@
 
 namespace bdem {
 
+/// What a driver returns when ExplicitRunOptions::stop_after stops it as if killed.
+template <class Run>
+Run stopped_run(const ExplicitSolver& s) {
+  Run r;
+  r.u = s.displacement();
+  r.steps = s.steps();
+  return r; // the temporaries go, the checkpoints stay
+}
+
 class ExplicitOutputs {
 public:
   /// Restores the solver from o.resume (its history rows too), opens the files when o.out_dir is
-  /// set and writes the first frame. `row` gives a history row of `columns` now (each segment
-  /// wall's force, `<name>_fx` and `<name>_fy`, follows in every row); `save_driver`
+  /// set and writes the first frame. `row` gives a history row of `columns` now (the energy
+  /// books, kinetic_energy ... energy_unaccounted, and each segment wall's force, `<name>_fx` and
+  /// `<name>_fy`, follow in every row); `save_driver`
   /// puts the driver's own state into a checkpoint (under "driver/...").
   ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& o, const Model& m,
                   ExplicitSolver& s, std::vector<std::string> columns,

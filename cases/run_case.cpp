@@ -231,8 +231,7 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
 } // namespace
 
 std::string test_runs_where(const std::string& type) {
-  if (type == "punch")
-    return "the punch test runs with bdem static and bdem compare";
+  if (type == "punch") return "the punch test runs with bdem static and bdem compare";
   if (type == "cutting" || type == "ucs_failure" || type == "brazilian")
     return "an explicit test (bonds breaking, walls that push only): run it with bdem explicit" +
            std::string(type == "cutting" ? "" : " or bdem strength");

@@ -29,33 +29,22 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   double peak_fx = 0, sum_fx = 0; // over the steps so far
   auto row = [&] {
     const auto& f = s.segment_walls()->wall_forces();
-    const EnergyBalance e = s.energy();
     // The cutting force: what the disks push back on the cutter, both components.
     return std::vector<double>{static_cast<double>(s.steps()),
                                s.time(),
                                g.speed * s.time(),
                                -(f[face].fx + f[flank].fx),
                                -(f[face].fy + f[flank].fy),
-                               static_cast<double>(s.broken_count()),
-                               e.kinetic,
-                               e.elastic,
-                               e.work,
-                               e.gravity,
-                               e.damping,
-                               e.friction,
-                               e.breakage,
-                               e.unaccounted()};
+                               static_cast<double>(s.broken_count())};
   };
   const nlohmann::json start = begin_run(c, m, s, o.resume != nullptr);
-  ExplicitOutputs out(c, o, m, s,
-                      {"step", "time", "cutter_travel", "cutting_force_x", "cutting_force_y",
-                       "broken_bonds", "kinetic_energy", "elastic_energy", "wall_work",
-                       "gravity_work", "damping_work", "friction_work", "breakage_energy",
-                       "energy_unaccounted"},
-                      row, [&](SavedState& st) {
-                        st.put("driver/peak_force_x", peak_fx);
-                        st.put("driver/sum_force_x", sum_fx);
-                      });
+  ExplicitOutputs out(
+      c, o, m, s,
+      {"step", "time", "cutter_travel", "cutting_force_x", "cutting_force_y", "broken_bonds"}, row,
+      [&](SavedState& st) {
+        st.put("driver/peak_force_x", peak_fx);
+        st.put("driver/sum_force_x", sum_fx);
+      });
   if (const SavedState* r = out.resumed()) {
     peak_fx = r->scalar("driver/peak_force_x");
     sum_fx = r->scalar("driver/sum_force_x");
@@ -66,12 +55,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
     const double fx = -(f[face].fx + f[flank].fx);
     peak_fx = std::max(peak_fx, fx);
     sum_fx += fx;
-    if (out.after_step()) {
-      CuttingRun stopped;
-      stopped.u = s.displacement();
-      stopped.steps = s.steps();
-      return stopped; // as if killed: the temporaries go, the checkpoints stay
-    }
+    if (out.after_step()) return stopped_run<CuttingRun>(s); // as if killed
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
       o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
                   g.speed * g.duration(), 0});

@@ -90,7 +90,6 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     const auto u = s.displacement();
     const double Ut = wall_disp(s.time());
     const UcsMeasures me = prep.ucs.measure_at(m, u, s.wall_reactions(), Ut);
-    const EnergyBalance e = s.energy();
     return std::vector<double>{static_cast<double>(s.steps()),
                                s.time(),
                                me.force,
@@ -98,21 +97,11 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                                std::isfinite(me.nu) ? me.nu : 0.0,
                                me.E,
                                s.unbalanced_ratio(),
-                               e.kinetic,
-                               e.elastic,
-                               e.work,
-                               e.gravity,
-                               e.damping,
-                               e.friction,
-                               e.breakage,
-                               static_cast<double>(s.broken_count()),
-                               e.unaccounted()};
+                               static_cast<double>(s.broken_count())};
   };
   ExplicitOutputs out(c, o, m, s,
                       {"step", "time", "wall_force", "wall_displacement", "nu", "E",
-                       "unbalanced_ratio", "kinetic_energy", "elastic_energy", "wall_work",
-                       "gravity_work", "damping_work", "friction_work", "breakage_energy",
-                       "broken_bonds", "energy_unaccounted"},
+                       "unbalanced_ratio", "broken_bonds"},
                       row, [](SavedState&) {});
   ExplicitRun run;
   const long report = std::max(1L, std::min(max_steps / 200, 2000L));
@@ -122,12 +111,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     s.set_wall_displacement(top, 0.0, -Ut);
     s.step();
     const bool loading = v * s.time() < U;
-    if (out.after_step()) {
-      ExplicitRun stopped;
-      stopped.u = s.displacement();
-      stopped.steps = s.steps();
-      return stopped; // as if killed: the temporaries go, the checkpoints stay
-    }
+    if (out.after_step()) return stopped_run<ExplicitRun>(s); // as if killed
     if (o.progress && s.steps() % report == 0)
       o.progress({s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(),
                   loading, U, tol});

@@ -79,7 +79,6 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     platen_forces(ft, fb);
     const double travel = g.speed * s.time();
     const BreakCounts b = count_breaks(s.broken());
-    const EnergyBalance e = s.energy();
     return std::vector<double>{static_cast<double>(s.steps()),
                                s.time(),
                                travel,
@@ -89,15 +88,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                                fb,
                                static_cast<double>(s.broken_count()),
                                static_cast<double>(b.tension),
-                               static_cast<double>(b.shear),
-                               e.kinetic,
-                               e.elastic,
-                               e.work,
-                               e.gravity,
-                               e.damping,
-                               e.friction,
-                               e.breakage,
-                               e.unaccounted()};
+                               static_cast<double>(b.shear)};
   };
   // The curve up to the peak (for the secant modulus at half of it), the peak, the first break.
   std::vector<double> curve_strain, curve_stress;
@@ -109,9 +100,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   const nlohmann::json start = begin_run(c, m, s, o.resume != nullptr);
   ExplicitOutputs out(c, o, m, s,
                       {"step", "time", "platen_travel", "strain", "stress", "top_force",
-                       "bottom_force", "broken_bonds", "broken_tension", "broken_shear",
-                       "kinetic_energy", "elastic_energy", "wall_work", "gravity_work",
-                       "damping_work", "friction_work", "breakage_energy", "energy_unaccounted"},
+                       "bottom_force", "broken_bonds", "broken_tension", "broken_shear"},
                       row, [&](SavedState& st) {
                         st.put("driver/curve_strain", curve_strain);
                         st.put("driver/curve_stress", curve_stress);
@@ -141,12 +130,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
       curve_strain.push_back(strain);
       curve_stress.push_back(stress);
     }
-    if (out.after_step()) {
-      StrengthRun stopped;
-      stopped.u = s.displacement();
-      stopped.steps = s.steps();
-      return stopped; // as if killed: the temporaries go, the checkpoints stay
-    }
+    if (out.after_step()) return stopped_run<StrengthRun>(s); // as if killed
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
       o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
                   max_travel, 0});

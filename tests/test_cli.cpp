@@ -159,9 +159,10 @@ TEST(Cli, ExplicitRunWritesHistoryAndFrames) {
   EXPECT_HAS(s, "\"converged\": true");
   EXPECT_HAS(s, "\"stopped_by\": \"tolerance\"");
   const std::string h = slurp(d / "o" / "history.csv");
-  EXPECT_EQ(
-      h.rfind("step,time,wall_force,wall_displacement,nu,E,unbalanced_ratio,kinetic_energy", 0),
-      0u);
+  EXPECT_EQ(h.rfind("step,time,wall_force,wall_displacement,nu,E,unbalanced_ratio,broken_bonds,"
+                    "kinetic_energy",
+                    0),
+            0u);
   EXPECT_HAS(slurp(d / "o" / "result.xdmf"), "Temporal");
   EXPECT_TRUE(fs::exists(d / "o" / "result.h5"));
 }
