@@ -6,6 +6,7 @@
 #include "io/CaseFile.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
+#include "model/Fragments.hpp"
 
 namespace bdem {
 
@@ -101,6 +102,17 @@ void ExplicitOutputs::finish(const std::string& name, nlohmann::json& j) {
   const long n = s_.steps();
   if (n % o_.history_every != 0) record();
   if (last_frame_ != n) frame();
+  if (m_.law.breakable()) {
+    // Every fragment, largest first: the whole size distribution (summary.json has the 20
+    // largest).
+    const FragmentStats f = find_fragments(m_.particles, m_.bonds, s_.broken(), s_.displacement());
+    HistoryCsv csv((std::filesystem::path(o_.out_dir) / "fragments.csv").string(),
+                   {"disks", "area", "cx", "cy", "aspect_ratio"});
+    for (const Fragment& g : f.fragments)
+      csv.row({static_cast<double>(g.disks), g.area, g.cx, g.cy, g.aspect_ratio});
+    csv.finish();
+    j["outputs"]["fragments"] = "fragments.csv";
+  }
   finish_explicit_files(*frames_, *history_, name, s_.dt(), o_.out_dir, j);
 }
 

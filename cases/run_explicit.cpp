@@ -68,7 +68,8 @@ void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::
   num["dt"] = dt;
   frames.finish(num, text);
   history.finish();
-  j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}};
+  j["outputs"].update(
+      {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}});
   write_json_atomic((dir / "summary.json").string(), j);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "cases/CuttingTest.hpp"
 #include "cases/run_cutting.hpp"
@@ -87,6 +88,23 @@ TEST(Cutting, FramesAtSetTimes) {
     EXPECT_LT(times[k + 1], want[k] + 1.0001 * run.dt) << "not the first step reaching it";
   }
   EXPECT_NEAR(times.back(), run.dt * static_cast<double>(run.steps), 1e-9);
+  // fragments.csv: every fragment, largest first; their disks add up to the model's.
+  std::ifstream in(dir / "fragments.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "disks,area,cx,cy,aspect_ratio");
+  std::size_t rows = 0, disks = 0;
+  double last = INFINITY;
+  while (std::getline(in, line)) {
+    const std::size_t comma = line.find(',');
+    disks += std::stoul(line.substr(0, comma));
+    const double area = std::stod(line.substr(comma + 1));
+    EXPECT_LE(area, last) << "not largest (by area) first";
+    last = area;
+    ++rows;
+  }
+  EXPECT_EQ(rows, run.summary.at("fragments").at("count").get<std::size_t>());
+  EXPECT_EQ(disks, run.model.particles.size());
   fs::remove_all(dir);
 }
 
