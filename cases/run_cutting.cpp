@@ -75,12 +75,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
                   {"cut_length", g.length},
                   {"peak_force_x", peak_fx},
                   {"mean_force_x", steps > 0 ? sum_fx / static_cast<double>(s.steps()) : 0.0}};
-  j["solver"] = "explicit";
-  j["start"] = start;
-  j["steps"] = s.steps();
-  j["time"] = s.time();
-  j["dt"] = s.dt();
-  j["critical_dt"] = s.critical_dt();
+  add_run_summary(s, start, j);
   j["stopped_by"] = s.steps() < needed ? "max_steps" : "cut_length";
   add_breakage_summary(m, s, j);
   std::unique_ptr<HistoryCsv> profile;

@@ -27,6 +27,15 @@ ExplicitParams explicit_params(const CaseConfig& c) {
   return p;
 }
 
+void add_run_summary(const ExplicitSolver& s, const nlohmann::json& start, nlohmann::json& j) {
+  j["solver"] = "explicit";
+  j["start"] = start;
+  j["steps"] = s.steps();
+  j["time"] = s.time();
+  j["dt"] = s.dt();
+  j["critical_dt"] = s.critical_dt();
+}
+
 void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j) {
   j["broken_bonds"] = s.broken_count();
   const EnergyBalance e = s.energy();

@@ -58,6 +58,10 @@ class HistoryCsv;
 void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,
                            double dt, const std::filesystem::path& dir, nlohmann::json& j);
 
+/// summary.json's `solver`, `start` (how the run began, static_start.hpp's begin_run), `steps`,
+/// `time`, `dt` and `critical_dt`.
+void add_run_summary(const ExplicitSolver& s, const nlohmann::json& start, nlohmann::json& j);
+
 /// summary.json's `broken_bonds`, `energy`, `contacts` and, with breakable bonds, `fragments`
 /// and `fracture_length` at the solver's last step.
 void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j);

@@ -186,12 +186,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     st["formula"] = "F / W";
   }
   j["strength"] = st;
-  j["solver"] = "explicit";
-  j["start"] = start;
-  j["steps"] = s.steps();
-  j["time"] = s.time();
-  j["dt"] = s.dt();
-  j["critical_dt"] = s.critical_dt();
+  add_run_summary(s, start, j);
   j["stopped_by"] = stopped_by;
   add_breakage_summary(m, s, j);
   run.seconds = since(t_start);
