@@ -313,6 +313,10 @@ int run_static(const StaticArgs& a) {
     std::printf("  plane strain nu'    %.6f   E' %.6e Pa (Eq. 31-32)\n",
                 run.measures.nu_plane_strain, run.measures.E_plane_strain);
     std::printf("  top-wall force      %.6e N/m\n", run.measures.force);
+    if (c.loads.gravity > 0)
+      std::printf("  (loads.gravity = %g m/s^2: these readings include the disks' weight; Eq. "
+                  "29-30 assume the wall's load alone)\n",
+                  c.loads.gravity);
     std::printf("  solver %s (%s), residual %.2e\n", j["solver"].get<std::string>().c_str(),
                 j["ordering"].get<std::string>().c_str(), run.result.residual);
     if (j.contains("iterations"))
