@@ -67,6 +67,11 @@ for np in 1 2; do
   run punch $np "-ksp_rtol 1e-12" "$src/cases/punch_t100.toml" "--set solver.type=petsc"
 done
 compare punch 1e-8 "$work/punch_np1" "$work/punch_np2" "punch_force punch_mean_settlement"
+# Gravity: each rank loads its owned disks with their weight.
+for np in 1 2; do
+  run gravity $np "-ksp_rtol 1e-12" "$case_file" "$sets --set loads.gravity=9.81"
+done
+compare gravity 1e-8 "$work/gravity_np1" "$work/gravity_np2" "nu E top_wall_force"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np2"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np3"
 compare mumps 1e-10 "$work/mumps_np1" "$work/mumps_np2"
