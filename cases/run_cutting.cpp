@@ -61,14 +61,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
                   g.speed * g.duration(), 0});
   }
   CuttingRun run;
-  nlohmann::json j;
-  j["case"] = c.name;
-  j["file"] = c.file;
-  j["test"] = "cutting";
-  j["particles"] = m.particles.size();
-  j["bonds"] = m.bonds.size();
-  j["CN"] = contact_number(m.particles.size(), m.bonds.size());
-  j["parameters"] = run_parameters(c, m);
+  nlohmann::json j = summary_head(c, m);
   j["cutting"] = {{"depth", g.depth},
                   {"cutter_angle_deg", c.test.cutter_angle},
                   {"speed", g.speed},
@@ -77,12 +70,11 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
                   {"mean_force_x", steps > 0 ? sum_fx / static_cast<double>(s.steps()) : 0.0}};
   add_run_summary(s, start, j);
   j["stopped_by"] = s.steps() < needed ? "max_steps" : "cut_length";
-  add_breakage_summary(m, s, j);
+  const FragmentStats f = add_breakage_summary(m, s, j);
   std::unique_ptr<HistoryCsv> profile;
   if (m.law.breakable()) {
-    const std::vector<double> u = s.displacement();
-    const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), u);
-    const CutSurface cs = cut_surface(m.particles, u, f.of_disk, g, g.tip_x + g.speed * s.time());
+    const CutSurface cs =
+        cut_surface(m.particles, s.displacement(), f.of_disk, g, g.tip_x + g.speed * s.time());
     j["cut_surface"] = {{"bins", cs.height.size()},
                         {"bin_width", cs.bin_width},
                         {"from_x", cs.from_x},

@@ -36,7 +36,17 @@ void add_run_summary(const ExplicitSolver& s, const nlohmann::json& start, nlohm
   j["critical_dt"] = s.critical_dt();
 }
 
-void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j) {
+nlohmann::json summary_head(const CaseConfig& c, const Model& m) {
+  return {{"case", c.name},
+          {"file", c.file},
+          {"test", c.test.type},
+          {"particles", m.particles.size()},
+          {"bonds", m.bonds.size()},
+          {"CN", contact_number(m.particles.size(), m.bonds.size())},
+          {"parameters", run_parameters(c, m)}};
+}
+
+FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j) {
   j["broken_bonds"] = s.broken_count();
   const EnergyBalance e = s.energy();
   j["energy"] = {{"kinetic", e.kinetic},   {"elastic", e.elastic},
@@ -47,7 +57,7 @@ void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::jso
     j["contacts"] = {{"touching", k->touching()},
                      {"rebuilds", k->rebuilds()},
                      {"friction_work", k->dissipated()}};
-  if (!m.law.breakable()) return;
+  if (!m.law.breakable()) return {};
   // What breakage left: fragments (largest first; a chip is any but the largest) and the
   // fracture length.
   const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), s.displacement());
@@ -61,6 +71,7 @@ void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::jso
       {"count", f.fragments.size()}, {"largest", describe(f.fragments.front())}, {"sizes", sizes}};
   if (f.fragments.size() > 1) j["fragments"]["largest_chip"] = describe(f.fragments[1]);
   j["fracture_length"] = f.fracture_length;
+  return f;
 }
 
 void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,

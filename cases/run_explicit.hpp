@@ -11,6 +11,7 @@
 #include "cases/run_case.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/Checkpoint.hpp"
+#include "model/Fragments.hpp"
 
 namespace bdem {
 
@@ -58,13 +59,18 @@ class HistoryCsv;
 void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,
                            double dt, const std::filesystem::path& dir, nlohmann::json& j);
 
+/// summary.json's head for a test on the whole model m: `case`, `file`, `test`, `particles`,
+/// `bonds`, `CN`, `parameters`.
+nlohmann::json summary_head(const CaseConfig& c, const Model& m);
+
 /// summary.json's `solver`, `start` (how the run began, static_start.hpp's begin_run), `steps`,
 /// `time`, `dt` and `critical_dt`.
 void add_run_summary(const ExplicitSolver& s, const nlohmann::json& start, nlohmann::json& j);
 
 /// summary.json's `broken_bonds`, `energy`, `contacts` and, with breakable bonds, `fragments`
 /// and `fracture_length` at the solver's last step.
-void add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j);
+/// Returns the fragments it read (none when the bonds cannot break).
+FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j);
 
 /// Agreement the cross-check demands (documented in docs/explicit.md).
 struct CrosscheckTolerance {

@@ -153,14 +153,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
       break;
     }
   StrengthRun run;
-  nlohmann::json j;
-  j["case"] = c.name;
-  j["file"] = c.file;
-  j["test"] = c.test.type;
-  j["particles"] = m.particles.size();
-  j["bonds"] = m.bonds.size();
-  j["CN"] = contact_number(m.particles.size(), m.bonds.size());
-  j["parameters"] = run_parameters(c, m);
+  nlohmann::json j = summary_head(c, m);
   const BreakCounts b = count_breaks(s.broken());
   nlohmann::json st = {{"peak_stress", peak},
                        {"peak_force", peak_force},
