@@ -91,6 +91,13 @@ void petsc_ensure_initialized() {
 void petsc_insert_options(const std::string& options) {
   petsc_ensure_initialized();
   petsc_check(PetscOptionsInsertString(nullptr, options.c_str()), "options");
+  // PETSc starts its event log only for a -log_view it saw at PetscInitialize; one given later
+  // (--petsc, a case's solver.petsc) found no log at PetscFinalize: an empty file on one rank,
+  // an abort under mpirun.
+  PetscBool log_view = PETSC_FALSE, active = PETSC_FALSE;
+  petsc_check(PetscOptionsHasName(nullptr, nullptr, "-log_view", &log_view), "options");
+  petsc_check(PetscLogIsActive(&active), "PetscLogIsActive");
+  if (log_view && !active) petsc_check(PetscLogDefaultBegin(), "PetscLogDefaultBegin");
 }
 
 void petsc_clear_option(const std::string& name) {
