@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
                  "(default out/<case name>)");
   st->add_option("--petsc", s.petsc_options,
                  "PETSc options for solver.type = \"petsc\", e.g. --petsc \"-ksp_rtol 1e-12 "
-                 "-ksp_monitor\" (PETSC_OPTIONS works too); default CG + GAMG, rtol 1e-10");
+                 "-ksp_monitor\" (PETSC_OPTIONS works too); default CG + multigrid (bdem's finest "
+                 "level over GAMG), rtol 1e-10");
   st->footer("Case file keys:\n" + bdem::case_keys_help() +
              "\nExit status: 0 solved; 2 bad case file or option; 3 model cannot be solved "
              "(mechanism); 1 other failure.");

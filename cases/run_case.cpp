@@ -356,6 +356,10 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
     j["iterations"] = r.stats.iterations;
     j["ksp_residual"] = r.stats.residual;
   }
+  if (r.stats.mg_aggregates > 0)
+    j["multigrid"] = {{"aggregates", r.stats.mg_aggregates},
+                      {"coarse_rows", r.stats.mg_coarse_rows},
+                      {"rank_deficient_aggregates", r.stats.mg_rank_deficient}};
 }
 
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,

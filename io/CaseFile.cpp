@@ -219,7 +219,8 @@ const std::map<std::string, Key>& schema() {
        {Kind::Number, "explicit runs: top-wall speed (m/s), default 0.001", positive(), {}}},
       {"solver.type",
        {Kind::String,
-        "linear solver backend: cholmod (direct) or petsc (CG + GAMG by default; PETSc options "
+        "linear solver backend: cholmod (direct) or petsc (CG + multigrid by default; PETSc "
+        "options "
         "through --petsc or PETSC_OPTIONS)",
         {},
         {"cholmod", "petsc"}}},

@@ -13,6 +13,7 @@
 
 #include "assembly/BlockRows.hpp"
 #include "model/spatial_order.hpp"
+#include "solvers/particle_multigrid.hpp"
 #include "solvers/petsc_check.hpp"
 
 namespace bdem {
@@ -98,6 +99,8 @@ struct PetscSolver::Impl {
   std::vector<PetscInt> pos;
   bool from_model = false;
   std::uint64_t model_key = 0;
+  bool particle_mg = false; ///< the default preconditioner: set_up_particle_multigrid
+  ParticleMultigridInfo mg_info;
 
   void release() {
     if (petsc_alive()) { // else PETSc finished first (at exit): its memory went with it
@@ -207,9 +210,8 @@ struct PetscSolver::Impl {
     petsc_check(MatSetOption(M, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
   }
 
-  /// GAMG builds its coarse spaces from the near-null space, which MatNullSpaceCreate wants
-  /// orthonormal: Gram-Schmidt on the distributed vectors. `local` holds this rank's rows of
-  /// each mode.
+  /// The multigrid builds its coarse spaces from the near-null space; `local` holds this rank's
+  /// rows of each mode.
   void set_near_null_space(const std::vector<std::vector<double>>& local) {
     std::vector<Vec> vecs;
     for (const auto& m : local) {
@@ -219,27 +221,11 @@ struct PetscSolver::Impl {
       petsc_check(VecGetArray(v, &a), "VecGetArray");
       std::copy(m.begin(), m.end(), a);
       petsc_check(VecRestoreArray(v, &a), "VecRestoreArray");
-      for (Vec u : vecs) {
-        PetscScalar d = 0;
-        petsc_check(VecDot(v, u, &d), "VecDot");
-        petsc_check(VecAXPY(v, -d, u), "VecAXPY");
-      }
-      PetscReal s = 0;
-      petsc_check(VecNormalize(v, &s), "VecNormalize");
-      if (s < 1e-12) { // e.g. no rotation to speak of in a one-particle model
-        petsc_check(VecDestroy(&v), "VecDestroy");
-        continue;
-      }
       vecs.push_back(v);
     }
-    MatNullSpace nsp = nullptr;
-    petsc_check(MatNullSpaceCreate(PETSC_COMM_WORLD, PETSC_FALSE,
-                                   static_cast<PetscInt>(vecs.size()), vecs.data(), &nsp),
-                "MatNullSpaceCreate");
+    MatNullSpace nsp = orthonormal_null_space(PETSC_COMM_WORLD, vecs);
     petsc_check(MatSetNearNullSpace(M, nsp), "MatSetNearNullSpace");
     petsc_check(MatNullSpaceDestroy(&nsp), "MatNullSpaceDestroy");
-    for (auto& v : vecs)
-      petsc_check(VecDestroy(&v), "VecDestroy");
   }
 
   /// Vectors, the gather of the solution, and the KSP with our defaults under the user's options.
@@ -281,7 +267,16 @@ struct PetscSolver::Impl {
     PCType pt = nullptr;
     KSPGetType(ksp, &kt);
     PCGetType(pc, &pt);
-    return std::string(kt ? kt : "?") + "+" + (pt ? pt : "?");
+    // Our default preconditioner replaces GAMG's finest level by set_up_particle_multigrid's,
+    // unless -pc_type names one (-pc_type gamg: GAMG on every level) or -bdem_particle_mg 0.
+    PetscBool pc_given = PETSC_FALSE, is_gamg = PETSC_FALSE, want = PETSC_TRUE;
+    petsc_check(PetscOptionsHasName(nullptr, nullptr, "-pc_type", &pc_given), "options");
+    petsc_check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCGAMG, &is_gamg),
+                "PCGetType");
+    petsc_check(PetscOptionsGetBool(nullptr, nullptr, "-bdem_particle_mg", &want, nullptr),
+                "options");
+    particle_mg = is_gamg && !pc_given && want;
+    return std::string(kt ? kt : "?") + "+" + (particle_mg ? "mg/gamg" : pt ? pt : "?");
   }
 
   /// After the values are in: padding rows get `padding_diagonal` (typical of the real
@@ -292,6 +287,13 @@ struct PetscSolver::Impl {
     petsc_check(MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
     petsc_check(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
     petsc_check(KSPSetOperators(ksp, M, M), "KSPSetOperators");
+    if (particle_mg) {
+      // A fresh PCMG every time: the levels are built for this matrix's values.
+      PC pc = nullptr;
+      petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
+      petsc_check(PCSetType(pc, PCNONE), "PCSetType");
+      mg_info = set_up_particle_multigrid(ksp, M);
+    }
     petsc_check(KSPSetUp(ksp), "KSPSetUp");
     PC pc = nullptr;
     petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
@@ -417,6 +419,14 @@ void PetscSolver::factor(const SymmetricMatrix& A, double shift) {
   if (I.padding_diagonal == 0) I.padding_diagonal = 1;
   I.set_up(shift);
   stats_.factor_seconds = since(t0);
+  note_multigrid();
+}
+
+void PetscSolver::note_multigrid() {
+  const auto& I = *impl_;
+  stats_.mg_aggregates = I.particle_mg ? I.mg_info.aggregates : 0;
+  stats_.mg_coarse_rows = I.particle_mg ? I.mg_info.coarse_rows : 0;
+  stats_.mg_rank_deficient = I.particle_mg ? I.mg_info.rank_deficient : 0;
 }
 
 namespace {
@@ -589,6 +599,7 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
   t0 = Clock::now();
   I.set_up(0.0);
   stats_.factor_seconds = since(t0);
+  note_multigrid();
   return reuse;
 }
 

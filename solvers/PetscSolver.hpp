@@ -1,8 +1,10 @@
 #pragma once
 // PETSc's Krylov solvers behind LinearSolver: by default conjugate gradients preconditioned by
-// smoothed-aggregation algebraic multigrid (PCGAMG) that knows the rigid-body modes of the
-// particles; every PETSc option (-ksp_type, -pc_type, -pc_factor_mat_solver_type, ...) passes
-// through. solver.ordering does not apply: PETSc orders (or does not) as its options say.
+// smoothed-aggregation multigrid that knows the rigid-body modes of the particles, its finest
+// level built by bdem from the particle graph and the rest by PCGAMG (particle_multigrid.hpp;
+// -pc_type gamg for GAMG on every level); every PETSc option (-ksp_type, -pc_type,
+// -pc_factor_mat_solver_type, ...) passes through. solver.ordering does not apply: PETSc orders
+// (or does not) as its options say.
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,6 +45,7 @@ public:
   bool factor_model(const Model& model, const DofMap& dofs) override;
 
 private:
+  void note_multigrid();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

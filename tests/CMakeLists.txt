@@ -14,8 +14,8 @@ gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # PETSc starts OpenMPI, whose plugins keep allocations past MPI_Finalize (and are unloaded, so
 # LeakSanitizer cannot even name them): leak checking is off for this executable only; the
 # address and undefined-behaviour checks stay on.
-add_executable(bdem_petsc_tests test_petsc.cpp)
-target_link_libraries(bdem_petsc_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+add_executable(bdem_petsc_tests test_petsc.cpp test_particle_multigrid.cpp)
+target_link_libraries(bdem_petsc_tests PRIVATE bdem_core petsc::petsc GTest::gtest GTest::gtest_main)
 gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
 

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Usage: mpi_same_answer.sh BDEM MPIEXEC SOURCE_DIR WORK_DIR
 # `bdem static` on 2 and 3 MPI ranks (solver.type = petsc; each rank solves its part of the
-# model) gives the 1-rank nu and E: CG + GAMG to 1e-8 relative, MUMPS's parallel Cholesky to
+# model) gives the 1-rank nu and E: CG + multigrid to 1e-8 relative, MUMPS's parallel Cholesky to
 # 1e-10; and the result.h5 the ranks write together holds the 1-rank file's particles, bonds
 # and parameters, with its displacements. Also: CHOLMOD under mpirun is refused.
 set -eu

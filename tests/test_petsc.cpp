@@ -85,7 +85,42 @@ TEST(Petsc, GamgMatchesCholmodOnT100InFewIterations) {
   const int its = run.result.stats.iterations;
   EXPECT_GT(its, 0);
   EXPECT_LT(its, 50);
+  EXPECT_EQ(run.summary["ordering"], "cg+mg/gamg");
+}
+
+// The default preconditioner (bdem's finest level over GAMG) against GAMG on every level: the
+// same answer, about as many iterations, and aggregates of about a particle's 2-ring (19 disks
+// of a triangle lattice where none is taken yet). Bad aggregates (runs of a curve order were
+// tried) took twice GAMG's iterations.
+TEST(Petsc, ParticleMultigridConvergesLikeGamg) {
+  const ScopedPetscOptions o("-ksp_rtol 1e-12");
+  const StaticRun ref = ucs(100, 0.2, "cholmod"), run = ucs(100, 0.2, "petsc");
+  int gamg_its = 0;
+  {
+    const ScopedPetscOptions g("-pc_type gamg");
+    const StaticRun gamg = ucs(100, 0.2, "petsc");
+    EXPECT_EQ(gamg.summary["ordering"], "cg+gamg");
+    EXPECT_FALSE(gamg.summary.contains("multigrid"));
+    EXPECT_LT(relative_difference(gamg.result.u, ref.result.u), 1e-8);
+    gamg_its = gamg.result.stats.iterations;
+  }
+  EXPECT_LT(relative_difference(run.result.u, ref.result.u), 1e-8);
+  const int its = run.result.stats.iterations;
+  EXPECT_LE(its, gamg_its * 5 / 4 + 1) << "GAMG took " << gamg_its;
+  ASSERT_TRUE(run.summary.contains("multigrid"));
+  const long particles = run.summary["particles"].get<long>();
+  const long aggregates = run.summary["multigrid"]["aggregates"].get<long>();
+  EXPECT_GT(aggregates, particles / 30);
+  EXPECT_LT(aggregates, particles / 8);
+  EXPECT_EQ(run.summary["multigrid"]["coarse_rows"].get<long>(), 3 * aggregates);
+}
+
+// -bdem_particle_mg 0 gives GAMG on every level, as -pc_type gamg does.
+TEST(Petsc, ParticleMultigridCanBeSwitchedOff) {
+  const ScopedPetscOptions o("-bdem_particle_mg 0");
+  const StaticRun run = ucs(20, 0.2, "petsc");
   EXPECT_EQ(run.summary["ordering"], "cg+gamg");
+  EXPECT_FALSE(run.summary.contains("multigrid"));
 }
 
 TEST(Petsc, DefaultToleranceIsTenToTheMinusTen) {
