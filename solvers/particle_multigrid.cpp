@@ -330,6 +330,9 @@ ParticleMultigridInfo set_up_particle_multigrid(KSP ksp, Mat A) {
   petsc_check(VecReciprocal(dinv), "VecReciprocal");
   Mat P = nullptr;
   petsc_check(MatMatMult(A, t.P0, MAT_INITIAL_MATRIX, PETSC_DEFAULT, &P), "MatMatMult");
+  // The products are made once: what PETSc keeps to redo them goes (as GAMG does), memory the
+  // set-up would otherwise hold at its peak.
+  petsc_check(MatProductClear(P), "MatProductClear");
   petsc_check(MatDiagonalScale(P, dinv, nullptr), "MatDiagonalScale");
   petsc_check(MatAYPX(P, -4.0 / (3.0 * info.emax), t.P0, SUBSET_NONZERO_PATTERN), "MatAYPX");
   petsc_check(MatDestroy(&t.P0), "MatDestroy");
@@ -339,6 +342,7 @@ ParticleMultigridInfo set_up_particle_multigrid(KSP ksp, Mat A) {
   PetscLogEventBegin(ev.coarse, 0, 0, 0, 0);
   Mat Ac = nullptr;
   petsc_check(MatPtAP(A, P, MAT_INITIAL_MATRIX, 2.0, &Ac), "MatPtAP");
+  petsc_check(MatProductClear(Ac), "MatProductClear");
   petsc_check(MatSetBlockSize(Ac, nm), "MatSetBlockSize");
   long counts[2] = {count, t.deficient}; // every rank takes the same branch below
   petsc_check(MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_LONG, MPI_SUM, comm), "MPI_Allreduce");

@@ -1,5 +1,6 @@
-// The PETSc backend against CHOLMOD on the UCS cases, its failure reporting, and the rigid-body
-// modes it hands to GAMG against the assembled stiffness.
+// The PETSc backend against CHOLMOD on the UCS cases, its default multigrid against GAMG on every
+// level, its failure reporting, and the rigid-body modes it hands to the multigrid against the
+// assembled stiffness.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -66,7 +67,7 @@ double norm(const std::vector<double>& v) {
 
 } // namespace
 
-TEST(Petsc, GamgMatchesCholmodOnT20WithoutRotations) {
+TEST(Petsc, MultigridMatchesCholmodOnT20WithoutRotations) {
   const ScopedPetscOptions o("-ksp_rtol 1e-12");
   const StaticRun ref = ucs(20, 0.0, "cholmod"), run = ucs(20, 0.0, "petsc");
   ASSERT_EQ(ref.result.u.size(), run.result.u.size());
@@ -77,7 +78,7 @@ TEST(Petsc, GamgMatchesCholmodOnT20WithoutRotations) {
   EXPECT_FALSE(ref.summary.contains("iterations")); // CHOLMOD's summary is unchanged
 }
 
-TEST(Petsc, GamgMatchesCholmodOnT100InFewIterations) {
+TEST(Petsc, MultigridMatchesCholmodOnT100InFewIterations) {
   const ScopedPetscOptions o("-ksp_rtol 1e-12");
   const StaticRun ref = ucs(100, 0.2, "cholmod"), run = ucs(100, 0.2, "petsc");
   EXPECT_LT(relative_difference(run.result.u, ref.result.u), 1e-8);
