@@ -359,7 +359,7 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
   if (r.stats.mg_aggregates > 0)
     j["multigrid"] = {{"aggregates", r.stats.mg_aggregates},
                       {"coarse_rows", r.stats.mg_coarse_rows},
-                      {"rank_deficient_aggregates", r.stats.mg_rank_deficient}};
+                      {"dropped_mode_columns", r.stats.mg_dropped_columns}};
 }
 
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,

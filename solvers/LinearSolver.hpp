@@ -29,8 +29,9 @@ struct SolverStats {
   double residual = 0;         ///< iterative solvers: ||b - A x|| / ||b|| of the last solve
   int analyses = 0;            ///< symbolic analyses done so far (a value-only change reuses one)
   /// Multigrid built by bdem (PETSc's default preconditioner): aggregates of the finest level,
-  /// rows of the coarse level below it, aggregates that lost a mode column; 0 otherwise.
-  long mg_aggregates = 0, mg_coarse_rows = 0, mg_rank_deficient = 0;
+  /// rows of the coarse level below it, mode columns left out (dependent on their aggregate);
+  /// 0 otherwise.
+  long mg_aggregates = 0, mg_coarse_rows = 0, mg_dropped_columns = 0;
   std::string ordering;
 };
 

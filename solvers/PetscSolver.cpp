@@ -426,7 +426,7 @@ void PetscSolver::note_multigrid() {
   const auto& I = *impl_;
   stats_.mg_aggregates = I.particle_mg ? I.mg_info.aggregates : 0;
   stats_.mg_coarse_rows = I.particle_mg ? I.mg_info.coarse_rows : 0;
-  stats_.mg_rank_deficient = I.particle_mg ? I.mg_info.rank_deficient : 0;
+  stats_.mg_dropped_columns = I.particle_mg ? I.mg_info.dropped_columns : 0;
 }
 
 namespace {

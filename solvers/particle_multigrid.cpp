@@ -169,7 +169,7 @@ struct Tentative {
   Mat P0 = nullptr;
   std::vector<double> coarse_modes; ///< mode m of coarse column c at [m * columns + c]
   PetscInt columns = 0, first_column = 0;
-  long deficient = 0;
+  long dropped = 0; ///< mode columns left out
 };
 Tentative tentative_prolongator(Mat A, int bs, const std::vector<const PetscScalar*>& mode,
                                 const std::vector<PetscInt>& agg, PetscInt count) {
@@ -229,7 +229,7 @@ Tentative tentative_prolongator(Mat A, int bs, const std::vector<const PetscScal
       norm = std::sqrt(norm);
       if (norm <= 1e-10 * scale) { // dependent: an empty column
         std::fill(v, v + n, 0.0);
-        ++t.deficient;
+        ++t.dropped;
         continue;
       }
       for (PetscInt i = 0; i < n; ++i)
@@ -344,11 +344,11 @@ ParticleMultigridInfo set_up_particle_multigrid(KSP ksp, Mat A) {
   petsc_check(MatPtAP(A, P, MAT_INITIAL_MATRIX, 2.0, &Ac), "MatPtAP");
   petsc_check(MatProductClear(Ac), "MatProductClear");
   petsc_check(MatSetBlockSize(Ac, nm), "MatSetBlockSize");
-  long counts[2] = {count, t.deficient}; // every rank takes the same branch below
+  long counts[2] = {count, t.dropped}; // every rank takes the same branch below
   petsc_check(MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_LONG, MPI_SUM, comm), "MPI_Allreduce");
   info.aggregates = counts[0];
-  info.rank_deficient = counts[1];
-  if (info.rank_deficient > 0) { // an empty column left an empty coarse row: a 1 decouples it
+  info.dropped_columns = counts[1];
+  if (info.dropped_columns > 0) { // an empty column left an empty coarse row: a 1 decouples it
     Vec d = nullptr;
     petsc_check(MatCreateVecs(Ac, nullptr, &d), "MatCreateVecs");
     petsc_check(MatGetDiagonal(Ac, d), "MatGetDiagonal");

@@ -23,10 +23,10 @@ MatNullSpace orthonormal_null_space(MPI_Comm comm, std::vector<Vec>& vecs);
 
 /// What set_up_particle_multigrid built.
 struct ParticleMultigridInfo {
-  long aggregates = 0;     ///< over all ranks
-  long coarse_rows = 0;    ///< rows of the coarse matrix
-  long rank_deficient = 0; ///< aggregates whose modes were not independent (a column dropped)
-  double emax = 0;         ///< the estimate of the largest eigenvalue of D^-1 A
+  long aggregates = 0;      ///< over all ranks
+  long coarse_rows = 0;     ///< rows of the coarse matrix
+  long dropped_columns = 0; ///< mode columns left out: not independent on their aggregate
+  double emax = 0;          ///< the estimate of the largest eigenvalue of D^-1 A
 };
 
 /// Makes the KSP's preconditioner PCMG on two levels for A (AIJ, block size = unknowns per

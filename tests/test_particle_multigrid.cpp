@@ -76,8 +76,8 @@ TEST(ParticleMultigrid, GroundedParticlesAreTheirOwnAggregatesAndSolveExactly) {
     MatSetValue(s.A, r, r, 1e6 * (1 + r % 7), INSERT_VALUES);
   s.finish();
   const ParticleMultigridInfo info = set_up_particle_multigrid(s.ksp, s.A);
-  EXPECT_EQ(info.aggregates, n);     // no couplings: every particle alone
-  EXPECT_EQ(info.rank_deficient, n); // the rotation of one point is a translation
+  EXPECT_EQ(info.aggregates, n);      // no couplings: every particle alone
+  EXPECT_EQ(info.dropped_columns, n); // the rotation of one point is a translation
   EXPECT_EQ(info.coarse_rows, 3 * n);
   for (PetscInt r = 0; r < 2 * n; ++r)
     VecSetValue(s.b, r, std::cos(0.3 * r), INSERT_VALUES);
@@ -116,7 +116,7 @@ TEST(ParticleMultigrid, ChainOfBondedParticlesSolvesLikeTheSprings) {
   const ParticleMultigridInfo info = set_up_particle_multigrid(s.ksp, s.A);
   // A root takes itself and two neighbours each side: n / 5 aggregates.
   EXPECT_EQ(info.aggregates, n / 5);
-  EXPECT_EQ(info.rank_deficient, 0);
+  EXPECT_EQ(info.dropped_columns, 0);
   const double F = 1e6;
   VecSet(s.b, 0.0);
   VecSetValue(s.b, 2 * (n - 1), F, INSERT_VALUES);
