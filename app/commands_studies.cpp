@@ -7,6 +7,7 @@
 #include "app/command_support.hpp"
 #include "app/commands.hpp"
 #include "cases/calibrate.hpp"
+#include "cases/result_checks.hpp"
 #include "cases/run_compare.hpp"
 #include "cases/run_sweep.hpp"
 #include "io/Summary.hpp"
@@ -82,6 +83,7 @@ int run_calibrate(const CalibrateArgs& a) {
                         {"geometry_seconds", r.geometry_seconds},
                         {"log", r.log}};
     if (r.calibrated.bonds.target_cn) j["target_cn"] = *r.calibrated.bonds.target_cn;
+    require_finite(j);
     if (!r.reached) {
       j["message"] = r.message;
       write_json_atomic(out + "/calibration.json", j);

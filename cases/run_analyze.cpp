@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "cases/build_model.hpp"
+#include "cases/result_checks.hpp"
 #include "io/Summary.hpp"
 #include "reference/HyperElastic.hpp"
 
@@ -34,6 +35,7 @@ nlohmann::json run_analyze_case(const CaseConfig& c, const std::string& out_dir)
                       {"E", affine_E_2d(a.alpha, c.bonds.kn, r)},
                       {"nu_plane_strain", affine_nu_2d(r) / (1 + affine_nu_2d(r))},
                       {"nu_3d_eq23", affine_nu_3d(r)}};
+  require_finite(j);
   if (!out_dir.empty())
     write_json_atomic((std::filesystem::path(out_dir) / "analysis.json").string(), j);
   return j;

@@ -7,6 +7,7 @@
 #include "assembly/assemble_stiffness.hpp"
 #include "cases/PunchTest.hpp"
 #include "cases/build_model.hpp"
+#include "cases/result_checks.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "model/TrianglePacking.hpp"
@@ -414,6 +415,9 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, Stati
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
                   {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},
                   {"total", since(t_start)}};
+  check_static_solve(r, residual_bound(solver));
+  check_compression(run.measures, c.loads.gravity == 0);
+  require_finite(j);
   if (!out_dir.empty()) write_static_outputs(c, m, r, out_dir, j);
   run.summary = std::move(j);
   run.model = std::move(prep.model);

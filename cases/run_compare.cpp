@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "cases/result_checks.hpp"
 #include "cases/run_case.hpp"
 #include "cases/run_punch.hpp"
 #include "io/Summary.hpp"
@@ -230,6 +231,7 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
     write_text_atomic((fs::path(out_dir) / "lines" / file).string(), csv.str());
   }
   j["seconds"] = since(t0);
+  require_finite(j);
   if (!out_dir.empty()) write_json_atomic((fs::path(out_dir) / "summary.json").string(), j);
   cmp.summary = std::move(j);
   return cmp;

@@ -7,6 +7,7 @@
 #include "cases/CuttingTest.hpp"
 #include "cases/ExplicitOutputs.hpp"
 #include "cases/build_model.hpp"
+#include "cases/result_checks.hpp"
 #include "cases/static_start.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
@@ -24,7 +25,10 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   m.segments = cutting_walls(c, g);
   const std::size_t face = 3, flank = 4;
   ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
-  const long needed = static_cast<long>(std::ceil(g.duration() / s.dt())); // to the cut length
+  check_wall_step(g.speed, s.dt(), smallest_radius(m.particles), c.file, "test.cutter_speed");
+  const long needed = // to the cut length
+      steps_needed(g.duration(), s.dt(), c.file,
+                   "test.cut_length, test.cutter_speed and the time step");
   const long steps = std::min(c.explicit_.max_steps, needed);
   double peak_fx = 0, sum_fx = 0; // over the steps so far
   auto row = [&] {
@@ -92,6 +96,8 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   }
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
+  check_explicit_state(s);
+  require_finite(j);
   if (profile) {
     profile->finish(); // before summary.json, which is written last
     j["cut_surface"]["csv"] = "cut_surface.csv";

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cases/ExplicitOutputs.hpp"
+#include "cases/result_checks.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
@@ -105,6 +106,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   ExplicitSolver s(m, prep.dofs, p);
   const int top = prep.ucs.top_wall(m);
   const double U = c.test.displacement, v = c.test.velocity, tol = c.explicit_.tolerance;
+  check_wall_step(v, s.dt(), smallest_radius(m.particles), c.file, "test.velocity");
   const long max_steps = c.explicit_.max_steps;
   auto wall_disp = [&](double t) { return std::min(v * t, U); };
   auto row = [&] {
@@ -163,6 +165,12 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                    {"velocity", v}};
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}};
+  check_explicit_state(s);
+  // Readings at rest are the answer; a run stopped on the way (exit 4) may not have them yet.
+  if (run.converged) {
+    check_compression(run.measures, c.loads.gravity == 0);
+    require_finite(j);
+  }
   out.finish(c.name, j);
   run.summary = std::move(j);
   run.model = std::move(prep.model);
@@ -205,6 +213,7 @@ Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
       {"speedup", ts > 0 ? te / ts : 0.0},
       {"tolerance", {{"nu", tol.nu}, {"E_relative", tol.E_relative}, {"u_rel_l2", tol.u_rel_l2}}},
       {"agrees", x.agrees}};
+  require_finite(j["crosscheck"]);
   if (!o.out_dir.empty())
     write_json_atomic((std::filesystem::path(o.out_dir) / "summary.json").string(), j);
   x.summary = std::move(j);

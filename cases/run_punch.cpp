@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cases/result_checks.hpp"
 #include "solvers/petsc_runtime.hpp"
 
 namespace bdem {
@@ -71,6 +72,13 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
                   {"factor", r.stats.factor_seconds},
                   {"solve", r.stats.solve_seconds},
                   {"total", since(t_start)}};
+  check_static_solve(r, residual_bound(solver));
+  // The punch presses down: the specimen pushes back (its work F U = u^T K u > 0).
+  if (!(run.measures.force > 0))
+    throw ResultError("the punch pressed the specimen but its force reads " +
+                      std::to_string(run.measures.force) +
+                      " N/m (must be > 0): the solution lost its digits; nothing was written");
+  require_finite(j);
   if (!out_dir.empty()) write_static_outputs(c, m, r, out_dir, j);
   run.summary = std::move(j);
   return run;

@@ -7,6 +7,7 @@
 #include "cases/ExplicitOutputs.hpp"
 #include "cases/StrengthTest.hpp"
 #include "cases/build_model.hpp"
+#include "cases/result_checks.hpp"
 #include "cases/static_start.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
@@ -67,7 +68,9 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   const std::size_t bottom = 0, top = 1;
   ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
   const double max_travel = c.test.max_strain * g.length;
-  const long needed = static_cast<long>(std::ceil(max_travel / (g.speed * s.dt())));
+  check_wall_step(g.speed, s.dt(), smallest_radius(m.particles), c.file, "test.velocity");
+  const long needed = steps_needed(max_travel / g.speed, s.dt(), c.file,
+                                   "test.max_strain, test.velocity and the time step");
   const long steps = std::min(c.explicit_.max_steps, needed);
   // The platens' mean push: what the specimen carries, with the inertia of its wave halved.
   auto platen_forces = [&](double& ft, double& fb) {
@@ -184,6 +187,8 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   add_breakage_summary(m, s, j);
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
+  check_explicit_state(s);
+  require_finite(j);
   out.finish(c.name, j);
   run.u = s.displacement();
   run.broken = s.broken();
@@ -214,6 +219,7 @@ nlohmann::json run_strength_pair(const CaseConfig& c, const ExplicitRunOptions& 
   j["compressive_strength"] = strength[0];
   j["tensile_strength"] = strength[1];
   j["ratio"] = strength[1] > 0 ? strength[0] / strength[1] : 0.0;
+  require_finite(j);
   if (!o.out_dir.empty()) write_json_atomic((dir / "summary.json").string(), j);
   return j;
 }

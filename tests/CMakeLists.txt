@@ -40,3 +40,9 @@ if(BDEM_MPIEXEC)
   set_tests_properties(mpi_same_answer mpi_studies PROPERTIES TIMEOUT 300 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# Faults: inputs and states that once ended in exit 0 with a wrong answer or lost results
+# (ctest -L faults runs them alone).
+add_executable(bdem_fault_tests test_result_checks.cpp)
+target_link_libraries(bdem_fault_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(bdem_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS faults)
