@@ -42,6 +42,8 @@ if(NOT HDF5_IS_PARALLEL)
     "-DHDF5_C_COMPILER_EXECUTABLE at /usr/bin/h5pcc.openmpi")
 endif()
 find_package(OpenMP REQUIRED)
+# SHA-256 of the checkpoints' contents (io/Checkpoint).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(GTest REQUIRED)
 
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -82,7 +84,7 @@ target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
   nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} MPI::MPI_C OpenMP::OpenMP_CXX)
-target_link_libraries(bdem_core PRIVATE petsc::petsc)
+target_link_libraries(bdem_core PRIVATE petsc::petsc OpenSSL::Crypto)
 
 add_executable(bdem app/main.cpp app/commands_solve.cpp app/commands_studies.cpp
   app/command_support.cpp app/Progress.cpp)

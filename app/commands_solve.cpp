@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "app/Progress.hpp"
 #include "app/command_support.hpp"
@@ -189,27 +190,33 @@ int run_explicit(const ExplicitArgs& a) {
 int run_resume(const ExplicitArgs& a) {
   const std::string where = (std::filesystem::path(a.out_dir) / "checkpoint.h5").string();
   return guarded(where, [&] {
-    const Checkpoint cp = read_checkpoint(where);
-    CaseConfig c = parse_case(cp.case_toml, where);
-    if (!cp.case_name.empty()) c.name = cp.case_name;
-    if (!cp.case_file.empty()) c.file = cp.case_file;
-    ExplicitArgs args = a;
-    // Frames, history rows and checkpoints as the interrupted run had them, unless given.
-    const auto& d = cp.state.integer;
-    if (args.every < 0 && d.count("driver/every")) args.every = cp.state.count("driver/every");
-    if (args.history_every < 0 && d.count("driver/history_every"))
-      args.history_every = cp.state.count("driver/history_every");
-    if (args.checkpoint_every < 0 && d.count("driver/checkpoint_every"))
-      args.checkpoint_every = cp.state.count("driver/checkpoint_every");
-    args.every = std::max(0L, args.every);
-    args.history_every = args.history_every < 0 ? 10 : args.history_every;
-    args.checkpoint_every = std::max(0L, args.checkpoint_every);
-    Progress progress(a.quiet);
-    ExplicitRunOptions o = explicit_options(args, a.out_dir, progress);
-    o.resume = &cp;
-    return explicit_of_test(
-        c, o, progress,
-        " resumed at step " + std::to_string(static_cast<long long>(cp.state.count("run/steps"))));
+    try {
+      const Checkpoint cp = read_checkpoint(where);
+      CaseConfig c = parse_case(cp.case_toml, where);
+      if (!cp.case_name.empty()) c.name = cp.case_name;
+      if (!cp.case_file.empty()) c.file = cp.case_file;
+      ExplicitArgs args = a;
+      // Frames, history rows and checkpoints as the interrupted run had them, unless given (-1:
+      // not given; the options' checks refuse it as a value).
+      const auto as_run = [&](long given, const std::string& key, long least) {
+        return given >= 0 ? given
+                          : static_cast<long>(
+                                cp.state.count_in(key, least, std::numeric_limits<long>::max()));
+      };
+      args.every = as_run(a.every, "driver/every", 0);
+      args.history_every = as_run(a.history_every, "driver/history_every", 1);
+      args.checkpoint_every = as_run(a.checkpoint_every, "driver/checkpoint_every", 1);
+      Progress progress(a.quiet);
+      ExplicitRunOptions o = explicit_options(args, a.out_dir, progress);
+      o.resume = &cp;
+      return explicit_of_test(c, o, progress,
+                              " resumed at step " + std::to_string(static_cast<long long>(
+                                                        cp.state.count("run/steps"))));
+    } catch (const CheckpointError& e) {
+      // A damaged, edited or inconsistent checkpoint is bad input, as a bad case file is.
+      std::cerr << "bdem: cannot resume from " << where << ": " << e.what() << "\n";
+      return 2;
+    }
   });
 }
 

@@ -72,9 +72,13 @@ int main(int argc, char** argv) {
       "resume", "Continue an explicit run from DIR/checkpoint.h5 (written with "
                 "--checkpoint-every), into DIR: bit for bit the run that was interrupted");
   rs->add_option("dir", re.out_dir, "The interrupted run's output folder")->required();
-  rs->add_option("--every", re.every, "Frames every K steps (default: as the run had them)");
-  rs->add_option("--history-every", re.history_every, "History rows every K steps");
-  rs->add_option("--checkpoint-every", re.checkpoint_every, "Checkpoints every K steps");
+  // The checks apply to given values only: the -1 above never passes them.
+  rs->add_option("--every", re.every, "Frames every K steps (default: as the run had them)")
+      ->check(CLI::NonNegativeNumber);
+  rs->add_option("--history-every", re.history_every, "History rows every K steps")
+      ->check(CLI::PositiveNumber);
+  rs->add_option("--checkpoint-every", re.checkpoint_every, "Checkpoints every K steps")
+      ->check(CLI::PositiveNumber);
   rs->add_flag("--quiet", re.quiet, "No progress output");
   const std::string exit_codes =
       "\nExit status: 0 done; 2 bad case file or option (or a time step above the stability "
@@ -84,6 +88,11 @@ int main(int argc, char** argv) {
       "Outputs: summary.json, history.csv (step, time, wall_force, wall_displacement, nu, E, "
       "unbalanced_ratio, the energy books and broken bonds), result.h5 + result.xdmf (frames), "
       "checkpoint.h5 with --checkpoint-every." +
+      exit_codes);
+  rs->footer(
+      "A checkpoint that is missing, damaged, edited or inconsistent (its checksums, counts, "
+      "array lengths or case do not agree; one written by a bdem without checksums) is "
+      "refused with exit status 2, naming the dataset or quantity." +
       exit_codes);
   cc->footer("Tolerances: |nu_explicit - nu_static| <= 0.002, |E_explicit/E_static - 1| <= 0.005, "
              "||u_explicit - u_static|| / ||u_static|| <= 0.01, and the explicit run must reach "

@@ -1,6 +1,8 @@
 #include "cases/ExplicitOutputs.hpp"
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "io/CaseFile.hpp"
@@ -41,6 +43,7 @@ ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& 
       columns.push_back(sw.name + "_fy");
     }
   columns_ = columns.size();
+  if (o_.resume) check_history(o_.resume->state);
   frames_ = std::make_unique<FrameWriter>(o_.out_dir, m_);
   history_ = std::make_unique<HistoryCsv>(
       (std::filesystem::path(o_.out_dir) / "history.csv").string(), std::move(columns));
@@ -51,6 +54,26 @@ ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& 
 }
 
 ExplicitOutputs::~ExplicitOutputs() = default;
+
+void ExplicitOutputs::check_history(const SavedState& st) {
+  // A row every `every` steps since step since[0], when there were since[1] rows.
+  std::vector<std::int64_t> since;
+  st.take("driver/history_since", since, 2);
+  const std::int64_t every =
+      st.count_in("driver/history_every", 1, std::numeric_limits<std::int64_t>::max());
+  const std::int64_t steps = s_.steps();
+  if (since[0] < 0 || since[0] > steps || since[1] < 0 || since[1] > since[0])
+    throw CheckpointError("'driver/history_since' is step " + std::to_string(since[0]) + " with " +
+                          std::to_string(since[1]) + " rows, at step " + std::to_string(steps));
+  const std::int64_t rows = since[1] + steps / every - since[0] / every;
+  if (history_rows_.size() != static_cast<std::size_t>(rows) * columns_)
+    throw CheckpointError("'driver/history' holds " + std::to_string(history_rows_.size()) +
+                          " values; at step " + std::to_string(steps) + " with a row every " +
+                          std::to_string(every) + " steps it must hold " + std::to_string(rows) +
+                          " rows of " + std::to_string(columns_));
+  // A resumed run with another cadence counts its rows from here.
+  history_since_ = every == o_.history_every ? since : std::vector<std::int64_t>{steps, rows};
+}
 
 void ExplicitOutputs::record() {
   std::vector<double> r = row_();
@@ -75,6 +98,7 @@ void ExplicitOutputs::checkpoint() {
   s_.save(cp.state);
   save_driver_(cp.state);
   cp.state.put("driver/history", history_rows_);
+  cp.state.put("driver/history_since", history_since_);
   cp.state.put_count("driver/every", o_.every);
   cp.state.put_count("driver/history_every", o_.history_every);
   cp.state.put_count("driver/checkpoint_every", o_.checkpoint_every);

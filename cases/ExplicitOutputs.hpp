@@ -51,6 +51,8 @@ private:
   void record();
   void frame();
   void checkpoint();
+  /// Refuses a resumed history that is not the rows its cadence gives up to its step.
+  void check_history(const SavedState& st);
   const CaseConfig& c_;
   ExplicitRunOptions o_;
   const Model& m_;
@@ -59,8 +61,10 @@ private:
   std::function<std::vector<double>()> row_;
   std::function<void(SavedState&)> save_driver_;
   std::vector<double> history_rows_; ///< every row so far, for the checkpoints
-  std::size_t next_time_ = 0;        ///< the first of o_.frame_times not yet reached
-  long last_frame_ = -1;             ///< the step of the last frame written
+  /// The step from which rows have come every o_.history_every steps, and the rows before it.
+  std::vector<std::int64_t> history_since_{0, 0};
+  std::size_t next_time_ = 0; ///< the first of o_.frame_times not yet reached
+  long last_frame_ = -1;      ///< the step of the last frame written
   std::string case_text_;
   std::unique_ptr<FrameWriter> frames_;
   std::unique_ptr<HistoryCsv> history_;

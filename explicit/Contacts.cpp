@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "model/BondLaw.hpp"
@@ -105,14 +106,18 @@ void Contacts::restore(const SavedState& in, std::size_t disks) {
   nodal_.resize(m);
   for (std::size_t c = 0; c < m; ++c)
     nodal_[c] = {nodal[4 * c], nodal[4 * c + 1], nodal[4 * c + 2], nodal[4 * c + 3]};
-  in.take("contacts/x_built", xb_, in.reals("contacts/x_built").size());
+  // The build positions are every disk's, or none before the first build.
+  in.take("contacts/x_built", xb_, in.reals("contacts/x_built").empty() ? 0 : disks);
   in.take("contacts/y_built", yb_, xb_.size());
   for (std::size_t c = 0; c < m; ++c)
-    if (pi_[c] < 0 || pj_[c] < 0 || static_cast<std::size_t>(std::max(pi_[c], pj_[c])) >= disks)
-      throw std::runtime_error("checkpoint: a contact names a disk the model does not have");
-  valid_ = in.count("contacts/valid") != 0;
-  touching_ = static_cast<std::size_t>(in.count("contacts/touching"));
-  rebuilds_ = in.count("contacts/rebuilds");
+    if (pi_[c] < 0 || pj_[c] < 0 || pi_[c] == pj_[c] ||
+        static_cast<std::size_t>(std::max(pi_[c], pj_[c])) >= disks)
+      throw CheckpointError("'contacts/i', 'contacts/j': contact " + std::to_string(c) +
+                            " joins disks " + std::to_string(pi_[c]) + " and " +
+                            std::to_string(pj_[c]) + ", the model has " + std::to_string(disks));
+  valid_ = in.count_in("contacts/valid", 0, 1) != 0;
+  touching_ = static_cast<std::size_t>(in.count_in("contacts/touching", 0, static_cast<long>(m)));
+  rebuilds_ = in.count_in("contacts/rebuilds", 0, std::numeric_limits<std::int64_t>::max());
   std::vector<double> d;
   in.take("contacts/dissipated", d, 2);
   dissipated_ = d[0], pending_ = d[1];

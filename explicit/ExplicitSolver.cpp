@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <omp.h>
 #include <sstream>
 
@@ -25,6 +26,21 @@ double gershgorin_bound(const SymmetricMatrix& K, const std::vector<double>& mas
   for (long r = 0; r < K.n; ++r)
     lam = std::max(lam, row[r] / mass_of_unknown[r]);
   return lam;
+}
+
+// A checkpoint's time is its step count times dt, summed step by step: the rounding of n
+// additions is below n^2 eps dt, so for any run of fewer than ~10^7 steps a count off by one step
+// is told apart from it.
+void check_time(double time, long steps, double dt) {
+  const double n = static_cast<double>(steps);
+  const double slack = dt * (1e-9 + n * n * std::numeric_limits<double>::epsilon());
+  if (!(std::abs(time - n * dt) <= slack)) {
+    std::ostringstream m;
+    m.precision(17);
+    m << "'run/steps' is " << steps << " and 'run/dt' " << dt << ", so 'run/time' must be "
+      << n * dt << ", but it is " << time;
+    throw CheckpointError(m.str());
+  }
 }
 
 // Deterministic parallel sum and max: static schedule, per-thread partials combined in thread
@@ -455,9 +471,14 @@ void ExplicitSolver::save(SavedState& out) const {
   out.put("run/dt", dt_);
   out.put("run/time", time_);
   out.put_count("run/steps", steps_);
-  out.put("run/energies", std::vector<double>{kinetic_, potential_, unbalanced_, mean_bond_force_,
-                                              breakage_energy_, wall_work_, damping_work_,
-                                              initial_elastic_, gravity_work_, mass_uy_start_});
+  // A checkpoint holds finite numbers only (io/Checkpoint refuses any other): the unbalanced
+  // ratio is infinite while no bond carries force, so that travels as a flag.
+  const bool unbounded = std::isinf(unbalanced_);
+  out.put("run/energies",
+          std::vector<double>{kinetic_, potential_, unbounded ? 0.0 : unbalanced_, mean_bond_force_,
+                              breakage_energy_, wall_work_, damping_work_, initial_elastic_,
+                              gravity_work_, mass_uy_start_});
+  out.put_count("run/unbalanced_infinite", unbounded);
   out.put_count("bonds/broken_count", static_cast<std::int64_t>(broken_count_));
   if (contacts_) contacts_->save(out);
   if (segments_) segments_->save(out);
@@ -465,8 +486,8 @@ void ExplicitSolver::save(SavedState& out) const {
 
 void ExplicitSolver::restore(const SavedState& in) {
   if (in.scalar("run/dt") != dt_)
-    throw std::runtime_error("checkpoint: its time step differs from this run's (another model "
-                             "or other explicit parameters)");
+    throw CheckpointError("'run/dt' differs from this run's time step (another model or other "
+                          "explicit parameters)");
   in.take("disks/ux", ux_, n_), in.take("disks/uy", uy_, n_), in.take("disks/theta", th_, n_);
   in.take("disks/vx", vx_, n_), in.take("disks/vy", vy_, n_), in.take("disks/omega", w_, n_);
   in.take("bonds/normal", fn_, m_), in.take("bonds/shear", fs_, m_);
@@ -478,7 +499,9 @@ void ExplicitSolver::restore(const SavedState& in) {
   std::vector<std::int64_t> broken;
   in.take("bonds/broken", broken, m_);
   for (std::size_t b = 0; b < m_; ++b) {
-    if (broken[b] < 0 || broken[b] > 2) throw std::runtime_error("checkpoint: bad broken flag");
+    if (broken[b] < 0 || broken[b] > 2)
+      throw CheckpointError("'bonds/broken' of bond " + std::to_string(b) + " is " +
+                            std::to_string(broken[b]) + ", not a break kind (0, 1 or 2)");
     broken_[b] = static_cast<BondBreak>(broken[b]);
   }
   in.take("walls/displacement", walls, 4 * walls_.size());
@@ -487,14 +510,24 @@ void ExplicitSolver::restore(const SavedState& in) {
     wall_prev_[w] = {walls[4 * w + 2], walls[4 * w + 3]};
   }
   in.take("walls/spring_compression", wall_comp_prev_, wall_particle_.size());
+  steps_ = static_cast<long>(in.count_in("run/steps", 0, std::numeric_limits<long>::max()));
   time_ = in.scalar("run/time");
-  steps_ = static_cast<long>(in.count("run/steps"));
+  check_time(time_, steps_, dt_);
   std::vector<double> e;
   in.take("run/energies", e, 10);
   kinetic_ = e[0], potential_ = e[1], unbalanced_ = e[2], mean_bond_force_ = e[3];
   breakage_energy_ = e[4], wall_work_ = e[5], damping_work_ = e[6], initial_elastic_ = e[7];
   gravity_work_ = e[8], mass_uy_start_ = e[9];
-  broken_count_ = static_cast<std::size_t>(in.count("bonds/broken_count"));
+  if (in.count_in("run/unbalanced_infinite", 0, 1) != 0) unbalanced_ = INFINITY;
+  const auto broken_now = static_cast<std::int64_t>(std::count_if(
+      broken_.begin(), broken_.end(), [](BondBreak k) { return k != BondBreak::none; }));
+  if (in.count("bonds/broken_count") != broken_now)
+    throw CheckpointError("'bonds/broken_count' is " +
+                          std::to_string(in.count("bonds/broken_count")) +
+                          ", but 'bonds/broken' "
+                          "flags " +
+                          std::to_string(broken_now) + " bonds broken");
+  broken_count_ = static_cast<std::size_t>(broken_now);
   if (contacts_) contacts_->restore(in, n_);
   if (segments_) segments_->restore(in, n_);
 }

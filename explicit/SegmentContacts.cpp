@@ -111,7 +111,10 @@ void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
   for (std::size_t c = 0; c < m; ++c)
     if (wall_[c] < 0 || static_cast<std::size_t>(wall_[c]) >= walls_.size() || disk_[c] < 0 ||
         static_cast<std::size_t>(disk_[c]) >= disks)
-      throw std::runtime_error("checkpoint: a wall contact names a wall or disk not in the model");
+      throw CheckpointError(
+          "'segments/wall', 'segments/disk': wall contact " + std::to_string(c) + " joins wall " +
+          std::to_string(wall_[c]) + " and disk " + std::to_string(disk_[c]) + ", the model has " +
+          std::to_string(walls_.size()) + " walls and " + std::to_string(disks) + " disks");
   in.take("segments/shear", fs_, m);
   in.take("segments/normal", fn_, m);
   std::vector<double> nodal, force;
@@ -124,11 +127,11 @@ void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
     force_[w] = {force[4 * w], force[4 * w + 1]};
     force_before_[w] = {force[4 * w + 2], force[4 * w + 3]};
   }
-  in.take("segments/x_built", xb_, in.reals("segments/x_built").size());
+  in.take("segments/x_built", xb_, in.reals("segments/x_built").empty() ? 0 : disks);
   in.take("segments/y_built", yb_, xb_.size());
   t_built_ = in.scalar("segments/t_built");
-  valid_ = in.count("segments/valid") != 0;
-  touching_ = static_cast<std::size_t>(in.count("segments/touching"));
+  valid_ = in.count_in("segments/valid", 0, 1) != 0;
+  touching_ = static_cast<std::size_t>(in.count_in("segments/touching", 0, static_cast<long>(m)));
   std::vector<double> work;
   in.take("segments/work", work, 2);
   work_ = work[0], work_pending_ = work[1];
