@@ -485,13 +485,14 @@ void ExplicitSolver::save(SavedState& out) const {
 }
 
 void ExplicitSolver::restore(const SavedState& in) {
-  if (in.scalar("run/dt") != dt_)
-    throw CheckpointError("'run/dt' differs from this run's time step (another model or other "
-                          "explicit parameters)");
   in.take("disks/ux", ux_, n_), in.take("disks/uy", uy_, n_), in.take("disks/theta", th_, n_);
   in.take("disks/vx", vx_, n_), in.take("disks/vy", vy_, n_), in.take("disks/omega", w_, n_);
   in.take("bonds/normal", fn_, m_), in.take("bonds/shear", fs_, m_);
   in.take("bonds/moment", mo_, m_);
+  // After the arrays, whose lengths tell another model apart first.
+  if (in.scalar("run/dt") != dt_)
+    throw CheckpointError("'run/dt' differs from this run's time step (another model or other "
+                          "explicit parameters)");
   std::vector<double> nodal, walls;
   in.take("bonds/nodal", nodal, 4 * m_);
   for (std::size_t b = 0; b < m_; ++b)

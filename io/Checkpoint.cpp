@@ -218,10 +218,11 @@ void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& c) {
   {
     const hdf5::QuietErrors quiet;
     const std::string what = (dir / "checkpoint.h5").string();
-    // Format 1.8 and later: the superblock, object headers and B-trees carry checksums of their
-    // own, so damaged metadata is caught as damaged data is.
+    // HDF5's 1.10 format: the superblock, object headers and chunk indexes carry checksums of
+    // their own, so damaged metadata is caught as damaged data is (and a one-chunk dataset needs
+    // no B-tree, which keeps a small model's checkpoint small).
     const hdf5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, what + ": cannot create");
-    if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST) < 0)
+    if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110) < 0)
       hdf5::fail(what + ": cannot create");
     hdf5::Handle file(H5Fcreate(tmp.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
                       H5Fclose, what + ": cannot create");

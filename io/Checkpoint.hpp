@@ -8,7 +8,7 @@
 // Fletcher32 filter, which HDF5 checks on every read, and carries the SHA-256 of its values
 // (attribute sha256); the root's attributes are the format (2), the case text's SHA-256
 // (case_sha256) and the SHA-256 of every dataset's path, length and digest with the case's
-// (content_sha256). The file's metadata (HDF5 1.8 format) carries HDF5's own checksums. A state
+// (content_sha256). The file's metadata (HDF5 1.10 format) carries HDF5's own checksums. A state
 // with a NaN, or an infinity outside the history rows, is neither written nor read.
 #include <filesystem>
 #include <string>

@@ -27,6 +27,15 @@ target_compile_definitions(bdem_cli_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
 add_dependencies(bdem_cli_tests bdem)
 gtest_discover_tests(bdem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# Damaged, edited and inconsistent checkpoints, in the library and through `bdem resume`.
+add_executable(bdem_checkpoint_faults test_checkpoint_faults.cpp)
+target_link_libraries(bdem_checkpoint_faults PRIVATE bdem_core OpenSSL::Crypto GTest::gtest
+  GTest::gtest_main)
+target_compile_definitions(bdem_checkpoint_faults PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>")
+add_dependencies(bdem_checkpoint_faults bdem)
+gtest_discover_tests(bdem_checkpoint_faults DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  LABELS faults)
+
 # `bdem static` under mpiexec -n 2 (solver.type = petsc) gives the 1-rank answer.
 find_program(BDEM_MPIEXEC NAMES mpiexec mpirun HINTS "${MPIEXEC_EXECUTABLE}")
 if(BDEM_MPIEXEC)
