@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -209,10 +210,11 @@ std::string nonfinite_value(const SavedState& s) {
 }
 
 void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& c) {
-  // A state gone non-finite cannot be resumed: keep the previous checkpoint instead.
+  // A state gone non-finite cannot be resumed: keep the previous checkpoint instead. (A failure
+  // of the run, not a bad checkpoint to resume: no CheckpointError.)
   if (const std::string bad = nonfinite_value(c.state); !bad.empty())
-    throw CheckpointError((dir / "checkpoint.h5").string() + " not written: " + bad +
-                          " (the previous checkpoint is kept)");
+    throw std::runtime_error((dir / "checkpoint.h5").string() + " not written: " + bad +
+                             " (the previous checkpoint is kept)");
   std::filesystem::create_directories(dir);
   TempFile tmp(temp_name(dir, "checkpoint.h5"));
   {

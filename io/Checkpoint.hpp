@@ -24,7 +24,7 @@ struct Checkpoint {
   std::string case_file; ///< and the file it came from
 };
 
-/// Throws CheckpointError, keeping the previous checkpoint, when the state is not finite.
+/// Throws std::runtime_error, keeping the previous checkpoint, when the state is not finite.
 void write_checkpoint(const std::filesystem::path& dir, const Checkpoint& c);
 /// Throws CheckpointError saying what is missing, damaged or changed (the dataset or attribute);
 /// the caller names the file. A checkpoint of format 1 (no checksums) is refused.
