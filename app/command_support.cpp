@@ -19,6 +19,15 @@ std::string shell_quote(const std::string& s) {
 }
 } // namespace
 
+void report_error(const std::string& text) {
+  const std::string rank =
+      mpi_world_size() > 1 ? "[rank " + std::to_string(mpi_world_rank()) + "] " : "";
+  const std::string line = "bdem: " + rank + text + "\n";
+  std::fflush(stdout);
+  std::fputs(line.c_str(), stderr);
+  std::fflush(stderr);
+}
+
 int mpi_gate(const std::string& command) {
   if (mpi_world_size() == 1) return -1;
   if (command != "static" && command != "sweep" && command != "calibrate" && command != "compare") {

@@ -11,7 +11,14 @@
 
 namespace bdem::app {
 
-// The exception -> exit status half of `guarded`.
+/// Writes "bdem: [rank R] <text>" (the prefix only under mpirun with several ranks) to stderr in
+/// one write, flushed: under mpirun the job may end right after (mpi_abort_others), and lines
+/// of different ranks must not interleave.
+void report_error(const std::string& text);
+
+// The exception -> exit status half of `guarded`. Every rank that fails says why: an error may
+// be seen on one rank only (its part of the model, a file only it opens), and the job ends
+// with the first rank's abort.
 template <class F>
 int status_of(const std::string& case_file, F&& body, bool& threw) {
   threw = true;
@@ -20,17 +27,22 @@ int status_of(const std::string& case_file, F&& body, bool& threw) {
     threw = false;
     return status;
   } catch (const CaseError& e) {
-    // Every rank reads the same case and fails alike: one says so.
-    if (is_output_rank()) std::cerr << "bdem: error in case: " << e.what() << "\n";
+    report_error(std::string("error in case: ") + e.what());
     return 2;
   } catch (const UnstableTimeStep& e) {
-    std::cerr << "bdem: error in case " << case_file << ": " << e.what() << "\n";
+    report_error("error in case " + case_file + ": " + e.what());
+    return 2;
+  } catch (const SolverOptionError& e) {
+    report_error(std::string("bad solver option: ") + e.what());
     return 2;
   } catch (const ModelError& e) {
-    std::cerr << "bdem: cannot solve " << case_file << ": " << e.what() << "\n";
+    report_error("cannot solve " + case_file + ": " + e.what());
+    return 3;
+  } catch (const SolveFailed& e) {
+    report_error("cannot solve " + case_file + ": " + e.what());
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "bdem: " << e.what() << "\n";
+    report_error(e.what());
     return 1;
   }
 }

@@ -277,6 +277,11 @@ int run_analyze(const StaticArgs& a) {
 int run_static(const StaticArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
+    // Options CHOLMOD would never read are refused, not ignored.
+    if (!a.petsc_options.empty() && c.solver.type != "petsc")
+      throw CaseError("--petsc is for solver.type = \"petsc\", and " + c.file +
+                      " solves with solver.type = \"" + c.solver.type +
+                      "\" (add --set solver.type=petsc)");
     if (!a.petsc_options.empty()) petsc_insert_options(a.petsc_options);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
     // Several MPI ranks: only the PETSc backend runs distributed (every rank builds the whole

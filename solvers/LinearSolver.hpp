@@ -4,6 +4,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "assembly/SymmetricMatrix.hpp"
@@ -14,18 +15,36 @@ struct Model;
 class DofMap;
 
 /// The system has (numerically) no unique solution: a mechanism. `unknown` is where the backend
-/// noticed it (-1 if it cannot say); diagnose_mechanism() finds which particles are involved.
+/// noticed it (-1 if it cannot say); diagnose_mechanism() finds which particles are involved,
+/// unless the backend found them itself on its own operator (`particles`: the ids, in the whole
+/// model's numbering, of the particles the mechanism moves, ascending).
 struct SingularSystem : std::runtime_error {
   long unknown;
-  SingularSystem(const std::string& what, long at) : std::runtime_error(what), unknown(at) {}
+  std::vector<long> particles;
+  SingularSystem(const std::string& what, long at, std::vector<long> moved = {})
+      : std::runtime_error(what), unknown(at), particles(std::move(moved)) {}
+};
+
+/// An iterative solve whose answer fails bdem's own check: the true residual ||b - A x|| / ||b||
+/// (measured by bdem after the solve) is above the tolerance asked for. The message gives the
+/// residual reached and the backend's reason.
+struct SolveFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// An option for the backend that it cannot take or never used (a misspelt PETSc option).
+struct SolverOptionError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
 };
 
 struct SolverStats {
   double analyse_seconds = 0, factor_seconds = 0, solve_seconds = 0;
   double assemble_seconds = 0; ///< backends that assemble from the model (factor_model)
+  double probe_seconds = 0;    ///< PETSc: the mechanism check after the set-up
   double factor_nnz = 0;       ///< entries of the factor (direct solvers)
   double factor_flops = 0;     ///< floating-point operations of one numeric factorisation
   int iterations = 0;          ///< iterative solvers
+  int probe_iterations = 0;    ///< PETSc: iterations of the mechanism check (PetscSolver.cpp)
   double residual = 0;         ///< iterative solvers: ||b - A x|| / ||b|| of the last solve
   int analyses = 0;            ///< symbolic analyses done so far (a value-only change reuses one)
   /// Multigrid built by bdem (PETSc's default preconditioner): aggregates of the finest level,

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -101,6 +102,8 @@ struct PetscSolver::Impl {
   std::uint64_t model_key = 0;
   bool particle_mg = false; ///< the default preconditioner: set_up_particle_multigrid
   ParticleMultigridInfo mg_info;
+  std::vector<long> block_id;   ///< factor_model: each local block's particle, in the model's ids
+  bool options_checked = false; ///< the unused-option check ran (after the first solve)
 
   void release() {
     if (petsc_alive()) { // else PETSc finished first (at exit): its memory went with it
@@ -312,6 +315,176 @@ struct PetscSolver::Impl {
   }
 };
 
+namespace {
+/// Ids of the whole model, from every rank, ascending.
+std::vector<long> gather_ids(const std::vector<long>& mine) {
+  PetscMPIInt size = 1;
+  petsc_check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> count(size), start(size + 1, 0);
+  petsc_check(MPI_Allgather(&n, 1, MPI_INT, count.data(), 1, MPI_INT, PETSC_COMM_WORLD),
+              "MPI_Allgather");
+  for (int r = 0; r < size; ++r)
+    start[r + 1] = start[r] + count[r];
+  std::vector<long long> send(mine.begin(), mine.end()), all(start[size]);
+  petsc_check(MPI_Allgatherv(send.data(), n, MPI_LONG_LONG, all.data(), count.data(), start.data(),
+                             MPI_LONG_LONG, PETSC_COMM_WORLD),
+              "MPI_Allgatherv");
+  std::vector<long> ids(all.begin(), all.end());
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+// A value in [-1, 1] for an unknown, from its particle's id and component only: the probe starts
+// from the same vector on any number of ranks and in any numbering.
+double start_value(long id, int component) {
+  std::uint64_t h = static_cast<std::uint64_t>(id) * 3 + static_cast<std::uint64_t>(component);
+  h += 0x9e3779b97f4a7c15ull; // splitmix64
+  h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+  h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+  h ^= h >> 31;
+  return static_cast<double>(h >> 11) * 0x1.0p-52 - 1.0;
+}
+
+} // namespace
+
+// The mechanism check of a model's matrix (factor_model), with the preconditioner already set
+// up for it. Conjugate gradients on K y = 0 from a start y0 with a component along every
+// unknown: every vector CG adds lies in M^-1 range(K) (M the preconditioner), which is
+// M-orthogonal to the null space of K, so y keeps y0's null-space component and loses the rest
+// as fast as a solve would. A nonsingular K leaves y ~ the reduction asked for; a mechanism
+// leaves its share of y0, a null vector whose large entries are the particles it moves. The
+// solve itself cannot show this: with a load that does no work on the mechanism (consistent),
+// CG converges to one of the equilibria and its Lanczos estimates never see the zero
+// eigenvalue (the Krylov space is M-orthogonal to it).
+struct PetscSolver::Probe {
+  // The start's share of a mechanism that moves m of n unknowns is about sqrt(m / n), and a
+  // nonsingular K leaves about the reduction asked for (a few times it at most): the check
+  // reduces ||M^-1 K y|| by 0.01 / sqrt(n) and looks closer above 0.1 / sqrt(n), which a
+  // mechanism of one unknown's share still passes, ten times above what is left otherwise.
+  static constexpr double check_share = 0.01, flag_share = 0.1;
+  static constexpr double confirm_rtol = 1e-13;
+  static constexpr double null_rayleigh = 1e-11; ///< as diagnose_mechanism's
+  Impl& I;
+  Vec y = nullptr, sd = nullptr, w = nullptr; ///< y; sqrt(diag K) (1 on padding); work
+  KSP kp = nullptr;
+  int iterations = 0;
+
+  explicit Probe(Impl& impl) : I(impl) {
+    petsc_check(VecDuplicate(I.x, &y), "VecDuplicate");
+    petsc_check(VecDuplicate(I.x, &sd), "VecDuplicate");
+    petsc_check(VecDuplicate(I.x, &w), "VecDuplicate");
+    petsc_check(MatGetDiagonal(I.M, sd), "MatGetDiagonal");
+    PetscScalar *d = nullptr, *a = nullptr;
+    petsc_check(VecGetArray(sd, &d), "VecGetArray");
+    petsc_check(VecGetArray(y, &a), "VecGetArray");
+    const PetscInt local = I.row1 - I.row0;
+    std::vector<char> padding(local, 0);
+    for (PetscInt e : I.extra)
+      padding[e - I.row0] = 1;
+    for (PetscInt i = 0; i < local; ++i) {
+      d[i] = padding[i] || !(d[i] > 0) ? 1.0 : std::sqrt(d[i]);
+      const long id = I.block_id[i / I.bs];
+      a[i] = padding[i] ? 0.0 : start_value(id, static_cast<int>(i % I.bs)) / d[i];
+    }
+    petsc_check(VecRestoreArray(y, &a), "VecRestoreArray");
+    petsc_check(VecRestoreArray(sd, &d), "VecRestoreArray");
+    // Its own KSP on the solve's preconditioner (shared, not set up again), under a prefix of
+    // its own so that the user's -ksp_* options (and monitors) are not applied to it.
+    petsc_check(KSPCreate(PETSC_COMM_WORLD, &kp), "KSPCreate");
+    petsc_check(KSPSetOptionsPrefix(kp, "bdem_probe_"), "KSPSetOptionsPrefix");
+    petsc_check(KSPSetType(kp, KSPCG), "KSPSetType");
+    PC pc = nullptr;
+    petsc_check(KSPGetPC(I.ksp, &pc), "KSPGetPC");
+    petsc_check(KSPSetPC(kp, pc), "KSPSetPC");
+    petsc_check(KSPSetNormType(kp, KSP_NORM_PRECONDITIONED), "KSPSetNormType");
+    petsc_check(KSPSetInitialGuessNonzero(kp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
+    petsc_check(KSPConvergedDefaultSetUIRNorm(kp), "KSPConvergedDefaultSetUIRNorm");
+    petsc_check(VecSet(I.b, 0.0), "VecSet");
+  }
+  ~Probe() {
+    if (kp) KSPDestroy(&kp);
+    if (y) VecDestroy(&y);
+    if (sd) VecDestroy(&sd);
+    if (w) VecDestroy(&w);
+  }
+  Probe(const Probe&) = delete;
+  Probe& operator=(const Probe&) = delete;
+
+  double d_norm(Vec v) {
+    PetscReal n = 0;
+    petsc_check(VecPointwiseMult(w, v, sd), "VecPointwiseMult");
+    petsc_check(VecNorm(w, NORM_2, &n), "VecNorm");
+    return n;
+  }
+  /// Iterates until ||M^-1 K y|| falls by rtol (or max_it); returns ||y||_D over its start.
+  double run(double rtol, PetscInt max_it) {
+    const double before = d_norm(y);
+    petsc_check(KSPSetTolerances(kp, rtol, 0.0, PETSC_DEFAULT, max_it), "KSPSetTolerances");
+    petsc_check(KSPSolve(kp, I.b, y), "KSPSolve");
+    PetscInt its = 0;
+    petsc_check(KSPGetIterationNumber(kp, &its), "KSPGetIterationNumber");
+    iterations += static_cast<int>(its);
+    return before > 0 ? d_norm(y) / before : 0.0;
+  }
+  /// The particles y moves, if y is a null vector of the scaled matrix (Rayleigh quotient
+  /// y^T K y / y^T D y below null_rayleigh); none otherwise.
+  std::vector<long> moved() {
+    PetscReal yky = 0, ydy = 0;
+    petsc_check(MatMult(I.M, y, w), "MatMult");
+    petsc_check(VecDot(w, y, &yky), "VecDot");
+    ydy = d_norm(y);
+    ydy *= ydy;
+    if (!(ydy > 0) || !(yky < null_rayleigh * ydy)) return {};
+    petsc_check(VecPointwiseMult(w, y, sd), "VecPointwiseMult");
+    PetscReal most = 0;
+    petsc_check(VecNorm(w, NORM_INFINITY, &most), "VecNorm");
+    const PetscScalar* a = nullptr;
+    petsc_check(VecGetArrayRead(w, &a), "VecGetArrayRead");
+    std::vector<long> mine;
+    const PetscInt local = I.row1 - I.row0;
+    for (PetscInt i = 0; i < local; i += I.bs) {
+      double amp = 0;
+      for (int c = 0; c < I.bs; ++c)
+        amp = std::max(amp, std::abs(a[i + c]));
+      if (amp > 1e-3 * most) mine.push_back(I.block_id[i / I.bs]);
+    }
+    petsc_check(VecRestoreArrayRead(w, &a), "VecRestoreArrayRead");
+    return gather_ids(mine);
+  }
+};
+
+namespace {
+std::string count_of(std::size_t n, const char* what) {
+  return std::to_string(n) + " " + what + (n == 1 ? "" : "s");
+}
+} // namespace
+
+void PetscSolver::check_for_mechanism() {
+  auto& I = *impl_;
+  stats_.probe_iterations = 0;
+  PetscBool on = PETSC_TRUE;
+  petsc_check(PetscOptionsGetBool(nullptr, nullptr, "-bdem_mechanism_check", &on, nullptr),
+              "options");
+  if (!on) return; // the user's call: the answer is then not checked for uniqueness
+  Probe p(I);
+  // As many iterations as a solve at most, twice over: a preconditioner that needs more (a
+  // weak one given by the user) only sends the check to the closer look.
+  PetscInt n = 0;
+  petsc_check(MatGetSize(I.M, &n, nullptr), "MatGetSize");
+  const double root = std::sqrt(static_cast<double>(std::max<PetscInt>(n, 1)));
+  const double left = p.run(std::min(1e-3, Probe::check_share / root), 200);
+  stats_.probe_iterations = p.iterations;
+  if (!(left > Probe::flag_share / root)) return;
+  p.run(Probe::confirm_rtol, 2000);
+  stats_.probe_iterations = p.iterations;
+  const std::vector<long> ids = p.moved();
+  if (ids.empty()) return; // a slow preconditioner, not a mechanism
+  throw SingularSystem("the stiffness matrix has a null space: " +
+                           count_of(ids.size(), "particle") + " move without deforming anything",
+                       -1, ids);
+}
+
 PetscSolver::PetscSolver() : impl_(std::make_unique<Impl>()) {
   petsc_ensure_initialized();
 }
@@ -422,6 +595,28 @@ void PetscSolver::factor(const SymmetricMatrix& A, double shift) {
   note_multigrid();
 }
 
+// A misspelt option (-ksp_rtoll) or one for a component not in use (-pc_factor_* without a
+// factorisation) would otherwise be ignored without a word: the run would not be the one asked
+// for. -options_left false (PETSc's own switch for its report at exit) makes them warnings.
+void PetscSolver::refuse_unused_options() {
+  const std::vector<std::string> unused = petsc_unused_options();
+  if (unused.empty()) return;
+  PetscBool strict = PETSC_TRUE, given = PETSC_FALSE;
+  petsc_check(PetscOptionsGetBool(nullptr, nullptr, "-options_left", &strict, &given), "options");
+  std::string list;
+  for (const auto& o : unused)
+    list += (list.empty() ? "" : ", ") + o;
+  const std::string msg = "PETSc never used " + count_of(unused.size(), "option") + ": " + list +
+                          " (misspelt, or for a solver part not in use; -help lists them)";
+  if (given && !strict) {
+    PetscMPIInt rank = 0;
+    MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+    if (rank == 0) std::fprintf(stderr, "bdem: warning: %s\n", msg.c_str());
+    return;
+  }
+  throw SolverOptionError(msg);
+}
+
 void PetscSolver::note_multigrid() {
   const auto& I = *impl_;
   stats_.mg_aggregates = I.particle_mg ? I.mg_info.aggregates : 0;
@@ -511,6 +706,9 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
         }
       }
       I.create_matrix(I.bs * I.global_blocks, full_d, full_o, upper_d, upper_o);
+      I.block_id.resize(mine);
+      for (long k = 0; k < mine; ++k)
+        I.block_id[k] = I.part ? static_cast<long>(m.part.global_id[I.mine[k]]) : I.mine[k];
       // Rigid-body modes about the centroid of all particles (the same on every rank).
       double c[3] = {0, 0, 0};
       for (std::int32_t p : I.mine)
@@ -546,7 +744,8 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
     std::vector<PetscInt> cols;
     std::vector<std::pair<PetscInt, int>> blocks;
     std::vector<double> sorted;
-    double diag_sum = 0, diag_count = 0, unheld = 0;
+    double diag_sum = 0, diag_count = 0;
+    std::vector<long> unheld; // particles with an unknown that nothing holds
     for (long c0 = 0; c0 < mine; c0 += chunk) {
       const long c1 = std::min(mine, c0 + chunk);
       off[0] = 0;
@@ -564,7 +763,9 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
           if (!dofs.active(p, c)) continue;
           const double d = v[c * width + c];
           diag_sum += std::abs(d), ++diag_count;
-          if (!(d > 0)) ++unheld; // nothing holds this unknown: a mechanism by itself
+          // Nothing holds this unknown: a mechanism by itself.
+          if (!(d > 0) && (unheld.empty() || unheld.back() != I.block_id[t]))
+            unheld.push_back(I.block_id[t]);
         }
         // PETSc inserts a row fastest with its columns in increasing order.
         blocks.resize(1 + deg);
@@ -585,14 +786,16 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
             "MatSetValuesBlocked");
       }
     }
-    double sums[3] = {diag_sum, diag_count, unheld};
+    double sums[3] = {diag_sum, diag_count, static_cast<double>(unheld.size())};
     petsc_check(MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD),
                 "MPI_Allreduce");
-    // CG would converge on such a system (the load does not reach those unknowns) and hide the
-    // mechanism; the caller's diagnosis names it instead.
-    if (sums[2] > 0)
-      throw SingularSystem(
-          std::to_string(static_cast<long>(sums[2])) + " unknowns have no stiffness at all", -1);
+    // Found while filling (every rank takes the branch): the probe's scaling needs a diagonal.
+    if (sums[2] > 0) {
+      std::vector<long> ids = gather_ids(unheld);
+      throw SingularSystem(count_of(ids.size(), "particle") +
+                               " with unknowns of no stiffness at all",
+                           -1, std::move(ids));
+    }
     I.padding_diagonal = sums[1] > 0 && sums[0] > 0 ? sums[0] / sums[1] : 1.0;
     stats_.assemble_seconds = since(t0);
   }
@@ -600,6 +803,9 @@ bool PetscSolver::factor_model(const Model& m, const DofMap& dofs) {
   I.set_up(0.0);
   stats_.factor_seconds = since(t0);
   note_multigrid();
+  t0 = Clock::now();
+  check_for_mechanism();
+  stats_.probe_seconds = since(t0);
   return reuse;
 }
 
@@ -629,16 +835,33 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
   stats_.iterations = static_cast<int>(its);
   stats_.residual = bn > 0 ? rn / bn : rn;
   stats_.solve_seconds = since(t0);
-  if (reason < 0) {
-    const std::string msg = std::string("PETSc KSP did not converge: ") +
-                            KSPConvergedReasons[reason] + " after " + std::to_string(its) +
-                            " iterations, ||r||/||b|| = " + std::to_string(stats_.residual);
+  if (!I.options_checked) { // every option that applies has been read by now
+    I.options_checked = true;
+    refuse_unused_options();
+  }
+  // The answer is taken only if it meets the tolerance asked for (-ksp_rtol, -ksp_atol), by
+  // its true residual, whatever the KSP tested (another norm, none for preonly) and whyever it
+  // stopped.
+  PetscReal rtol = 0, atol = 0, dtol = 0;
+  PetscInt max_it = 0;
+  petsc_check(KSPGetTolerances(I.ksp, &rtol, &atol, &dtol, &max_it), "KSPGetTolerances");
+  const bool met = rn <= std::max(rtol * bn, atol); // false for NaN
+  if (reason < 0 || !met) {
+    char reached[160];
+    std::snprintf(reached, sizeof reached,
+                  "after %d iterations: true residual ||b - K u||/||b|| = %.3e, asked for "
+                  "rtol %.3g (atol %.3g)",
+                  static_cast<int>(its), stats_.residual, static_cast<double>(rtol),
+                  static_cast<double>(atol));
+    const std::string msg = std::string("PETSc KSP ") +
+                            (reason < 0 ? "did not converge: " : "stopped with ") +
+                            KSPConvergedReasons[reason] + " " + reached;
     // Breakdowns mean an indefinite (singular) operator or preconditioner: a mechanism.
     if (reason == KSP_DIVERGED_BREAKDOWN || reason == KSP_DIVERGED_INDEFINITE_PC ||
         reason == KSP_DIVERGED_INDEFINITE_MAT || reason == KSP_DIVERGED_PC_FAILED ||
         reason == KSP_DIVERGED_BREAKDOWN_BICG)
       throw SingularSystem(msg, -1);
-    throw std::runtime_error(msg);
+    throw SolveFailed(msg);
   }
   std::vector<double> out(I.n);
   if (I.part) { // the owned particles' values and the ghosts'

@@ -46,7 +46,12 @@ public:
 
 private:
   void note_multigrid();
+  /// After the set-up of a model's matrix: throws SingularSystem, with the particles, when K has
+  /// a null space (a mechanism), on any number of ranks.
+  void check_for_mechanism();
+  void refuse_unused_options();
   struct Impl;
+  struct Probe;
   std::unique_ptr<Impl> impl_;
 };
 

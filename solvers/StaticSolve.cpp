@@ -137,10 +137,18 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
       finish(model, dofs, f, x, r);
       return r;
     } catch (const SingularSystem& e) {
-      // The diagnosis factors the whole matrix, which no rank of a distributed run holds.
+      // The backend found the particles on its own (distributed) operator.
+      if (!e.particles.empty()) {
+        Mechanism m;
+        m.found = true;
+        m.particles = e.particles;
+        throw ModelError("the model has a mechanism: " + m.describe());
+      }
+      // A failed preconditioner or a breakdown, with no particles named: the assembled
+      // diagnosis below needs the whole matrix, which no rank of a distributed run holds.
       if (model.part.active())
-        throw ModelError(std::string("the model has a mechanism (") + e.what() +
-                         "); run it on one process to have the mechanism found and named");
+        throw ModelError(std::string("the model cannot be solved (") + e.what() +
+                         "); no mechanism was found on the distributed matrix");
       flagged = true;
     }
   }

@@ -79,8 +79,11 @@ bool petsc_alive() {
   return init && !done;
 }
 
+// Only the program's name: bdem's own arguments (--set, --out, ...) would otherwise enter PETSc's
+// options database as options nobody uses, and a PETSc option on bdem's command line is refused
+// by its parser anyway (--petsc carries them).
 void petsc_remember_args(int argc, char** argv) {
-  saved_argc = argc;
+  saved_argc = argc > 0 ? 1 : 0;
   saved_argv = argv;
 }
 
@@ -98,6 +101,27 @@ void petsc_insert_options(const std::string& options) {
   petsc_check(PetscOptionsHasName(nullptr, nullptr, "-log_view", &log_view), "options");
   petsc_check(PetscLogIsActive(&active), "PetscLogIsActive");
   if (log_view && !active) petsc_check(PetscLogDefaultBegin(), "PetscLogDefaultBegin");
+}
+
+std::vector<std::string> petsc_unused_options() {
+  if (!petsc_alive()) return {};
+  // Read only when PETSc finishes (or starts): not unused, just not yet looked at.
+  for (const char* late : {"-options_left", "-log_view", "-log_view_memory", "-log_view_gpu_time",
+                           "-log_all", "-log_trace", "-memory_view", "-malloc_dump", "-malloc_view",
+                           "-malloc_debug", "-objects_dump", "-help"}) {
+    PetscBool set = PETSC_FALSE;
+    petsc_check(PetscOptionsHasName(nullptr, nullptr, late, &set), "options");
+  }
+  PetscInt n = 0;
+  char** names = nullptr;
+  char** values = nullptr;
+  petsc_check(PetscOptionsLeftGet(nullptr, &n, &names, &values), "PetscOptionsLeftGet");
+  std::vector<std::string> unused;
+  for (PetscInt k = 0; k < n; ++k)
+    unused.push_back(std::string("-") + names[k] +
+                     (values[k] && *values[k] ? std::string(" ") + values[k] : std::string()));
+  petsc_check(PetscOptionsLeftRestore(nullptr, &n, &names, &values), "PetscOptionsLeftRestore");
+  return unused;
 }
 
 void petsc_clear_option(const std::string& name) {

@@ -17,6 +17,10 @@ void petsc_ensure_initialized();
 void petsc_insert_options(const std::string& options);
 /// Remove one option ("-ksp_max_it") from the global options again.
 void petsc_clear_option(const std::string& name);
+/// The options in PETSc's database that nothing has read ("-ksp_rtoll 1e-12"): misspelt, or
+/// for a solver component that is not in use. Options PETSc reads only when it finishes
+/// (-options_left, -log_view, ...) do not count. Empty when PETSc has not started.
+std::vector<std::string> petsc_unused_options();
 
 /// True on the process that writes files and prints: always when MPI is not initialised (a
 /// serial run, or a run that never started PETSc), else on rank 0 of MPI_COMM_WORLD.
