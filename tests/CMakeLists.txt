@@ -16,8 +16,11 @@ gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # address and undefined-behaviour checks stay on.
 add_executable(bdem_petsc_tests test_petsc.cpp test_particle_multigrid.cpp)
 target_link_libraries(bdem_petsc_tests PRIVATE bdem_core petsc::petsc GTest::gtest GTest::gtest_main)
-gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
-  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-PetscFaults.*"
+  PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+# Mechanisms, non-converging and misspelt options on the PETSc path (label faults).
+gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "PetscFaults.*"
+  PROPERTIES TIMEOUT 600 LABELS faults ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
 
 # The command line as a user meets it: exit status and messages of the real binary.
 add_executable(bdem_cli_tests test_cli.cpp)
@@ -37,6 +40,11 @@ if(BDEM_MPIEXEC)
   add_test(NAME mpi_studies
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mpi_studies.sh" "$<TARGET_FILE:bdem>"
             "${BDEM_MPIEXEC}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_studies")
-  set_tests_properties(mpi_same_answer mpi_studies PROPERTIES TIMEOUT 300 ENVIRONMENT
+  # Mechanisms, short solves, misspelt options and one-rank errors on 2 ranks (label faults).
+  add_test(NAME mpi_faults
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mpi_faults.sh" "$<TARGET_FILE:bdem>"
+            "${BDEM_MPIEXEC}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_faults")
+  set_tests_properties(mpi_faults PROPERTIES LABELS faults)
+  set_tests_properties(mpi_same_answer mpi_studies mpi_faults PROPERTIES TIMEOUT 300 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 endif()

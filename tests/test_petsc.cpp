@@ -300,3 +300,106 @@ TEST(Petsc, OneRanksPartSolvesAsTheWholeModel) {
   EXPECT_THROW(solve_static(loose_part, part_dofs(ucs.dofs(loose), loose_part.part), s),
                ModelError);
 }
+
+// Faults (ctest label `faults`): the PETSc path fails where CHOLMOD does, with the same
+// diagnosis, and never takes an answer its own check has not passed.
+namespace {
+// T10 lattice (ks/kn = r) with three more disks bonded in a triangle: floating right of the
+// specimen, or hanging from the last disk of row 4 (x = 190) on one bond.
+Model with_triangle(double r, bool hanging) {
+  Model m = test::triangle_model(10, 0.01, r, 0.0);
+  const double h = 20 * std::sqrt(3.0) / 2, x = hanging ? 210 : 400, y = hanging ? 10 + 4 * h : 100;
+  m.particles.add(x, y, 10, 2700);
+  m.particles.add(x + 20, y, 10, 2700);
+  m.particles.add(x + 10, y + h, 10, 2700);
+  m.bonds = find_bonds(m.particles, 0.2);
+  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
+  ucs.apply(m);
+  return m;
+}
+
+std::string mechanism_message(const Model& m, const DofMap& dofs) {
+  PetscSolver s;
+  try {
+    solve_static(m, dofs, s);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "solved";
+}
+} // namespace
+
+// CG converges on these systems (the load does no work on the mechanism) to one of their
+// equilibria; the check after the set-up finds the null space and names the three disks, as
+// CHOLMOD's diagnosis does: floating, and hanging on one bond with rotations (ks > 0) and
+// without them (ks = 0, dwr = 0: a central-force hinge).
+TEST(PetscFaults, FloatingAndHangingClustersAreNamed) {
+  for (const bool hanging : {false, true})
+    for (const double r : {0.0, 0.2}) {
+      const Model m = with_triangle(r, hanging);
+      const long first = static_cast<long>(m.particles.size()) - 3;
+      const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
+      const std::string msg = mechanism_message(m, ucs.dofs(m));
+      EXPECT_NE(msg.find("3 particles move"), std::string::npos) << hanging << " " << r << msg;
+      EXPECT_NE(msg.find(std::to_string(first) + ", " + std::to_string(first + 1) + ", " +
+                         std::to_string(first + 2)),
+                std::string::npos)
+          << msg;
+      CholmodSolver direct; // the reference names the same disks
+      try {
+        solve_static(m, ucs.dofs(m), direct);
+        ADD_FAILURE() << "CHOLMOD solved it";
+      } catch (const ModelError& e) {
+        EXPECT_EQ(std::string(e.what()), msg);
+      }
+    }
+}
+
+// A rank's part (what every rank of a distributed run holds) is diagnosed on PETSc's own
+// distributed matrix, with ids in the whole model's numbering (here the part is the whole model
+// in curve order, so the part's local ids differ from the model's).
+TEST(PetscFaults, MechanismInAPartIsNamedInTheWholeModelsIds) {
+  const Model m = with_triangle(0.2, true);
+  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
+  const Model part = cut_part(m, 0, 1);
+  const long first = static_cast<long>(m.particles.size()) - 3;
+  const std::string msg = mechanism_message(part, part_dofs(ucs.dofs(m), part.part));
+  EXPECT_NE(msg.find("3 particles move"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(std::to_string(first) + ", " + std::to_string(first + 1)), std::string::npos)
+      << msg;
+}
+
+// Options that stop early, or make no iterations, never give an accepted answer: bdem's own
+// ||b - K u|| / ||b|| against the tolerance asked for decides, with PETSc's reason said.
+TEST(PetscFaults, AnswersThatMissTheToleranceAreRefused) {
+  for (const char* options :
+       {"-ksp_max_it 2", "-ksp_max_it 0", "-ksp_type preonly -pc_type jacobi"}) {
+    const ScopedPetscOptions o(options);
+    try {
+      ucs(20, 0.2, "petsc");
+      ADD_FAILURE() << options << " gave an accepted answer";
+    } catch (const SolveFailed& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("true residual"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("_ITS"), std::string::npos) << options << ": " << msg;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << options << ": " << e.what();
+    }
+  }
+}
+
+// A misspelt option is refused by name (PETSc's options-left list), not silently ignored;
+// -options_left 0 lets the run go on with a warning.
+TEST(PetscFaults, UnusedOptionsAreRefusedByName) {
+  {
+    const ScopedPetscOptions o("-ksp_rtoll 1e-12");
+    try {
+      ucs(20, 0.2, "petsc");
+      ADD_FAILURE() << "-ksp_rtoll was ignored";
+    } catch (const SolverOptionError& e) {
+      EXPECT_NE(std::string(e.what()).find("-ksp_rtoll 1e-12"), std::string::npos) << e.what();
+    }
+  }
+  const ScopedPetscOptions o("-ksp_rtoll 1e-12 -options_left 0");
+  EXPECT_LT(ucs(20, 0.2, "petsc").result.residual, 1e-10);
+}
