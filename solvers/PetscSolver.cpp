@@ -821,17 +821,34 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
   for (long i = 0; i < I.n; ++i)
     if (I.owns(I.pad[i])) a[I.pad[i] - I.row0] = rhs[i];
   petsc_check(VecRestoreArray(I.b, &a), "VecRestoreArray");
-  petsc_check(KSPSolve(I.ksp, I.b, I.x), "KSPSolve");
+  PetscReal rtol = 0, atol = 0, dtol = 0;
+  PetscInt max_it = 0;
+  petsc_check(KSPGetTolerances(I.ksp, &rtol, &atol, &dtol, &max_it), "KSPGetTolerances");
   KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
-  PetscInt its = 0;
-  petsc_check(KSPGetConvergedReason(I.ksp, &reason), "KSPGetConvergedReason");
-  petsc_check(KSPGetIterationNumber(I.ksp, &its), "KSPGetIterationNumber");
-  // The true residual, whatever norm the KSP tested (preonly tests none).
+  PetscInt its = 0, all_its = 0;
   PetscReal rn = 0, bn = 0;
-  petsc_check(MatMult(I.M, I.x, I.r), "MatMult");
-  petsc_check(VecAYPX(I.r, -1.0, I.b), "VecAYPX");
-  petsc_check(VecNorm(I.r, NORM_2, &rn), "VecNorm");
   petsc_check(VecNorm(I.b, NORM_2, &bn), "VecNorm");
+  // The answer is taken only if it meets the tolerance asked for (-ksp_rtol, -ksp_atol) by its
+  // true residual, whatever the KSP tested (another norm, none for preonly) and whyever it
+  // stopped. A KSP that met the tolerance by its own recurrence but not truly (round-off lets
+  // the two drift apart by a few percent) goes on from its answer, at most twice.
+  PetscBool guess = PETSC_FALSE; // the user's -ksp_initial_guess_nonzero, for the first pass
+  petsc_check(KSPGetInitialGuessNonzero(I.ksp, &guess), "KSPGetInitialGuessNonzero");
+  for (int pass = 0; pass < 3; ++pass) {
+    petsc_check(KSPSetInitialGuessNonzero(I.ksp, pass > 0 ? PETSC_TRUE : guess),
+                "KSPSetInitialGuessNonzero");
+    petsc_check(KSPSolve(I.ksp, I.b, I.x), "KSPSolve");
+    petsc_check(KSPGetConvergedReason(I.ksp, &reason), "KSPGetConvergedReason");
+    petsc_check(KSPGetIterationNumber(I.ksp, &its), "KSPGetIterationNumber");
+    all_its += its;
+    petsc_check(MatMult(I.M, I.x, I.r), "MatMult");
+    petsc_check(VecAYPX(I.r, -1.0, I.b), "VecAYPX");
+    petsc_check(VecNorm(I.r, NORM_2, &rn), "VecNorm");
+    const bool claimed = reason == KSP_CONVERGED_RTOL || reason == KSP_CONVERGED_ATOL;
+    if (!claimed || rn <= std::max(rtol * bn, atol)) break;
+  }
+  petsc_check(KSPSetInitialGuessNonzero(I.ksp, guess), "KSPSetInitialGuessNonzero");
+  its = all_its;
   stats_.iterations = static_cast<int>(its);
   stats_.residual = bn > 0 ? rn / bn : rn;
   stats_.solve_seconds = since(t0);
@@ -839,12 +856,6 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
     I.options_checked = true;
     refuse_unused_options();
   }
-  // The answer is taken only if it meets the tolerance asked for (-ksp_rtol, -ksp_atol), by
-  // its true residual, whatever the KSP tested (another norm, none for preonly) and whyever it
-  // stopped.
-  PetscReal rtol = 0, atol = 0, dtol = 0;
-  PetscInt max_it = 0;
-  petsc_check(KSPGetTolerances(I.ksp, &rtol, &atol, &dtol, &max_it), "KSPGetTolerances");
   const bool met = rn <= std::max(rtol * bn, atol); // false for NaN
   if (reason < 0 || !met) {
     char reached[160];
