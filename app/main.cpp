@@ -31,10 +31,12 @@ int main(int argc, char** argv) {
   st->add_option("--petsc", s.petsc_options,
                  "PETSc options for solver.type = \"petsc\", e.g. --petsc \"-ksp_rtol 1e-12 "
                  "-ksp_monitor\" (PETSC_OPTIONS works too); default CG + multigrid (bdem's finest "
-                 "level over GAMG), rtol 1e-10");
+                 "level over GAMG), rtol 1e-10 on the true residual; an option PETSc never "
+                 "uses (misspelt) is an error");
   st->footer("Case file keys:\n" + bdem::case_keys_help() +
-             "\nExit status: 0 solved; 2 bad case file or option; 3 model cannot be solved "
-             "(mechanism); 1 other failure.");
+             "\nExit status: 0 solved; 2 bad case file or option (an unused PETSc option, "
+             "--petsc with CHOLMOD); 3 model cannot be solved (mechanism, or a PETSc solve "
+             "short of its tolerance); 1 other failure.");
 
   bdem::app::ExplicitArgs e;
   auto* ex = app.add_subcommand(
