@@ -36,8 +36,8 @@ void check_static_solve(const StaticResult& r, double bound);
 /// The residual bound of a direct solve: CHOLMOD reaches about 1e-15 on well-posed models; a
 /// larger residual means the factor lost the answer to ill-conditioning.
 inline constexpr double direct_residual_bound = 1e-9;
-/// The bound a backend's answers are held to: direct_residual_bound for CHOLMOD; an iterative
-/// backend checks its own requested tolerance and is held here to 1e-6 at most.
+/// The bound a backend's answers are held to here: direct_residual_bound for CHOLMOD; an
+/// iterative backend checks its own requested tolerance itself (infinity: finite is enough).
 double residual_bound(const LinearSolver& solver);
 
 /// The steps an explicit run needs to cover `duration` at time step `dt`, as a count: refused

@@ -356,6 +356,9 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
   if (r.stats.iterations > 0 || solver.name() == "petsc") {
     j["iterations"] = r.stats.iterations;
     j["ksp_residual"] = r.stats.residual;
+    // The check that the answer is unique (no mechanism), on the solve's preconditioner.
+    j["mechanism_check"] = {{"iterations", r.stats.probe_iterations},
+                            {"seconds", r.stats.probe_seconds}};
   }
   if (r.stats.mg_aggregates > 0)
     j["multigrid"] = {{"aggregates", r.stats.mg_aggregates},
