@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <limits>
 
 #include "io/CaseFile.hpp"
 
@@ -52,23 +53,71 @@ TEST(CaseFile, WrongTypes) {
 }
 
 TEST(CaseFile, OutOfRangeValues) {
-  EXPECT_HAS(error_of("[bonds]\nkn = -1e9\n"), "case.toml:2: bonds.kn: must be > 0, got -1e+09");
+  EXPECT_HAS(error_of("[bonds]\nkn = -1e9\n"),
+             "case.toml:2: bonds.kn: must be >= 1e-6 (range [1e-6, 1e24]), got -1e+09");
   EXPECT_HAS(error_of("[bonds]\nks_ratio = -0.1\n"), "bonds.ks_ratio: must be >= 0");
-  EXPECT_HAS(error_of("[bonds]\ndwr = 1.5\n"), "bonds.dwr: must lie in [0, 1]");
+  EXPECT_HAS(error_of("[bonds]\ndwr = 1.5\n"), "bonds.dwr: must be <= 1 (range [0, 1])");
   EXPECT_HAS(error_of("[packing]\nN = 1\n"), "packing.N: must be >= 2");
   EXPECT_HAS(error_of("[bonds]\nkn = nan\n"), "bonds.kn: must be a finite number");
   EXPECT_HAS(error_of("[bonds]\ngap = inf\n"), "bonds.gap: must be a finite number");
-  EXPECT_HAS(error_of("[walls]\nkn = 0\n"), "walls.kn: must be > 0");
+  EXPECT_HAS(error_of("[walls]\nkn = 0\n"), "walls.kn: must be >= 1e-6");
   EXPECT_HAS(error_of("[test]\ntype = \"triaxial\"\n"), "'triaxial' is not one of: ucs");
-  EXPECT_HAS(error_of("", {"bonds.kn=-5"}), "--set: bonds.kn: must be > 0");
+  EXPECT_HAS(error_of("", {"bonds.kn=-5"}), "--set: bonds.kn: must be >= 1e-6");
   EXPECT_HAS(error_of("", {"bonds.dwr=nan"}), "--set: bonds.dwr: must be a finite number");
-  EXPECT_HAS(error_of("[explicit]\ndamping = 1.0\n"), "explicit.damping: must lie in [0, 1)");
-  EXPECT_HAS(error_of("[explicit]\nsafety = 0\n"), "explicit.safety: must lie in (0, 1]");
-  EXPECT_HAS(error_of("[explicit]\ndt = -1\n"), "explicit.dt: must be > 0");
+  EXPECT_HAS(error_of("[explicit]\ndamping = 1.0\n"),
+             "explicit.damping: must be < 1 (range [0, 1))");
+  EXPECT_HAS(error_of("[explicit]\nsafety = 0\n"), "explicit.safety: must be > 0 (range (0, 1])");
+  EXPECT_HAS(error_of("[explicit]\ndt = -1\n"), "explicit.dt: must be >= 1e-20");
   EXPECT_HAS(error_of("[explicit]\nmax_steps = 0\n"), "explicit.max_steps: must be >= 1");
-  EXPECT_HAS(error_of("[test]\nvelocity = 0\n"), "test.velocity: must be > 0");
+  EXPECT_HAS(error_of("[test]\nvelocity = 0\n"), "test.velocity: must be >= 1e-9");
   EXPECT_HAS(error_of("[bonds]\ngap = 0.2\ntarget_cn = 5\n"),
              "bonds.gap and bonds.target_cn both given");
+}
+
+// Integers are checked as the 64-bit integers TOML reads, against the key's range: a value
+// past the field's type never wraps (rows = 2^32 + 6 once built 6 rows) and a seed keeps all
+// its digits (through a double, 2^53 + 1 read as 2^53).
+TEST(CaseFile, IntegersAreCheckedWithoutWrappingOrRounding) {
+  EXPECT_HAS(error_of("[packing]\nrows = 4294967302\n"),
+             "case.toml:2: packing.rows: must be <= 100000 (range [2, 100000]), got 4294967302");
+  EXPECT_HAS(error_of("", {"packing.N=9999999999"}),
+             "--set: packing.N: must be <= 100000 (range [2, 100000]), got 9999999999");
+  EXPECT_HAS(error_of("[explicit]\nmax_steps = 9223372036854775807\n"),
+             "explicit.max_steps: must be <= 1000000000000");
+  EXPECT_HAS(error_of("[packing]\nseed = -1\n"),
+             "packing.seed: must be >= 0 (range [0, 9223372036854775807])");
+  EXPECT_EQ(parse_case("[packing]\nseed = 9007199254740993\n", "c.toml").packing.seed,
+            9007199254740993L);
+  EXPECT_EQ(parse_case("", "c.toml", {"packing.seed=9223372036854775807"}).packing.seed,
+            std::numeric_limits<long>::max());
+  // Past int64, a number given on --set is an error, not the string it would otherwise be.
+  EXPECT_HAS(error_of("", {"packing.seed=99999999999999999999"}),
+             "--set: packing.seed: '99999999999999999999' is not a TOML number");
+  EXPECT_HAS(error_of("", {"bonds.kn=1e9e9"}), "--set: bonds.kn: '1e9e9' is not a TOML number");
+}
+
+// Every number has a sane range, named in the message and in the key's help.
+TEST(CaseFile, NumbersOutsideTheirSaneRangeAreRefused) {
+  EXPECT_HAS(error_of("[bonds]\nkn = 1e300\n"), "bonds.kn: must be <= 1e24 (range [1e-6, 1e24])");
+  EXPECT_HAS(error_of("[packing]\ndiameter = 1e-300\n"), "packing.diameter: must be >= 1e-6");
+  EXPECT_HAS(error_of("[loads]\ngravity = 1e300\n"), "loads.gravity: must be <= 1e6");
+  EXPECT_HAS(error_of("[bonds]\nks_ratio = 1e300\n"), "bonds.ks_ratio: must be <= 1000");
+  EXPECT_HAS(error_of("[test]\ndisplacement = 1e-300\n"), "test.displacement: must be >= 1e-12");
+  EXPECT_HAS(error_of("[test]\ncutter_speed = 1e300\n"), "test.cutter_speed: must be <= 10000");
+  EXPECT_HAS(error_of("[explicit]\ntolerance = 1\n"), "explicit.tolerance: must be < 1");
+  // The wall against the bonds: so stiff that the wall force loses its digits, or so soft
+  // that the specimen reads as a mechanism.
+  EXPECT_HAS(error_of("[bonds]\nkn = 1e9\n[walls]\nkn = 1e21\n"),
+             "walls.kn / bonds.kn = 1e+12: must lie in [1e-6, 1e10]");
+  EXPECT_HAS(error_of("[bonds]\nkn = 1e9\n[walls]\nkn = 1e-3\n"), "walls.kn / bonds.kn");
+  EXPECT_EQ(error_of("[bonds]\nkn = 1e-3\n[walls]\nkn = 1e7\n"), "");
+  const std::string help = case_keys_help();
+  EXPECT_HAS(help, "normal stiffness kn (N/m) [1e-6, 1e24]");
+  EXPECT_HAS(help, "[0, 9223372036854775807]");
+  for (const CaseKeyInfo& k : case_keys())
+    if (k.numeric && !k.integer) {
+      EXPECT_LT(k.lo, k.hi) << k.name << " has no range";
+    }
 }
 
 TEST(CaseFile, MalformedToml) {

@@ -91,8 +91,8 @@ TEST(Cli, BadInputsStopWithTheKeyAndTheFile) {
   } cases[] = {
       {"unknown.toml", "kn = 1e9", "kn = 1e9\nstiffness = 3", "unknown key 'bonds.stiffness'"},
       {"type.toml", "N = 8", "N = \"eight\"", "packing.N: expected an integer"},
-      {"negative.toml", "kn = 1e9", "kn = -1e9", "bonds.kn: must be > 0"},
-      {"dwr.toml", "dwr = 0.5", "dwr = 1.2", "bonds.dwr: must lie in [0, 1]"},
+      {"negative.toml", "kn = 1e9", "kn = -1e9", "bonds.kn: must be >= 1e-6"},
+      {"dwr.toml", "dwr = 0.5", "dwr = 1.2", "bonds.dwr: must be <= 1 (range [0, 1])"},
       {"small.toml", "N = 8", "N = 1", "packing.N: must be >= 2"},
       {"nan.toml", "ks_ratio = 0.2", "ks_ratio = nan", "bonds.ks_ratio: must be a finite number"},
       {"malformed.toml", "[test]", "[test", "malformed TOML"},
@@ -112,7 +112,7 @@ TEST(Cli, BadInputsStopWithTheKeyAndTheFile) {
   const CliRun set =
       bdem("static " + write_case(d, "ok.toml", good).string() + " --set bonds.kn=-3");
   EXPECT_EQ(set.status, 2);
-  EXPECT_HAS(set.output, "--set: bonds.kn: must be > 0");
+  EXPECT_HAS(set.output, "--set: bonds.kn: must be >= 1e-6");
 }
 
 TEST(Cli, FailedRunKeepsEarlierResults) {
