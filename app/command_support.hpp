@@ -2,6 +2,7 @@
 // What every command shares: one error policy (exit statuses) and the optional plotting step.
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 
 #include "explicit/ExplicitSolver.hpp"
@@ -29,6 +30,9 @@ int status_of(const std::string& case_file, F&& body, bool& threw) {
   } catch (const ModelError& e) {
     std::cerr << "bdem: cannot solve " << case_file << ": " << e.what() << "\n";
     return 3;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "bdem: " << case_file << ": out of memory (the model outgrew this machine)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "bdem: " << e.what() << "\n";
     return 1;

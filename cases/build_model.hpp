@@ -20,4 +20,19 @@ void connect(const CaseConfig& c, Model& m);
 void remove_particles(const CaseConfig& c, Model& m, const std::vector<long>& ids);
 Model build_model(const CaseConfig& c);
 
+/// What a case's model needs in memory, roughly (the bytes of its particles, bonds and, for the
+/// static tests on CHOLMOD, the factor).
+struct MemoryEstimate {
+  double particles = 0, bonds = 0, factor_entries = 0, bytes = 0;
+};
+MemoryEstimate estimate_memory(const CaseConfig& c, double particles, double bond_gap);
+/// The memory this process can have: /proc/meminfo's MemAvailable (else the physical pages),
+/// within the cgroup's limit.
+double machine_memory_bytes();
+
+/// contacts.skin at most this many mean disk diameters.
+constexpr double kMaxSkinDiameters = 5;
+/// The explicit keys checked against the model's size (contacts.skin); CaseError names the key.
+void check_explicit_scales(const CaseConfig& c, const Model& m);
+
 } // namespace bdem

@@ -270,6 +270,7 @@ nlohmann::json run_parameters(const CaseConfig& c, const Model& m) {
                       {"wall_kn", c.wall_kn()},
                       {"displacement", c.test.displacement}};
   if (c.bonds.target_cn) p["target_cn"] = *c.bonds.target_cn;
+  if (c.packing.type == "random") p["seed"] = c.packing.seed; // what makes the packing again
   return p;
 }
 

@@ -23,7 +23,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   const CuttingGeometry g = cutting_geometry(c, m.particles);
   m.segments = cutting_walls(c, g);
   const std::size_t face = 3, flank = 4;
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
   const long needed = static_cast<long>(std::ceil(g.duration() / s.dt())); // to the cut length
   const long steps = std::min(c.explicit_.max_steps, needed);
   double peak_fx = 0, sum_fx = 0; // over the steps so far

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cases/ExplicitOutputs.hpp"
+#include "cases/build_model.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
@@ -13,7 +14,8 @@
 
 namespace bdem {
 
-ExplicitParams explicit_params(const CaseConfig& c) {
+ExplicitParams explicit_params(const CaseConfig& c, const Model& m) {
+  check_explicit_scales(c, m);
   ExplicitParams p;
   p.damping = c.explicit_.damping;
   p.safety = c.explicit_.safety;
@@ -101,7 +103,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                     "UCS's explicit run loads from rest to compare with the static solve");
   PreparedUcs prep = prepare_ucs(c);
   const Model& m = prep.model;
-  const ExplicitParams p = explicit_params(c);
+  const ExplicitParams p = explicit_params(c, m);
   ExplicitSolver s(m, prep.dofs, p);
   const int top = prep.ucs.top_wall(m);
   const double U = c.test.displacement, v = c.test.velocity, tol = c.explicit_.tolerance;

@@ -49,8 +49,9 @@ struct ExplicitRun {
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o);
 
-/// The case's explicit parameters: damping, time step, and contacts when contacts_on().
-ExplicitParams explicit_params(const CaseConfig& c);
+/// The case's explicit parameters: damping, time step, and contacts when contacts_on(); the keys
+/// bounded by the model's size (contacts.skin) are checked against `m`.
+ExplicitParams explicit_params(const CaseConfig& c, const Model& m);
 
 class FrameWriter;
 class HistoryCsv;

@@ -65,7 +65,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   const StrengthGeometry g = strength_geometry(c, m.particles);
   m.segments = strength_platens(c, g);
   const std::size_t bottom = 0, top = 1;
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
   const double max_travel = c.test.max_strain * g.length;
   const long needed = static_cast<long>(std::ceil(max_travel / (g.speed * s.dt())));
   const long steps = std::min(c.explicit_.max_steps, needed);
