@@ -16,6 +16,10 @@
 namespace bdem {
 
 namespace {
+// A random packing's errors come from these keys together.
+constexpr const char* kRandomKeys =
+    "packing.width, packing.height, packing.rmin, packing.rmax, packing.fraction";
+
 TrianglePacking triangle_packing(const PackingConfig& p, int rows) {
   TrianglePacking t;
   t.n = p.N;
@@ -159,7 +163,7 @@ Particles build_packing(const PackingConfig& p, int rows) {
     try {
       return random_packing(p).build();
     } catch (const std::invalid_argument& e) {
-      throw CaseError(std::string("packing: ") + e.what());
+      throw CaseError(std::string(kRandomKeys) + ": " + e.what());
     }
   }
   if (p.type == "file") return read_packing(p);
@@ -172,7 +176,7 @@ PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
     if (p.type == "triangle") return triangle_packing(p, rows).build_piece(ex.rank(), ex.ranks());
     if (p.type == "random") return random_packing(p).build_piece(ex);
   } catch (const std::invalid_argument& e) {
-    throw CaseError(std::string("packing: ") + e.what());
+    throw CaseError(std::string(kRandomKeys) + ": " + e.what());
   }
   if (p.type == "file") {
     require_regular_file(p.file, "packing file (packing.file)");
@@ -252,7 +256,9 @@ void connect(const CaseConfig& c, Model& m) {
                       " particles have fewer than 2 bonds (first ids: " + ids + ")");
     }
     Particles kept = without(m.particles, loose);
-    if (kept.size() < 2) throw CaseError(c.file + ": no particle keeps two bonds at this dGap");
+    if (kept.size() < 2)
+      throw CaseError(c.file + ": no particle keeps two bonds at this dGap (bonds.gap or "
+                               "bonds.target_cn)");
     m.rattlers_removed += loose.size();
     m.particles = std::move(kept);
     m.bonds = find_bonds(m.particles, m.bond_gap);

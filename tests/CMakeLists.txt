@@ -40,3 +40,13 @@ if(BDEM_MPIEXEC)
   set_tests_properties(mpi_same_answer mpi_studies PROPERTIES TIMEOUT 300 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# Fault tests (label faults): every numeric case key at extreme values and the ends of its range,
+# case paths that are not files, models beyond memory; the real binary on small models.
+add_executable(bdem_extreme_keys_tests test_extreme_keys.cpp)
+target_link_libraries(bdem_extreme_keys_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_extreme_keys_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bdem_extreme_keys_tests bdem)
+gtest_discover_tests(bdem_extreme_keys_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS faults)
