@@ -69,7 +69,7 @@ TEST(StaticStart, ExplicitRunBegunFromItCarriesTheWeightAndStaysThere) {
   const StaticStart st = static_start(c, m);
   EXPECT_GT(st.wall_contacts, 5u);
   EXPECT_LT(st.force_residual, 1e-8);
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
   s.start_from(st.u, st.forces);
   // The walls' push (before any step) is the weight: the bottom takes it, the sides what the
   // Poisson effect spreads, the cutter nothing.
@@ -82,7 +82,7 @@ TEST(StaticStart, ExplicitRunBegunFromItCarriesTheWeightAndStaysThere) {
   EXPECT_EQ(f[3].fy, 0.0);
   // Undamped, the run from equilibrium stays in it; the same run from rest falls onto the bottom
   // and rings.
-  ExplicitSolver rest(m, DofMap(m.particles.size(), true), explicit_params(c));
+  ExplicitSolver rest(m, DofMap(m.particles.size(), true), explicit_params(c, m));
   double ke_static = 0, ke_rest = 0, drift = 0, u_max = 0;
   for (int k = 0; k < 2000; ++k) {
     s.step();
@@ -121,7 +121,7 @@ TEST(StaticStart, ASpecimenOnAFrictionlessPlatenRestsOnIt) {
   const StaticStart st = static_start(c, m);
   EXPECT_GE(st.rounds, 2) << "the top platen's contact must have been dropped";
   EXPECT_EQ(st.overstressed, 0u);
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
   s.start_from(st.u, st.forces);
   const auto& f = s.segment_walls()->wall_forces();
   EXPECT_NEAR(f[0].fy, -weight(m), 1e-6 * weight(m));
