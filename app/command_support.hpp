@@ -2,6 +2,7 @@
 // What every command shares: one error policy (exit statuses) and the optional plotting step.
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 
 #include "explicit/ExplicitSolver.hpp"
@@ -41,6 +42,9 @@ int status_of(const std::string& case_file, F&& body, bool& threw) {
   } catch (const SolveFailed& e) {
     report_error("cannot solve " + case_file + ": " + e.what());
     return 3;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "bdem: " << case_file << ": out of memory (the model outgrew this machine)\n";
+    return 1;
   } catch (const std::exception& e) {
     report_error(e.what());
     return 1;

@@ -24,7 +24,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   const CuttingGeometry g = cutting_geometry(c, m.particles);
   m.segments = cutting_walls(c, g);
   const std::size_t face = 3, flank = 4;
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
   check_wall_step(g.speed, s.dt(), smallest_radius(m.particles), c.file, "test.cutter_speed");
   const long needed = // to the cut length
       steps_needed(g.duration(), s.dt(), c.file,

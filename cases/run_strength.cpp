@@ -66,7 +66,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   const StrengthGeometry g = strength_geometry(c, m.particles);
   m.segments = strength_platens(c, g);
   const std::size_t bottom = 0, top = 1;
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c));
+  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
   const double max_travel = c.test.max_strain * g.length;
   check_wall_step(g.speed, s.dt(), smallest_radius(m.particles), c.file, "test.velocity");
   const long needed = steps_needed(max_travel / g.speed, s.dt(), c.file,

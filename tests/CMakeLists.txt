@@ -63,3 +63,13 @@ endif()
 add_executable(bdem_fault_tests test_result_checks.cpp)
 target_link_libraries(bdem_fault_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(bdem_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS faults)
+
+# Fault tests (label faults): every numeric case key at extreme values and the ends of its range,
+# case paths that are not files, models beyond memory; the real binary on small models.
+add_executable(bdem_extreme_keys_tests test_extreme_keys.cpp)
+target_link_libraries(bdem_extreme_keys_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_extreme_keys_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bdem_extreme_keys_tests bdem)
+gtest_discover_tests(bdem_extreme_keys_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS faults)
