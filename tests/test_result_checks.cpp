@@ -118,11 +118,11 @@ TEST(ResultChecks, ACutterFasterThanItsTimeStepAllowsIsRefused) {
                           "tensile_strength = 2e6\ncohesion = 4e6\n[test]\ntype = \"cutting\"\n";
   // Before: the cutter crossed the cut length in a step or two and the run reported a cut.
   const std::string m = thrown<CaseError>(
-      [&] { run_cutting_case(parse_case(cut, "cut.toml", {"test.cutter_speed=1e9"}), {}); });
+      [&] { run_cutting_case(parse_case(cut, "cut.toml", {"test.cutter_speed=1e4"}), {}); });
   EXPECT_HAS(m, "test.cutter_speed");
   // Before: a tiny explicit.dt made the step count overflow to a negative number: "0 steps,
   // cutter travelled 0 m", exit 0.
   const std::string n = thrown<CaseError>(
-      [&] { run_cutting_case(parse_case(cut, "cut.toml", {"explicit.dt=1e-300"}), {}); });
+      [&] { run_cutting_case(parse_case(cut, "cut.toml", {"explicit.dt=1e-15"}), {}); });
   EXPECT_HAS(n, "steps, which no run can take");
 }
