@@ -71,7 +71,7 @@ add_library(bdem_core STATIC
   assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_runtime.cpp solvers/particle_multigrid.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/StaticSolve.cpp
-  io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp
+  io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp
   cases/build_model.cpp cases/UcsTest.cpp cases/PunchTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp cases/run_punch.cpp cases/run_compare.cpp cases/CuttingTest.cpp cases/run_cutting.cpp cases/StrengthTest.cpp cases/run_strength.cpp cases/ExplicitOutputs.cpp cases/static_start.cpp
   app/process.cpp
   explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp

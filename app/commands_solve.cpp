@@ -106,6 +106,15 @@ int run_strength(const StrengthArgs& a) {
     progress.done();
     print_strength(j["ucs_failure"]);
     print_strength(j["brazilian"]);
+    if (j.contains("incomplete")) {
+      // A peak that is no failure is no strength: no ratio.
+      std::fprintf(stderr, "bdem: strength %s: no strength ratio: %s\n", a.case_file.c_str(),
+                   j["incomplete"].get<std::string>().c_str());
+      std::printf("  written: %s/partial/ (summary.json, ucs_failure/, brazilian/)\n", out.c_str());
+      for (const char* test : {"ucs_failure", "brazilian"})
+        if (j[test]["stopped_by"] == "max_steps") return 4;
+      return 1;
+    }
     std::printf("compressive / tensile strength = %.6e / %.6e = %.4f\n",
                 j["compressive_strength"].get<double>(), j["tensile_strength"].get<double>(),
                 j["ratio"].get<double>());
@@ -131,6 +140,23 @@ void print_start(const nlohmann::json& j) {
                 s["overstressed_bonds"].get<std::size_t>());
 }
 
+// Where an explicit run's files went, and its exit status: 4, its files in DIR/partial, when
+// explicit.max_steps stopped it before the end its test runs to.
+int explicit_end(const nlohmann::json& j, const std::string& out) {
+  if (j.value("stopped_by", "") != "max_steps") {
+    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
+    return 0;
+  }
+  const std::string why = j.value("incomplete", "stopped by explicit.max_steps");
+  std::printf("  STOPPED BY explicit.max_steps: %s\n", why.c_str());
+  std::fprintf(stderr, "bdem: %s: %s\n", j.value("case", "").c_str(), why.c_str());
+  if (!out.empty())
+    std::printf("  written beside the earlier results: %s/partial/ (summary.json, history.csv, "
+                "result.h5, result.xdmf)\n",
+                out.c_str());
+  return 4;
+}
+
 // The explicit run a case's test asks for (UCS to rest, cutting, strength test), printed.
 int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress& progress,
                      const std::string& resumed) {
@@ -154,8 +180,7 @@ int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress&
                   j["fracture_length"].get<double>());
     else
       std::printf("  bonds unbreakable (no bonds.tensile_strength or bonds.cohesion)\n");
-    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
-    return 0;
+    return explicit_end(j, out);
   }
   if (c.test.type == "ucs_failure" || c.test.type == "brazilian") {
     const StrengthRun r = run_strength_case(c, o);
@@ -163,16 +188,14 @@ int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress&
     if (!resumed.empty()) std::printf("case %s%s\n", c.name.c_str(), resumed.c_str());
     print_strength(r.summary);
     print_start(r.summary);
-    std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
-    return 0;
+    return explicit_end(r.summary, out);
   }
   const ExplicitRun r = run_explicit_case(c, o);
   progress.done();
   std::printf("case %s%s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(), resumed.c_str(),
               r.model.particles.size(), r.model.bonds.size(), r.summary["CN"].get<double>());
   print_explicit(r);
-  std::printf("  written: %s/summary.json, history.csv, result.h5, result.xdmf\n", out.c_str());
-  return r.converged ? 0 : 4;
+  return explicit_end(r.summary, out);
 }
 
 } // namespace
@@ -239,7 +262,7 @@ int run_crosscheck(const ExplicitArgs& a) {
                 x.agrees ? "AGREE" : "DISAGREE", j["tolerance"]["nu"].get<double>(),
                 j["tolerance"]["E_relative"].get<double>(),
                 j["tolerance"]["u_rel_l2"].get<double>());
-    std::printf("  written: %s/summary.json\n", out.c_str());
+    std::printf("  written: %s/%ssummary.json\n", out.c_str(), x.agrees ? "" : "partial/");
     return x.agrees ? 0 : 5;
   });
 }

@@ -9,6 +9,7 @@
 #include "cases/calibrate.hpp"
 #include "cases/run_compare.hpp"
 #include "cases/run_sweep.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
 
 namespace bdem::app {
@@ -84,10 +85,15 @@ int run_calibrate(const CalibrateArgs& a) {
     if (r.calibrated.bonds.target_cn) j["target_cn"] = *r.calibrated.bonds.target_cn;
     if (!r.reached) {
       j["message"] = r.message;
-      write_json_atomic(out + "/calibration.json", j);
+      // No calibration: beside an earlier one, not in its place.
+      j["complete"] = false;
+      j["incomplete"] = r.message;
+      OutputSet set(out);
+      set.write_json("calibration.json", j);
+      set.commit_partial();
       std::fprintf(stderr, "bdem: calibrate %s: %s\n", a.case_file.c_str(), r.message.c_str());
       std::printf("  %d solves, %.3f s (+ %.3f s building the packing and bonds); written: "
-                  "%s/calibration.json\n",
+                  "%s/partial/calibration.json\n",
                   r.solves, r.seconds - r.geometry_seconds, r.geometry_seconds, out.c_str());
       return 6;
     }
@@ -98,9 +104,11 @@ int run_calibrate(const CalibrateArgs& a) {
                   "UCS gives nu%s = %.6f, E%s = %.6e Pa in %d static solves.",
                   a.case_file.c_str(), t.E, t.nu, t.plane_strain ? " --plane strain" : "",
                   t.modulus.c_str(), t.poisson.c_str(), primes, r.nu, primes, r.E, r.solves);
-    write_text_atomic(toml_path, to_toml(r.calibrated, head));
     j["calibrated_case"] = toml_path;
-    write_json_atomic(out + "/calibration.json", j);
+    OutputSet set(out);
+    set.write_text(c.name + "_calibrated.toml", to_toml(r.calibrated, head));
+    set.write_json("calibration.json", j);
+    set.commit();
     std::printf("  reached: nu%s = %.6f, E%s = %.6e Pa with ks/kn = %.6f, kn = %.6e N/m", primes,
                 r.nu, primes, r.E, r.calibrated.bonds.ks_ratio, r.calibrated.bonds.kn);
     if (r.calibrated.bonds.target_cn && r.calibrated.bonds.target_cn != c.bonds.target_cn)

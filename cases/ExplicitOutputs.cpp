@@ -6,6 +6,7 @@
 #include "io/CaseFile.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
+#include "io/OutputSet.hpp"
 #include "model/Fragments.hpp"
 
 namespace bdem {
@@ -41,9 +42,15 @@ ExplicitOutputs::ExplicitOutputs(const CaseConfig& c, const ExplicitRunOptions& 
       columns.push_back(sw.name + "_fy");
     }
   columns_ = columns.size();
-  frames_ = std::make_unique<FrameWriter>(o_.out_dir, m_);
-  history_ = std::make_unique<HistoryCsv>(
-      (std::filesystem::path(o_.out_dir) / "history.csv").string(), std::move(columns));
+  if (o_.outputs) {
+    set_ = o_.outputs;
+    prefix_ = o_.output_prefix;
+  } else {
+    own_ = std::make_unique<OutputSet>(o_.out_dir);
+    set_ = own_.get();
+  }
+  frames_ = std::make_unique<FrameWriter>(*set_, prefix_, m_);
+  history_ = std::make_unique<HistoryCsv>(*set_, prefix_ + "history.csv", columns);
   frame();
   for (std::size_t r = 0; r + columns_ <= history_rows_.size(); r += columns_)
     history_->row(std::vector<double>(history_rows_.begin() + static_cast<long>(r),
@@ -97,8 +104,30 @@ bool ExplicitOutputs::after_step() {
   return false;
 }
 
+std::unique_ptr<HistoryCsv> ExplicitOutputs::table(const std::string& name,
+                                                   const std::vector<std::string>& columns) {
+  if (!writes()) return nullptr;
+  return std::make_unique<HistoryCsv>(*set_, prefix_ + name, columns);
+}
+
+namespace {
+/// What an explicit test of this type runs to, for the summary of one stopped before it.
+std::string end_of(const std::string& test) {
+  if (test == "cutting") return "the cutter travelled test.cut_length";
+  if (test == "ucs_failure" || test == "brazilian")
+    return "the specimen failed (test.post_peak) or reached test.max_strain";
+  return "static equilibrium (explicit.tolerance)";
+}
+} // namespace
+
 void ExplicitOutputs::finish(const std::string& name, nlohmann::json& j) {
   if (!writes()) return;
+  const bool complete = j.value("stopped_by", "") != "max_steps";
+  if (!complete) {
+    j["complete"] = false;
+    j["incomplete"] = "stopped by explicit.max_steps = " + std::to_string(c_.explicit_.max_steps) +
+                      " before " + end_of(c_.test.type);
+  }
   const long n = s_.steps();
   if (n % o_.history_every != 0) record();
   if (last_frame_ != n) frame();
@@ -106,14 +135,18 @@ void ExplicitOutputs::finish(const std::string& name, nlohmann::json& j) {
     // Every fragment, largest first: the whole size distribution (summary.json has the 20
     // largest).
     const FragmentStats f = find_fragments(m_.particles, m_.bonds, s_.broken(), s_.displacement());
-    HistoryCsv csv((std::filesystem::path(o_.out_dir) / "fragments.csv").string(),
-                   {"disks", "area", "cx", "cy", "aspect_ratio"});
+    HistoryCsv csv(*set_, prefix_ + "fragments.csv", {"disks", "area", "cx", "cy", "aspect_ratio"});
     for (const Fragment& g : f.fragments)
       csv.row({static_cast<double>(g.disks), g.area, g.cx, g.cy, g.aspect_ratio});
     csv.finish();
     j["outputs"]["fragments"] = "fragments.csv";
   }
-  finish_explicit_files(*frames_, *history_, name, s_.dt(), o_.out_dir, j);
+  finish_explicit_files(*frames_, *history_, name, s_.dt(), *set_, prefix_, j);
+  if (!own_) return;
+  if (complete)
+    own_->commit();
+  else
+    own_->commit_partial();
 }
 
 } // namespace bdem

@@ -43,8 +43,13 @@ public:
   /// After each step: the history row, checkpoint and frame the options' cadences ask for.
   /// True when the run must stop here as if killed (ExplicitRunOptions::stop_after).
   bool after_step();
+  /// A table (cut_surface.csv) staged with the run's other outputs; null when the run writes none.
+  std::unique_ptr<HistoryCsv> table(const std::string& name,
+                                    const std::vector<std::string>& columns);
   /// The last row and frame when the cadences missed them, then result.h5, history.csv and
-  /// summary.json (j, with its `outputs`) into place.
+  /// summary.json (j, with its `outputs`) staged and, unless the options' set is someone else's,
+  /// committed: into the output folder, or into its partial/ when j's `stopped_by` is
+  /// "max_steps" (j then says `"complete": false` and why, in `incomplete`).
   void finish(const std::string& name, nlohmann::json& j);
 
 private:
@@ -62,6 +67,9 @@ private:
   std::size_t next_time_ = 0;        ///< the first of o_.frame_times not yet reached
   long last_frame_ = -1;             ///< the step of the last frame written
   std::string case_text_;
+  std::unique_ptr<OutputSet> own_; ///< the set of a run that commits its own outputs
+  OutputSet* set_ = nullptr;
+  std::string prefix_;
   std::unique_ptr<FrameWriter> frames_;
   std::unique_ptr<HistoryCsv> history_;
 };

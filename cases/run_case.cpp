@@ -7,6 +7,7 @@
 #include "assembly/assemble_stiffness.hpp"
 #include "cases/PunchTest.hpp"
 #include "cases/build_model.hpp"
+#include "io/OutputSet.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "model/TrianglePacking.hpp"
@@ -362,11 +363,8 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
                       {"dropped_mode_columns", r.stats.mg_dropped_columns}};
 }
 
-void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
-                          const std::string& out_dir, nlohmann::json& j) {
-  // A whole model under MPI: every rank computed everything, rank 0 writes. A distributed one:
-  // every rank writes its part of result.h5 (collectively), rank 0 the rest.
-  if (!m.part.active() && !is_output_rank()) return;
+void stage_static_result(const CaseConfig& c, const Model& m, const StaticResult& r, OutputSet& set,
+                         nlohmann::json& j) {
   StaticOutput out;
   out.model = &m;
   out.displacement = r.u;
@@ -378,10 +376,19 @@ void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResul
       out.text_parameters[k] = v.get<std::string>();
   }
   out.text_parameters["case"] = c.name;
-  write_static_result(out_dir, out);
+  write_static_result(set, out);
   j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}};
-  if (!is_output_rank()) return;
-  write_json_atomic((std::filesystem::path(out_dir) / "summary.json").string(), j);
+}
+
+void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
+                          const std::string& out_dir, nlohmann::json& j) {
+  // A whole model under MPI: every rank computed everything, rank 0 writes. A distributed one:
+  // every rank writes its part of result.h5 (collectively), rank 0 the rest.
+  if (!m.part.active() && !is_output_rank()) return;
+  OutputSet set(out_dir);
+  stage_static_result(c, m, r, set, j);
+  set.write_json("summary.json", j);
+  set.commit();
 }
 
 StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session,

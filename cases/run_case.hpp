@@ -15,6 +15,8 @@
 
 namespace bdem {
 
+class OutputSet;
+
 using Clock = std::chrono::steady_clock;
 /// Wall seconds since t (the `seconds` fields of the summaries).
 inline double since(Clock::time_point t) {
@@ -91,9 +93,15 @@ StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
 /// Summary fields of a solve: unknowns, wall reactions, solver, residuals, factor size.
 void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& solver,
                     nlohmann::json& j);
-/// DIR/result.h5, result.xdmf and (last) summary.json, with the summary's parameters attached.
+/// DIR/result.h5, result.xdmf and summary.json, with the summary's parameters attached, staged
+/// together and committed at once (nothing of them replaces an earlier result unless all are
+/// written).
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
                           const std::string& out_dir, nlohmann::json& j);
+/// result.h5 and result.xdmf of the solve staged in `set` (j gets its `outputs`), for a command
+/// that commits them with outputs of its own (`bdem compare`).
+void stage_static_result(const CaseConfig& c, const Model& m, const StaticResult& r, OutputSet& set,
+                         nlohmann::json& j);
 
 /// Solves the case; writes outputs into out_dir unless it is empty. Under mpirun with
 /// `distribute`, the solve runs on each rank's part (cut_part) and the returned model is this

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 #include "cases/run_case.hpp"
 #include "cases/run_punch.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
 #include "reference/fem/FemProblem.hpp"
 #include "reference/fem/Field.hpp"
@@ -127,7 +129,8 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   }
 
   // 2. The particle model's boundary value problem.
-  const PunchRun dem = run_punch_case(c, out_dir, &session, false); // lines read it whole
+  // Its files are staged with the comparison's own at the end: all are committed together.
+  PunchRun dem = run_punch_case(c, "", &session, false); // lines read it whole
   cmp.dem_punch_force = dem.measures.force;
   const Particles& p = dem.model.particles;
   const Bounds b = disk_bounds(p);
@@ -186,6 +189,11 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   }
 
   // 6. The record.
+  std::unique_ptr<OutputSet> set;
+  if (!out_dir.empty()) {
+    set = std::make_unique<OutputSet>(out_dir);
+    stage_static_result(c, dem.model, dem.result, *set, dem.summary);
+  }
   nlohmann::json j;
   j["case"] = c.name;
   j["file"] = c.file;
@@ -207,7 +215,6 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
                       {"dem_over_fem", cmp.dem_punch_force / cmp.fem_punch_force}};
   j["rigid_shift_x"] = cmp.rigid_shift_x;
   j["lines"] = nlohmann::json::array();
-  namespace fs = std::filesystem;
   for (const auto& l : cmp.lines) {
     std::string file = l.name;
     for (char& ch : file)
@@ -220,17 +227,20 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
                           {"fem_refinement_ux", l.refinement_ux},
                           {"fem_refinement_uy", l.refinement_uy},
                           {"csv", "lines/" + file}});
-    if (out_dir.empty()) continue;
+    if (!set) continue;
     std::ostringstream csv;
     csv.precision(12);
     csv << "s,x,y,dem_ux,dem_uy,fem_ux,fem_uy,fem_fine_ux,fem_fine_uy\n";
     for (const auto& s : l.samples)
       csv << s.s << ',' << s.x << ',' << s.y << ',' << s.dem_ux << ',' << s.dem_uy << ','
           << s.fem_ux << ',' << s.fem_uy << ',' << s.fem_fine_ux << ',' << s.fem_fine_uy << '\n';
-    write_text_atomic((fs::path(out_dir) / "lines" / file).string(), csv.str());
+    set->write_text("lines/" + file, csv.str());
   }
   j["seconds"] = since(t0);
-  if (!out_dir.empty()) write_json_atomic((fs::path(out_dir) / "summary.json").string(), j);
+  if (set) {
+    set->write_json("summary.json", j);
+    set->commit();
+  }
   cmp.summary = std::move(j);
   return cmp;
 }

@@ -82,18 +82,14 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
                         {"mean_depth", cs.mean_depth},
                         {"rms_roughness", cs.rms_roughness},
                         {"peak_to_valley", cs.peak_to_valley}};
-    if (!o.out_dir.empty()) {
-      profile = std::make_unique<HistoryCsv>(
-          (std::filesystem::path(o.out_dir) / "cut_surface.csv").string(),
-          std::vector<std::string>{"x", "height"});
+    if ((profile = out.table("cut_surface.csv", {"x", "height"})))
       for (std::size_t k = 0; k < cs.x.size(); ++k)
         profile->row({cs.x[k], cs.height[k]});
-    }
   }
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
   if (profile) {
-    profile->finish(); // before summary.json, which is written last
+    profile->finish(); // staged with the run's other outputs
     j["cut_surface"]["csv"] = "cut_surface.csv";
   }
   out.finish(c.name, j);

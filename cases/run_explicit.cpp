@@ -8,6 +8,7 @@
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
 #include "model/Fragments.hpp"
 
@@ -75,7 +76,8 @@ FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nloh
 }
 
 void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,
-                           double dt, const std::filesystem::path& dir, nlohmann::json& j) {
+                           double dt, OutputSet& set, const std::string& prefix,
+                           nlohmann::json& j) {
   std::map<std::string, double> num;
   std::map<std::string, std::string> text;
   for (const auto& [k, val] : j["parameters"].items()) {
@@ -90,7 +92,7 @@ void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::
   history.finish();
   j["outputs"].update(
       {{"result", "result.h5"}, {"xdmf", "result.xdmf"}, {"history", "history.csv"}});
-  write_json_atomic((dir / "summary.json").string(), j);
+  set.write_json(prefix + "summary.json", j);
 }
 
 ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) {
@@ -205,8 +207,20 @@ Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
       {"speedup", ts > 0 ? te / ts : 0.0},
       {"tolerance", {{"nu", tol.nu}, {"E_relative", tol.E_relative}, {"u_rel_l2", tol.u_rel_l2}}},
       {"agrees", x.agrees}};
-  if (!o.out_dir.empty())
-    write_json_atomic((std::filesystem::path(o.out_dir) / "summary.json").string(), j);
+  if (!o.out_dir.empty()) {
+    // A disagreement is no checked answer: its summary goes beside the earlier results.
+    if (!x.agrees) j["complete"] = false;
+    if (!x.agrees)
+      j["incomplete"] = x.explicit_run.converged
+                            ? "the static and explicit solves disagree beyond the tolerances"
+                            : "the explicit run stopped by explicit.max_steps before the tolerance";
+    OutputSet set(o.out_dir);
+    set.write_json("summary.json", j);
+    if (x.agrees)
+      set.commit();
+    else
+      set.commit_partial();
+  }
   x.summary = std::move(j);
   return x;
 }

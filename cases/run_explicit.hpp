@@ -15,6 +15,8 @@
 
 namespace bdem {
 
+class OutputSet;
+
 struct ExplicitProgress {
   long step, max_steps;
   double time, wall_displacement, unbalanced_ratio, kinetic_energy;
@@ -35,6 +37,10 @@ struct ExplicitRunOptions {
   /// Stop after this step as if killed there, nothing written but the checkpoints (for tests of
   /// resuming; 0: run to the end).
   long stop_after = 0;
+  /// The set the run's outputs are staged in, committed by its owner (`bdem strength` runs two
+  /// tests into one set); null: the run commits a set of its own in out_dir.
+  OutputSet* outputs = nullptr;
+  std::string output_prefix; ///< with `outputs`: the outputs' folder inside it ("ucs_failure/")
 };
 
 struct ExplicitRun {
@@ -55,9 +61,9 @@ ExplicitParams explicit_params(const CaseConfig& c);
 class FrameWriter;
 class HistoryCsv;
 /// The end of an explicit run's files: result.h5 (with summary j's parameters) and history.csv
-/// renamed into place, then summary.json (with its `outputs`).
+/// finished, then summary.json (with its `outputs`) staged as PREFIX summary.json in `set`.
 void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,
-                           double dt, const std::filesystem::path& dir, nlohmann::json& j);
+                           double dt, OutputSet& set, const std::string& prefix, nlohmann::json& j);
 
 /// summary.json's head for a test on the whole model m: `case`, `file`, `test`, `particles`,
 /// `bonds`, `CN`, `parameters`.

@@ -11,6 +11,7 @@
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
 #include "io/History.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
 
 namespace bdem {
@@ -195,26 +196,65 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   return run;
 }
 
+namespace {
+/// Empty when the run's specimen failed (its stress fell past the peak, or bonds broke by
+/// test.max_strain); otherwise why its peak is no strength.
+std::string unfailed_reason(const nlohmann::json& summary, long max_steps) {
+  const std::string test = summary.value("test", "");
+  const std::string stopped_by = summary.value("stopped_by", "");
+  if (stopped_by == "post_peak") return {};
+  if (stopped_by == "max_steps")
+    return "the " + test + " run stopped by explicit.max_steps = " + std::to_string(max_steps) +
+           " at step " + std::to_string(summary.value("steps", 0L)) +
+           ", before its specimen failed";
+  if (summary.value("broken_bonds", 0L) == 0)
+    return "the " + test +
+           " run reached test.max_strain with no bond broken: its specimen never "
+           "failed";
+  return {};
+}
+} // namespace
+
 nlohmann::json run_strength_pair(const CaseConfig& c, const ExplicitRunOptions& o) {
   const std::filesystem::path dir(o.out_dir);
+  // Both tests and the pair's summary are one set: committed together, or beside the earlier
+  // results (partial/) when a specimen did not fail.
+  std::unique_ptr<OutputSet> set;
+  if (!o.out_dir.empty()) set = std::make_unique<OutputSet>(dir);
   nlohmann::json j;
   j["case"] = c.name;
   j["file"] = c.file;
   double strength[2] = {0, 0};
   const char* tests[2] = {"ucs_failure", "brazilian"};
+  std::string why;
   for (int k = 0; k < 2; ++k) {
     CaseConfig t = c;
     t.test.type = tests[k];
     ExplicitRunOptions to = o;
     if (!o.out_dir.empty()) to.out_dir = (dir / tests[k]).string();
+    to.outputs = set.get();
+    to.output_prefix = std::string(tests[k]) + "/";
     const StrengthRun r = run_strength_case(t, to);
     strength[k] = r.peak_stress;
     j[tests[k]] = r.summary;
+    const std::string reason = unfailed_reason(r.summary, t.explicit_.max_steps);
+    if (!reason.empty()) why += (why.empty() ? "" : "; ") + reason;
   }
-  j["compressive_strength"] = strength[0];
-  j["tensile_strength"] = strength[1];
-  j["ratio"] = strength[1] > 0 ? strength[0] / strength[1] : 0.0;
-  if (!o.out_dir.empty()) write_json_atomic((dir / "summary.json").string(), j);
+  if (why.empty()) {
+    j["compressive_strength"] = strength[0];
+    j["tensile_strength"] = strength[1];
+    j["ratio"] = strength[1] > 0 ? strength[0] / strength[1] : 0.0;
+  } else {
+    // No ratio of strengths that were never reached.
+    j["complete"] = false;
+    j["incomplete"] = why;
+  }
+  if (!set) return j;
+  set->write_json("summary.json", j);
+  if (why.empty())
+    set->commit();
+  else
+    set->commit_partial();
   return j;
 }
 

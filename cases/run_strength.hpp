@@ -23,7 +23,10 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o);
 
 /// The case as a UCS to failure and as a Brazilian test (test.type set to each, the rest as
 /// given; the Brazilian disk cut from the same packing box), into o.out_dir/ucs_failure and
-/// o.out_dir/brazilian, and o.out_dir/summary.json with both strengths and their ratio.
+/// o.out_dir/brazilian, and o.out_dir/summary.json with both strengths and their ratio, all
+/// committed together. When a specimen did not fail (explicit.max_steps came first, or no bond
+/// broke by test.max_strain) there is no ratio: the summary says `"complete": false` and why
+/// (`incomplete`), and everything goes to o.out_dir/partial instead.
 nlohmann::json run_strength_pair(const CaseConfig& c, const ExplicitRunOptions& o);
 
 } // namespace bdem

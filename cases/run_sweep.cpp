@@ -8,6 +8,7 @@
 #include <map>
 
 #include "cases/run_case.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
 
 namespace bdem {
@@ -176,6 +177,28 @@ std::string sweep_csv(const std::vector<SweepAxis>& axes, const nlohmann::json& 
   return text;
 }
 
+namespace {
+/// sweep.csv and sweep.json of the points so far, committed together: into the folder when
+/// `incomplete` is empty, else into its partial/ with sweep.json saying why.
+void write_sweep(const SweepOptions& o, const std::filesystem::path& dir, const std::string& name,
+                 const nlohmann::json& varied, const nlohmann::json& points,
+                 const std::string& incomplete) {
+  nlohmann::json j = {{"case", name}, {"file", o.case_file}, {"varied", varied}};
+  if (!incomplete.empty()) {
+    j["complete"] = false;
+    j["incomplete"] = incomplete;
+  }
+  j["points"] = points;
+  OutputSet set(dir);
+  set.write_text("sweep.csv", sweep_csv(o.axes, points));
+  set.write_json("sweep.json", j);
+  if (incomplete.empty())
+    set.commit();
+  else
+    set.commit_partial();
+}
+} // namespace
+
 SweepResult run_sweep(const SweepOptions& o) {
   const auto t0 = Clock::now();
   if (o.axes.empty()) throw CaseError("sweep: nothing to vary (give --vary KEY=V1,V2,...)");
@@ -218,15 +241,19 @@ SweepResult run_sweep(const SweepOptions& o) {
       ++r.failed;
     }
     r.points.push_back(std::move(point));
-    if (!o.out_dir.empty()) {
-      write_text_atomic((dir / "sweep.csv").string(), sweep_csv(o.axes, r.points));
-      write_json_atomic((dir / "sweep.json").string(), {{"case", cases[i].name},
-                                                        {"file", o.case_file},
-                                                        {"varied", varied},
-                                                        {"points", r.points}});
-    }
+    // The points so far, into partial/ as the sweep goes (a long or killed sweep keeps them
+    // there); the earlier complete sweep of the folder stays until this one is complete.
+    if (!o.out_dir.empty())
+      write_sweep(o, dir, cases[i].name, varied, r.points,
+                  "the sweep stopped after " + std::to_string(i + 1) + " of " +
+                      std::to_string(points.size()) + " points");
     if (o.progress) o.progress(i + 1, points.size(), label);
   }
+  if (!o.out_dir.empty() && !points.empty())
+    write_sweep(o, dir, cases.back().name, varied, r.points,
+                r.failed ? std::to_string(r.failed) + " of " + std::to_string(points.size()) +
+                               " points could not be solved"
+                         : "");
   r.analyses = session.solver ? session.solver->stats().analyses : 0;
   r.packings_built = session.geometry.packings_built;
   r.networks_formed = session.geometry.networks_formed;

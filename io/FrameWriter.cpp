@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "io/Hdf5File.hpp"
+#include "io/OutputSet.hpp"
 
 namespace bdem {
 namespace {
@@ -81,15 +82,18 @@ struct FrameWriter::Impl {
 
   fs::path h5_final, xdmf_final;
   std::size_t n = 0, m = 0; ///< the sizes /particles and /bonds were written with
-  // Declared before `file`, so the file is closed before its temporary is removed.
-  TempFile h5_tmp, xdmf_tmp;
+  // Declared before `file`, so the file is closed before a set of its own removes its temporary.
+  std::unique_ptr<OutputSet> own;
+  OutputSet* set = nullptr;
+  std::string prefix;
+  fs::path h5_tmp;
   std::optional<Handle> file;
   std::vector<std::int64_t> steps;
   std::vector<double> times;
   std::vector<double> buffer; ///< reused by every frame for the arrays that need rearranging
   State state = State::open;
 
-  Impl(const std::string& dir, const Model& model);
+  Impl(std::unique_ptr<OutputSet> own_set, OutputSet* set, std::string prefix, const Model& model);
   void write_frame(long step, double time, const std::vector<double>& displacement,
                    const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces,
                    const std::vector<BondBreak>* broken);
@@ -102,8 +106,7 @@ struct FrameWriter::Impl {
     const hdf5::QuietErrors quiet;
     state = State::failed;
     file.reset();
-    h5_tmp.discard();
-    xdmf_tmp.discard();
+    own.reset();
   }
   void require_open() const {
     if (state == State::finished)
@@ -112,32 +115,27 @@ struct FrameWriter::Impl {
   }
 };
 
-FrameWriter::Impl::Impl(const std::string& dir, const Model& model) {
-  const fs::path folder = dir.empty() ? fs::path(".") : fs::path(dir);
-  h5_final = folder / "result.h5";
-  xdmf_final = folder / "result.xdmf";
+FrameWriter::Impl::Impl(std::unique_ptr<OutputSet> own_set, OutputSet* shared, std::string pre,
+                        const Model& model)
+    : own(std::move(own_set)), set(own ? own.get() : shared), prefix(std::move(pre)) {
+  h5_final = set->folder() / (prefix + "result.h5");
+  xdmf_final = set->folder() / (prefix + "result.xdmf");
   if (const std::string problem = validate_model(model); !problem.empty())
     throw failed(h5_final, problem);
-
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec || !fs::is_directory(folder))
-    throw failed(h5_final, "cannot create output folder " + folder.string() +
-                               (ec ? ": " + ec.message() : ": not a directory"));
 
   n = model.particles.size();
   m = model.bonds.size();
   try {
     const hdf5::QuietErrors quiet;
-    h5_tmp.claim(temp_name(folder, "result.h5"));
-    file.emplace(H5Fcreate(h5_tmp.path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                 H5Fclose, "cannot create " + h5_tmp.path().string());
+    h5_tmp = set->stage(prefix + "result.h5");
+    file.emplace(H5Fcreate(h5_tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                 "cannot create " + h5_tmp.string());
     const hid_t f = file->get();
     hdf5::create_group(f, "/particles");
     hdf5::create_group(f, "/bonds");
     hdf5::create_group(f, "/frames");
     hdf5::write_model(f, model);
-    if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) hdf5::fail("cannot flush " + h5_tmp.path().string());
+    if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) hdf5::fail("cannot flush " + h5_tmp.string());
   } catch (const std::exception& e) {
     abandon();
     throw failed(h5_final, e.what());
@@ -187,7 +185,7 @@ void FrameWriter::Impl::write_frame(long step, double time, const std::vector<do
   group.close("cannot close group " + name);
   // Out of HDF5's caches and into the file, so whoever watches the temporary sees the run advance
   // frame by frame instead of in bursts whenever a cache happens to fill.
-  if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) hdf5::fail("cannot flush " + h5_tmp.path().string());
+  if (H5Fflush(f, H5F_SCOPE_LOCAL) < 0) hdf5::fail("cannot flush " + h5_tmp.string());
 
   steps.push_back(step64);
   times.push_back(time);
@@ -202,12 +200,30 @@ void FrameWriter::Impl::finish_hdf5(const std::map<std::string, double>& numeric
 
   // A file id stands for its root group, which is where the parameters live.
   hdf5::write_parameters(f, numeric, text, "attribute");
-  file->close("cannot close " + h5_tmp.path().string());
+  file->close("cannot close " + h5_tmp.string());
   file.reset();
 }
 
+namespace {
+/// A set of its own in DIR, made once the model is known to be writable (a refused one leaves no
+/// folder behind).
+std::unique_ptr<OutputSet> own_folder(const std::string& dir, const Model& model) {
+  const fs::path folder = dir.empty() ? fs::path(".") : fs::path(dir);
+  if (const std::string problem = validate_model(model); !problem.empty())
+    throw failed(folder / "result.h5", problem);
+  try {
+    return std::make_unique<OutputSet>(folder);
+  } catch (const std::exception& e) {
+    throw failed(folder / "result.h5", e.what());
+  }
+}
+} // namespace
+
 FrameWriter::FrameWriter(const std::string& dir, const Model& model)
-    : impl_(std::make_unique<Impl>(dir, model)) {}
+    : impl_(std::make_unique<Impl>(own_folder(dir, model), nullptr, "", model)) {}
+
+FrameWriter::FrameWriter(OutputSet& set, const std::string& prefix, const Model& model)
+    : impl_(std::make_unique<Impl>(nullptr, &set, prefix, model)) {}
 
 FrameWriter::~FrameWriter() {
   if (impl_->state != Impl::State::finished) impl_->abandon();
@@ -267,14 +283,9 @@ void FrameWriter::finish(const std::map<std::string, double>& numeric_parameters
     const hdf5::QuietErrors quiet;
     w.finish_hdf5(numeric_parameters, text_parameters);
   });
-  attempt(w.xdmf_final, [&] {
-    w.xdmf_tmp.claim(temp_name(w.h5_final.parent_path(), "result.xdmf"));
-    write_text_file(w.xdmf_tmp.path(), xdmf_text(w.n, w.times));
-  });
-  // Two renames cannot be one atomic step. The .h5 goes first because it is the result; the .xdmf
-  // only describes it.
-  attempt(w.h5_final, [&] { w.h5_tmp.commit(w.h5_final); });
-  attempt(w.xdmf_final, [&] { w.xdmf_tmp.commit(w.xdmf_final); });
+  attempt(w.xdmf_final,
+          [&] { w.set->write_text(w.prefix + "result.xdmf", xdmf_text(w.n, w.times)); });
+  if (w.own) attempt(w.h5_final, [&] { w.own->commit(); });
   w.state = Impl::State::finished;
 }
 

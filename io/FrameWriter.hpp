@@ -1,8 +1,8 @@
 #pragma once
 // Time series of an explicit run as one HDF5 file plus an XDMF temporal collection of it, so
-// ParaView plays the run. Frames are appended as the run goes; the files appear under their final
-// names only when finish() succeeds (written to temporaries, renamed into place), so a run that
-// fails or is killed never leaves a half-written result.h5 and keeps an earlier one.
+// ParaView plays the run. Frames are appended as the run goes to a temporary staged in the run's
+// OutputSet; the files appear under their final names only when the set is committed, so a run
+// that fails or is killed never leaves a half-written result.h5 and keeps an earlier one.
 #include <map>
 #include <memory>
 #include <string>
@@ -12,13 +12,17 @@
 
 namespace bdem {
 
+class OutputSet;
+
 class FrameWriter {
 public:
   /// Opens DIR/.result.h5.tmp-<pid> (creating DIR) and writes the model's fixed data:
   ///   /particles/position n x 2, /particles/radius n, /bonds/pairs m x 2 (int64, 0-based).
   /// The model must outlive the writer.
   FrameWriter(const std::string& dir, const Model& model);
-  ~FrameWriter(); ///< removes the temporaries unless finish() succeeded
+  /// Stages PREFIX result.h5 and (at finish) PREFIX result.xdmf in `set`, whose owner commits them.
+  FrameWriter(OutputSet& set, const std::string& prefix, const Model& model);
+  ~FrameWriter(); ///< a writer of its own folder removes the temporaries unless finish() succeeded
   FrameWriter(const FrameWriter&) = delete;
   FrameWriter& operator=(const FrameWriter&) = delete;
 
@@ -35,8 +39,8 @@ public:
   /// Writes /frames/step (int64) and /frames/time (double) arrays over all frames, the parameters
   /// as attributes of "/", then the XDMF (a Temporal collection, one Grid per frame with its Time,
   /// geometry = reference position, attributes radius, displacement (Vector from
-  /// displacement_xyz), velocity and ux_uy_theta), and renames both files to DIR/result.h5 and
-  /// DIR/result.xdmf.
+  /// displacement_xyz), velocity and ux_uy_theta); a writer of its own folder then renames both
+  /// files to DIR/result.h5 and DIR/result.xdmf.
   void finish(const std::map<std::string, double>& numeric_parameters,
               const std::map<std::string, std::string>& text_parameters);
 

@@ -5,11 +5,13 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
+#include "io/OutputSet.hpp"
 #include "io/ResultWriter.hpp"
 
 namespace bdem {
@@ -26,13 +28,39 @@ herr_t keep_innermost(unsigned n, const H5E_error2_t* err, void* data) {
   return 0;
 }
 
+/// The sec2 driver's innermost entry carries the OS reason in a long record ("file write failed:
+/// time = ..., errno = 28, error message = 'No space left on device', buf = ..."): its head and
+/// the reason are what a user needs.
+std::string readable(const std::string& detail) {
+  const std::string key = "error message = '";
+  const auto at = detail.find(key);
+  if (at == std::string::npos) return detail;
+  const auto end = detail.find('\'', at + key.size());
+  const std::string reason = detail.substr(at + key.size(), end - at - key.size());
+  const auto colon = detail.find_first_of(":,");
+  return (colon < at ? detail.substr(0, colon) + ": " : std::string()) + reason;
+}
+
+/// HDF5 1.10 crashes in its exit handler (H5F__close_cb) after a file whose close failed, so a
+/// full disk would end in a segmentation fault instead of the error it reported. Its own
+/// handler is off; ours shuts the library down only when no close failed (the process is ending
+/// anyway, and the file's temporary is gone).
+bool close_failed = false;
+void shut_down() {
+  if (!close_failed) H5close();
+}
+[[maybe_unused]] const bool exit_handler_installed = [] {
+  H5dont_atexit();
+  return std::atexit(shut_down) == 0;
+}();
+
 } // namespace
 
 void fail(const std::string& what) {
   std::string detail;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, keep_innermost, &detail);
   H5Eclear2(H5E_DEFAULT);
-  throw std::runtime_error(detail.empty() ? what : what + " (" + detail + ")");
+  throw std::runtime_error(detail.empty() ? what : what + " (" + readable(detail) + ")");
 }
 
 Handle::Handle(hid_t id, Closer closer, const std::string& what) : id_(id), closer_(closer) {
@@ -44,7 +72,10 @@ Handle::~Handle() {
 }
 
 void Handle::close(const std::string& what) {
-  if (closer_(std::exchange(id_, H5I_INVALID_HID)) < 0) fail(what);
+  if (closer_(std::exchange(id_, H5I_INVALID_HID)) < 0) {
+    close_failed = true;
+    fail(what);
+  }
 }
 
 QuietErrors::QuietErrors() {
@@ -59,6 +90,7 @@ QuietErrors::~QuietErrors() {
 void create_group(hid_t parent, const std::string& path) {
   Handle group(H5Gcreate2(parent, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
                "cannot create group " + path);
+  group.close("cannot create group " + path);
 }
 
 void write_dataset(hid_t parent, const std::string& path, hid_t file_type, hid_t mem_type,
@@ -74,6 +106,9 @@ void write_dataset(hid_t parent, const std::string& path, hid_t file_type, hid_t
   if (H5Sget_simple_extent_npoints(space.get()) > 0 &&
       H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0)
     fail(what);
+  // The data may still be in HDF5's buffers, written only now: a destructor's close would lose a
+  // failure of that write.
+  set.close(what);
 }
 
 void write_scalar_attribute(hid_t object, const std::string& name, hid_t file_type, hid_t mem_type,
@@ -83,6 +118,7 @@ void write_scalar_attribute(hid_t object, const std::string& name, hid_t file_ty
   Handle attr(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
               H5Aclose, what);
   if (H5Awrite(attr.get(), mem_type, value) < 0) fail(what);
+  attr.close(what);
 }
 
 void write_model(hid_t file, const Model& model) {
@@ -224,22 +260,6 @@ std::string validate_parameters(const std::map<std::string, double>& numeric,
 
 // --- files ---------------------------------------------------------------------------------------
 
-namespace {
-
-/// Without this, a crash soon after the rename can leave the final name pointing at blocks that
-/// never reached the disk: the rename is atomic, the data behind it is not.
-void sync_file(const fs::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0)
-    throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0) throw std::runtime_error("cannot sync " + path.string() + ": " + std::strerror(err));
-}
-
-} // namespace
-
 void TempFile::discard() noexcept {
   if (path_.empty()) return;
   std::error_code ignored;
@@ -248,21 +268,21 @@ void TempFile::discard() noexcept {
 }
 
 void TempFile::commit(const fs::path& final_path) {
-  sync_file(path_);
+  // Without the sync, a crash soon after the rename can leave the final name pointing at blocks
+  // that never reached the disk: the rename is atomic, the data behind it is not.
+  sync_path(path_);
   commit_file(path_.string(), final_path.string());
   path_.clear();
 }
 
 fs::path temp_name(const fs::path& folder, const std::string& name) {
-  return folder / ("." + name + ".tmp-" + std::to_string(::getpid()));
+  return temp_name(folder, name, ::getpid());
 }
 
 void write_text_file(const fs::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot create " + path.string() + ": " + std::strerror(errno));
-  f.write(text.data(), static_cast<std::streamsize>(text.size()));
+  OutputFile f(path);
+  f.write(text);
   f.close();
-  if (!f) throw std::runtime_error("cannot write " + path.string());
 }
 
 } // namespace bdem

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "io/Hdf5File.hpp"
+#include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
 
 namespace bdem {
@@ -116,46 +118,31 @@ std::runtime_error failed(const fs::path& target, const std::string& what) {
   return std::runtime_error("cannot write " + target.string() + ": " + what);
 }
 
-// The .xdmf for n particles beside the written .h5 temporary, then both renamed into place. Two
-// renames cannot be one atomic step. The .h5 goes first because it is the result; the .xdmf only
-// describes it, and depends on nothing but the particle count.
-void add_xdmf_and_commit(const fs::path& folder, TempFile& h5_tmp, std::size_t n) {
-  const fs::path h5_final = folder / "result.h5";
-  const fs::path xdmf_final = folder / "result.xdmf";
-  TempFile xdmf_tmp(temp_name(folder, "result.xdmf"));
+void stage_xdmf(OutputSet& set, const std::string& prefix, std::size_t n) {
   try {
-    write_text_file(xdmf_tmp.path(), xdmf_text(n));
+    set.write_text(prefix + "result.xdmf", xdmf_text(n));
   } catch (const std::exception& e) {
-    throw failed(xdmf_final, e.what());
-  }
-  try {
-    h5_tmp.commit(h5_final);
-  } catch (const std::exception& e) {
-    throw failed(h5_final, e.what());
-  }
-  try {
-    xdmf_tmp.commit(xdmf_final);
-  } catch (const std::exception& e) {
-    throw failed(xdmf_final, e.what());
+    throw failed(set.folder() / (prefix + "result.xdmf"), e.what());
   }
 }
 
-// Every rank writes its part into one temporary (named by rank 0's pid); rank 0 then adds the
-// .xdmf and renames both into place, as a serial run does. A failure on any rank fails all.
-void write_part_result(const fs::path& folder, const StaticOutput& out) {
-  const fs::path h5_final = folder / "result.h5";
+// Every rank writes its part into one temporary, named by rank 0's pid and staged in rank 0's set;
+// rank 0 then adds the .xdmf, as a serial run does. A failure on any rank fails all.
+void write_part_result(OutputSet& set, const StaticOutput& out, const std::string& prefix) {
+  const fs::path folder = set.folder();
+  const fs::path h5_final = folder / (prefix + "result.h5");
   const std::string problem = check(out);
   if (!all_ranks_ok(problem.empty()))
     throw failed(h5_final, problem.empty() ? "another rank's part cannot be written" : problem);
   std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (!all_ranks_ok(fs::is_directory(folder)))
-    throw failed(h5_final, "cannot create output folder " + folder.string());
-  const fs::path tmp = folder / (".result.h5.tmp-" + std::to_string(rank0_value(::getpid())));
-  TempFile h5_tmp;
-  if (is_rank0()) h5_tmp.claim(tmp);
+  fs::create_directories(h5_final.parent_path(), ec);
+  if (!all_ranks_ok(fs::is_directory(h5_final.parent_path())))
+    throw failed(h5_final, "cannot create output folder " + h5_final.parent_path().string());
+  const long long pid = rank0_value(::getpid());
   std::string error;
   try {
+    const fs::path tmp = set.writes() ? set.stage(prefix + "result.h5")
+                                      : temp_name(h5_final.parent_path(), "result.h5", pid);
     const hdf5::QuietErrors quiet;
     write_part_hdf5(tmp, out);
   } catch (const std::exception& e) {
@@ -163,36 +150,44 @@ void write_part_result(const fs::path& folder, const StaticOutput& out) {
   }
   if (!all_ranks_ok(error.empty()))
     throw failed(h5_final, error.empty() ? "another rank failed to write its part" : error);
-  if (is_rank0())
-    add_xdmf_and_commit(folder, h5_tmp, static_cast<std::size_t>(out.model->part.particles));
+  if (set.writes()) stage_xdmf(set, prefix, static_cast<std::size_t>(out.model->part.particles));
 }
 } // namespace
 
-void write_static_result(const std::string& dir, const StaticOutput& out) {
-  const fs::path folder = dir.empty() ? fs::path(".") : fs::path(dir);
+void write_static_result(OutputSet& set, const StaticOutput& out, const std::string& prefix) {
   // A distributed model is written by all its ranks together (whatever writes_files says).
-  if (out.model && out.model->part.active()) return write_part_result(folder, out);
-  if (!writes_files()) return;
-  const fs::path h5_final = folder / "result.h5";
+  if (out.model && out.model->part.active()) return write_part_result(set, out, prefix);
+  if (!set.writes()) return;
+  const fs::path h5_final = set.folder() / (prefix + "result.h5");
 
   // Checked before anything touches the disk, so bad input cannot cost an earlier result.
   if (const std::string problem = check(out); !problem.empty()) throw failed(h5_final, problem);
 
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec || !fs::is_directory(folder))
-    throw failed(h5_final, "cannot create output folder " + folder.string() +
-                               (ec ? ": " + ec.message() : ": not a directory"));
-
-  TempFile h5_tmp(temp_name(folder, "result.h5"));
   try {
+    const fs::path tmp = set.stage(prefix + "result.h5");
     const hdf5::QuietErrors quiet;
-    write_hdf5(h5_tmp.path(), out);
+    write_hdf5(tmp, out);
   } catch (const std::exception& e) {
     throw failed(h5_final, e.what());
   }
+  stage_xdmf(set, prefix, out.model->particles.size());
+}
 
-  add_xdmf_and_commit(folder, h5_tmp, out.model->particles.size());
+void write_static_result(const std::string& dir, const StaticOutput& out) {
+  if (!(out.model && out.model->part.active()) && !writes_files()) return;
+  const fs::path folder = dir.empty() ? fs::path(".") : fs::path(dir);
+  std::unique_ptr<OutputSet> set;
+  try {
+    set = std::make_unique<OutputSet>(folder);
+  } catch (const std::exception& e) {
+    throw failed(folder / "result.h5", e.what());
+  }
+  write_static_result(*set, out);
+  try {
+    set->commit();
+  } catch (const std::exception& e) {
+    throw failed(folder / "result.h5", e.what());
+  }
 }
 
 } // namespace bdem

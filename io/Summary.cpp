@@ -1,10 +1,10 @@
 #include "io/Summary.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <unistd.h>
 
+#include "io/OutputSet.hpp"
 #include "io/ResultWriter.hpp"
 
 namespace bdem {
@@ -26,25 +26,28 @@ void write_json_atomic(const std::string& path, const nlohmann::json& j) {
 void write_text_atomic(const std::string& path, const std::string& text) {
   if (!writes_files()) return;
   const std::filesystem::path final_path(path);
+  const std::filesystem::path folder =
+      final_path.has_parent_path() ? final_path.parent_path() : std::filesystem::path(".");
   std::error_code ec;
-  if (final_path.has_parent_path())
-    std::filesystem::create_directories(final_path.parent_path(), ec);
-  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on "." + std::string at -O3.
-  std::string name = final_path.filename().string();
-  name.insert(0, 1, '.');
-  name += ".tmp-" + std::to_string(::getpid());
-  const std::string tmp = (final_path.parent_path() / name).string();
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error(path + ": cannot write (temporary " + tmp + ")");
-    out << text;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw std::runtime_error("cannot create folder " + folder.string() + ": " + ec.message());
+  const std::filesystem::path tmp = temp_name(folder, final_path.filename().string(), ::getpid());
+  try {
+    OutputFile out(tmp);
+    out.write(text);
     out.close();
-    if (!out) {
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(path + ": write failed");
-    }
+    sync_path(tmp);
+    commit_file(tmp.string(), path);
+  } catch (...) {
+    std::filesystem::remove(tmp, ec);
+    throw;
   }
-  commit_file(tmp, path);
+  // Makes the rename durable. The file is in place by now and cannot be put back, so a folder
+  // that refuses the sync costs nothing a reader sees.
+  try {
+    sync_path(folder);
+  } catch (const std::exception&) {
+  }
 }
 
 } // namespace bdem

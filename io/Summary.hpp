@@ -11,7 +11,8 @@ void set_writes_files(bool on);
 bool writes_files();
 
 /// Writes JSON to `path` through a temporary in the same folder and a rename, so a reader never
-/// sees half a file and a failed run keeps the previous one.
+/// sees half a file and a failed run keeps the previous one: for a run whose only output is this
+/// one file. A run with several outputs stages them in an OutputSet.
 void write_json_atomic(const std::string& path, const nlohmann::json& j);
 /// The same for any text (CSV tables).
 void write_text_atomic(const std::string& path, const std::string& text);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <sys/wait.h>
@@ -52,6 +53,7 @@ const std::string good = "[packing]\ntype = \"triangle\"\nN = 8\ndiameter = 20.0
                          "[bonds]\ngap = 0.2\nkn = 1e9\nks_ratio = 0.2\ndwr = 0.5\n"
                          "[test]\ntype = \"ucs\"\ndisplacement = 0.01\n";
 #define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
+#define ASSERT_HAS(msg, part) ASSERT_NE((msg).find(part), std::string::npos) << (msg)
 } // namespace
 
 TEST(Cli, ShippedCaseSolvesAndWritesItsOutputs) {
@@ -177,14 +179,34 @@ TEST(Cli, TimeStepAboveTheLimitIsRefusedWithTheLimit) {
   EXPECT_FALSE(fs::exists(d / "o" / "summary.json"));
 }
 
-TEST(Cli, StepCapIsSaidClearly) {
+// A run stopped by explicit.max_steps is no answer: exit 4, and its output goes to DIR/partial,
+// beside the earlier complete results, which stay as they were.
+TEST(Cli, StepCapIsSaidClearlyAndKeepsTheEarlierResults) {
   const fs::path d = scratch("cap");
   const fs::path c = write_case(d, "c.toml", good);
+  const CliRun done = bdem("explicit " + c.string() + " --quiet --out " + (d / "o").string());
+  ASSERT_EQ(done.status, 0) << done.output;
+  std::map<std::string, std::string> before;
+  for (const char* f : {"summary.json", "history.csv", "result.h5", "result.xdmf"})
+    before[f] = slurp(d / "o" / f);
   const CliRun r = bdem("explicit " + c.string() + " --set explicit.max_steps=20 --quiet --out " +
                         (d / "o").string());
   EXPECT_EQ(r.status, 4) << r.output;
   EXPECT_HAS(r.output, "STOPPED BY explicit.max_steps");
-  EXPECT_HAS(slurp(d / "o" / "summary.json"), "\"stopped_by\": \"max_steps\"");
+  EXPECT_HAS(r.output, (d / "o" / "partial").string());
+  for (const auto& [f, text] : before)
+    EXPECT_EQ(slurp(d / "o" / f), text) << f;
+  const auto j = nlohmann::json::parse(slurp(d / "o" / "partial" / "summary.json"));
+  EXPECT_EQ(j.at("stopped_by"), "max_steps");
+  EXPECT_EQ(j.at("complete"), false);
+  EXPECT_HAS(j.at("incomplete").get<std::string>(), "explicit.max_steps = 20");
+  EXPECT_EQ(j.at("steps"), 20);
+  for (const char* f : {"history.csv", "result.h5", "result.xdmf"})
+    EXPECT_TRUE(fs::exists(d / "o" / "partial" / f)) << f;
+  // The next complete run replaces the results and clears partial/.
+  const CliRun again = bdem("explicit " + c.string() + " --quiet --out " + (d / "o").string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "partial"));
 }
 
 TEST(Cli, CrosscheckAgreesOnTheShippedCase) {
@@ -314,20 +336,21 @@ TEST(Cli, ResumeFromTheLastCheckpointEndsWhereTheRunEnded) {
                            "--set explicit.max_steps=3000 --quiet";
   const CliRun run =
       bdem("explicit " + c.string() + sets + " --checkpoint-every 700 --out " + (d / "o").string());
-  ASSERT_EQ(run.status, 4) << run.output; // stopped by max_steps, as asked
+  ASSERT_EQ(run.status, 4) << run.output; // stopped by max_steps, as asked: into partial/
   ASSERT_TRUE(fs::exists(d / "o" / "checkpoint.h5"));
-  const std::string summary = slurp(d / "o" / "summary.json");
-  const std::string history = slurp(d / "o" / "history.csv");
+  const std::string summary = slurp(d / "o" / "partial" / "summary.json");
+  const std::string history = slurp(d / "o" / "partial" / "history.csv");
+  ASSERT_HAS(summary, "\"stopped_by\": \"max_steps\"");
   const CliRun again = bdem("resume " + (d / "o").string() + " --quiet");
   EXPECT_EQ(again.status, 4) << again.output;
   EXPECT_HAS(again.output, "resumed at step 2800");
-  EXPECT_EQ(slurp(d / "o" / "history.csv"), history);
+  EXPECT_EQ(slurp(d / "o" / "partial" / "history.csv"), history);
   // The summary is the same but for the run's wall-clock seconds.
   const auto strip = [](std::string s) {
     const auto at = s.find("\"seconds\"");
     return at == std::string::npos ? s : s.substr(0, at);
   };
-  EXPECT_EQ(strip(slurp(d / "o" / "summary.json")), strip(summary));
+  EXPECT_EQ(strip(slurp(d / "o" / "partial" / "summary.json")), strip(summary));
   const CliRun none = bdem("resume " + (d / "nothing").string());
   EXPECT_NE(none.status, 0);
   EXPECT_HAS(none.output, "no such checkpoint");
@@ -378,4 +401,40 @@ TEST(Cli, StrengthRunsBothTestsAndGivesTheirRatio) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "python3-matplotlib is not installed (scripts/setup installs it)";
   EXPECT_GT(fs::file_size(d / "o" / "strength.png"), 1000u) << r.output;
+}
+
+// Cutting and strength tests stopped by explicit.max_steps are no answer either: exit 4, said,
+// and `bdem strength` gives no ratio of strengths its specimens never reached.
+TEST(Cli, CuttingStoppedByTheStepCapExitsFour) {
+  const fs::path d = scratch("cutting_cap");
+  const CliRun r = bdem("explicit " + std::string(BDEM_SOURCE_DIR) +
+                        "/cases/cutting_ks02.toml --set packing.width=120 --set packing.height=60 "
+                        "--set test.cut_depth=10 --set test.cut_length=20 "
+                        "--set explicit.max_steps=50 --quiet --out " +
+                        (d / "o").string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_HAS(r.output, "STOPPED BY explicit.max_steps");
+  EXPECT_HAS(r.output, "before the cutter travelled test.cut_length");
+  EXPECT_FALSE(fs::exists(d / "o" / "summary.json"));
+  EXPECT_HAS(slurp(d / "o" / "partial" / "summary.json"), "\"complete\": false");
+  EXPECT_TRUE(fs::exists(d / "o" / "partial" / "cut_surface.csv"));
+}
+
+TEST(Cli, StrengthStoppedByTheStepCapGivesNoRatio) {
+  const fs::path d = scratch("strength_cap");
+  const CliRun r = bdem("strength " + std::string(BDEM_SOURCE_DIR) +
+                        "/cases/ucs_failure.toml --set packing.width=60 --set packing.height=120 "
+                        "--set test.velocity=0.0075 --set explicit.max_steps=200 --no-plot "
+                        "--quiet --out " +
+                        (d / "o").string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_HAS(r.output, "no strength ratio");
+  EXPECT_HAS(r.output, "the ucs_failure run stopped by explicit.max_steps = 200");
+  EXPECT_EQ(r.output.find("compressive / tensile strength"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "summary.json"));
+  const auto j = nlohmann::json::parse(slurp(d / "o" / "partial" / "summary.json"));
+  EXPECT_EQ(j.at("complete"), false);
+  EXPECT_FALSE(j.contains("ratio"));
+  EXPECT_TRUE(fs::exists(d / "o" / "partial" / "ucs_failure" / "result.h5"));
+  EXPECT_TRUE(fs::exists(d / "o" / "partial" / "brazilian" / "history.csv"));
 }

@@ -119,14 +119,19 @@ TEST(Sweep, UnsolvablePointsAreRecordedAndTheSweepGoesOn) {
   EXPECT_EQ(r.points[0]["status"], "error");
   EXPECT_FALSE(r.points[0]["error"].get<std::string>().empty());
   EXPECT_EQ(r.points[1]["status"], "ok");
-  const auto csv = lines(out / "sweep.csv");
+  // A sweep with failed points is no complete result: it goes beside the folder's earlier one.
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  const auto csv = lines(out / "partial" / "sweep.csv");
   ASSERT_EQ(csv.size(), 3u);
   EXPECT_EQ(csv[0].rfind("point,status,bonds.target_cn,", 0), 0u) << csv[0];
   EXPECT_NE(csv[0].find(",nu_fit,"), std::string::npos);
   EXPECT_NE(csv[0].find(",walls.top.normal_force,"), std::string::npos);
   EXPECT_EQ(csv[1].rfind("0,error,3.5,", 0), 0u) << csv[1];
   EXPECT_EQ(csv[2].rfind("1,ok,6,", 0), 0u) << csv[2];
-  EXPECT_TRUE(fs::exists(out / "sweep.json"));
+  std::ifstream in(out / "partial" / "sweep.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("complete"), false);
+  EXPECT_EQ(j.at("incomplete"), "1 of 2 points could not be solved");
 }
 
 TEST(Sweep, BadPointsStopTheSweepBeforeAnySolve) {
