@@ -27,6 +27,21 @@ target_compile_definitions(bdem_cli_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
 add_dependencies(bdem_cli_tests bdem)
 gtest_discover_tests(bdem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# Fault injection on the real binary (label `faults`): a disk that fails on cue (fault_shim.c,
+# preloaded; built without the sanitizers, whose runtime the preloaded library must not pull in)
+# and signals at random points.
+add_library(bdem_fault_shim SHARED fault_shim.c)
+target_compile_options(bdem_fault_shim PRIVATE -fno-sanitize=all)
+target_link_options(bdem_fault_shim PRIVATE -fno-sanitize=all)
+target_link_libraries(bdem_fault_shim PRIVATE ${CMAKE_DL_LIBS})
+add_executable(bdem_fault_tests test_faults.cpp)
+target_link_libraries(bdem_fault_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_fault_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAULT_SHIM="$<TARGET_FILE:bdem_fault_shim>"
+  $<$<BOOL:${BDEM_SANITIZE}>:BDEM_SANITIZED>)
+add_dependencies(bdem_fault_tests bdem bdem_fault_shim)
+gtest_discover_tests(bdem_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS faults)
+
 # `bdem static` under mpiexec -n 2 (solver.type = petsc) gives the 1-rank answer.
 find_program(BDEM_MPIEXEC NAMES mpiexec mpirun HINTS "${MPIEXEC_EXECUTABLE}")
 if(BDEM_MPIEXEC)
