@@ -438,3 +438,18 @@ TEST(Cli, StrengthStoppedByTheStepCapGivesNoRatio) {
   EXPECT_TRUE(fs::exists(d / "o" / "partial" / "ucs_failure" / "result.h5"));
   EXPECT_TRUE(fs::exists(d / "o" / "partial" / "brazilian" / "history.csv"));
 }
+
+TEST(Cli, StrengthOfSpecimensThatNeverBrokeGivesNoRatio) {
+  const fs::path d = scratch("strength_unbroken");
+  const CliRun r = bdem("strength " + std::string(BDEM_SOURCE_DIR) +
+                        "/cases/ucs_failure.toml --set packing.width=60 --set packing.height=120 "
+                        "--set test.velocity=0.0075 --set test.max_strain=0.0005 --no-plot "
+                        "--quiet --out " +
+                        (d / "o").string());
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_HAS(r.output, "the ucs_failure run reached test.max_strain with no bond broken");
+  EXPECT_EQ(r.output.find("compressive / tensile strength"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(d / "o" / "summary.json"));
+  EXPECT_FALSE(
+      nlohmann::json::parse(slurp(d / "o" / "partial" / "summary.json")).contains("ratio"));
+}

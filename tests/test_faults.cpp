@@ -186,7 +186,9 @@ protected:
     constexpr int slots = 3;
     std::vector<fs::path> dirs;
     for (int j = 0; j < slots; ++j) {
-      dirs.push_back(root_ / ("o" + std::to_string(j)));
+      std::string name = std::to_string(j); // built piecewise: GCC 12 warns falsely (-Wrestrict)
+      name.insert(0, 1, 'o');               // on "o" + std::string at -O3
+      dirs.push_back(root_ / name);
       copy_of_seed(dirs.back());
     }
     std::vector<long> failing;
@@ -312,7 +314,15 @@ TEST_F(Faults, KilledRunsKeepTheEarlierResultsAndTheNextRunCleansUp) {
     const fs::path log = root_ / "killed.txt";
     const pid_t pid = start(with_out(other, out), env, log);
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    // Half the kills count from the start (bdem's start-up included), half from the moment the run
+    // has begun writing its result, whenever a loaded machine gets it there.
+    if (k % 4 >= 2) {
+      const fs::path tmp = out / (".result.h5.tmp-" + std::to_string(pid));
+      const auto t = std::chrono::steady_clock::now();
+      while (!fs::exists(tmp) && std::chrono::steady_clock::now() - t < std::chrono::seconds(20))
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(k % 4 >= 2 ? delay / 4 : delay));
     ::kill(pid, sig);
     const Outcome r = finish(pid, log);
     SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay) + " s");
