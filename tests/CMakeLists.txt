@@ -6,7 +6,8 @@ add_executable(bdem_tests
   test_crosscheck.cpp test_hyper_elastic.cpp test_file_packing.cpp test_random_packing.cpp
   test_sweep.cpp test_calibrate.cpp test_random_poisson.cpp test_fem.cpp
   test_compare.cpp test_block_rows.cpp test_partition.cpp test_breakage.cpp
-  test_segment_walls.cpp test_checkpoint.cpp test_cutting.cpp test_strength.cpp test_static_start.cpp)
+  test_segment_walls.cpp test_checkpoint.cpp test_cutting.cpp test_strength.cpp test_static_start.cpp
+  test_output_set.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -39,6 +40,21 @@ add_dependencies(bdem_checkpoint_faults bdem)
 gtest_discover_tests(bdem_checkpoint_faults DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
   LABELS faults)
 
+# Fault injection on the real binary (label `faults`): a disk that fails on cue (fault_shim.c,
+# preloaded; built without the sanitizers, whose runtime the preloaded library must not pull in)
+# and signals at random points.
+add_library(bdem_fault_shim SHARED fault_shim.c)
+target_compile_options(bdem_fault_shim PRIVATE -fno-sanitize=all)
+target_link_options(bdem_fault_shim PRIVATE -fno-sanitize=all)
+target_link_libraries(bdem_fault_shim PRIVATE ${CMAKE_DL_LIBS})
+add_executable(bdem_fault_tests test_faults.cpp)
+target_link_libraries(bdem_fault_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_fault_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FAULT_SHIM="$<TARGET_FILE:bdem_fault_shim>"
+  $<$<BOOL:${BDEM_SANITIZE}>:BDEM_SANITIZED>)
+add_dependencies(bdem_fault_tests bdem bdem_fault_shim)
+gtest_discover_tests(bdem_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS faults)
+
 # `bdem static` under mpiexec -n 2 (solver.type = petsc) gives the 1-rank answer.
 find_program(BDEM_MPIEXEC NAMES mpiexec mpirun HINTS "${MPIEXEC_EXECUTABLE}")
 if(BDEM_MPIEXEC)
@@ -60,9 +76,10 @@ endif()
 
 # Faults: inputs and states that once ended in exit 0 with a wrong answer or lost results
 # (ctest -L faults runs them alone).
-add_executable(bdem_fault_tests test_result_checks.cpp)
-target_link_libraries(bdem_fault_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
-gtest_discover_tests(bdem_fault_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS faults)
+add_executable(bdem_result_check_tests test_result_checks.cpp)
+target_link_libraries(bdem_result_check_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(bdem_result_check_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  LABELS faults)
 
 # Fault tests (label faults): every numeric case key at extreme values and the ends of its range,
 # case paths that are not files, models beyond memory; the real binary on small models.
