@@ -328,10 +328,19 @@ TEST_F(Faults, KilledRunsKeepTheEarlierResultsAndTheNextRunCleansUp) {
     SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay) + " s");
     if (r.signal == 0) continue; // it had ended: its results are the earlier ones from now on
     ++killed;
+    // All or nothing: the earlier files byte for byte, or, when the signal came during the
+    // commit (a TERM is held until the renames are done), every one of them the new run's.
     const auto now = snapshot(out);
+    std::size_t changed = 0, results = 0;
     for (const auto& [name, bytes] : before) {
       ASSERT_TRUE(now.count(name)) << name << " is gone";
-      EXPECT_TRUE(now.at(name) == bytes) << name << " changed";
+      if (name.front() == '.') continue; // the live temporary, below
+      ++results;
+      changed += !(now.at(name) == bytes);
+    }
+    if (changed > 0) {
+      EXPECT_EQ(sig, SIGTERM) << "a kill -9 cannot be held: the commit must not have begun";
+      EXPECT_EQ(changed, results) << "some files are the new run's, some the earlier's";
     }
     left_temporaries += leftovers(out).size() > 1;
     // The next run into the folder removes what the killed one left.
