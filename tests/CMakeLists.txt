@@ -26,6 +26,7 @@ gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "PetscFau
 # The command line as a user meets it: exit status and messages of the real binary.
 add_executable(bdem_cli_tests test_cli.cpp)
 target_link_libraries(bdem_cli_tests PRIVATE GTest::gtest GTest::gtest_main)
+target_include_directories(bdem_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bdem_cli_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
   BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bdem_cli_tests bdem)

@@ -27,6 +27,7 @@
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/Hdf5File.hpp"
+#include "tests/run_bdem.hpp"
 
 using namespace bdem;
 namespace fs = std::filesystem;
@@ -248,19 +249,9 @@ void set_key(std::string& toml, const std::string& key, const std::string& value
   toml.replace(from, toml.find('\n', from) - from, value);
 }
 
-struct CliRun {
-  int status;
-  std::string output; // stdout and stderr together
-};
+using bdem_test::CliRun;
 CliRun bdem_cli(const std::string& args) {
-  const std::string cmd = std::string(BDEM_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p))
-    out += buf;
-  const int st = p ? pclose(p) : -1;
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  return bdem_test::run_bdem(args);
 }
 
 } // namespace

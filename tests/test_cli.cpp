@@ -9,23 +9,14 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "tests/run_bdem.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-struct CliRun {
-  int status;
-  std::string output; // stdout and stderr together
-};
-
+using bdem_test::CliRun;
 CliRun bdem(const std::string& args) {
-  const std::string cmd = std::string(BDEM_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (p && fgets(buf, sizeof buf, p))
-    out += buf;
-  const int st = p ? pclose(p) : -1;
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  return bdem_test::run_bdem(args);
 }
 
 fs::path scratch(const std::string& name) {
