@@ -21,9 +21,14 @@ namespace bdem {
 // bonds.floppy = "remove": factor the stiffness; while it has a mechanism, drop the particles the
 // diagnosis finds moving in it (a generic start vector picks up the whole null space at once, so
 // one or two rounds usually do) and re-form the bonds of the rest.
+//
+// The rounds factor the whole matrix with CHOLMOD whatever backend solves the final model: the
+// diagnosis needs a factor that flags a singular matrix (an iterative backend converges on a
+// consistent singular system and flags nothing, so its rounds removed no disk and the solve
+// after them met the same mechanism).
 template <class Test>
 void remove_floppy(const CaseConfig& c, Model& m, const Test& test, DofMap& dofs) {
-  auto solver = make_solver({c.solver.type, c.solver.ordering});
+  auto solver = make_solver({"cholmod", c.solver.ordering});
   for (int round = 0; round < 100; ++round) {
     StiffnessAssembler a(m, dofs);
     a.assemble();

@@ -403,3 +403,16 @@ TEST(PetscFaults, UnusedOptionsAreRefusedByName) {
   const ScopedPetscOptions o("-ksp_rtoll 1e-12 -options_left 0");
   EXPECT_LT(ucs(20, 0.2, "petsc").result.residual, 1e-10);
 }
+
+// bonds.floppy = "remove" with the PETSc backend removes what it removes with CHOLMOD and gives
+// the same answer (its rounds removed nothing before, and the solve after them met the mechanism).
+TEST(PetscFaults, FloppyParticlesAreRemovedAsWithCholmod) {
+  const std::string text = "[packing]\ntype = \"random\"\nwidth = 400.0\nheight = 400.0\n"
+                           "[bonds]\ntarget_cn = 4.0\nks_ratio = 0.0\nfloppy = \"remove\"\n";
+  const StaticRun direct = run_static_case(parse_case(text, "f.toml"), "");
+  const StaticRun krylov = run_static_case(parse_case(text, "f.toml", {"solver.type=petsc"}), "");
+  ASSERT_GT(direct.summary["floppy_removed"].get<std::size_t>(), 0u);
+  EXPECT_EQ(krylov.summary["floppy_removed"], direct.summary["floppy_removed"]);
+  EXPECT_NEAR(krylov.measures.nu, direct.measures.nu, 1e-7);
+  EXPECT_NEAR(krylov.measures.E / direct.measures.E, 1.0, 1e-7);
+}
