@@ -143,6 +143,20 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   // 3. The FEM, on the chosen mesh and on one of half its element size (to say how converged
   // the reference is on the measure lines).
   const double h = c.fem.element_size.value_or(d);
+  // The refinement check's mesh (h / 2) must fit: past 1e7 nodes (2e7 unknowns, an assembled
+  // matrix and factor of tens of GB) it would not, whatever the machine.
+  constexpr double most_nodes = 1e7;
+  const double order = c.fem.element == "q4" ? 1 : 2;
+  const double nodes =
+      (order * std::ceil(2 * b.width() / h) + 1) * (order * std::ceil(2 * b.height() / h) + 1);
+  if (!(nodes <= most_nodes)) {
+    std::ostringstream s;
+    s << c.file << ": fem.element_size = " << h << " m meshes the " << b.width() << " m x "
+      << b.height() << " m specimen (at h/2, for the refinement check) with " << nodes
+      << " nodes, more than " << most_nodes << "; at least "
+      << std::sqrt(4 * order * order * b.width() * b.height() / most_nodes) << " m";
+    throw CaseError(s.str());
+  }
   const bool pin_x = dem.pinned_particle >= 0;
   const double pin_at = pin_x ? p.x[dem.pinned_particle] : 0;
   const FemRun fe = solve_fem(c, b, h, mat, dem.xa, dem.xb, pin_x, pin_at);

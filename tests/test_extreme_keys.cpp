@@ -128,12 +128,6 @@ const std::vector<std::string> kIntegerExtremes = {
     "9999999999", "-2147483649", "9223372036854775807", "-9223372036854775808", "1e300",
     "inf",        "nan"};
 
-// Rows known to end outside the rules because of a defect outside the case reader, listed so
-// they stay visible (each is printed when it runs):
-// - fem.element_size = 1e-6: the FEM mesh's size limit ("more than 1e5 elements along a side")
-//   exits 1, not 2 naming the key (the compare driver's check).
-const std::set<std::string> kExpectedFailures = {"fem.element_size=9.9999999999999995e-07"};
-
 // Every number anywhere in the summary is finite.
 void expect_all_finite(const nlohmann::json& j, const std::string& path, const std::string& row) {
   if (j.is_number_float()) {
@@ -174,11 +168,6 @@ void check_row(const std::string& key, const std::string& value, const fs::path&
   const fs::path out = scratch / "out";
   fs::remove_all(out);
   const CliRun r = bdem_run(args + " --out " + out.string());
-  if (kExpectedFailures.count(key + "=" + value)) {
-    std::cerr << "expected failure (outside the case reader): " << row << ": exit " << r.status
-              << "\n";
-    return;
-  }
   switch (r.status) {
   case 0: {
     const fs::path summary = out / "summary.json";
