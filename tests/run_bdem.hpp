@@ -2,8 +2,10 @@
 // The real `bdem` binary (BDEM_EXE, set by tests/CMakeLists.txt) run as a user runs it: its exit
 // status and everything it printed, stdout and stderr together.
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace bdem_test {
 
@@ -21,6 +23,16 @@ inline CliRun run_bdem(const std::string& args) {
     out += buf;
   const int st = p ? pclose(p) : -1;
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+/// A fresh, empty folder for one test's files: TMPDIR/bdem_<prefix>_<name>_<pid>.
+inline std::filesystem::path scratch_dir(const std::string& prefix, const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() /
+      ("bdem_" + prefix + "_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
 }
 
 } // namespace bdem_test

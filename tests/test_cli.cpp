@@ -20,11 +20,7 @@ CliRun bdem(const std::string& args) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bdem_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return bdem_test::scratch_dir("cli", name);
 }
 
 fs::path write_case(const fs::path& dir, const std::string& name, const std::string& text) {

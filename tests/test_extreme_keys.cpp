@@ -190,11 +190,7 @@ void check_row(const std::string& key, const std::string& value, const fs::path&
 }
 
 fs::path scratch_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("bdem_extreme_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return bdem_test::scratch_dir("extreme", name);
 }
 } // namespace
 
