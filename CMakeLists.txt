@@ -66,25 +66,81 @@ add_library(cholmod::cholmod INTERFACE IMPORTED)
 target_include_directories(cholmod::cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
-# --- the library: one folder per concept -----------------------------------------------------------
-add_library(bdem_core STATIC
-  model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp model/FilePacking.cpp model/FilePackingPiece.cpp model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp
-  model/Model.cpp model/spatial_order.cpp model/Partition.cpp model/PiecePart.cpp model/Fragments.cpp
-  assembly/DofMap.cpp assembly/SymmetricMatrix.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
-  solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_runtime.cpp solvers/particle_multigrid.cpp solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
-  solvers/StaticSolve.cpp
-  io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp
-  cases/build_model.cpp cases/result_checks.cpp cases/UcsTest.cpp cases/PunchTest.cpp cases/run_case.cpp cases/run_explicit.cpp cases/run_analyze.cpp cases/run_sweep.cpp cases/calibrate.cpp cases/run_punch.cpp cases/run_compare.cpp cases/CuttingTest.cpp cases/run_cutting.cpp cases/StrengthTest.cpp cases/run_strength.cpp cases/ExplicitOutputs.cpp cases/static_start.cpp
-  app/process.cpp
-  explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp
-  reference/HyperElastic.cpp
-  reference/fem/Element.cpp reference/fem/Mesh.cpp reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp
-)
-target_include_directories(bdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(bdem_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(bdem_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus
-  nlohmann_json::nlohmann_json cholmod::cholmod ${HDF5_C_LIBRARIES} MPI::MPI_C OpenMP::OpenMP_CXX)
-target_link_libraries(bdem_core PRIVATE petsc::petsc OpenSSL::Crypto)
+# --- the library: one folder per concept, one static library per folder ---------------------------
+# Each folder names the folders it may use (its arrows in docs/architecture.md). It is compiled
+# against an include folder holding links to itself and to those folders and theirs, nothing
+# else, so an include in the wrong direction ("model/" including "io/...") fails to build.
+# Third-party libraries are everyone's (bdem_third_party); PETSc, OpenSSL and CHOLMOD only where
+# they are used.
+add_library(bdem_third_party INTERFACE)
+target_include_directories(bdem_third_party SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(bdem_third_party INTERFACE Eigen3::Eigen tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json ${HDF5_C_LIBRARIES} MPI::MPI_C OpenMP::OpenMP_CXX)
+
+# bdem_folder(<folder> SOURCES <files> USES <folders> [LINKS <libraries>])
+function(bdem_folder folder)
+  cmake_parse_arguments(A "" "" "SOURCES;USES;LINKS" ${ARGN})
+  set(visible ${folder})
+  foreach(dep IN LISTS A_USES)
+    get_property(up GLOBAL PROPERTY BDEM_VISIBLE_${dep})
+    if(NOT up)
+      message(FATAL_ERROR "folder ${folder} uses ${dep}, which is not defined before it")
+    endif()
+    list(APPEND visible ${up})
+  endforeach()
+  list(REMOVE_DUPLICATES visible)
+  set_property(GLOBAL PROPERTY BDEM_VISIBLE_${folder} ${visible})
+  set(farm ${CMAKE_BINARY_DIR}/folder-includes/${folder})
+  file(REMOVE_RECURSE ${farm})
+  file(MAKE_DIRECTORY ${farm})
+  foreach(v IN LISTS visible)
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${v} ${farm}/${v} SYMBOLIC)
+  endforeach()
+  add_library(bdem_${folder} STATIC ${A_SOURCES})
+  target_include_directories(bdem_${folder} PRIVATE ${farm})
+  list(TRANSFORM A_USES PREPEND bdem_ OUTPUT_VARIABLE deps)
+  target_link_libraries(bdem_${folder} PUBLIC ${deps} bdem_third_party)
+  if(A_LINKS)
+    target_link_libraries(bdem_${folder} PRIVATE ${A_LINKS})
+  endif()
+endfunction()
+
+bdem_folder(parallel SOURCES parallel/petsc_runtime.cpp LINKS petsc::petsc)
+bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp)
+bdem_folder(model USES parallel SOURCES
+  model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
+  model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp model/Model.cpp model/spatial_order.cpp
+  model/Fragments.cpp)
+bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
+bdem_folder(assembly USES model linalg SOURCES
+  assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
+bdem_folder(solvers USES linalg parallel assembly model SOURCES
+  solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/particle_multigrid.cpp
+  solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
+  LINKS petsc::petsc cholmod::cholmod)
+bdem_folder(statics USES solvers assembly model parallel SOURCES statics/StaticSolve.cpp)
+bdem_folder(explicit USES assembly model SOURCES
+  explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp)
+bdem_folder(reference USES solvers model linalg SOURCES
+  reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
+  reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)
+bdem_folder(io USES explicit partition model parallel SOURCES
+  io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp
+  io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp
+  io/FilePacking.cpp io/FilePackingPiece.cpp
+  LINKS OpenSSL::Crypto)
+bdem_folder(drivers USES io statics explicit reference partition SOURCES
+  drivers/build_model.cpp drivers/result_checks.cpp drivers/UcsTest.cpp drivers/PunchTest.cpp
+  drivers/run_case.cpp drivers/run_explicit.cpp drivers/run_analyze.cpp drivers/run_sweep.cpp
+  drivers/calibrate.cpp drivers/run_punch.cpp drivers/run_compare.cpp drivers/CuttingTest.cpp
+  drivers/run_cutting.cpp drivers/StrengthTest.cpp drivers/run_strength.cpp
+  drivers/ExplicitOutputs.cpp drivers/static_start.cpp)
+bdem_folder(app USES drivers SOURCES app/process.cpp)
+
+# Everything, for the command line, the tests and the benchmarks (which may include any folder).
+add_library(bdem_core INTERFACE)
+target_include_directories(bdem_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bdem_core INTERFACE bdem_app bdem_drivers)
 
 add_executable(bdem app/main.cpp app/commands_solve.cpp app/commands_studies.cpp
   app/command_support.cpp app/Progress.cpp)

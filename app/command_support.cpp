@@ -7,7 +7,7 @@
 
 #include "app/commands.hpp"
 #include "io/Summary.hpp"
-#include "solvers/petsc_runtime.hpp"
+#include "parallel/petsc_runtime.hpp"
 
 namespace bdem::app {
 namespace {

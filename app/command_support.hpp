@@ -7,8 +7,8 @@
 
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
-#include "solvers/StaticSolve.hpp"
-#include "solvers/petsc_runtime.hpp"
+#include "statics/StaticSolve.hpp"
+#include "parallel/petsc_runtime.hpp"
 
 namespace bdem::app {
 

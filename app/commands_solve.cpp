@@ -8,14 +8,14 @@
 #include "app/Progress.hpp"
 #include "app/command_support.hpp"
 #include "app/commands.hpp"
-#include "cases/run_analyze.hpp"
-#include "cases/run_case.hpp"
+#include "drivers/run_analyze.hpp"
+#include "drivers/run_case.hpp"
 #include <filesystem>
 
-#include "cases/run_cutting.hpp"
-#include "cases/run_explicit.hpp"
-#include "cases/run_punch.hpp"
-#include "cases/run_strength.hpp"
+#include "drivers/run_cutting.hpp"
+#include "drivers/run_explicit.hpp"
+#include "drivers/run_punch.hpp"
+#include "drivers/run_strength.hpp"
 #include "solvers/PetscSolver.hpp"
 
 namespace bdem::app {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "assembly/DofMap.hpp"
-#include "assembly/SymmetricMatrix.hpp"
+#include "linalg/SymmetricMatrix.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {

@@ -18,8 +18,8 @@
 
 #include "app/process.hpp"
 #include "bench/bench_args.hpp"
-#include "cases/CuttingTest.hpp"
-#include "cases/run_case.hpp"
+#include "drivers/CuttingTest.hpp"
+#include "drivers/run_case.hpp"
 #include "explicit/ExplicitSolver.hpp"
 
 using namespace bdem;

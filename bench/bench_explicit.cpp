@@ -17,7 +17,7 @@
 
 #include "app/process.hpp"
 #include "bench/bench_args.hpp"
-#include "cases/run_explicit.hpp"
+#include "drivers/run_explicit.hpp"
 #include "explicit/ExplicitSolver.hpp"
 
 using namespace bdem;

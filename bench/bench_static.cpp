@@ -18,7 +18,7 @@
 
 #include "app/process.hpp"
 #include "bench/bench_args.hpp"
-#include "cases/run_case.hpp"
+#include "drivers/run_case.hpp"
 #include "solvers/PetscSolver.hpp"
 
 using namespace bdem;

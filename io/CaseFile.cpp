@@ -119,7 +119,7 @@ Range stiffness() {
 // The seed goes to std::mt19937_64 as a uint64, which distinguishes every value; TOML integers
 // are int64, so the non-negative ones are the seeds a case can name, all distinct.
 constexpr std::int64_t kSeedMax = std::numeric_limits<std::int64_t>::max();
-// Triangle packings: rows x N disks; the memory check (cases/build_model) refuses what does not
+// Triangle packings: rows x N disks; the memory check (drivers/build_model) refuses what does not
 // fit long before these, which keep N * rows and the row arithmetic inside int.
 constexpr std::int64_t kRowsMax = 100000;
 

@@ -20,7 +20,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/Exchange.hpp"
+#include "parallel/Exchange.hpp"
 
 namespace bdem {
 

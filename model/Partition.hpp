@@ -6,13 +6,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "model/Bonds.hpp"
-#include "model/Exchange.hpp"
 #include "model/Particles.hpp"
 
 namespace bdem {
-
-struct Model;
 
 /// A rank's share of a packing's disks: each with its id in the whole packing (0 .. total - 1),
 /// in no particular order.
@@ -33,44 +29,5 @@ struct Partition {
   /// A whole model (serial runs) has no partition.
   bool active() const { return particles > 0; }
 };
-
-/// Rank `rank` of `ranks`'s part of `whole`: the particles along a Hilbert curve (a compact
-/// patch per rank for any packing order), the rank-th contiguous run of it owned, then the ghosts
-/// in increasing global id. A bond keeps the roles of its ends (i stays i), so the rank owning a
-/// bond's i writes that bond (local i < j no longer holds).
-Model cut_part(const Model& whole, int rank, int ranks);
-
-struct TrianglePacking;
-/// The same for the triangle lattice with bonds where the gap is below `dgap`, built without
-/// the whole lattice: rank r of a px x py grid of blocks (rows in bands, x in equal ranges,
-/// px py = ranks, blocks as square as the specimen allows) generates its block and a halo one
-/// bond long, forms the bonds there and keeps its owned disks (in the whole lattice's id order),
-/// the ghosts bonded to them and their bonds, each oriented from the smaller whole id to the
-/// larger as find_bonds orients them. Ids are TrianglePacking::build()'s. No walls yet, and the
-/// whole bond count is not known without the other ranks (Partition::bonds is this rank's
-/// count of bonds whose i it owns; add it up over the ranks).
-Model lattice_part(const TrianglePacking& t, double dgap, int rank, int ranks);
-
-/// The same from any packing's particles (the whole packing, held for the moment): blocks of a
-/// px x py grid over its disk bounds, owned by centre, a halo of 2 Rmax + dgap; bonds formed on
-/// the block and halo only, so the whole bond network never exists. Ids are the indices in
-/// `whole`; Partition::bonds is this rank's share, as for lattice_part.
-Model particles_part(const Particles& whole, double dgap, int rank, int ranks);
-
-/// Collective: the disk bounds of the whole packing the ranks' pieces make up.
-Bounds piece_bounds(const PackingPiece& piece, Exchange& ex);
-
-/// Collective: particles_part for a packing spread over the ranks as pieces. Each disk goes to
-/// the rank owning its block and to the ranks whose halo holds it, so the part is the one
-/// particles_part cuts from the whole packing, and no rank ever holds the whole.
-Model piece_part(const PackingPiece& piece, double dgap, Exchange& ex);
-
-/// Collective: gap_for_contact_number of the packing the ranks' pieces make up (the same answer:
-/// the k-th smallest pair gap is found by bisection on its bits, with sums of counts).
-GapForContactNumber gap_for_contact_number(const PackingPiece& piece, double target_cn,
-                                           Exchange& ex);
-
-/// Rank `rank` of `ranks`'s share of a whole packing: ids [n rank / ranks, n (rank + 1) / ranks).
-PackingPiece slice_piece(const Particles& whole, int rank, int ranks);
 
 } // namespace bdem

@@ -20,7 +20,7 @@
 // bit the same on any number of either.
 #include <cstdint>
 
-#include "model/Exchange.hpp"
+#include "parallel/Exchange.hpp"
 #include "model/Particles.hpp"
 #include "model/Partition.hpp"
 

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "assembly/SymmetricMatrix.hpp"
+#include "linalg/SymmetricMatrix.hpp"
 
 namespace bdem {
 

@@ -15,7 +15,7 @@
 #include "assembly/BlockRows.hpp"
 #include "model/spatial_order.hpp"
 #include "solvers/particle_multigrid.hpp"
-#include "solvers/petsc_check.hpp"
+#include "parallel/petsc_check.hpp"
 
 namespace bdem {
 namespace {

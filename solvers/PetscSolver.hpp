@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "solvers/LinearSolver.hpp"
-#include "solvers/petsc_runtime.hpp"
+#include "parallel/petsc_runtime.hpp"
 
 namespace bdem {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/petsc_check.hpp"
+#include "parallel/petsc_check.hpp"
 
 namespace bdem {
 namespace {

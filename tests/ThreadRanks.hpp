@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "model/Exchange.hpp"
+#include "parallel/Exchange.hpp"
 
 namespace bdem::test {
 

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "cases/run_explicit.hpp"
+#include "drivers/run_explicit.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
 #include "io/FrameWriter.hpp"

@@ -2,8 +2,8 @@
 // the packing's reach are reported with the limit.
 #include <gtest/gtest.h>
 
-#include "cases/calibrate.hpp"
-#include "cases/run_case.hpp"
+#include "drivers/calibrate.hpp"
+#include "drivers/run_case.hpp"
 
 using namespace bdem;
 

@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "cases/run_cutting.hpp"
-#include "cases/run_explicit.hpp"
-#include "cases/run_strength.hpp"
+#include "drivers/run_cutting.hpp"
+#include "drivers/run_explicit.hpp"
+#include "drivers/run_strength.hpp"
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
 

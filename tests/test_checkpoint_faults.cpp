@@ -23,7 +23,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "cases/run_cutting.hpp"
+#include "drivers/run_cutting.hpp"
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/Hdf5File.hpp"

@@ -2,8 +2,8 @@
 // 3.2.2, and the FEM half against an exact solution, so a disagreement is the particle model's.
 #include <gtest/gtest.h>
 
-#include "cases/run_compare.hpp"
-#include "cases/run_punch.hpp"
+#include "drivers/run_compare.hpp"
+#include "drivers/run_punch.hpp"
 
 using namespace bdem;
 

@@ -1,7 +1,7 @@
 // The explicit damped solver against the static solve of the same model (issue acceptance).
 #include <gtest/gtest.h>
 
-#include "cases/run_explicit.hpp"
+#include "drivers/run_explicit.hpp"
 
 using namespace bdem;
 

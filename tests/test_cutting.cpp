@@ -5,8 +5,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "cases/CuttingTest.hpp"
-#include "cases/run_cutting.hpp"
+#include "drivers/CuttingTest.hpp"
+#include "drivers/run_cutting.hpp"
 #include "io/CaseFile.hpp"
 #include "tests/hdf5_read.hpp"
 

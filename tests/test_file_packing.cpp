@@ -16,7 +16,7 @@
 
 #include "io/Hdf5File.hpp"
 #include "io/ResultWriter.hpp"
-#include "model/FilePacking.hpp"
+#include "io/FilePacking.hpp"
 #include "tests/ThreadRanks.hpp"
 #include "tests/hdf5_read.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "cases/UcsTest.hpp"
+#include "drivers/UcsTest.hpp"
 #include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "solvers/particle_multigrid.hpp"
-#include "solvers/petsc_runtime.hpp"
+#include "parallel/petsc_runtime.hpp"
 
 using namespace bdem;
 

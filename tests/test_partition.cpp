@@ -15,6 +15,7 @@
 #include "model/TrianglePacking.hpp"
 #include "tests/ThreadRanks.hpp"
 #include "triangle_model.hpp"
+#include "partition/parts.hpp"
 
 using namespace bdem;
 

@@ -9,11 +9,12 @@
 #include <vector>
 
 #include "assembly/assemble_stiffness.hpp"
-#include "cases/run_case.hpp"
+#include "drivers/run_case.hpp"
 #include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
 #include "triangle_model.hpp"
+#include "partition/parts.hpp"
 
 using namespace bdem;
 

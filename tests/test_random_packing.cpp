@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include "cases/build_model.hpp"
-#include "cases/run_case.hpp"
+#include "drivers/build_model.hpp"
+#include "drivers/run_case.hpp"
 #include "model/RandomPacking.hpp"
 #include "tests/ThreadRanks.hpp"
 

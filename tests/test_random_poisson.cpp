@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "cases/run_case.hpp"
+#include "drivers/run_case.hpp"
 
 using namespace bdem;
 

@@ -1,5 +1,5 @@
 // Exit 0 means a checked answer: the final checks every driver runs on its result before it is
-// reported or written (cases/result_checks). Each case here once finished "successfully" with
+// reported or written (drivers/result_checks). Each case here once finished "successfully" with
 // garbage: E = -inf under an overflowing gravity, E = 0 with a wall spring that swallowed every
 // digit, a cut that "ended" with the cutter jumping through the block, a step count that wrapped.
 #include <gtest/gtest.h>
@@ -7,11 +7,11 @@
 #include <cmath>
 #include <limits>
 
-#include "cases/UcsTest.hpp"
-#include "cases/result_checks.hpp"
-#include "cases/run_case.hpp"
-#include "cases/run_cutting.hpp"
-#include "cases/run_explicit.hpp"
+#include "drivers/UcsTest.hpp"
+#include "drivers/result_checks.hpp"
+#include "drivers/run_case.hpp"
+#include "drivers/run_cutting.hpp"
+#include "drivers/run_explicit.hpp"
 #include "io/CaseFile.hpp"
 
 using namespace bdem;

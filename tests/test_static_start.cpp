@@ -1,4 +1,4 @@
-// Gravity and starting explicit runs from static equilibrium (cases/static_start): the weight is
+// Gravity and starting explicit runs from static equilibrium (drivers/static_start): the weight is
 // what the supports carry, in the static solve and in the explicit run begun from it; a run
 // begun from that equilibrium stays in it where one begun at rest falls and rings; the energy
 // books count the weights' work.
@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cases/CuttingTest.hpp"
-#include "cases/StrengthTest.hpp"
-#include "cases/run_case.hpp"
-#include "cases/run_explicit.hpp"
-#include "cases/static_start.hpp"
+#include "drivers/CuttingTest.hpp"
+#include "drivers/StrengthTest.hpp"
+#include "drivers/run_case.hpp"
+#include "drivers/run_explicit.hpp"
+#include "drivers/static_start.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
 

@@ -1,4 +1,4 @@
-// Strength tests driven past the peak (cases/StrengthTest, cases/run_strength): the UCS's secant
+// Strength tests driven past the peak (drivers/StrengthTest, drivers/run_strength): the UCS's secant
 // modulus is the static solver's E of the same specimen, strengths scale with the bonds'
 // strengths, the Brazilian disk splits along its loaded diameter in tension, the energy books
 // close, and bad requests are refused.
@@ -7,10 +7,10 @@
 #include <cmath>
 #include <string>
 
-#include "cases/StrengthTest.hpp"
-#include "cases/build_model.hpp"
-#include "cases/run_case.hpp"
-#include "cases/run_strength.hpp"
+#include "drivers/StrengthTest.hpp"
+#include "drivers/build_model.hpp"
+#include "drivers/run_case.hpp"
+#include "drivers/run_strength.hpp"
 #include "io/CaseFile.hpp"
 
 using namespace bdem;

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "cases/run_case.hpp"
-#include "cases/run_sweep.hpp"
+#include "drivers/run_case.hpp"
+#include "drivers/run_sweep.hpp"
 
 using namespace bdem;
 namespace fs = std::filesystem;

@@ -2,7 +2,7 @@
 // and the paper's observations on the triangle packing.
 #include <gtest/gtest.h>
 
-#include "cases/run_case.hpp"
+#include "drivers/run_case.hpp"
 
 using namespace bdem;
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "assembly/SymmetricMatrix.hpp"
+#include "linalg/SymmetricMatrix.hpp"
 #include "reference/fem/Mesh.hpp"
 
 namespace bdem::fem {

@@ -1,0 +1,293 @@
+#include "drivers/build_model.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "io/FilePacking.hpp"
+#include "model/RandomPacking.hpp"
+#include "model/TrianglePacking.hpp"
+
+namespace bdem {
+
+namespace {
+// A random packing's errors come from these keys together.
+constexpr const char* kRandomKeys =
+    "packing.width, packing.height, packing.rmin, packing.rmax, packing.fraction";
+
+TrianglePacking triangle_packing(const PackingConfig& p, int rows) {
+  TrianglePacking t;
+  t.n = p.N;
+  t.rows = rows;
+  t.diameter = p.diameter;
+  t.density = p.density;
+  return t;
+}
+
+RandomPacking random_packing(const PackingConfig& p) {
+  RandomPacking r;
+  r.width = p.width;
+  r.height = p.height;
+  r.rmin = p.rmin;
+  r.rmax = p.rmax;
+  r.seed = static_cast<std::uint64_t>(p.seed);
+  r.density = p.density;
+  r.fraction = p.fraction;
+  return r;
+}
+
+Particles read_packing(const PackingConfig& p) {
+  require_regular_file(p.file, "packing file (packing.file)");
+  try {
+    return read_packing_file(p.file, p.density);
+  } catch (const PackingFileError& e) {
+    throw CaseError(e.what());
+  }
+}
+
+// Memory: bytes per particle and per bond of a run, without CHOLMOD's factor, measured with
+// /usr/bin/time on triangle packings of 1e4 and 9e4 disks (static 3.6 KB and explicit 1.1 KB per
+// disk, about 3 bonds each), rounded up; the factor's entries (CHOLMOD's supernodal L, with its
+// indices) about 16 bytes each.
+constexpr double kBytesPerParticle = 1000, kBytesPerBond = 300, kBytesPerFactorEntry = 16;
+
+double triangle_count(const PackingConfig& p, int rows) {
+  const double n = p.N;
+  return std::floor(rows / 2.0) * (2 * n - 1) + (rows % 2) * n;
+}
+
+double random_count(const PackingConfig& p) {
+  const double mean_r2 = (p.rmin * p.rmin + p.rmin * p.rmax + p.rmax * p.rmax) / 3;
+  return p.fraction * p.width * p.height / (std::numbers::pi * mean_r2);
+}
+
+std::string gigabytes(double bytes) {
+  std::ostringstream s;
+  s.precision(3);
+  s << bytes / 1e9 << " GB";
+  return s.str();
+}
+
+// At least this many bonds per disk: the six neighbours of a close packing, shared.
+constexpr double kMinBondsPerParticle = 3;
+
+void refuse_beyond_memory(const std::string& what, const MemoryEstimate& e) {
+  const double have = machine_memory_bytes();
+  if (!(have > 0) || e.bytes <= have) return;
+  std::ostringstream s;
+  s.precision(3);
+  s << what << ": the model does not fit in memory: about " << e.particles << " particles and "
+    << e.bonds << " bonds";
+  if (e.factor_entries > 0) s << ", a CHOLMOD factor of about " << e.factor_entries << " entries";
+  s << " need about " << gigabytes(e.bytes) << ", and this machine has " << gigabytes(have)
+    << " available";
+  throw CaseError(s.str());
+}
+
+void check_packing_fits(const PackingConfig& p, int rows) {
+  double n = 0;
+  if (p.type == "triangle") n = triangle_count(p, rows);
+  if (p.type == "random") n = random_count(p);
+  if (n <= 0) return; // a file's disks are counted once read
+  MemoryEstimate e;
+  e.particles = n;
+  e.bonds = kMinBondsPerParticle * n;
+  e.bytes = kBytesPerParticle * n + kBytesPerBond * e.bonds;
+  refuse_beyond_memory(p.type == "triangle" ? "packing.N, packing.rows" : "packing (random box)",
+                       e);
+}
+} // namespace
+
+double machine_memory_bytes() {
+  double bytes = 0;
+  // What the kernel would give now without swapping.
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key;) {
+    double kb = 0;
+    meminfo >> kb;
+    if (key == "MemAvailable:") {
+      bytes = kb * 1024;
+      break;
+    }
+    meminfo.ignore(256, '\n');
+  }
+  if (!(bytes > 0)) {
+    const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    if (pages > 0 && size > 0) bytes = static_cast<double>(pages) * static_cast<double>(size);
+  }
+  // A container's limit (cgroup v2) binds before the machine's.
+  std::ifstream limit("/sys/fs/cgroup/memory.max");
+  double cap = 0;
+  if (limit >> cap && cap > 0 && (!(bytes > 0) || cap < bytes)) bytes = cap;
+  return bytes;
+}
+
+MemoryEstimate estimate_memory(const CaseConfig& c, double particles, double bond_gap) {
+  MemoryEstimate e;
+  e.particles = particles;
+  // Bonds: from the contact number asked for, or the disks whose centres lie within 2 r + gap of
+  // one (a packing of solid fraction ~0.9), never fewer than a close packing's.
+  const double r =
+      0.25 * (c.packing.type == "random" ? c.packing.rmin + c.packing.rmax : c.packing.diameter);
+  double per = kMinBondsPerParticle;
+  if (c.bonds.target_cn)
+    per = std::max(per, *c.bonds.target_cn / 2);
+  else if (c.packing.type != "file" && r > 0)
+    per = std::max(per, 0.45 * std::pow((2 * r + bond_gap) / r, 2));
+  per = std::min(per, std::max(0.0, (particles - 1) / 2)); // at most every pair
+  e.bonds = per * particles;
+  // The static tests factor K with CHOLMOD: nested dissection of a planar graph leaves about
+  // 3.3 dofs log2(dofs) entries in L (measured: 1.3e6 at 3e4 dofs, 1.6e7 at 2.7e5).
+  const bool factors =
+      c.solver.type == "cholmod" &&
+      (c.test.type == "ucs" || c.test.type == "punch" || c.explicit_.start == "static");
+  if (factors) {
+    const double dofs = 3 * particles;
+    e.factor_entries = std::min(3.3 * dofs * std::log2(std::max(2.0, dofs)) * (per / 3),
+                                dofs * (dofs + 1) / 2); // at most a dense triangle
+  }
+  e.bytes = kBytesPerParticle * particles + kBytesPerBond * e.bonds +
+            kBytesPerFactorEntry * e.factor_entries;
+  return e;
+}
+
+Particles build_packing(const PackingConfig& p, int rows) {
+  check_packing_fits(p, rows);
+  if (p.type == "triangle") return triangle_packing(p, rows).build();
+  if (p.type == "random") {
+    try {
+      return random_packing(p).build();
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(std::string(kRandomKeys) + ": " + e.what());
+    }
+  }
+  if (p.type == "file") return read_packing(p);
+  throw CaseError("packing.type: unknown packing '" + p.type + "'");
+}
+
+PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
+  check_packing_fits(p, rows); // the ranks share a machine's memory
+  try {
+    if (p.type == "triangle") return triangle_packing(p, rows).build_piece(ex.rank(), ex.ranks());
+    if (p.type == "random") return random_packing(p).build_piece(ex);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(std::string(kRandomKeys) + ": " + e.what());
+  }
+  if (p.type == "file") {
+    require_regular_file(p.file, "packing file (packing.file)");
+    try {
+      return read_packing_piece(p.file, p.density, ex);
+    } catch (const PackingFileError& e) {
+      throw CaseError(e.what());
+    }
+  }
+  throw CaseError("packing.type: unknown packing '" + p.type + "'");
+}
+
+BondLawParams bond_law_params(const BondsConfig& b) {
+  BondLawParams law;
+  law.kn = b.kn;
+  law.ks = b.ks_ratio * b.kn;
+  law.dwr = b.dwr;
+  law.lever = b.shear_lever == "radius" ? ShearLever::Radius : ShearLever::MidGap;
+  if (b.tensile_strength) law.tensile_strength = *b.tensile_strength;
+  if (b.cohesion) law.cohesion = *b.cohesion;
+  law.friction_angle = b.friction_angle * std::numbers::pi / 180;
+  return law;
+}
+
+void form_bonds(const CaseConfig& c, Model& m) {
+  m.bond_gap = c.dgap();
+  if (c.bonds.target_cn) {
+    try {
+      m.bond_gap = gap_for_contact_number(m.particles, *c.bonds.target_cn).gap;
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(c.file + ": " + e.what());
+    }
+  }
+  connect(c, m);
+}
+
+namespace {
+// Keeps the particles not listed in `drop` (ascending).
+template <class Id>
+Particles without(const Particles& p, const std::vector<Id>& drop) {
+  Particles kept;
+  std::size_t next = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (next < drop.size() && static_cast<std::size_t>(drop[next]) == k) {
+      ++next;
+      continue;
+    }
+    kept.copy_from(p, k);
+  }
+  return kept;
+}
+} // namespace
+
+void remove_particles(const CaseConfig& c, Model& m, const std::vector<long>& ids) {
+  m.particles = without(m.particles, ids);
+  if (m.particles.size() < 2) throw CaseError(c.file + ": fewer than 2 particles are left");
+  connect(c, m);
+}
+
+void connect(const CaseConfig& c, Model& m) {
+  refuse_beyond_memory(c.file,
+                       estimate_memory(c, static_cast<double>(m.particles.size()), m.bond_gap));
+  m.bonds = find_bonds(m.particles, m.bond_gap);
+  // Rattlers: a disk on fewer than two bonds cannot be held (it swings about its one bond, or
+  // floats). Removing one can leave a neighbour with too few, hence the repetition.
+  for (;;) {
+    const std::vector<int> deg = bond_degree(m.particles.size(), m.bonds);
+    std::vector<int> loose;
+    for (std::size_t k = 0; k < deg.size(); ++k)
+      if (deg[k] < 2) loose.push_back(static_cast<int>(k));
+    if (loose.empty()) break;
+    if (c.bonds.rattlers == "error") {
+      std::string ids;
+      for (std::size_t k = 0; k < std::min<std::size_t>(10, loose.size()); ++k)
+        ids += (k ? ", " : "") + std::to_string(loose[k]);
+      throw CaseError(c.file + ": bonds.rattlers = \"error\": " + std::to_string(loose.size()) +
+                      " particles have fewer than 2 bonds (first ids: " + ids + ")");
+    }
+    Particles kept = without(m.particles, loose);
+    if (kept.size() < 2)
+      throw CaseError(c.file + ": no particle keeps two bonds at this dGap (bonds.gap or "
+                               "bonds.target_cn)");
+    m.rattlers_removed += loose.size();
+    m.particles = std::move(kept);
+    m.bonds = find_bonds(m.particles, m.bond_gap);
+  }
+}
+
+void check_explicit_scales(const CaseConfig& c, const Model& m) {
+  if (!c.contacts_on() || !c.contacts.skin || m.particles.size() == 0) return;
+  double mean_d = 0;
+  for (double r : m.particles.radius)
+    mean_d += 2 * r / static_cast<double>(m.particles.size());
+  // The Verlet list holds every pair within the skin: at 5 mean diameters about 100 pairs per
+  // disk, beyond that the list and every step grow with the skin squared, and a skin the size of
+  // the specimen lists all pairs (a run of hours).
+  const double bound = kMaxSkinDiameters * mean_d;
+  if (*c.contacts.skin <= bound) return;
+  std::ostringstream s;
+  s << c.file << ": contacts.skin = " << *c.contacts.skin << " m: must be at most "
+    << kMaxSkinDiameters << " mean disk diameters (" << bound << " m)";
+  throw CaseError(s.str());
+}
+
+Model build_model(const CaseConfig& c) {
+  Model m;
+  m.particles = build_packing(c.packing, c.rows());
+  form_bonds(c, m);
+  m.law = bond_law_params(c.bonds);
+  m.gravity = c.loads.gravity;
+  return m;
+}
+
+} // namespace bdem

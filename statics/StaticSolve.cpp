@@ -1,0 +1,198 @@
+#include "statics/StaticSolve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "assembly/assemble_stiffness.hpp"
+#include "solvers/diagnose_mechanism.hpp"
+#include "parallel/petsc_runtime.hpp"
+
+namespace bdem {
+namespace {
+double norm(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v)
+    s += x * x;
+  return std::sqrt(s);
+}
+} // namespace
+
+bool rotations_have_stiffness(const BondLawParams& law) {
+  return law.ks != 0 || law.dwr != 0;
+}
+
+namespace {
+// After diagnose_mechanism the solver holds a factor of the scaled matrix Ks + sigma I
+// (Ks = S K S). Iterative refinement with it converges to the solution of Ks y = S f that has no
+// component along the null space: every deforming mode's error shrinks by sigma/(lambda + sigma)
+// per pass, and the null components stay at round-off because S f is orthogonal to them (the
+// load does no work on a mechanism). The mode the diagnosis found is projected out at the end to
+// remove that round-off too.
+std::vector<double> solve_orthogonal_to_mechanisms(const SymmetricMatrix& K,
+                                                   const std::vector<double>& f,
+                                                   LinearSolver& solver, const Mechanism& m) {
+  const auto d = K.diagonal();
+  std::vector<double> s(K.n), b(K.n), y(K.n, 0.0), x(K.n);
+  for (long k = 0; k < K.n; ++k) {
+    s[k] = 1 / std::sqrt(d[k]);
+    b[k] = s[k] * f[k];
+  }
+  const double nb = norm(b);
+  std::vector<double> r = b;
+  for (int it = 0; it < 60 && norm(r) > 1e-13 * nb; ++it) {
+    const auto dy = solver.solve(r);
+    for (long k = 0; k < K.n; ++k)
+      y[k] += dy[k], x[k] = s[k] * y[k];
+    const auto Kx = K.multiply(x);
+    for (long k = 0; k < K.n; ++k)
+      r[k] = b[k] - s[k] * Kx[k];
+  }
+  if (!(norm(r) <= 1e-10 * nb))
+    throw ModelError("the model has a mechanism and soft modes too close to it to separate "
+                     "them (bonds.floppy = \"remove\" drops the particles instead): " +
+                     m.describe());
+  if (static_cast<long>(m.mode.size()) == K.n) {
+    double c = 0;
+    for (long k = 0; k < K.n; ++k)
+      c += y[k] * m.mode[k];
+    for (long k = 0; k < K.n; ++k)
+      y[k] -= c * m.mode[k];
+  }
+  for (long k = 0; k < K.n; ++k)
+    x[k] = s[k] * y[k];
+  return x;
+}
+} // namespace
+
+namespace {
+// The checks and measures after a solve, whichever way it went.
+void finish(const Model& model, const DofMap& dofs, const std::vector<double>& f,
+            const std::vector<double>& x, StaticResult& r) {
+  double bad = 0;
+  for (double v : x)
+    if (!std::isfinite(v)) bad = 1;
+  if (model.part.active()) mpi_max(&bad, 1); // every rank stops, or none
+  if (bad) throw ModelError("the solve produced non-finite displacements");
+  r.u = dofs.expand(x);
+  // Independent check from the bond law itself: net force on every unknown should vanish. A
+  // rank's part holds every bond of its owned particles, so their net forces are complete (the
+  // ghosts' are not, and are another rank's to check); the wall contacts are the owned ones.
+  const auto net = residual_forces(model, r.u);
+  double most[2] = {0, 0}; // max |f|, max |net|
+  for (double v : f)
+    most[0] = std::max(most[0], std::abs(v));
+  for (std::size_t p = 0; p < model.owned(); ++p)
+    for (int c = 0; c < 3; ++c)
+      if (dofs.active(p, c)) most[1] = std::max(most[1], std::abs(net[3 * p + c]));
+  r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u);
+  if (model.part.active()) {
+    mpi_max(most, 2);
+    for (auto& w : r.reactions) {
+      double v[3] = {w.fx, w.fy, w.normal};
+      mpi_sum(v, 3);
+      w = {v[0], v[1], v[2]};
+    }
+  }
+  r.force_residual = most[0] > 0 ? most[1] / most[0] : 0;
+}
+
+std::vector<double> load_of(const Model& model, const DofMap& dofs) {
+  auto f = wall_load(model, dofs);
+  // A rank's part may touch no loaded wall: the whole model's load decides.
+  double f2 = norm(f) * norm(f);
+  if (model.part.active()) mpi_sum(&f2, 1);
+  if (f2 == 0)
+    throw ModelError("nothing loads the model: every prescribed wall displacement is zero and "
+                     "there is no gravity");
+  return f;
+}
+} // namespace
+
+StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver,
+                          const StaticOptions& options) {
+  StaticResult r;
+  r.unknowns = dofs.size();
+  if (model.part.active()) {
+    // A rank's part: the unknowns of its owned particles (first in the part) add up to the whole.
+    double n = static_cast<double>(dofs.first(model.owned()));
+    mpi_sum(&n, 1);
+    r.unknowns = static_cast<long>(n);
+    if (!solver.builds_from_model() || options.zero_mechanisms)
+      throw ModelError("a distributed model is solved by the PETSc backend's own assembly only "
+                       "(bonds.floppy = \"zero\" needs the whole matrix): run on one process");
+  }
+  // A backend that assembles its own (distributed) operator: no SymmetricMatrix at all. Should
+  // it meet a mechanism, the assembled path below diagnoses it.
+  bool flagged = false;
+  if (solver.builds_from_model() && !options.zero_mechanisms) {
+    const std::vector<double> f = load_of(model, dofs);
+    try {
+      r.analysis_reused = solver.factor_model(model, dofs);
+      const std::vector<double> x = solver.solve(f);
+      r.stats = solver.stats();
+      if (r.analysis_reused) r.stats.analyse_seconds = 0;
+      r.assemble_seconds = r.stats.assemble_seconds;
+      r.residual = r.stats.residual; // ||b - K x|| / ||b|| on the backend's own matrix
+      finish(model, dofs, f, x, r);
+      return r;
+    } catch (const SingularSystem& e) {
+      // The backend found the particles on its own (distributed) operator.
+      if (!e.particles.empty()) {
+        Mechanism m;
+        m.found = true;
+        m.particles = e.particles;
+        throw ModelError("the model has a mechanism: " + m.describe());
+      }
+      // A failed preconditioner or a breakdown, with no particles named: the assembled
+      // diagnosis below needs the whole matrix, which no rank of a distributed run holds.
+      if (model.part.active())
+        throw ModelError(std::string("the model cannot be solved (") + e.what() +
+                         "); no mechanism was found on the distributed matrix");
+      flagged = true;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  StiffnessAssembler assembler(model, dofs);
+  assembler.assemble();
+  const SymmetricMatrix& K = assembler.matrix();
+  const std::vector<double> f = load_of(model, dofs);
+  r.assemble_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // A sweep over values (stiffness, wall load) keeps the pattern: one analysis serves it all.
+  r.analysis_reused = solver.analysed_for(K);
+  Mechanism mech;
+  try {
+    if (!r.analysis_reused) solver.analyse(K);
+    // An iterative backend that flagged the system need not fail on it again (CG converges on
+    // many singular systems): diagnose first.
+    if (flagged) mech = diagnose_mechanism(K, solver);
+    if (!mech.found) solver.factor(K);
+  } catch (const SingularSystem& e) {
+    mech = diagnose_mechanism(K, solver);
+    if (!mech.found)
+      throw ModelError(std::string("the stiffness matrix cannot be factored: ") + e.what());
+  }
+  if (!mech.found && solver.suspect_singular()) {
+    mech = diagnose_mechanism(K, solver);
+    // Ill-conditioned but not singular: the shifted factor the diagnosis left is not the answer.
+    if (!mech.found) solver.factor(K);
+  }
+  if (mech.found && !options.zero_mechanisms)
+    throw ModelError("the model has a mechanism: " + mech.describe());
+  if (mech.found && mech.mode.empty()) // a DOF without any stiffness: nothing holds it at all
+    throw ModelError("the model has a mechanism that no bond touches: " + mech.describe());
+  const std::vector<double> x =
+      mech.found ? solve_orthogonal_to_mechanisms(K, f, solver, mech) : solver.solve(f);
+  r.mechanism_particles = mech.found ? mech.particles.size() : 0;
+  r.stats = solver.stats();
+  if (r.analysis_reused) r.stats.analyse_seconds = 0;
+  const auto Kx = K.multiply(x);
+  double res = 0;
+  for (long k = 0; k < K.n; ++k)
+    res += (Kx[k] - f[k]) * (Kx[k] - f[k]);
+  r.residual = std::sqrt(res) / norm(f);
+  finish(model, dofs, f, x, r);
+  return r;
+}
+
+} // namespace bdem
