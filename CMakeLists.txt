@@ -125,7 +125,8 @@ bdem_folder(reference USES solvers model linalg SOURCES
   reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
   reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)
 bdem_folder(io USES explicit partition model parallel SOURCES
-  io/CaseFile.cpp io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp
+  io/CaseKeys.cpp io/CaseKeyText.cpp io/CaseReader.cpp io/case_checks.cpp io/case_paths.cpp
+  io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp
   io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp
   io/FilePacking.cpp io/FilePackingPiece.cpp
   LINKS OpenSSL::Crypto)

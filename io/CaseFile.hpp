@@ -1,7 +1,8 @@
 #pragma once
 // Case files: TOML, every key known and checked. A case names its parts (packing, bonds, walls,
 // test, solver); `--set key=value` overrides any key before checking, with the same rules.
-#include <cstdint>
+// The structs below hold each key's value and default; the table of io/CaseKeys.hpp gives its
+// path, range and help, and reads, writes and lists them.
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,7 @@ struct PackingConfig {
 };
 
 struct BondsConfig {
+  std::string law = "bonded_disk"; ///< the force law (model/), by its registered name
   std::optional<double> gap;       ///< dGap (m); default 0.01 * diameter
   std::optional<double> target_cn; ///< instead of gap: the contact number wanted
   double kn = 1e9;
@@ -167,18 +169,9 @@ std::string to_toml(const CaseConfig& c, const std::string& header_comment = "")
 /// A measure line "y=VALUE" or "x=VALUE": axis 'y' (horizontal line) or 'x' (vertical).
 bool parse_measure_line(const std::string& spec, char& axis, double& value);
 
-/// Every key a case file may hold, with a one-line description and its range (for --help and
-/// docs).
+/// Every key a case file may hold, one a line: its help, range or allowed values, and default
+/// (the list `bdem static --help` prints).
 std::string case_keys_help();
-
-/// A key of the schema and, for numbers, its range (for tests that go through every key).
-struct CaseKeyInfo {
-  std::string name;
-  bool numeric = false, integer = false;
-  double lo = 0, hi = 0;               ///< Number keys
-  std::int64_t int_lo = 0, int_hi = 0; ///< Integer keys
-};
-std::vector<CaseKeyInfo> case_keys();
 
 /// Refuses (CaseError naming `what`) a path that is missing, unreadable, a directory, a device, a
 /// FIFO or a socket: such a path would read as an empty case, block, or never end.

@@ -32,6 +32,15 @@ target_compile_definitions(bdem_cli_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
 add_dependencies(bdem_cli_tests bdem)
 gtest_discover_tests(bdem_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The table of case keys against the reader, the writer, `bdem static --help` and
+# docs/case-files.md.
+add_executable(bdem_case_keys_tests test_case_keys.cpp)
+target_link_libraries(bdem_case_keys_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_case_keys_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bdem_case_keys_tests bdem)
+gtest_discover_tests(bdem_case_keys_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 # Damaged, edited and inconsistent checkpoints, in the library and through `bdem resume`.
 add_executable(bdem_checkpoint_faults test_checkpoint_faults.cpp)
 target_link_libraries(bdem_checkpoint_faults PRIVATE bdem_core OpenSSL::Crypto GTest::gtest

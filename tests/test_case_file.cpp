@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "io/CaseFile.hpp"
+#include "io/CaseKeys.hpp"
 
 using namespace bdem;
 
@@ -114,9 +115,10 @@ TEST(CaseFile, NumbersOutsideTheirSaneRangeAreRefused) {
   const std::string help = case_keys_help();
   EXPECT_HAS(help, "normal stiffness kn (N/m) [1e-6, 1e24]");
   EXPECT_HAS(help, "[0, 9223372036854775807]");
-  for (const CaseKeyInfo& k : case_keys())
-    if (k.numeric && !k.integer) {
-      EXPECT_LT(k.lo, k.hi) << k.name << " has no range";
+  for (const CaseKey& k : case_key_table())
+    if (k.is_number()) {
+      ASSERT_TRUE(k.range) << k.path << " has no range";
+      EXPECT_LT(k.range->lo, k.range->hi) << k.path << " has an empty range";
     }
 }
 
@@ -178,4 +180,17 @@ TEST(CaseFile, StrengthLoadAndStartKeysRoundTrip) {
   EXPECT_EQ(again.explicit_, c.explicit_);
   EXPECT_HAS(error_of("[test]\njaw_width = 0\n"), "test.jaw_width");
   EXPECT_HAS(error_of("[test]\npost_peak = 1\n"), "test.post_peak");
+}
+
+// bonds.law names the bonds' force law (the bonded-disk law by default, so every case without it
+// means what it meant); a name that is not a law is refused with the laws there are.
+TEST(CaseFile, BondLawIsNamedAndChecked) {
+  EXPECT_EQ(parse_case("", "case.toml").bonds.law, "bonded_disk");
+  const CaseConfig c = parse_case("[bonds]\nlaw = \"central\"\n", "case.toml");
+  EXPECT_EQ(c.bonds.law, "central");
+  EXPECT_HAS(to_toml(c), "\n[bonds]\nlaw = \"central\"\n");
+  EXPECT_EQ(parse_case(to_toml(c), "again.toml").bonds.law, "central");
+  EXPECT_HAS(error_of("[bonds]\nlaw = \"lattice\"\n"),
+             "case.toml:2: bonds.law: 'lattice' is not one of: bonded_disk, central");
+  EXPECT_HAS(error_of("", {"bonds.law=3"}), "--set: bonds.law: expected a string, got an integer");
 }

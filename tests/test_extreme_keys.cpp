@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "io/CaseFile.hpp"
+#include "io/CaseKeys.hpp"
 #include "tests/run_bdem.hpp"
 
 namespace fs = std::filesystem;
@@ -195,18 +196,18 @@ fs::path scratch_dir(const std::string& name) {
 } // namespace
 
 TEST(ExtremeKeys, TableCoversEveryNumericKey) {
-  for (const CaseKeyInfo& k : case_keys())
-    if (k.numeric) {
-      EXPECT_TRUE(reader_of().count(k.name)) << k.name << " has no row in the table";
+  for (const CaseKey& k : case_key_table())
+    if (k.is_number() || k.is_integer()) {
+      EXPECT_TRUE(reader_of().count(k.path)) << k.path << " has no row in the table";
     }
 }
 
 TEST(ExtremeKeys, EveryNumericKeyAtExtremeValues) {
   const fs::path d = scratch_dir("values");
-  for (const CaseKeyInfo& k : case_keys()) {
-    if (!k.numeric || !reader_of().count(k.name)) continue;
-    for (const auto& v : k.integer ? kIntegerExtremes : kNumberExtremes)
-      check_row(k.name, v, d);
+  for (const CaseKey& k : case_key_table()) {
+    if (!(k.is_number() || k.is_integer()) || !reader_of().count(k.path)) continue;
+    for (const auto& v : k.is_integer() ? kIntegerExtremes : kNumberExtremes)
+      check_row(k.path, v, d);
   }
   fs::remove_all(d);
 }
@@ -224,17 +225,17 @@ TEST(ExtremeKeys, EveryNumericKeyAtTheEndsOfItsRange) {
     if (t.find_first_of(".e") == std::string::npos) t += ".0";
     return t;
   };
-  for (const CaseKeyInfo& k : case_keys()) {
-    if (!k.numeric || !reader_of().count(k.name)) continue;
-    if (k.integer) {
-      check_row(k.name, std::to_string(k.int_lo), d);
+  for (const CaseKey& k : case_key_table()) {
+    if (!(k.is_number() || k.is_integer()) || !reader_of().count(k.path)) continue;
+    if (k.is_integer()) {
+      check_row(k.path, std::to_string(k.irange->lo), d);
       continue;
     }
     // Half-open ends are refused by the reader, which check_row accepts when it names the key.
-    check_row(k.name, text(k.lo), d);
+    check_row(k.path, text(k.range->lo), d);
     static const std::set<std::string> large = {"packing.width", "packing.height",
                                                 "fem.element_size"};
-    if (!large.count(k.name)) check_row(k.name, text(k.hi), d);
+    if (!large.count(k.path)) check_row(k.path, text(k.range->hi), d);
   }
   fs::remove_all(d);
 }
