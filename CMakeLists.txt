@@ -96,9 +96,14 @@ function(bdem_folder folder)
   foreach(v IN LISTS visible)
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${v} ${farm}/${v} SYMBOLIC)
   endforeach()
+  list(TRANSFORM A_USES PREPEND bdem_ OUTPUT_VARIABLE deps)
+  if(NOT A_SOURCES) # headers only, so far
+    add_library(bdem_${folder} INTERFACE)
+    target_link_libraries(bdem_${folder} INTERFACE ${deps} bdem_third_party)
+    return()
+  endif()
   add_library(bdem_${folder} STATIC ${A_SOURCES})
   target_include_directories(bdem_${folder} PRIVATE ${farm})
-  list(TRANSFORM A_USES PREPEND bdem_ OUTPUT_VARIABLE deps)
   target_link_libraries(bdem_${folder} PUBLIC ${deps} bdem_third_party)
   if(A_LINKS)
     target_link_libraries(bdem_${folder} PRIVATE ${A_LINKS})
@@ -110,16 +115,18 @@ bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp)
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
   model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp model/Model.cpp model/spatial_order.cpp
-  model/Fragments.cpp)
+  model/Fragments.cpp model/DofLayout.cpp)
+# The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
+bdem_folder(interactions USES model)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
-bdem_folder(assembly USES model linalg SOURCES
+bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
 bdem_folder(solvers USES linalg parallel assembly model SOURCES
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/particle_multigrid.cpp
   solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   LINKS petsc::petsc cholmod::cholmod)
 bdem_folder(statics USES solvers assembly model parallel SOURCES statics/StaticSolve.cpp)
-bdem_folder(explicit USES assembly model SOURCES
+bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp)
 bdem_folder(reference USES solvers model linalg SOURCES
   reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp

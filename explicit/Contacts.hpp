@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "explicit/SavedState.hpp"
+#include "model/SavedState.hpp"
 
 namespace bdem {
 

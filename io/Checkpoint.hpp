@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <string>
 
-#include "explicit/SavedState.hpp"
+#include "model/SavedState.hpp"
 
 namespace bdem {
 
