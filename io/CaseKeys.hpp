@@ -3,6 +3,9 @@
 // the key's type and whose initial value is its default), its bounds or allowed values, and its
 // help. Reading and checking a case (io/CaseReader.cpp), writing one (to_toml), the unknown-key
 // check, `bdem static --help` and the tests of docs/case-files.md all go through it.
+// A new key: its field (with its default) in a struct of io/CaseFile.hpp, its entry in the table
+// (io/CaseKeys.cpp), and its row in docs/case-files.md (tests/test_case_keys.cpp gives the row's
+// type and default).
 #include <cstdint>
 #include <optional>
 #include <string>
