@@ -130,11 +130,16 @@ bdem_folder(io USES explicit partition model parallel SOURCES
   io/FilePacking.cpp io/FilePackingPiece.cpp
   LINKS OpenSSL::Crypto)
 bdem_folder(drivers USES io statics explicit reference partition SOURCES
-  drivers/build_model.cpp drivers/result_checks.cpp drivers/UcsTest.cpp drivers/PunchTest.cpp
-  drivers/run_case.cpp drivers/run_explicit.cpp drivers/run_analyze.cpp drivers/run_sweep.cpp
-  drivers/calibrate.cpp drivers/run_punch.cpp drivers/run_compare.cpp drivers/CuttingTest.cpp
-  drivers/run_cutting.cpp drivers/StrengthTest.cpp drivers/run_strength.cpp
-  drivers/ExplicitOutputs.cpp drivers/static_start.cpp)
+  drivers/build_model.cpp drivers/network.cpp drivers/static_session.cpp drivers/result_checks.cpp
+  drivers/UcsTest.cpp drivers/PunchTest.cpp drivers/run_case.cpp drivers/run_explicit.cpp
+  drivers/run_analyze.cpp drivers/run_sweep.cpp drivers/calibrate.cpp drivers/run_punch.cpp
+  drivers/run_compare.cpp drivers/CuttingTest.cpp drivers/run_cutting.cpp drivers/StrengthTest.cpp
+  drivers/run_strength.cpp drivers/ExplicitOutputs.cpp drivers/static_start.cpp
+  drivers/registry.cpp
+  drivers/loading/LoadingTest.cpp drivers/loading/report.cpp drivers/loading/ucs.cpp
+  drivers/loading/punch.cpp drivers/loading/cutting.cpp drivers/loading/strength.cpp
+  drivers/packings/PackingStyle.cpp drivers/packings/triangle.cpp drivers/packings/random.cpp
+  drivers/packings/file.cpp)
 bdem_folder(app USES drivers SOURCES app/process.cpp)
 
 # Everything, for the command line, the tests and the benchmarks (which may include any folder).

@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 
 #include "app/commands.hpp"
+#include "drivers/loading/LoadingTest.hpp"
+#include "drivers/packings/PackingStyle.hpp"
 #include "io/Summary.hpp"
 #include "parallel/petsc_runtime.hpp"
 
@@ -74,6 +76,29 @@ std::string plot_script_path(const char* argv0, const std::string& name) {
   const fs::path near = exe.parent_path().parent_path().parent_path() / "scripts" / name;
   if (fs::exists(near, ec)) return near.string();
   return std::string(BDEM_SOURCE_DIR) + "/scripts/" + name;
+}
+
+std::string styles_help() {
+  std::string t = "Loading tests (test.type) and the commands that run them:\n";
+  for (const LoadingTest* test : loading_tests()) {
+    t += "  ";
+    t += test->name();
+    t += ":";
+    for (Command c : test->commands()) {
+      t += t.back() == ':' ? " " : ", ";
+      t += command_name(c);
+    }
+    t += "\n    ";
+    t += test->description();
+    t += "\n";
+  }
+  t += "bdem analyze and bdem strength take the packing and bonds of a case of any test.\n"
+       "Packings (packing.type):";
+  for (const PackingStyle* p : packing_styles()) {
+    t += t.back() == ':' ? " " : ", ";
+    t += p->name();
+  }
+  return t + "\n";
 }
 
 } // namespace bdem::app

@@ -7,8 +7,8 @@
 
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
-#include "statics/StaticSolve.hpp"
 #include "parallel/petsc_runtime.hpp"
+#include "statics/StaticSolve.hpp"
 
 namespace bdem::app {
 
@@ -70,6 +70,10 @@ int guarded(const std::string& case_file, F&& body) {
 int mpi_gate(const std::string& command);
 /// A case solved under mpirun must use the distributed backend (solver.type = "petsc").
 void require_distributed_solver(const CaseConfig& c);
+
+/// The registered loading tests, each with the commands that run it, and the packings (for
+/// `bdem --help`).
+std::string styles_help();
 
 /// Runs a plotting script on a result (a folder or a table); plots are optional, so a failure is
 /// reported, not fatal. `what` names what is complete without them.

@@ -3,18 +3,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "app/Progress.hpp"
 #include "app/command_support.hpp"
 #include "app/commands.hpp"
+#include "drivers/loading/LoadingTest.hpp"
+#include "drivers/loading/report.hpp"
 #include "drivers/run_analyze.hpp"
-#include "drivers/run_case.hpp"
-#include <filesystem>
-
-#include "drivers/run_cutting.hpp"
 #include "drivers/run_explicit.hpp"
-#include "drivers/run_punch.hpp"
 #include "drivers/run_strength.hpp"
 #include "solvers/PetscSolver.hpp"
 
@@ -61,41 +59,6 @@ ExplicitRunOptions explicit_options(const ExplicitArgs& a, const std::string& ou
   return o;
 }
 
-void print_explicit(const ExplicitRun& r) {
-  std::printf("  explicit: %ld steps of dt %.4g s (stability limit %.4g s), %s\n", r.steps, r.dt,
-              r.critical_dt,
-              r.converged ? "static tolerance reached"
-                          : "STOPPED BY explicit.max_steps before reaching the tolerance");
-  std::printf("  nu (Eq. 29)         %.6f\n", r.measures.nu);
-  std::printf("  E (Eq. 30)          %.6e Pa\n", r.measures.E);
-  std::printf("  E_internal (C-D)    %.6e Pa\n", r.measures.E_internal);
-  std::printf("  nu_fit, E_fit       %.6f   %.6e Pa (strain fit, %d central disks)\n",
-              r.measures.nu_fit, r.measures.E_fit, r.measures.fit_particles);
-  std::printf("  seconds %.3f\n", r.seconds);
-}
-
-void print_strength(const nlohmann::json& j) {
-  const auto& st = j["strength"];
-  const bool brazilian = j["test"] == "brazilian";
-  std::printf("case %s (%s): %zu particles, %zu bonds (CN %.4f)\n",
-              j["case"].get<std::string>().c_str(), j["test"].get<std::string>().c_str(),
-              j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),
-              j["CN"].get<double>());
-  std::printf("  %ld steps of dt %.4g s, stopped by %s at strain %.4g\n", j["steps"].get<long>(),
-              j["dt"].get<double>(), j["stopped_by"].get<std::string>().c_str(),
-              st["velocity"].get<double>() * j["time"].get<double>() /
-                  (brazilian ? st["diameter"] : st["height"]).get<double>());
-  std::printf("  %s %.6e Pa (%s) at strain %.4g\n",
-              brazilian ? "tensile strength" : "peak strength (UCS)",
-              st["peak_stress"].get<double>(), st["formula"].get<std::string>().c_str(),
-              st["strain_at_peak"].get<double>());
-  if (!brazilian) std::printf("  E50 %.6e Pa\n", st["E50"].get<double>());
-  std::printf("  broken bonds %zu (%zu at the peak; tension %zu, shear %zu), fragments %zu\n",
-              j["broken_bonds"].get<std::size_t>(), st["broken_at_peak"].get<std::size_t>(),
-              st["broken_tension"].get<std::size_t>(), st["broken_shear"].get<std::size_t>(),
-              j["fragments"]["count"].get<std::size_t>());
-}
-
 } // namespace
 
 int run_strength(const StrengthArgs& a) {
@@ -105,8 +68,8 @@ int run_strength(const StrengthArgs& a) {
     Progress progress(a.quiet);
     const nlohmann::json j = run_strength_pair(c, explicit_options(a, out, progress));
     progress.done();
-    print_strength(j["ucs_failure"]);
-    print_strength(j["brazilian"]);
+    std::fputs(strength_report(j["ucs_failure"]).c_str(), stdout);
+    std::fputs(strength_report(j["brazilian"]).c_str(), stdout);
     if (j.contains("incomplete")) {
       // A peak that is no failure is no strength: no ratio.
       std::fprintf(stderr, "bdem: strength %s: no strength ratio: %s\n", a.case_file.c_str(),
@@ -128,19 +91,6 @@ int run_strength(const StrengthArgs& a) {
 
 namespace {
 
-// How a run with explicit.start = "static" began.
-void print_start(const nlohmann::json& j) {
-  if (!j.contains("start") || j["start"]["from"] != "static" || j["start"].contains("resumed"))
-    return;
-  const auto& s = j["start"];
-  std::printf("  started from the static equilibrium: %zu disks pressing the walls, %d solves\n",
-              s["wall_contacts"].get<std::size_t>(), s["solves"].get<int>());
-  if (s["overstressed_bonds"].get<std::size_t>() > 0)
-    std::printf("  WARNING: %zu bonds are loaded past their strength in that equilibrium and break "
-                "at the first step\n",
-                s["overstressed_bonds"].get<std::size_t>());
-}
-
 // Where an explicit run's files went, and its exit status: 4, its files in DIR/partial, when
 // explicit.max_steps stopped it before the end its test runs to.
 int explicit_end(const nlohmann::json& j, const std::string& out) {
@@ -158,45 +108,14 @@ int explicit_end(const nlohmann::json& j, const std::string& out) {
   return 4;
 }
 
-// The explicit run a case's test asks for (UCS to rest, cutting, strength test), printed.
+// The explicit run of the case's test, reported.
 int explicit_of_test(const CaseConfig& c, const ExplicitRunOptions& o, Progress& progress,
                      const std::string& resumed) {
-  const std::string& out = o.out_dir;
-  if (c.test.type == "cutting") {
-    const CuttingRun r = run_cutting_case(c, o);
-    progress.done();
-    const auto& j = r.summary;
-    std::printf("case %s (cutting)%s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
-                resumed.c_str(), r.model.particles.size(), r.model.bonds.size(),
-                j["CN"].get<double>());
-    print_start(j);
-    std::printf("  %ld steps of dt %.4g s; cutter travelled %.4g m\n", r.steps, r.dt,
-                c.test.cutter_speed * j["time"].get<double>());
-    std::printf("  cutting force x: peak %.6e N/m, mean %.6e N/m\n",
-                j["cutting"]["peak_force_x"].get<double>(),
-                j["cutting"]["mean_force_x"].get<double>());
-    if (j.contains("fragments"))
-      std::printf("  broken bonds %zu, fragments %zu, fracture length %.6g m\n",
-                  j["broken_bonds"].get<std::size_t>(), j["fragments"]["count"].get<std::size_t>(),
-                  j["fracture_length"].get<double>());
-    else
-      std::printf("  bonds unbreakable (no bonds.tensile_strength or bonds.cohesion)\n");
-    return explicit_end(j, out);
-  }
-  if (c.test.type == "ucs_failure" || c.test.type == "brazilian") {
-    const StrengthRun r = run_strength_case(c, o);
-    progress.done();
-    if (!resumed.empty()) std::printf("case %s%s\n", c.name.c_str(), resumed.c_str());
-    print_strength(r.summary);
-    print_start(r.summary);
-    return explicit_end(r.summary, out);
-  }
-  const ExplicitRun r = run_explicit_case(c, o);
+  const LoadingTest& test = test_for(c, Command::explicit_run);
+  const nlohmann::json j = test.run_explicit(c, o);
   progress.done();
-  std::printf("case %s%s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(), resumed.c_str(),
-              r.model.particles.size(), r.model.bonds.size(), r.summary["CN"].get<double>());
-  print_explicit(r);
-  return explicit_end(r.summary, out);
+  std::fputs(test.explicit_report(c, j, resumed).c_str(), stdout);
+  return explicit_end(j, o.out_dir);
 }
 
 } // namespace
@@ -317,50 +236,9 @@ int run_static(const StaticArgs& a) {
     // Several MPI ranks: only the PETSc backend runs distributed (every rank builds the whole
     // model and assembles its own rows; rank 0 writes and prints, see mpi_gate).
     require_distributed_solver(c);
-    if (c.test.type == "punch") {
-      const PunchRun run = run_punch_case(c, out);
-      const auto& j = run.summary;
-      std::printf("case %s: punch test, %zu particles, %zu bonds (CN %.4f), %ld unknowns\n",
-                  c.name.c_str(), j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),
-                  j["CN"].get<double>(), run.result.unknowns);
-      std::printf("  punch x in [%.4g, %.4g] m on %d disks, pressed %.4g m; supports:", run.xa,
-                  run.xb, run.measures.contacts, c.test.displacement);
-      for (const auto& w : c.test.supports)
-        std::printf(" %s", w.c_str());
-      std::printf("\n  punch force         %.6e N/m\n", run.measures.force);
-      std::printf("  mean settlement     %.6e m under the punch\n", run.measures.mean_settlement);
-      std::printf("  solver %s (%s), residual %.2e, total %.3f s\n",
-                  j["solver"].get<std::string>().c_str(), j["ordering"].get<std::string>().c_str(),
-                  run.result.residual, j["seconds"]["total"].get<double>());
-      std::printf("  written: %s/summary.json, result.h5, result.xdmf\n", out.c_str());
-      return 0;
-    }
-    const StaticRun run = run_static_case(c, out);
-    const auto& j = run.summary;
-    std::printf("case %s: %zu particles, %zu bonds (CN %.4f), %ld unknowns\n", c.name.c_str(),
-                j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),
-                j["CN"].get<double>(), run.result.unknowns);
-    std::printf("  nu (Eq. 29)         %.6f\n", run.measures.nu);
-    std::printf("  E (Eq. 30)          %.6e Pa\n", run.measures.E);
-    std::printf("  E_internal (C-D)    %.6e Pa\n", run.measures.E_internal);
-    std::printf("  nu_fit, E_fit       %.6f   %.6e Pa (strain fit, %d central disks)\n",
-                run.measures.nu_fit, run.measures.E_fit, run.measures.fit_particles);
-    std::printf("  plane strain nu'    %.6f   E' %.6e Pa (Eq. 31-32)\n",
-                run.measures.nu_plane_strain, run.measures.E_plane_strain);
-    std::printf("  top-wall force      %.6e N/m\n", run.measures.force);
-    if (c.loads.gravity > 0)
-      std::printf("  (loads.gravity = %g m/s^2: these readings include the disks' weight; Eq. "
-                  "29-30 assume the wall's load alone)\n",
-                  c.loads.gravity);
-    std::printf("  solver %s (%s), residual %.2e\n", j["solver"].get<std::string>().c_str(),
-                j["ordering"].get<std::string>().c_str(), run.result.residual);
-    if (j.contains("iterations"))
-      std::printf("  iterations %d, KSP residual %.2e\n", j["iterations"].get<int>(),
-                  j["ksp_residual"].get<double>());
-    const auto& s = j["seconds"];
-    std::printf("  seconds: assemble %.3f, analyse %.3f, factor %.3f, solve %.3f, total %.3f\n",
-                s["assemble"].get<double>(), s["analyse"].get<double>(), s["factor"].get<double>(),
-                s["solve"].get<double>(), s["total"].get<double>());
+    const LoadingTest& test = test_for(c, Command::static_solve);
+    const nlohmann::json j = test.solve_static(c, out, nullptr);
+    std::fputs(test.static_report(c, j).c_str(), stdout);
     std::printf("  written: %s/summary.json, result.h5, result.xdmf\n", out.c_str());
     return 0;
   });

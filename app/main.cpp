@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       "(Zhao et al., Int J Numer Anal Methods Geomech 2018).\n"
       "Run `bdem static CASE.toml`, `bdem explicit CASE.toml` or `bdem crosscheck CASE.toml`."};
   app.require_subcommand(1);
+  app.footer(bdem::app::styles_help());
   app.set_version_flag("--version", "bdem 0.1.0");
 
   bdem::app::StaticArgs s;

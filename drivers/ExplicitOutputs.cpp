@@ -134,23 +134,13 @@ std::unique_ptr<HistoryCsv> ExplicitOutputs::table(const std::string& name,
   return std::make_unique<HistoryCsv>(*set_, prefix_ + name, columns);
 }
 
-namespace {
-/// What an explicit test of this type runs to, for the summary of one stopped before it.
-std::string end_of(const std::string& test) {
-  if (test == "cutting") return "the cutter travelled test.cut_length";
-  if (test == "ucs_failure" || test == "brazilian")
-    return "the specimen failed (test.post_peak) or reached test.max_strain";
-  return "static equilibrium (explicit.tolerance)";
-}
-} // namespace
-
-void ExplicitOutputs::finish(const std::string& name, nlohmann::json& j) {
+void ExplicitOutputs::finish(const std::string& name, const std::string& end, nlohmann::json& j) {
   if (!writes()) return;
   const bool complete = j.value("stopped_by", "") != "max_steps";
   if (!complete) {
     j["complete"] = false;
     j["incomplete"] = "stopped by explicit.max_steps = " + std::to_string(c_.explicit_.max_steps) +
-                      " before " + end_of(c_.test.type);
+                      " before " + end;
   }
   const long n = s_.steps();
   if (n % o_.history_every != 0) record();

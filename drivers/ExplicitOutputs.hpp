@@ -49,8 +49,9 @@ public:
   /// The last row and frame when the cadences missed them, then result.h5, history.csv and
   /// summary.json (j, with its `outputs`) staged and, unless the options' set is someone else's,
   /// committed: into the output folder, or into its partial/ when j's `stopped_by` is
-  /// "max_steps" (j then says `"complete": false` and why, in `incomplete`).
-  void finish(const std::string& name, nlohmann::json& j);
+  /// "max_steps" (j then says `"complete": false` and why, in `incomplete`: stopped before
+  /// `end`, what the test's run runs to, e.g. "static equilibrium (explicit.tolerance)").
+  void finish(const std::string& name, const std::string& end, nlohmann::json& j);
 
 private:
   void record();

@@ -9,62 +9,17 @@
 #include <sstream>
 #include <string>
 
-#include "io/FilePacking.hpp"
-#include "model/RandomPacking.hpp"
-#include "model/TrianglePacking.hpp"
+#include "drivers/loading/LoadingTest.hpp"
+#include "drivers/packings/PackingStyle.hpp"
 
 namespace bdem {
 
 namespace {
-// A random packing's errors come from these keys together.
-constexpr const char* kRandomKeys =
-    "packing.width, packing.height, packing.rmin, packing.rmax, packing.fraction";
-
-TrianglePacking triangle_packing(const PackingConfig& p, int rows) {
-  TrianglePacking t;
-  t.n = p.N;
-  t.rows = rows;
-  t.diameter = p.diameter;
-  t.density = p.density;
-  return t;
-}
-
-RandomPacking random_packing(const PackingConfig& p) {
-  RandomPacking r;
-  r.width = p.width;
-  r.height = p.height;
-  r.rmin = p.rmin;
-  r.rmax = p.rmax;
-  r.seed = static_cast<std::uint64_t>(p.seed);
-  r.density = p.density;
-  r.fraction = p.fraction;
-  return r;
-}
-
-Particles read_packing(const PackingConfig& p) {
-  require_regular_file(p.file, "packing file (packing.file)");
-  try {
-    return read_packing_file(p.file, p.density);
-  } catch (const PackingFileError& e) {
-    throw CaseError(e.what());
-  }
-}
-
 // Memory: bytes per particle and per bond of a run, without CHOLMOD's factor, measured with
 // /usr/bin/time on triangle packings of 1e4 and 9e4 disks (static 3.6 KB and explicit 1.1 KB per
 // disk, about 3 bonds each), rounded up; the factor's entries (CHOLMOD's supernodal L, with its
 // indices) about 16 bytes each.
 constexpr double kBytesPerParticle = 1000, kBytesPerBond = 300, kBytesPerFactorEntry = 16;
-
-double triangle_count(const PackingConfig& p, int rows) {
-  const double n = p.N;
-  return std::floor(rows / 2.0) * (2 * n - 1) + (rows % 2) * n;
-}
-
-double random_count(const PackingConfig& p) {
-  const double mean_r2 = (p.rmin * p.rmin + p.rmin * p.rmax + p.rmax * p.rmax) / 3;
-  return p.fraction * p.width * p.height / (std::numbers::pi * mean_r2);
-}
 
 std::string gigabytes(double bytes) {
   std::ostringstream s;
@@ -90,16 +45,14 @@ void refuse_beyond_memory(const std::string& what, const MemoryEstimate& e) {
 }
 
 void check_packing_fits(const PackingConfig& p, int rows) {
-  double n = 0;
-  if (p.type == "triangle") n = triangle_count(p, rows);
-  if (p.type == "random") n = random_count(p);
-  if (n <= 0) return; // a file's disks are counted once read
+  const PackingStyle& style = find_packing(p.type);
+  const double n = style.particle_estimate(p, rows);
+  if (n <= 0) return; // counted once built
   MemoryEstimate e;
   e.particles = n;
   e.bonds = kMinBondsPerParticle * n;
   e.bytes = kBytesPerParticle * n + kBytesPerBond * e.bonds;
-  refuse_beyond_memory(p.type == "triangle" ? "packing.N, packing.rows" : "packing (random box)",
-                       e);
+  refuse_beyond_memory(style.size_keys(), e);
 }
 } // namespace
 
@@ -132,20 +85,21 @@ MemoryEstimate estimate_memory(const CaseConfig& c, double particles, double bon
   e.particles = particles;
   // Bonds: from the contact number asked for, or the disks whose centres lie within 2 r + gap of
   // one (a packing of solid fraction ~0.9), never fewer than a close packing's.
-  const double r =
-      0.25 * (c.packing.type == "random" ? c.packing.rmin + c.packing.rmax : c.packing.diameter);
+  // (r: a quarter of the mean diameter; 0 when the packing's diameters are known once built.)
+  const double r = 0.25 * find_packing(c.packing.type).mean_diameter(c.packing);
   double per = kMinBondsPerParticle;
   if (c.bonds.target_cn)
     per = std::max(per, *c.bonds.target_cn / 2);
-  else if (c.packing.type != "file" && r > 0)
+  else if (r > 0)
     per = std::max(per, 0.45 * std::pow((2 * r + bond_gap) / r, 2));
   per = std::min(per, std::max(0.0, (particles - 1) / 2)); // at most every pair
   e.bonds = per * particles;
-  // The static tests factor K with CHOLMOD: nested dissection of a planar graph leaves about
+  // The static tests (those `bdem static` runs) and explicit runs that start from the static
+  // equilibrium factor K with CHOLMOD: nested dissection of a planar graph leaves about
   // 3.3 dofs log2(dofs) entries in L (measured: 1.3e6 at 3e4 dofs, 1.6e7 at 2.7e5).
   const bool factors =
       c.solver.type == "cholmod" &&
-      (c.test.type == "ucs" || c.test.type == "punch" || c.explicit_.start == "static");
+      (find_loading_test(c.test.type).runs(Command::static_solve) || c.explicit_.start == "static");
   if (factors) {
     const double dofs = 3 * particles;
     e.factor_entries = std::min(3.3 * dofs * std::log2(std::max(2.0, dofs)) * (per / 3),
@@ -158,35 +112,12 @@ MemoryEstimate estimate_memory(const CaseConfig& c, double particles, double bon
 
 Particles build_packing(const PackingConfig& p, int rows) {
   check_packing_fits(p, rows);
-  if (p.type == "triangle") return triangle_packing(p, rows).build();
-  if (p.type == "random") {
-    try {
-      return random_packing(p).build();
-    } catch (const std::invalid_argument& e) {
-      throw CaseError(std::string(kRandomKeys) + ": " + e.what());
-    }
-  }
-  if (p.type == "file") return read_packing(p);
-  throw CaseError("packing.type: unknown packing '" + p.type + "'");
+  return find_packing(p.type).build(p, rows);
 }
 
 PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
   check_packing_fits(p, rows); // the ranks share a machine's memory
-  try {
-    if (p.type == "triangle") return triangle_packing(p, rows).build_piece(ex.rank(), ex.ranks());
-    if (p.type == "random") return random_packing(p).build_piece(ex);
-  } catch (const std::invalid_argument& e) {
-    throw CaseError(std::string(kRandomKeys) + ": " + e.what());
-  }
-  if (p.type == "file") {
-    require_regular_file(p.file, "packing file (packing.file)");
-    try {
-      return read_packing_piece(p.file, p.density, ex);
-    } catch (const PackingFileError& e) {
-      throw CaseError(e.what());
-    }
-  }
-  throw CaseError("packing.type: unknown packing '" + p.type + "'");
+  return find_packing(p.type).build_piece(p, rows, ex);
 }
 
 BondLawParams bond_law_params(const BondsConfig& b) {

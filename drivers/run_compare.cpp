@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "drivers/loading/LoadingTest.hpp"
 #include "drivers/result_checks.hpp"
 #include "drivers/run_case.hpp"
 #include "drivers/run_punch.hpp"
@@ -73,11 +74,7 @@ std::string number(double v) {
 } // namespace
 
 Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
-  if (c.test.type != "punch")
-    throw CaseError(c.file +
-                    ": test.type: `bdem compare` needs a boundary value problem "
-                    "(test.type = \"punch\"), got \"" +
-                    c.test.type + "\"");
+  test_for(c, Command::compare);
   const auto t0 = Clock::now();
   Comparison cmp;
   StaticSession session; // the UCS and the punch share the packing and the bonds

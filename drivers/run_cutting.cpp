@@ -98,7 +98,7 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
     profile->finish(); // staged with the run's other outputs
     j["cut_surface"]["csv"] = "cut_surface.csv";
   }
-  out.finish(c.name, j);
+  out.finish(c.name, "the cutter travelled test.cut_length", j);
   run.u = s.displacement();
   run.steps = s.steps();
   run.dt = s.dt();

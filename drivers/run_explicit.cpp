@@ -6,6 +6,7 @@
 
 #include "drivers/ExplicitOutputs.hpp"
 #include "drivers/build_model.hpp"
+#include "drivers/loading/LoadingTest.hpp"
 #include "drivers/result_checks.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
@@ -175,7 +176,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     check_compression(run.measures, c.loads.gravity == 0);
     require_finite(j);
   }
-  out.finish(c.name, j);
+  out.finish(c.name, "static equilibrium (explicit.tolerance)", j);
   run.summary = std::move(j);
   run.model = std::move(prep.model);
   return run;
@@ -183,6 +184,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
 
 Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
                           const CrosscheckTolerance& tol) {
+  test_for(c, Command::crosscheck);
   Crosscheck x;
   ExplicitRunOptions eo = o;
   eo.out_dir.clear(); // the cross-check writes its own summary

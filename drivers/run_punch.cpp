@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "drivers/loading/LoadingTest.hpp"
+#include "drivers/remove_floppy.hpp"
 #include "drivers/result_checks.hpp"
 #include "parallel/petsc_runtime.hpp"
 #include "partition/parts.hpp"
@@ -19,8 +21,9 @@ PunchTest make_punch_test(const CaseConfig& c, const Model& m) {
 
 PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session,
                         bool distribute) {
-  if (c.test.type != "punch")
-    throw CaseError(c.file + ": test.type = \"" + c.test.type + "\" is not a punch test");
+  // The punch's own driver: a case of another test is refused as a command that does not run
+  // it refuses it.
+  if (c.test.type != "punch") find_loading_test(c.test.type).refuse(c);
   const auto t_start = Clock::now();
   StaticSession own;
   StaticSession& s = session ? *session : own;

@@ -190,7 +190,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   j["seconds"] = {{"total", run.seconds}, {"packing", t_packing}, {"bonds", t_bonds}};
   check_explicit_state(s);
   require_finite(j);
-  out.finish(c.name, j);
+  out.finish(c.name, "the specimen failed (test.post_peak) or reached test.max_strain", j);
   run.u = s.displacement();
   run.broken = s.broken();
   run.steps = s.steps();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 
+#include "drivers/loading/LoadingTest.hpp"
 #include "drivers/run_case.hpp"
 #include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
@@ -212,6 +213,7 @@ SweepResult run_sweep(const SweepOptions& o) {
     auto all = o.overrides;
     all.insert(all.end(), p.begin(), p.end());
     cases.push_back(load_case(o.case_file, all)); // every point is checked before any solve
+    test_for(cases.back(), Command::sweep);       // its test too
   }
   SweepResult r;
   StaticSession session;
@@ -229,9 +231,8 @@ SweepResult run_sweep(const SweepOptions& o) {
       label += kv;
     }
     try {
-      const StaticRun run = run_static_case(cases[i], "", &session);
+      point["summary"] = find_loading_test(cases[i].test.type).solve_static(cases[i], "", &session);
       point["status"] = "ok";
-      point["summary"] = run.summary;
     } catch (const std::exception& e) {
       // Every point's case was checked above, so what fails here is the model at that point (a
       // mechanism at low CN, no bonds left): a result of the sweep, not its end.

@@ -7,7 +7,7 @@ add_executable(bdem_tests
   test_sweep.cpp test_calibrate.cpp test_random_poisson.cpp test_fem.cpp
   test_compare.cpp test_block_rows.cpp test_partition.cpp test_breakage.cpp
   test_segment_walls.cpp test_checkpoint.cpp test_cutting.cpp test_strength.cpp test_static_start.cpp
-  test_output_set.cpp)
+  test_output_set.cpp test_registry.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -24,7 +24,7 @@ gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "PetscFau
   PROPERTIES TIMEOUT 600 LABELS faults ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
 
 # The command line as a user meets it: exit status and messages of the real binary.
-add_executable(bdem_cli_tests test_cli.cpp)
+add_executable(bdem_cli_tests test_cli.cpp test_cli_commands.cpp)
 target_link_libraries(bdem_cli_tests PRIVATE GTest::gtest GTest::gtest_main)
 target_include_directories(bdem_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bdem_cli_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"

@@ -1,0 +1,74 @@
+#include "drivers/loading/LoadingTest.hpp"
+
+#include <algorithm>
+
+namespace bdem {
+
+const std::vector<Command>& test_commands() {
+  static const std::vector<Command> all = {Command::static_solve, Command::explicit_run,
+                                           Command::crosscheck,   Command::sweep,
+                                           Command::calibrate,    Command::compare};
+  return all;
+}
+
+std::string command_name(Command c) {
+  switch (c) {
+  case Command::static_solve:
+    return "static";
+  case Command::explicit_run:
+    return "explicit";
+  case Command::crosscheck:
+    return "crosscheck";
+  case Command::sweep:
+    return "sweep";
+  case Command::calibrate:
+    return "calibrate";
+  case Command::compare:
+    return "compare";
+  }
+  return "?";
+}
+
+bool LoadingTest::runs(Command c) const {
+  const std::vector<Command> mine = commands();
+  return std::find(mine.begin(), mine.end(), c) != mine.end();
+}
+
+void LoadingTest::refuse(const CaseConfig& c) const {
+  throw CaseError(c.file + ": test.type = \"" + name() + "\": " + runs_where());
+}
+
+nlohmann::json LoadingTest::solve_static(const CaseConfig& c, const std::string&,
+                                         StaticSession*) const {
+  refuse(c);
+}
+
+std::string LoadingTest::static_report(const CaseConfig& c, const nlohmann::json&) const {
+  refuse(c);
+}
+
+nlohmann::json LoadingTest::run_explicit(const CaseConfig& c, const ExplicitRunOptions&) const {
+  refuse(c);
+}
+
+std::string LoadingTest::explicit_report(const CaseConfig& c, const nlohmann::json&,
+                                         const std::string&) const {
+  refuse(c);
+}
+
+const LoadingTest& find_loading_test(const std::string& name) {
+  std::string names;
+  for (const LoadingTest* t : loading_tests()) {
+    if (t->name() == name) return *t;
+    names += (names.empty() ? "" : ", ") + t->name();
+  }
+  throw CaseError("test.type: '" + name + "' is not one of: " + names);
+}
+
+const LoadingTest& test_for(const CaseConfig& c, Command command) {
+  const LoadingTest& t = find_loading_test(c.test.type);
+  if (!t.runs(command)) t.refuse(c);
+  return t;
+}
+
+} // namespace bdem

@@ -1,0 +1,100 @@
+#include "drivers/static_session.hpp"
+
+#include "drivers/packings/PackingStyle.hpp"
+#include "io/OutputSet.hpp"
+#include "io/ResultWriter.hpp"
+#include "io/Summary.hpp"
+#include "parallel/petsc_runtime.hpp"
+
+namespace bdem {
+
+nlohmann::json run_parameters(const CaseConfig& c, const Model& m) {
+  nlohmann::json p = {{"dgap", m.bond_gap},
+                      {"kn", c.bonds.kn},
+                      {"ks_ratio", c.bonds.ks_ratio},
+                      {"dwr", c.bonds.dwr},
+                      {"shear_lever", c.bonds.shear_lever},
+                      {"wall_kn", c.wall_kn()},
+                      {"displacement", c.test.displacement}};
+  if (c.bonds.target_cn) p["target_cn"] = *c.bonds.target_cn;
+  find_packing(c.packing.type).describe(c.packing, p);
+  return p;
+}
+
+LinearSolver& session_solver(const CaseConfig& c, StaticSession& session) {
+  const SolverOptions options{c.solver.type, c.solver.ordering};
+  if (!session.solver || session.options.type != options.type ||
+      session.options.ordering != options.ordering) {
+    session.solver = make_solver(options);
+    session.options = options;
+  }
+  return *session.solver;
+}
+
+StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
+                        LinearSolver& solver) {
+  StaticOptions options;
+  options.zero_mechanisms = c.bonds.floppy == "zero";
+  return solve_static(m, dofs, solver, options);
+}
+
+void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& solver,
+                    nlohmann::json& j) {
+  j["dofs"] = r.unknowns;
+  j["walls"] = nlohmann::json::array();
+  for (std::size_t w = 0; w < m.walls.size(); ++w)
+    j["walls"].push_back({{"name", m.walls[w].name},
+                          {"fx", r.reactions[w].fx},
+                          {"fy", r.reactions[w].fy},
+                          {"normal_force", r.reactions[w].normal}});
+  j["solver"] = solver.name();
+  j["ordering"] = r.stats.ordering;
+  j["residual"] = r.residual;
+  j["force_residual"] = r.force_residual;
+  j["factor_nnz"] = r.stats.factor_nnz;
+  j["factor_flops"] = r.stats.factor_flops;
+  j["analysis_reused"] = r.analysis_reused;
+  j["mechanism_particles"] = r.mechanism_particles;
+  // Iterative backends only: a direct solve has neither.
+  if (r.stats.iterations > 0 || solver.name() == "petsc") {
+    j["iterations"] = r.stats.iterations;
+    j["ksp_residual"] = r.stats.residual;
+    // The check that the answer is unique (no mechanism), on the solve's preconditioner.
+    j["mechanism_check"] = {{"iterations", r.stats.probe_iterations},
+                            {"seconds", r.stats.probe_seconds}};
+  }
+  if (r.stats.mg_aggregates > 0)
+    j["multigrid"] = {{"aggregates", r.stats.mg_aggregates},
+                      {"coarse_rows", r.stats.mg_coarse_rows},
+                      {"dropped_mode_columns", r.stats.mg_dropped_columns}};
+}
+
+void stage_static_result(const CaseConfig& c, const Model& m, const StaticResult& r, OutputSet& set,
+                         nlohmann::json& j) {
+  StaticOutput out;
+  out.model = &m;
+  out.displacement = r.u;
+  out.bond_forces = bond_forces(m, r.u);
+  for (const auto& [k, v] : j["parameters"].items()) {
+    if (v.is_number())
+      out.numeric_parameters[k] = v.get<double>();
+    else if (v.is_string())
+      out.text_parameters[k] = v.get<std::string>();
+  }
+  out.text_parameters["case"] = c.name;
+  write_static_result(set, out);
+  j["outputs"] = {{"result", "result.h5"}, {"xdmf", "result.xdmf"}};
+}
+
+void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
+                          const std::string& out_dir, nlohmann::json& j) {
+  // A whole model under MPI: every rank computed everything, rank 0 writes. A distributed one:
+  // every rank writes its part of result.h5 (collectively), rank 0 the rest.
+  if (!m.part.active() && !is_output_rank()) return;
+  OutputSet set(out_dir);
+  stage_static_result(c, m, r, set, j);
+  set.write_json("summary.json", j);
+  set.commit();
+}
+
+} // namespace bdem
