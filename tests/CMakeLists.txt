@@ -1,4 +1,7 @@
 include(GoogleTest)
+# Parameterised tests (TEST_P) name their instances (Prefix/Suite.Test/r0p2): NO_PRETTY_VALUES
+# keeps the ctest names to those, without the "# GetParam() = ..." gtest lists beside them (an
+# executable that gains a TEST_P takes it too).
 
 add_executable(bdem_tests
   test_packing_bonds.cpp test_bond_law.cpp test_assembly.cpp test_mechanism.cpp test_ucs.cpp
@@ -10,17 +13,20 @@ add_executable(bdem_tests
   test_output_set.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
 
 # PETSc starts OpenMPI, whose plugins keep allocations past MPI_Finalize (and are unloaded, so
 # LeakSanitizer cannot even name them): leak checking is off for this executable only; the
 # address and undefined-behaviour checks stay on.
 add_executable(bdem_petsc_tests test_petsc.cpp test_particle_multigrid.cpp)
 target_link_libraries(bdem_petsc_tests PRIVATE bdem_core petsc::petsc GTest::gtest GTest::gtest_main)
-gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-PetscFaults.*"
+# (A parameterised suite's tests are named Prefix/Suite.Test/Param: PetscFaults/* is theirs.)
+gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+  TEST_FILTER "-PetscFaults.*:PetscFaults/*"
   PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
 # Mechanisms, non-converging and misspelt options on the PETSc path (label faults).
-gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "PetscFaults.*"
+gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+  TEST_FILTER "PetscFaults.*:PetscFaults/*"
   PROPERTIES TIMEOUT 600 LABELS faults ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
 
 # The command line as a user meets it: exit status and messages of the real binary.
@@ -79,8 +85,8 @@ endif()
 # (ctest -L faults runs them alone).
 add_executable(bdem_result_check_tests test_result_checks.cpp)
 target_link_libraries(bdem_result_check_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
-gtest_discover_tests(bdem_result_check_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
-  LABELS faults)
+gtest_discover_tests(bdem_result_check_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+  PROPERTIES TIMEOUT 600 LABELS faults)
 
 # Fault tests (label faults): every numeric case key at extreme values and the ends of its range,
 # case paths that are not files, models beyond memory; the real binary on small models.
