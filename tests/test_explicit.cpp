@@ -5,26 +5,13 @@
 #include <random>
 
 #include "explicit/ExplicitSolver.hpp"
-#include "model/TrianglePacking.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
+using test::triangle_model; // the free bonded clusters (no walls) of these tests
 
 namespace {
-// A free bonded cluster (no walls): a small triangle specimen, long-range bonds optional.
-Model cluster(int N, double r, double dwr, double gap = 0.2,
-              ShearLever lever = ShearLever::MidGap) {
-  TrianglePacking t;
-  t.n = t.rows = N;
-  Model m;
-  m.particles = t.build();
-  m.bonds = find_bonds(m.particles, gap);
-  m.law.kn = 1e9;
-  m.law.ks = r * 1e9;
-  m.law.dwr = dwr;
-  m.law.lever = lever;
-  return m;
-}
-
 // Drives the solver along an exact rigid rotation at rate w about (cx, cy) for `steps` steps,
 // with v(n+1/2) = (u(n+1) - u(n)) / dt as the leapfrog has it. Returns the angle turned.
 double rotate_rigidly(ExplicitSolver& s, const Particles& P, double w, double cx, double cy,
@@ -56,8 +43,8 @@ double max_bond_force(const ExplicitSolver& s) {
 } // namespace
 
 TEST(Explicit, UndampedFreeVibrationConservesEnergy) {
-  const Model m = cluster(6, 0.3, 0.5);
-  const DofMap all(m.particles.size(), true);
+  const Model m = triangle_model(6, 0.01, 0.3, 0.5);
+  const DofMap all = test::free_dofs(m);
   ExplicitParams p;
   p.damping = 0;
   // Default safety (0.8 of the limit). total_energy() is the leapfrog's own invariant
@@ -83,8 +70,8 @@ TEST(Explicit, UndampedFreeVibrationConservesEnergy) {
 }
 
 TEST(Explicit, TimeStepAboveTheLimitIsRefusedAndTheLimitIsStable) {
-  const Model m = cluster(6, 0.2, 0.5);
-  const DofMap all(m.particles.size(), true);
+  const Model m = triangle_model(6, 0.01, 0.2, 0.5);
+  const DofMap all = test::free_dofs(m);
   const double limit = ExplicitSolver(m, all, {}).critical_dt();
   ASSERT_GT(limit, 0);
   ExplicitParams too_big;
@@ -117,24 +104,30 @@ TEST(Explicit, TimeStepAboveTheLimitIsRefusedAndTheLimitIsStable) {
   EXPECT_DOUBLE_EQ(ExplicitSolver(m, all, full).dt(), limit);
 }
 
-TEST(Explicit, RigidRotationLeavesBondsUnloaded) {
+// dGap / d: nearest neighbours, and long-range bonds with large gaps.
+class RigidRotation : public testing::TestWithParam<double> {};
+
+TEST_P(RigidRotation, LeavesBondsUnloaded) {
   // Drive a free cluster along an exact rigid rotation about an arbitrary point; with mid-gap
   // lever arms the bonds must stay unloaded, including long-range bonds with large gaps.
-  for (double gap : {0.2, 20.2}) {
-    const Model m = cluster(5, 0.4, 0.6, gap);
-    const DofMap all(m.particles.size(), true);
-    ExplicitSolver s(m, all, {});
-    const double turned = rotate_rigidly(s, m.particles, 2e-3, 37, -12, 2000); // radians
-    const double resisted = 1e9 * 20 * turned; // a bond force if that turn were resisted
-    EXPECT_LT(max_bond_force(s), 1e-9 * resisted) << "gap " << gap;
-  }
+  const double gap_over_d = GetParam();
+  const Model m = triangle_model(5, gap_over_d, 0.4, 0.6);
+  const DofMap all = test::free_dofs(m);
+  ExplicitSolver s(m, all, {});
+  const double turned = rotate_rigidly(s, m.particles, 2e-3, 37, -12, 2000); // radians
+  const double resisted = 1e9 * 20 * turned; // a bond force if that turn were resisted
+  EXPECT_LT(max_bond_force(s), 1e-9 * resisted) << "dGap/d " << gap_over_d;
 }
+
+INSTANTIATE_TEST_SUITE_P(Explicit, RigidRotation, testing::Values(0.01, 1.01), [](const auto& i) {
+  return test::param_name({{"gap_over_d", i.param}});
+});
 
 TEST(Explicit, LiteralLeverArmsMakeRigidRotationShearGappedBonds) {
   // The contrast that shows the test above can fail: Eq. 11's literal arms give shear = gap *
   // rotation, so long-range (gapped) bonds load up under the same rigid rotation.
-  const Model m = cluster(5, 0.4, 0.0, 20.2, ShearLever::Radius);
-  const DofMap all(m.particles.size(), true);
+  const Model m = triangle_model(5, 1.01, 0.4, 0.0, ShearLever::Radius);
+  const DofMap all = test::free_dofs(m);
   ExplicitSolver s(m, all, {});
   const double angle = rotate_rigidly(s, m.particles, 1e-3, 0, 0, 100);
   const auto F = s.bond_forces();
@@ -144,10 +137,9 @@ TEST(Explicit, LiteralLeverArmsMakeRigidRotationShearGappedBonds) {
 
 TEST(Explicit, SameRunIsBitIdentical) {
   // Large enough for the threaded passes to run in parallel.
-  Model m = cluster(100, 0.2, 0.5);
-  m.walls = {Wall{"bottom", 0, 1, 0, 1e9, 0, 0}};
-  m.wall_contacts = find_wall_contacts(m.particles, m.walls, 1e-6);
-  DofMap dofs(m.particles.size(), true);
+  Model m = triangle_model(100, 0.01, 0.2, 0.5);
+  test::add_bottom_wall(m, 1e9);
+  const DofMap dofs = test::free_dofs(m);
   auto run = [&] {
     ExplicitSolver s(m, dofs, {});
     for (int k = 0; k < 100; ++k) {
