@@ -13,28 +13,14 @@
 #include "model/Partition.hpp"
 #include "model/RandomPacking.hpp"
 #include "model/TrianglePacking.hpp"
-#include "tests/ThreadRanks.hpp"
-#include "triangle_model.hpp"
 #include "partition/parts.hpp"
+#include "tests/ThreadRanks.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
 namespace {
-
-Model random_model() {
-  RandomPacking r;
-  r.width = r.height = 400;
-  r.rmin = 4, r.rmax = 6;
-  r.seed = 3;
-  Model m;
-  m.particles = r.build();
-  m.bonds = find_bonds(m.particles, 1.0);
-  m.law.kn = 1e9, m.law.ks = 2e8, m.law.dwr = 0.5;
-  const Bounds b = disk_bounds(m.particles);
-  m.walls = {{"bottom", 0, 1, b.ymin, 1e10, 0, 0}, {"top", 0, -1, -b.ymax, 1e10, 0, -0.01}};
-  m.wall_contacts = find_wall_contacts(m.particles, m.walls, 1e-3);
-  return m;
-}
 
 using Pair = std::pair<std::int64_t, std::int64_t>;
 
@@ -101,15 +87,12 @@ void check_parts(const Model& whole, const DofMap& dofs, int ranks, MakePart mak
 
 TEST(Partition, EveryParticleAndBondBelongsToExactlyOneRank) {
   const Model lattice = test::triangle_model(30, 1.01, 0.2, 0.5);
-  DofMap dofs(lattice.particles.size(), true);
-  dofs.pin(7, 0);
-  dofs.pin(7, 2);
+  const DofMap dofs = test::pinned_dofs(lattice, true, {{7, 0}, {7, 2}});
   for (int ranks : {1, 2, 3, 7})
     check_parts(lattice, dofs, ranks, [&](int r) { return cut_part(lattice, r, ranks); });
-  const Model random = random_model();
+  const Model random = test::random_ucs_model();
   ASSERT_GT(random.wall_contacts.size(), 10u);
-  DofMap rdofs(random.particles.size(), true);
-  rdofs.pin(0, 0);
+  const DofMap rdofs = test::pinned_dofs(random, true, {{0, 0}});
   for (int ranks : {2, 5})
     check_parts(random, rdofs, ranks, [&](int r) { return cut_part(random, r, ranks); });
 }
@@ -117,28 +100,36 @@ TEST(Partition, EveryParticleAndBondBelongsToExactlyOneRank) {
 // The lattice built by parts, without the whole, is the whole lattice cut: the same disks under
 // the same ids, every bond once (whole bond count = the ranks' counts added up), with one and
 // three neighbour shells, on grids of 2 x 1 up to 3 x 2 blocks and on a tall specimen.
-TEST(Partition, LatticeBuiltByPartsIsTheWholeLatticeCut) {
-  for (const auto& [n, rows, gap] : {std::tuple{30, 30, 0.01}, std::tuple{40, 40, 0.01},
-                                     std::tuple{30, 30, 1.01}, std::tuple{12, 41, 0.2}}) {
-    TrianglePacking t;
-    t.n = n, t.rows = rows;
-    Model whole;
-    whole.particles = t.build();
-    whole.bonds = find_bonds(whole.particles, gap * t.diameter);
-    const DofMap dofs(whole.particles.size(), true);
-    for (int ranks : {1, 2, 3, 4, 6}) {
-      std::int64_t bonds = 0;
-      check_parts(whole, dofs, ranks, [&](int r) {
-        Model part = lattice_part(t, gap * t.diameter, r, ranks);
-        bonds += part.part.bonds;
-        EXPECT_EQ(part.part.bounds.xmax, t.width());
-        EXPECT_DOUBLE_EQ(part.part.bounds.ymax, disk_bounds(whole.particles).ymax);
-        return part;
-      });
-      EXPECT_EQ(bonds, static_cast<std::int64_t>(whole.bonds.size())) << n << " " << ranks;
-    }
+// Parameters: disks a row, rows, dGap / d.
+class LatticeBuiltByParts : public testing::TestWithParam<std::tuple<int, int, double>> {};
+
+TEST_P(LatticeBuiltByParts, IsTheWholeLatticeCut) {
+  const auto [n, rows, gap] = GetParam();
+  const TrianglePacking t = test::triangle(n, rows);
+  const Model whole = test::bonded_lattice(t, gap);
+  const DofMap dofs = test::free_dofs(whole);
+  for (int ranks : {1, 2, 3, 4, 6}) {
+    std::int64_t bonds = 0;
+    check_parts(whole, dofs, ranks, [&](int r) {
+      Model part = lattice_part(t, gap * t.diameter, r, ranks);
+      bonds += part.part.bonds;
+      EXPECT_EQ(part.part.bounds.xmax, t.width());
+      EXPECT_DOUBLE_EQ(part.part.bounds.ymax, disk_bounds(whole.particles).ymax);
+      return part;
+    });
+    EXPECT_EQ(bonds, static_cast<std::int64_t>(whole.bonds.size())) << n << " " << ranks;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Partition, LatticeBuiltByParts,
+                         testing::Values(std::tuple{30, 30, 0.01}, std::tuple{40, 40, 0.01},
+                                         std::tuple{30, 30, 1.01}, std::tuple{12, 41, 0.2}),
+                         [](const auto& i) {
+                           // (no structured binding: its commas would split the macro's arguments)
+                           const std::string shape = std::to_string(std::get<0>(i.param)) + "x" +
+                                                     std::to_string(std::get<1>(i.param));
+                           return test::param_name(shape, {{"gap_over_d", std::get<2>(i.param)}});
+                         });
 
 TEST(Partition, OnePartOfOneHoldsTheWholeModelWithoutGhosts) {
   const Model m = test::triangle_model(10, 0.01, 0.0, 0.0);
@@ -151,10 +142,10 @@ TEST(Partition, OnePartOfOneHoldsTheWholeModelWithoutGhosts) {
 // Any packing's particles, bonded by parts (particles_part): the same disks under their ids in
 // the whole packing, every bond of the whole network once, on grids of 2 x 1 up to 3 x 2 blocks.
 TEST(Partition, PackingBondedByPartsIsTheWholeNetworkCut) {
-  Model random = random_model();
+  Model random = test::random_ucs_model();
   random.walls.clear(); // the parts have none yet: the test sets them on the parts
   random.wall_contacts.clear();
-  const DofMap dofs(random.particles.size(), true);
+  const DofMap dofs = test::free_dofs(random);
   for (int ranks : {1, 2, 3, 4, 6}) {
     std::int64_t bonds = 0;
     check_parts(random, dofs, ranks, [&](int r) {
@@ -205,35 +196,41 @@ TEST(Partition, PackingSpreadOverRanksGivesTheSameParts) {
 
 // The dGap of a CN target found over the ranks' pieces is the one found on the whole packing:
 // random disks (every gap distinct) and the lattice (shells of equal gaps, taken or left whole).
-TEST(Partition, ContactNumberTargetOverRanksFindsTheSameGap) {
+// Parameters: the lattice (else the random disks), the contact number.
+class ContactNumberTarget : public testing::TestWithParam<std::tuple<bool, double>> {};
+
+TEST_P(ContactNumberTarget, OverRanksFindsTheSameGap) {
+  const auto [on_lattice, cn] = GetParam();
   RandomPacking r;
   r.width = 400, r.height = 350;
-  const Particles random = r.build();
-  TrianglePacking t;
-  t.n = 15, t.rows = 14;
-  const Particles lattice = t.build();
-  for (const auto& [whole, cn] : {std::pair{&random, 4.5}, std::pair{&random, 5.7},
-                                  std::pair{&lattice, 6.0}, std::pair{&lattice, 9.0}}) {
-    const GapForContactNumber serial = gap_for_contact_number(*whole, cn);
-    for (int ranks : {1, 2, 3}) {
-      std::vector<GapForContactNumber> got(ranks);
-      test::ThreadRanks::run(ranks, [&](Exchange& ex) {
-        const PackingPiece piece = whole == &lattice ? t.build_piece(ex.rank(), ex.ranks())
-                                                     : slice_piece(*whole, ex.rank(), ex.ranks());
-        got[ex.rank()] = gap_for_contact_number(piece, cn, ex);
-      });
-      for (const GapForContactNumber& g : got) {
-        EXPECT_EQ(g.gap, serial.gap) << "CN " << cn << ", " << ranks << " ranks";
-        EXPECT_EQ(g.cn, serial.cn);
-      }
+  const TrianglePacking t = test::triangle(15, 14);
+  const Particles whole = on_lattice ? t.build() : r.build();
+  const GapForContactNumber serial = gap_for_contact_number(whole, cn);
+  for (int ranks : {1, 2, 3}) {
+    std::vector<GapForContactNumber> got(ranks);
+    test::ThreadRanks::run(ranks, [&](Exchange& ex) {
+      const PackingPiece piece = on_lattice ? t.build_piece(ex.rank(), ex.ranks())
+                                            : slice_piece(whole, ex.rank(), ex.ranks());
+      got[ex.rank()] = gap_for_contact_number(piece, cn, ex);
+    });
+    for (const GapForContactNumber& g : got) {
+      EXPECT_EQ(g.gap, serial.gap) << "CN " << cn << ", " << ranks << " ranks";
+      EXPECT_EQ(g.cn, serial.cn);
     }
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Partition, ContactNumberTarget,
+                         testing::Values(std::tuple{false, 4.5}, std::tuple{false, 5.7},
+                                         std::tuple{true, 6.0}, std::tuple{true, 9.0}),
+                         [](const auto& i) {
+                           return test::param_name(std::get<0>(i.param) ? "lattice" : "random",
+                                                   {{"cn", std::get<1>(i.param)}});
+                         });
+
 // A lattice piece is that slice of the whole lattice, bit for bit.
 TEST(Partition, LatticePieceIsASliceOfTheLattice) {
-  TrianglePacking t;
-  t.n = 7, t.rows = 5;
+  const TrianglePacking t = test::triangle(7, 5);
   const Particles whole = t.build();
   for (int ranks : {1, 2, 3, 7}) {
     std::size_t seen = 0;
