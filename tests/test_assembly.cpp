@@ -10,9 +10,9 @@
 #include <string>
 
 #include "assembly/assemble_stiffness.hpp"
-#include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
-#include "triangle_model.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 using bdem::test::triangle_model;
@@ -28,9 +28,8 @@ bool interior(const Particles& p, std::size_t k, double margin) {
 
 TEST(Assembly, MatrixVectorProductEqualsBondLawForces) {
   Model m = triangle_model(6, 1.01, 0.3, 0.5);
-  m.walls = {Wall{"bottom", 0, 1, 0, 2e9, 0, 0}};
-  m.wall_contacts = find_wall_contacts(m.particles, m.walls, 1e-6);
-  DofMap dofs(m.particles.size(), true);
+  test::add_bottom_wall(m, 2e9);
+  const DofMap dofs = test::free_dofs(m);
   StiffnessAssembler a(m, dofs);
   a.assemble();
   std::mt19937 rng(3);
@@ -48,10 +47,8 @@ TEST(Assembly, MatrixVectorProductEqualsBondLawForces) {
 }
 
 TEST(Assembly, PatternIsSortedLowerTriangle) {
-  Model m = triangle_model(7, 1.01, 0.2, 0.0);
-  DofMap dofs(m.particles.size(), true);
-  dofs.pin(3, 0);
-  dofs.pin(10, 2);
+  const Model m = triangle_model(7, 1.01, 0.2, 0.0);
+  const DofMap dofs = test::pinned_dofs(m, true, {{3, 0}, {10, 2}});
   StiffnessAssembler a(m, dofs);
   const SymmetricMatrix& K = a.matrix();
   EXPECT_EQ(K.n, 3 * static_cast<long>(m.particles.size()) - 2);
@@ -63,46 +60,53 @@ TEST(Assembly, PatternIsSortedLowerTriangle) {
   }
 }
 
-TEST(Assembly, AffineFieldLeavesNoForceOnInteriorParticles) {
+// Parameter: dGap / d (nearest neighbours; three shells).
+class AffineField : public testing::TestWithParam<double> {};
+
+TEST_P(AffineField, LeavesNoForceOnInteriorParticles) {
   // Uniform strain plus a rigid rotation, with theta = the rotation: the triangle lattice is
   // centrosymmetric, so every interior particle is in equilibrium under it (Sec. 2.2's
   // hyper-elastic assumption holds exactly).
-  for (double gap : {0.01, 1.01}) {
-    Model m = triangle_model(100, gap, 0.5, 0.8);
-    const Particles& p = m.particles;
-    const double exx = 1e-4, eyy = -3e-4, exy = 2e-4, w = 5e-4;
-    std::vector<double> u(3 * p.size());
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      u[3 * k] = exx * p.x[k] + (exy - w) * p.y[k];
-      u[3 * k + 1] = (exy + w) * p.x[k] + eyy * p.y[k];
-      u[3 * k + 2] = w;
-    }
-    DofMap dofs(p.size(), true);
-    StiffnessAssembler a(m, dofs);
-    a.assemble();
-    const auto Ku = a.matrix().multiply(dofs.restrict_to_unknowns(u));
-    // Scale: the force one bond carries under this strain.
-    const double bond_force = m.law.kn * 20 * 4e-4;
-    double worst = 0;
-    int checked = 0;
-    for (std::size_t k = 0; k < p.size(); ++k)
-      if (interior(p, k, 3 * 20.0)) {
-        ++checked;
-        for (int c = 0; c < 3; ++c)
-          worst = std::max(worst, std::abs(Ku[3 * k + c]));
-      }
-    EXPECT_GT(checked, 8000);
-    EXPECT_LT(worst / bond_force, 1e-10) << "dGap/d = " << gap;
+  const double gap = GetParam();
+  const Model m = triangle_model(100, gap, 0.5, 0.8);
+  const Particles& p = m.particles;
+  const double exx = 1e-4, eyy = -3e-4, exy = 2e-4, w = 5e-4;
+  std::vector<double> u(3 * p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    u[3 * k] = exx * p.x[k] + (exy - w) * p.y[k];
+    u[3 * k + 1] = (exy + w) * p.x[k] + eyy * p.y[k];
+    u[3 * k + 2] = w;
   }
+  const DofMap dofs = test::free_dofs(m);
+  StiffnessAssembler a(m, dofs);
+  a.assemble();
+  const auto Ku = a.matrix().multiply(dofs.restrict_to_unknowns(u));
+  // Scale: the force one bond carries under this strain.
+  const double bond_force = m.law.kn * 20 * 4e-4;
+  double worst = 0;
+  int checked = 0;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (interior(p, k, 3 * 20.0)) {
+      ++checked;
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(Ku[3 * k + c]));
+    }
+  EXPECT_GT(checked, 8000);
+  EXPECT_LT(worst / bond_force, 1e-10) << "dGap/d = " << gap;
 }
 
-TEST(CholmodSolver, AllOrderingsSolveLikeADenseSolver) {
+INSTANTIATE_TEST_SUITE_P(Assembly, AffineField, testing::Values(0.01, 1.01), [](const auto& i) {
+  return test::param_name({{"gap_over_d", i.param}});
+});
+
+// Parameter: CHOLMOD's fill-reducing ordering.
+class CholmodOrdering : public testing::TestWithParam<const char*> {};
+
+TEST_P(CholmodOrdering, SolvesLikeADenseSolver) {
+  const char* ord = GetParam();
   Model m = triangle_model(8, 0.01, 0.2, 0.5);
-  m.walls = {Wall{"bottom", 0, 1, 0, 1e9, 0, 0},
-             Wall{"top", 0, -1, -disk_bounds(m.particles).ymax, 1e9, 0, -0.01}};
-  m.wall_contacts = find_wall_contacts(m.particles, m.walls, 1e-6);
-  DofMap dofs(m.particles.size(), true);
-  dofs.pin(3, 0);
+  test::add_ucs_walls(m, 1e9, -0.01, 1e-6);
+  const DofMap dofs = test::pinned_dofs(m, true, {{3, 0}});
   StiffnessAssembler a(m, dofs);
   a.assemble();
   const SymmetricMatrix& K = a.matrix();
@@ -112,30 +116,32 @@ TEST(CholmodSolver, AllOrderingsSolveLikeADenseSolver) {
       D(K.rowind[k], c) = D(c, K.rowind[k]) = K.values[k];
   const auto f = a.wall_load();
   const Eigen::VectorXd ref = D.ldlt().solve(Eigen::Map<const Eigen::VectorXd>(f.data(), K.n));
-  for (const char* ord : {"geometric", "nested_dissection", "amd", "cholmod"}) {
-    CholmodSolver s(ord);
-    s.analyse(K);
-    s.factor(K);
-    const auto x = s.solve(f);
-    const Eigen::VectorXd xe = Eigen::Map<const Eigen::VectorXd>(x.data(), K.n);
-    EXPECT_LT((xe - ref).norm(), 1e-9 * ref.norm()) << ord;
-    EXPECT_GT(s.stats().factor_nnz, 0) << ord;
-    // Refactoring new values with the same pattern reuses the analysis and stays right.
-    SymmetricMatrix K2 = K;
-    for (auto& v : K2.values)
-      v *= 2;
-    s.factor(K2);
-    const auto x2 = s.solve(f);
-    for (long k = 0; k < K.n; ++k)
-      EXPECT_NEAR(x2[k], 0.5 * x[k], 1e-9 * ref.norm());
-  }
+  CholmodSolver s(ord);
+  s.analyse(K);
+  s.factor(K);
+  const auto x = s.solve(f);
+  const Eigen::VectorXd xe = Eigen::Map<const Eigen::VectorXd>(x.data(), K.n);
+  EXPECT_LT((xe - ref).norm(), 1e-9 * ref.norm()) << ord;
+  EXPECT_GT(s.stats().factor_nnz, 0) << ord;
+  // Refactoring new values with the same pattern reuses the analysis and stays right.
+  SymmetricMatrix K2 = K;
+  for (auto& v : K2.values)
+    v *= 2;
+  s.factor(K2);
+  const auto x2 = s.solve(f);
+  for (long k = 0; k < K.n; ++k)
+    EXPECT_NEAR(x2[k], 0.5 * x[k], 1e-9 * ref.norm());
 }
+
+INSTANTIATE_TEST_SUITE_P(CholmodSolver, CholmodOrdering,
+                         testing::Values("geometric", "nested_dissection", "amd", "cholmod"),
+                         [](const auto& i) { return std::string(i.param); });
 
 TEST(CholmodSolver, RunsOnOpenBlasNotTheReferenceBlas) {
   // CHOLMOD's supernodes run in whatever libblas.so.3 resolves to; the reference BLAS is several
   // times slower.
-  Model m = triangle_model(30, 0.01, 0.2, 0.5);
-  DofMap dofs(m.particles.size(), true);
+  const Model m = triangle_model(30, 0.01, 0.2, 0.5);
+  const DofMap dofs = test::free_dofs(m);
   StiffnessAssembler a(m, dofs);
   a.assemble();
   SymmetricMatrix K = a.matrix();
