@@ -12,26 +12,15 @@
 #include "io/CaseFile.hpp"
 #include "io/FrameWriter.hpp"
 #include "model/Fragments.hpp"
-#include "model/RandomPacking.hpp"
-#include "model/TrianglePacking.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
+using test::disk_pair; // two unit disks touching along x
 
 namespace {
 
-constexpr double kn = 1e9;
-
-// Two unit disks touching along x (gap 0), bonded unless `bond` is false.
-Model pair(bool bond, double dwr = 0, double ks_ratio = 0.5) {
-  Model m;
-  m.particles.add(0, 0, 1, 2700);
-  m.particles.add(2, 0, 1, 2700);
-  if (bond) m.bonds = find_bonds(m.particles, 0.01);
-  m.law.kn = kn;
-  m.law.ks = ks_ratio * kn;
-  m.law.dwr = dwr;
-  return m;
-}
+constexpr double kn = 1e9; // the builders' kn
 
 ExplicitParams with_contacts(double friction = 0.5, double ks_ratio = 0.5) {
   ExplicitParams p;
@@ -65,10 +54,10 @@ private:
 // Pulled apart, the bond breaks in tension once a sub-spring's stress F/2 / (w/2) reaches the
 // tensile strength: F = sigma_t w, w = 2 min(R) = 2.
 TEST(Breakage, TensionBreaksAtTheTensileStrength) {
-  Model m = pair(true);
+  Model m = disk_pair(true);
   ASSERT_EQ(m.bonds.size(), 1u);
   m.law.tensile_strength = 3e6;
-  ExplicitSolver s(m, DofMap(2, true), with_contacts());
+  ExplicitSolver s(m, test::free_dofs(m), with_contacts());
   Drive drive(s);
   const double step = 1e-5, at = 3e6 * 2 / kn; // extension at which F = sigma_t w
   double last_force = 0;
@@ -90,43 +79,49 @@ TEST(Breakage, TensionBreaksAtTheTensileStrength) {
 
 // Pressed together with N and then sheared, it breaks when tau = |Fs| / w reaches
 // c - sigma tan(phi), sigma = -N / w: at |Fs| = c w + N tan(phi).
-TEST(Breakage, ShearBreaksOnTheMohrCoulombLine) {
-  for (double phi_deg : {0.0, 30.0}) {
-    Model m = pair(true, 0, 0.5);
-    m.law.cohesion = 2e6;
-    m.law.friction_angle = phi_deg * std::numbers::pi / 180;
-    ExplicitSolver s(m, DofMap(2, true), with_contacts());
-    Drive drive(s);
-    const double squeeze = 1e-3, N = kn * squeeze;
-    drive.step(-squeeze, 0, 0);
-    ASSERT_EQ(s.broken_count(), 0u);
-    EXPECT_NEAR(s.bond_forces()[0].normal, -N, 1e-9 * N);
-    const double step = 1e-6; // shear force steps of ks * step = 500 N
-    // The pressure eases a little as the disks slide past each other (the bond lengthens): the
-    // line is taken at the normal force of the step before the break.
-    double before = 0, expected = 0;
-    for (int k = 0; k < 100000 && s.broken_count() == 0; ++k) {
-      before = std::abs(s.bond_forces()[0].shear);
-      expected = 2e6 * 2 - s.bond_forces()[0].normal * std::tan(m.law.friction_angle);
-      drive.step(0, step, 0);
-    }
-    ASSERT_EQ(s.broken_count(), 1u) << phi_deg;
-    EXPECT_EQ(s.broken()[0], BondBreak::shear);
-    EXPECT_LT(before, expected);
-    EXPECT_GE(before + 0.5 * kn * step * (1 + 1e-9), expected) << phi_deg;
-    // Still pressed: the pair is a contact now, carrying the load in compression.
-    drive.step(0, 0, 0);
-    ASSERT_NE(s.contacts(), nullptr);
-    EXPECT_EQ(s.contacts()->touching(), 1u);
+// Parameter: the friction angle phi (degrees).
+class ShearBreak : public testing::TestWithParam<double> {};
+
+TEST_P(ShearBreak, IsOnTheMohrCoulombLine) {
+  const double phi_deg = GetParam();
+  Model m = disk_pair(true, 0, 0.5);
+  m.law.cohesion = 2e6;
+  m.law.friction_angle = phi_deg * std::numbers::pi / 180;
+  ExplicitSolver s(m, test::free_dofs(m), with_contacts());
+  Drive drive(s);
+  const double squeeze = 1e-3, N = kn * squeeze;
+  drive.step(-squeeze, 0, 0);
+  ASSERT_EQ(s.broken_count(), 0u);
+  EXPECT_NEAR(s.bond_forces()[0].normal, -N, 1e-9 * N);
+  const double step = 1e-6; // shear force steps of ks * step = 500 N
+  // The pressure eases a little as the disks slide past each other (the bond lengthens): the
+  // line is taken at the normal force of the step before the break.
+  double before = 0, expected = 0;
+  for (int k = 0; k < 100000 && s.broken_count() == 0; ++k) {
+    before = std::abs(s.bond_forces()[0].shear);
+    expected = 2e6 * 2 - s.bond_forces()[0].normal * std::tan(m.law.friction_angle);
+    drive.step(0, step, 0);
   }
+  ASSERT_EQ(s.broken_count(), 1u) << phi_deg;
+  EXPECT_EQ(s.broken()[0], BondBreak::shear);
+  EXPECT_LT(before, expected);
+  EXPECT_GE(before + 0.5 * kn * step * (1 + 1e-9), expected) << phi_deg;
+  // Still pressed: the pair is a contact now, carrying the load in compression.
+  drive.step(0, 0, 0);
+  ASSERT_NE(s.contacts(), nullptr);
+  EXPECT_EQ(s.contacts()->touching(), 1u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Breakage, ShearBreak, testing::Values(0.0, 30.0), [](const auto& i) {
+  return test::param_name({{"phi", i.param}});
+});
 
 // Bending loads the two sub-springs oppositely (normal/2 +- M/d_b): one reaches the tensile
 // strength when M = sigma_t (w/2) d_b, with no normal force at all.
 TEST(Breakage, BendingBreaksOneSubSpring) {
-  Model m = pair(true, 0.5, 0.0);
+  Model m = disk_pair(true, 0.5, 0.0);
   m.law.tensile_strength = 1e6;
-  ExplicitSolver s(m, DofMap(2, true), with_contacts());
+  ExplicitSolver s(m, test::free_dofs(m), with_contacts());
   Drive drive(s);
   const double db = 0.5, kb = 0.25 * kn * db * db, M = 1e6 * 1.0 * db;
   const double step = 1e-6;
@@ -144,9 +139,9 @@ TEST(Breakage, BendingBreaksOneSubSpring) {
 // A broken bond's pair is a contact: it pushes back when pressed (kn times the overlap), and
 // pulls not at all.
 TEST(Breakage, BrokenBondPushesButDoesNotPull) {
-  Model m = pair(true);
+  Model m = disk_pair(true);
   m.law.tensile_strength = 1e5;
-  ExplicitSolver s(m, DofMap(2, true), with_contacts());
+  ExplicitSolver s(m, test::free_dofs(m), with_contacts());
   Drive drive(s);
   while (s.broken_count() == 0)
     drive.step(1e-5, 0, 0);
@@ -166,8 +161,8 @@ TEST(Breakage, BrokenBondPushesButDoesNotPull) {
 // times the distance slid beyond the elastic part.
 TEST(Breakage, CoulombFrictionCapsTheShearForce) {
   const double mu = 0.3, overlap = 1e-4;
-  Model m = pair(false); // touching in the reference packing: pressed in by the first step
-  ExplicitSolver s(m, DofMap(2, true), with_contacts(mu));
+  Model m = disk_pair(false); // touching in the reference packing: pressed in by the first step
+  ExplicitSolver s(m, test::free_dofs(m), with_contacts(mu));
   Drive drive(s);
   drive.step(-overlap, 0, 0);
   const double step = 1e-6;
@@ -187,11 +182,11 @@ TEST(Breakage, CoulombFrictionCapsTheShearForce) {
 // Two free disks collide head-on and bounce apart (no damping, no shear): momentum is kept
 // exactly and the kinetic energy comes back to within the leapfrog's error.
 TEST(Breakage, ElasticCollisionKeepsMomentumAndEnergy) {
-  Model m = pair(false);
+  Model m = disk_pair(false);
   m.particles.x[1] = 2.5;
   ExplicitParams p = with_contacts(0.5, 0.0);
   p.safety = 0.05; // some 30 steps per contact, so the leapfrog's energy error is small
-  ExplicitSolver s(m, DofMap(2, true), p);
+  ExplicitSolver s(m, test::free_dofs(m), p);
   // Start the disks towards each other through the state the leapfrog keeps: u = 0, v(-1/2).
   std::vector<double> u(6, 0.0), v = {1.0, 0, 0, -3.0, 0, 0};
   s.advance_kinematically(u, v);
@@ -215,16 +210,13 @@ TEST(Breakage, ElasticCollisionKeepsMomentumAndEnergy) {
 // The Verlet list holds every touching pair of a jostled random packing while no disk has moved
 // half the skin (checked by brute force over all pairs), and asks for a rebuild once one has.
 TEST(Breakage, VerletListMissesNoContact) {
-  RandomPacking r;
-  r.width = r.height = 200;
-  r.rmin = 2, r.rmax = 4;
   Model m;
-  m.particles = r.build();
+  m.particles = test::random_disks(200, 200, 2, 4);
   m.law.kn = kn;
   const std::size_t n = m.particles.size();
   ExplicitParams p = with_contacts();
   p.skin = 0.8;
-  ExplicitSolver s(m, DofMap(n, true), p);
+  ExplicitSolver s(m, test::free_dofs(m), p);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-0.19, 0.19); // |move| < 0.27 < skin / 2
   std::vector<double> u(3 * n, 0.0), v(3 * n, 0.0);
@@ -279,38 +271,43 @@ TEST(Breakage, CaseWithStrengthsBreaksBondsAndReportsThem) {
 // The books close: the walls' work equals the energy held plus what damping, friction and
 // breakage took, within 2% (the bar), on a damped UCS loading without breakage and on one
 // driven past failure.
-TEST(Breakage, EnergyBalanceClosesWithAndWithoutBreakage) {
+// Parameter: "" (no strengths) or "breaking".
+class EnergyBooks : public testing::TestWithParam<std::string> {};
+
+TEST_P(EnergyBooks, ClosesWithAndWithoutBreakage) {
   const std::string base =
       "[packing]\nN = 10\n[bonds]\nks_ratio = 0.2\n[test]\ndisplacement = 0.5\nvelocity = 1.0\n"
       "[explicit]\nmax_steps = 3000\n";
-  for (const std::string extra : {"", "breaking"}) {
-    std::vector<std::string> sets;
-    if (!extra.empty())
-      sets = {"bonds.tensile_strength=2e5", "bonds.cohesion=4e5", "bonds.friction_angle=30"};
-    const std::string& text = base;
-    const ExplicitRun run = run_explicit_case(parse_case(text, "energy.toml", sets), {});
-    const auto& e = run.summary.at("energy");
-    const double work = e.at("wall_work").get<double>();
-    ASSERT_GT(work, 0);
-    // Without breakage the books close to round-off and the bonds' small geometric
-    // nonlinearity (measured 8e-7); with it, to 0.5% (measured): breaking releases a bond's
-    // energy of the step it breaks in, and contacts start within a step.
-    const double bar = extra.empty() ? 1e-4 : 0.02;
-    EXPECT_LT(std::abs(e.at("unaccounted").get<double>()), bar * work) << e.dump();
-    EXPECT_GT(e.at("damping").get<double>(), 0);
-    if (!extra.empty()) {
-      EXPECT_GT(run.summary.at("broken_bonds").get<std::size_t>(), 0u);
-      EXPECT_GT(e.at("breakage").get<double>(), 0);
-      EXPECT_GT(e.at("friction").get<double>(), 0);
-    }
+  const std::string extra = GetParam();
+  std::vector<std::string> sets;
+  if (!extra.empty())
+    sets = {"bonds.tensile_strength=2e5", "bonds.cohesion=4e5", "bonds.friction_angle=30"};
+  const std::string& text = base;
+  const ExplicitRun run = run_explicit_case(parse_case(text, "energy.toml", sets), {});
+  const auto& e = run.summary.at("energy");
+  const double work = e.at("wall_work").get<double>();
+  ASSERT_GT(work, 0);
+  // Without breakage the books close to round-off and the bonds' small geometric
+  // nonlinearity (measured 8e-7); with it, to 0.5% (measured): breaking releases a bond's
+  // energy of the step it breaks in, and contacts start within a step.
+  const double bar = extra.empty() ? 1e-4 : 0.02;
+  EXPECT_LT(std::abs(e.at("unaccounted").get<double>()), bar * work) << e.dump();
+  EXPECT_GT(e.at("damping").get<double>(), 0);
+  if (!extra.empty()) {
+    EXPECT_GT(run.summary.at("broken_bonds").get<std::size_t>(), 0u);
+    EXPECT_GT(e.at("breakage").get<double>(), 0);
+    EXPECT_GT(e.at("friction").get<double>(), 0);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Breakage, EnergyBooks, testing::Values("", "breaking"),
+                         [](const auto& i) { return i.param.empty() ? "elastic" : i.param; });
 
 // Fragments are the connected components of the intact bonds; the fracture length sums the broken
 // bonds' widths. Checked on a lattice cut in two, a bonded pair (aspect ratio sqrt 5 from the
 // second moments of two touching disks) and a fully broken lattice.
 TEST(Fragments, ComponentsAreasAspectAndFractureLength) {
-  Model two = pair(true);
+  Model two = disk_pair(true);
   FragmentStats s = find_fragments(two.particles, two.bonds, {BondBreak::none});
   ASSERT_EQ(s.fragments.size(), 1u);
   EXPECT_NEAR(s.fragments[0].aspect_ratio, std::sqrt(5.0), 1e-12);
@@ -318,10 +315,10 @@ TEST(Fragments, ComponentsAreasAspectAndFractureLength) {
   EXPECT_NEAR(s.fragments[0].area, 2 * std::numbers::pi, 1e-12);
   EXPECT_EQ(s.fracture_length, 0.0);
 
-  TrianglePacking t;
-  t.n = 8, t.rows = 6;
-  const Particles P = t.build();
-  const Bonds B = find_bonds(P, 0.2);
+  const TrianglePacking t = test::triangle(8, 6);
+  const Model lattice = test::bonded_lattice(t, 0.01);
+  const Particles& P = lattice.particles;
+  const Bonds& B = lattice.bonds;
   const double cut = 0.5 * t.width();
   std::vector<BondBreak> broken(B.size(), BondBreak::none);
   std::size_t left = 0, cuts = 0;
@@ -356,7 +353,7 @@ TEST(Fragments, ComponentsAreasAspectAndFractureLength) {
 // A frame's broken flags must number the bonds: a wrong count is refused before anything is
 // written.
 TEST(Breakage, FrameWithTheWrongNumberOfBrokenFlagsIsRefused) {
-  const Model m = pair(true);
+  const Model m = disk_pair(true);
   const std::string dir = ::testing::TempDir() + "bdem_broken_flags";
   FrameWriter w(dir, m);
   const std::vector<double> zero(6, 0.0);
