@@ -6,17 +6,13 @@
 #include <numbers>
 
 #include "explicit/ExplicitSolver.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
+using test::one_disk; // a disk of radius 1 m
 
 namespace {
-
-Model one_disk(double x, double y) {
-  Model m;
-  m.particles.add(x, y, 1, 2700);
-  m.law.kn = 1e9;
-  return m;
-}
 
 ExplicitParams undamped() {
   ExplicitParams p;
@@ -40,41 +36,47 @@ void run_through_impact(ExplicitSolver& s) {
 
 // A heavy wall moving at v meets a disk at rest: the disk leaves at 2v along the wall's normal,
 // the wall's work is the disk's kinetic energy, and the impulse on the wall is the disk's momentum.
-TEST(SegmentWalls, MovingWallSendsADiskOffAtTwiceItsSpeed) {
-  for (double angle_deg : {0.0, 30.0}) {
-    // The wall through (-1.5, 0), its normal at `angle` from +x, moving along +x at 0.5 m/s.
-    const double a = angle_deg * std::numbers::pi / 180, nx = std::cos(a), ny = std::sin(a);
-    Model m = one_disk(0, 0);
-    SegmentWall w;
-    w.name = "cutter";
-    w.ax = -1.5 - 5 * ny, w.ay = 5 * nx;
-    w.bx = -1.5 + 5 * ny, w.by = -5 * nx;
-    w.vx = 0.5;
-    m.segments = {w};
-    ExplicitSolver s(m, DofMap(1, true), undamped());
-    double impulse_x = 0, impulse_y = 0;
-    bool touched = false;
-    for (int k = 0; k < 1000000; ++k) {
-      s.step();
-      impulse_x += s.segment_walls()->wall_forces()[0].fx * s.dt();
-      impulse_y += s.segment_walls()->wall_forces()[0].fy * s.dt();
-      touched = touched || s.segment_walls()->touching() > 0;
-      if (touched && s.segment_walls()->touching() == 0) break;
-    }
-    ASSERT_TRUE(touched);
-    const auto v = s.velocity();
-    // Frictionless: the disk leaves along the normal, at twice the wall's normal speed.
-    const double vn = 2 * 0.5 * nx;
-    EXPECT_NEAR(v[0], vn * nx, 2e-3) << angle_deg;
-    EXPECT_NEAR(v[1], vn * ny, 2e-3) << angle_deg;
-    const double mass = m.particles.mass[0];
-    EXPECT_NEAR(impulse_x, -mass * v[0], 1e-6 * mass) << "the wall's push is the disk's momentum";
-    EXPECT_NEAR(impulse_y, -mass * v[1], 1e-6 * mass);
-    const EnergyBalance e = s.energy();
-    EXPECT_NEAR(e.work, e.kinetic, 1e-2 * e.kinetic) << angle_deg;
-    EXPECT_LT(std::abs(e.unaccounted()), 1e-2 * e.work);
+// Parameter: the angle of the wall's normal from +x (degrees).
+class MovingWall : public testing::TestWithParam<double> {};
+
+TEST_P(MovingWall, SendsADiskOffAtTwiceItsSpeed) {
+  const double angle_deg = GetParam();
+  // The wall through (-1.5, 0), its normal at `angle` from +x, moving along +x at 0.5 m/s.
+  const double a = angle_deg * std::numbers::pi / 180, nx = std::cos(a), ny = std::sin(a);
+  Model m = one_disk(0, 0);
+  SegmentWall w;
+  w.name = "cutter";
+  w.ax = -1.5 - 5 * ny, w.ay = 5 * nx;
+  w.bx = -1.5 + 5 * ny, w.by = -5 * nx;
+  w.vx = 0.5;
+  m.segments = {w};
+  ExplicitSolver s(m, test::free_dofs(m), undamped());
+  double impulse_x = 0, impulse_y = 0;
+  bool touched = false;
+  for (int k = 0; k < 1000000; ++k) {
+    s.step();
+    impulse_x += s.segment_walls()->wall_forces()[0].fx * s.dt();
+    impulse_y += s.segment_walls()->wall_forces()[0].fy * s.dt();
+    touched = touched || s.segment_walls()->touching() > 0;
+    if (touched && s.segment_walls()->touching() == 0) break;
   }
+  ASSERT_TRUE(touched);
+  const auto v = s.velocity();
+  // Frictionless: the disk leaves along the normal, at twice the wall's normal speed.
+  const double vn = 2 * 0.5 * nx;
+  EXPECT_NEAR(v[0], vn * nx, 2e-3) << angle_deg;
+  EXPECT_NEAR(v[1], vn * ny, 2e-3) << angle_deg;
+  const double mass = m.particles.mass[0];
+  EXPECT_NEAR(impulse_x, -mass * v[0], 1e-6 * mass) << "the wall's push is the disk's momentum";
+  EXPECT_NEAR(impulse_y, -mass * v[1], 1e-6 * mass);
+  const EnergyBalance e = s.energy();
+  EXPECT_NEAR(e.work, e.kinetic, 1e-2 * e.kinetic) << angle_deg;
+  EXPECT_LT(std::abs(e.unaccounted()), 1e-2 * e.work);
 }
+
+INSTANTIATE_TEST_SUITE_P(SegmentWalls, MovingWall, testing::Values(0.0, 30.0), [](const auto& i) {
+  return test::param_name({{"angle", i.param}});
+});
 
 // A segment's ends are rounded: a disk moving along the wall's line onto its end comes straight
 // back.
@@ -83,7 +85,7 @@ TEST(SegmentWalls, EndsAreRounded) {
   SegmentWall w;
   w.ax = 2, w.ay = 0, w.bx = 10, w.by = 0; // along +x, its end at x = 2
   m.segments = {w};
-  ExplicitSolver s(m, DofMap(1, true), undamped());
+  ExplicitSolver s(m, test::free_dofs(m), undamped());
   s.advance_kinematically({0, 0, 0}, {1.0, 0, 0}); // towards the end at 1 m/s
   run_through_impact(s);
   const auto v = s.velocity();
@@ -101,7 +103,7 @@ TEST(SegmentWalls, FrictionAndTheForceOnTheWall) {
   floor.ax = -10, floor.ay = 0, floor.bx = 10, floor.by = 0;
   floor.kn = kn, floor.ks = ks, floor.friction = mu;
   m.segments = {floor};
-  ExplicitSolver s(m, DofMap(1, true), undamped());
+  ExplicitSolver s(m, test::free_dofs(m), undamped());
   const double step = 1e-6;
   std::vector<double> u = {0, 0, 0};
   for (int k = 1; k <= 100; ++k) {
@@ -128,7 +130,7 @@ TEST(SegmentWalls, WorkIsTheEnergyHeldAtEveryStep) {
   ceiling.ay = ceiling.by = 2;
   ceiling.vy = -0.01;
   m.segments = {floor, ceiling};
-  ExplicitSolver s(m, DofMap(1, true), undamped());
+  ExplicitSolver s(m, test::free_dofs(m), undamped());
   double worst = 0;
   for (int k = 0; k < 2000; ++k) {
     s.step();
