@@ -4,8 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "model/TrianglePacking.hpp"
 #include "reference/HyperElastic.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -22,27 +23,33 @@ Model lattice_cell(double l, double r) {
     m.bonds.length.push_back(l);
     m.bonds.gap.push_back(0);
   }
-  m.law.kn = 1e9;
-  m.law.ks = r * 1e9;
+  m.law = test::lattice_law(r, 0);
   return m;
 }
 } // namespace
 
-TEST(HyperElastic, TriangleLatticeCellIsIsotropicAndMatchesTheClosedForm) {
+// Parameter: ks/kn.
+class TriangleLatticeCell : public testing::TestWithParam<double> {};
+
+TEST_P(TriangleLatticeCell, IsIsotropicAndMatchesTheClosedForm) {
   const double l = 20, cell = l * l * std::sqrt(3.0) / 2; // one particle per cell, three bonds
-  for (double r : {0.0, 0.2, 0.5, 1.0, 2.0}) {
-    const AffineElasticity a = affine_elasticity(lattice_cell(l, r), cell);
-    EXPECT_LT(a.anisotropy, 1e-14) << r;
-    EXPECT_NEAR(a.C(0, 2), 0, 1e-6 * a.C(0, 0));
-    EXPECT_NEAR(a.alpha, 3 * l * l / cell, 1e-12);
-    EXPECT_NEAR(a.nu, affine_nu_2d(r), 1e-14) << r;
-    EXPECT_NEAR(a.E / affine_E_2d(a.alpha, 1e9, r), 1, 1e-14) << r;
-    // Plane stress: C11 = E/(1 - nu^2), C12 = nu C11.
-    EXPECT_NEAR(a.C(0, 0), a.E / (1 - a.nu * a.nu), 1e-6 * a.C(0, 0));
-    EXPECT_NEAR(a.C(0, 1), a.nu * a.C(0, 0), 1e-6 * a.C(0, 0));
-    EXPECT_NEAR(a.nu_plane_strain, a.nu / (1 + a.nu), 1e-15); // Eq. 31
-  }
+  const double r = GetParam();
+  const AffineElasticity a = affine_elasticity(lattice_cell(l, r), cell);
+  EXPECT_LT(a.anisotropy, 1e-14) << r;
+  EXPECT_NEAR(a.C(0, 2), 0, 1e-6 * a.C(0, 0));
+  EXPECT_NEAR(a.alpha, 3 * l * l / cell, 1e-12);
+  EXPECT_NEAR(a.nu, affine_nu_2d(r), 1e-14) << r;
+  EXPECT_NEAR(a.E / affine_E_2d(a.alpha, 1e9, r), 1, 1e-14) << r;
+  // Plane stress: C11 = E/(1 - nu^2), C12 = nu C11.
+  EXPECT_NEAR(a.C(0, 0), a.E / (1 - a.nu * a.nu), 1e-6 * a.C(0, 0));
+  EXPECT_NEAR(a.C(0, 1), a.nu * a.C(0, 0), 1e-6 * a.C(0, 0));
+  EXPECT_NEAR(a.nu_plane_strain, a.nu / (1 + a.nu), 1e-15); // Eq. 31
 }
+
+INSTANTIATE_TEST_SUITE_P(HyperElastic, TriangleLatticeCell,
+                         testing::Values(0.0, 0.2, 0.5, 1.0, 2.0), [](const auto& i) {
+                           return test::param_name({{"r", i.param}});
+                         });
 
 TEST(HyperElastic, RotatedCellGivesTheSameTensor) {
   // Isotropy means invariance: rotate every bond by 17 degrees.
@@ -68,13 +75,8 @@ TEST(HyperElastic, SingleBondDirectionIsMaximallyAnisotropic) {
 }
 
 TEST(HyperElastic, FiniteTriangleSpecimenIsNearlyIsotropic) {
-  TrianglePacking t;
-  t.n = t.rows = 100;
-  Model m;
-  m.particles = t.build();
-  m.bonds = find_bonds(m.particles, 0.2);
-  m.law.kn = 1e9;
-  m.law.ks = 0.2e9;
+  const TrianglePacking t = test::triangle(100);
+  const Model m = test::triangle_model(100, 0.01, 0.2, 0.0);
   const AffineElasticity a = affine_elasticity(m, t.width() * t.height());
   EXPECT_LT(a.anisotropy, 0.01);
   EXPECT_NEAR(a.nu, 0.25, 0.002);
