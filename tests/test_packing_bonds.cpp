@@ -5,23 +5,19 @@
 
 #include "model/Bonds.hpp"
 #include "model/TrianglePacking.hpp"
+#include "tests/builders.hpp"
 
 using namespace bdem;
 
 namespace {
 double cn_of(int N, double gap_over_d) {
-  TrianglePacking t;
-  t.n = N;
-  t.rows = N;
-  const Particles p = t.build();
-  return contact_number(p.size(), find_bonds(p, gap_over_d * t.diameter).size());
+  const Model m = test::bonded_lattice(test::triangle(N), gap_over_d);
+  return contact_number(m.particles.size(), m.bonds.size());
 }
 } // namespace
 
 TEST(TrianglePacking, GeometryMatchesThePaper) {
-  TrianglePacking t;
-  t.n = 20;
-  t.rows = 20;
+  const TrianglePacking t = test::triangle(20);
   const Particles p = t.build();
   EXPECT_EQ(p.size(), 10u * 20 + 10u * 19);
   const Bounds b = disk_bounds(p);
@@ -74,9 +70,7 @@ TEST(Bonds, CellGridFindsExactlyTheBruteForcePairs) {
 }
 
 TEST(Bonds, TargetContactNumberFindsTheGap) {
-  TrianglePacking t;
-  t.n = t.rows = 20;
-  const Particles p = t.build();
+  const Particles p = test::triangle(20).build();
   // Lattice shells are ties: the target lands on a whole shell.
   for (double cn : {5.6, 16.12}) {
     const auto g = gap_for_contact_number(p, cn);
