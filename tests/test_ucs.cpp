@@ -3,15 +3,15 @@
 #include <gtest/gtest.h>
 
 #include "drivers/run_case.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
 namespace {
 StaticRun ucs(int N, double r, double dwr, double gap_over_d = 0.01) {
-  const std::string text = "[packing]\ntype = \"triangle\"\nN = " + std::to_string(N) +
-                           "\ndiameter = 20.0\n[bonds]\nkn = 1e9\n";
   CaseConfig c =
-      parse_case(text, "ucs_test.toml",
+      parse_case(test::lattice_case(N), "ucs_test.toml",
                  {"bonds.ks_ratio=" + std::to_string(r), "bonds.dwr=" + std::to_string(dwr),
                   "bonds.gap=" + std::to_string(gap_over_d * 20), "test.displacement=0.01"});
   return run_static_case(c, "");
@@ -25,22 +25,28 @@ double alpha(const StaticRun& run) { // sum of l^2 over the specimen area
 }
 } // namespace
 
-TEST(Ucs, T100MatchesTheAffineClosedForms) {
-  for (double r : {0.0, 0.2, 0.5, 1.0}) {
-    const StaticRun run = ucs(100, r, 0.0);
-    const double nu_affine = (1 - r) / (3 + r);
-    const double E_affine = alpha(run) * 1e9 * (1 + r) / (3 + r);
-    EXPECT_NEAR(run.measures.nu, nu_affine, 0.006) << "r = " << r;
-    EXPECT_NEAR(run.measures.E_internal / E_affine, 1.0, 0.02) << "r = " << r;
-    // Eq. 30 also counts the wall springs' compliance, so it reads lower.
-    EXPECT_LT(run.measures.E, run.measures.E_internal) << "r = " << r;
-    EXPECT_LT(run.result.residual, 1e-10);
-    // Eq. 31-32 are applied to the Eq. 29-30 readings.
-    const double nu = run.measures.nu, E = run.measures.E;
-    EXPECT_DOUBLE_EQ(run.measures.nu_plane_strain, nu / (1 + nu));
-    EXPECT_DOUBLE_EQ(run.measures.E_plane_strain, E * (1 + 2 * nu) / ((1 + nu) * (1 + nu)));
-  }
+// Parameter: ks/kn.
+class T100 : public testing::TestWithParam<double> {};
+
+TEST_P(T100, MatchesTheAffineClosedForms) {
+  const double r = GetParam();
+  const StaticRun run = ucs(100, r, 0.0);
+  const double nu_affine = (1 - r) / (3 + r);
+  const double E_affine = alpha(run) * 1e9 * (1 + r) / (3 + r);
+  EXPECT_NEAR(run.measures.nu, nu_affine, 0.006) << "r = " << r;
+  EXPECT_NEAR(run.measures.E_internal / E_affine, 1.0, 0.02) << "r = " << r;
+  // Eq. 30 also counts the wall springs' compliance, so it reads lower.
+  EXPECT_LT(run.measures.E, run.measures.E_internal) << "r = " << r;
+  EXPECT_LT(run.result.residual, 1e-10);
+  // Eq. 31-32 are applied to the Eq. 29-30 readings.
+  const double nu = run.measures.nu, E = run.measures.E;
+  EXPECT_DOUBLE_EQ(run.measures.nu_plane_strain, nu / (1 + nu));
+  EXPECT_DOUBLE_EQ(run.measures.E_plane_strain, E * (1 + 2 * nu) / ((1 + nu) * (1 + nu)));
 }
+
+INSTANTIATE_TEST_SUITE_P(Ucs, T100, testing::Values(0.0, 0.2, 0.5, 1.0), [](const auto& i) {
+  return test::param_name({{"r", i.param}});
+});
 
 TEST(Ucs, T20PoissonRatioFallsStrictlyWithShearStiffness) {
   double last = 1.0;
@@ -51,13 +57,19 @@ TEST(Ucs, T20PoissonRatioFallsStrictlyWithShearStiffness) {
   }
 }
 
-TEST(Ucs, T20BendingSpacingMakesNoApparentDifference) {
-  for (double r : {0.0, 0.2}) {
-    const StaticRun a = ucs(20, r, 0.0), b = ucs(20, r, 0.8);
-    EXPECT_LT(std::abs(a.measures.nu - b.measures.nu), 0.002) << "r = " << r;
-    EXPECT_LT(std::abs(a.measures.E / b.measures.E - 1), 0.005) << "r = " << r;
-  }
+// Parameter: ks/kn.
+class T20BendingSpacing : public testing::TestWithParam<double> {};
+
+TEST_P(T20BendingSpacing, MakesNoApparentDifference) {
+  const double r = GetParam();
+  const StaticRun a = ucs(20, r, 0.0), b = ucs(20, r, 0.8);
+  EXPECT_LT(std::abs(a.measures.nu - b.measures.nu), 0.002) << "r = " << r;
+  EXPECT_LT(std::abs(a.measures.E / b.measures.E - 1), 0.005) << "r = " << r;
 }
+
+INSTANTIATE_TEST_SUITE_P(Ucs, T20BendingSpacing, testing::Values(0.0, 0.2), [](const auto& i) {
+  return test::param_name({{"r", i.param}});
+});
 
 TEST(Ucs, SymmetricSpecimenDeformsSymmetrically) {
   // Packing and load are symmetric about x = W/2, so the solution is too, up to the rigid
@@ -116,12 +128,18 @@ TEST(Ucs, StrainFitRecoversAnAffineFieldExactly) {
   EXPECT_THROW(fit_strain(two, std::vector<double>(6), 1.0), ModelError);
 }
 
-TEST(Ucs, T100StrainFitAgreesWithTheAffineClosedForms) {
-  for (double r : {0.0, 0.5}) {
-    const StaticRun run = ucs(100, r, 0.0);
-    const double E_affine = alpha(run) * 1e9 * (1 + r) / (3 + r);
-    EXPECT_NEAR(run.measures.nu_fit, (1 - r) / (3 + r), 0.006) << "r = " << r;
-    EXPECT_NEAR(run.measures.E_fit / E_affine, 1.0, 0.02) << "r = " << r;
-    EXPECT_GT(run.measures.fit_particles, 2000); // the middle quarter of 10,000 disks
-  }
+// Parameter: ks/kn.
+class T100StrainFit : public testing::TestWithParam<double> {};
+
+TEST_P(T100StrainFit, AgreesWithTheAffineClosedForms) {
+  const double r = GetParam();
+  const StaticRun run = ucs(100, r, 0.0);
+  const double E_affine = alpha(run) * 1e9 * (1 + r) / (3 + r);
+  EXPECT_NEAR(run.measures.nu_fit, (1 - r) / (3 + r), 0.006) << "r = " << r;
+  EXPECT_NEAR(run.measures.E_fit / E_affine, 1.0, 0.02) << "r = " << r;
+  EXPECT_GT(run.measures.fit_particles, 2000); // the middle quarter of 10,000 disks
 }
+
+INSTANTIATE_TEST_SUITE_P(Ucs, T100StrainFit, testing::Values(0.0, 0.5), [](const auto& i) {
+  return test::param_name({{"r", i.param}});
+});
