@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "drivers/run_explicit.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -9,7 +11,7 @@ namespace {
 Crosscheck crosscheck(double r, double dwr, double gap) {
   // T20, U = 0.01 m: U/H = 2.9e-5.
   const CaseConfig c =
-      parse_case("[packing]\nN = 20\ndiameter = 20.0\n", "crosscheck.toml",
+      parse_case(test::lattice_case(20), "crosscheck.toml",
                  {"bonds.ks_ratio=" + std::to_string(r), "bonds.dwr=" + std::to_string(dwr),
                   "bonds.gap=" + std::to_string(gap), "test.displacement=0.01"});
   return run_crosscheck(c, {});
@@ -24,12 +26,20 @@ void expect_agreement(const Crosscheck& x, const std::string& what) {
 }
 } // namespace
 
-TEST(Crosscheck, T20NearestNeighbours) {
-  for (double r : {0.0, 0.2})
-    for (double dwr : {0.0, 0.5})
-      expect_agreement(crosscheck(r, dwr, 0.2),
-                       "r " + std::to_string(r) + " dwr " + std::to_string(dwr));
+// ks/kn = r and dwr.
+class T20NearestNeighbours : public testing::TestWithParam<std::tuple<double, double>> {};
+
+TEST_P(T20NearestNeighbours, Agree) {
+  const auto [r, dwr] = GetParam();
+  expect_agreement(crosscheck(r, dwr, 0.2),
+                   "r " + std::to_string(r) + " dwr " + std::to_string(dwr));
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Crosscheck, T20NearestNeighbours,
+    testing::Combine(testing::Values(0.0, 0.2), testing::Values(0.0, 0.5)), [](const auto& i) {
+      return test::param_name({{"r", std::get<0>(i.param)}, {"dwr", std::get<1>(i.param)}});
+    });
 
 TEST(Crosscheck, T20LongRangeBonds) {
   expect_agreement(crosscheck(0.2, 0.0, 20.2), "dGap 1.01 d");
