@@ -4,12 +4,13 @@
 
 #include "drivers/calibrate.hpp"
 #include "drivers/run_case.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
 namespace {
-const std::string t20 = "[packing]\ntype = \"triangle\"\nN = 20\ndiameter = 20.0\n"
-                        "[bonds]\ngap = 0.2\nkn = 1e9\nks_ratio = 0.0\n";
+const std::string t20 = test::lattice_case(20) + "ks_ratio = 0.0\n";
 
 // The written case, read back as a user's file would be, and solved from scratch.
 StaticRun solve_written(const CalibrationResult& r) {
@@ -17,21 +18,28 @@ StaticRun solve_written(const CalibrationResult& r) {
 }
 } // namespace
 
-TEST(Calibrate, RoundTripReproducesThePlaneStressTargets) {
-  for (double nu : {0.3, 0.2, 0.0, -0.2}) {
-    CalibrationTarget t;
-    t.E = 5e9;
-    t.nu = nu;
-    const CalibrationResult r = calibrate(parse_case(t20, "t20.toml"), t);
-    ASSERT_TRUE(r.reached) << r.message;
-    EXPECT_LE(r.solves, 8) << "nu = " << nu;
-    const StaticRun run = solve_written(r);
-    EXPECT_NEAR(run.measures.nu, nu, 1e-3);
-    EXPECT_NEAR(run.measures.E / 5e9, 1.0, 1e-3);
-    // The affine start is close on the lattice: nu(r) = (1 - r)/(3 + r) within a few %.
-    EXPECT_NEAR(r.calibrated.bonds.ks_ratio, r.affine_ks_ratio, 0.05 + 0.1 * r.affine_ks_ratio);
-  }
+// Parameter: the Poisson's ratio aimed at.
+class RoundTrip : public testing::TestWithParam<double> {};
+
+TEST_P(RoundTrip, ReproducesThePlaneStressTargets) {
+  const double nu = GetParam();
+  CalibrationTarget t;
+  t.E = 5e9;
+  t.nu = nu;
+  const CalibrationResult r = calibrate(parse_case(t20, "t20.toml"), t);
+  ASSERT_TRUE(r.reached) << r.message;
+  EXPECT_LE(r.solves, 8) << "nu = " << nu;
+  const StaticRun run = solve_written(r);
+  EXPECT_NEAR(run.measures.nu, nu, 1e-3);
+  EXPECT_NEAR(run.measures.E / 5e9, 1.0, 1e-3);
+  // The affine start is close on the lattice: nu(r) = (1 - r)/(3 + r) within a few %.
+  EXPECT_NEAR(r.calibrated.bonds.ks_ratio, r.affine_ks_ratio, 0.05 + 0.1 * r.affine_ks_ratio);
 }
+
+INSTANTIATE_TEST_SUITE_P(Calibrate, RoundTrip, testing::Values(0.3, 0.2, 0.0, -0.2),
+                         [](const auto& i) {
+                           return test::param_name({{"nu", i.param}});
+                         });
 
 TEST(Calibrate, PlaneStrainTargetsAndOtherReadings) {
   CalibrationTarget t;
@@ -119,20 +127,27 @@ TEST(Calibrate, TargetsNoMaterialHasAreCaseErrors) {
   EXPECT_THROW(calibrate(c, t), CaseError);
 }
 
-TEST(CaseFile, WrittenCasesReadBackEqual) {
-  for (const char* text :
-       {"[packing]\ntype = \"triangle\"\nN = 7\nrows = 5\ndiameter = 2.5\n[bonds]\ngap = 0.03\n"
+// Parameter: a case text.
+class WrittenCases : public testing::TestWithParam<const char*> {};
+
+TEST_P(WrittenCases, ReadBackEqual) {
+  const char* text = GetParam();
+  const CaseConfig a = parse_case(text, "a.toml");
+  const CaseConfig b = parse_case(to_toml(a, "two lines\nof comment"), "b.toml");
+  EXPECT_TRUE(a.packing == b.packing) << to_toml(a);
+  EXPECT_TRUE(a.bonds == b.bonds) << to_toml(a);
+  EXPECT_TRUE(a.walls == b.walls);
+  EXPECT_TRUE(a.test == b.test);
+  EXPECT_TRUE(a.solver == b.solver);
+  EXPECT_TRUE(a.explicit_ == b.explicit_);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    CaseFile, WrittenCases,
+    testing::Values(
+        "[packing]\ntype = \"triangle\"\nN = 7\nrows = 5\ndiameter = 2.5\n[bonds]\ngap = 0.03\n"
         "kn = 3.3e8\nks_ratio = 0.1\ndwr = 0.4\nshear_lever = \"radius\"\n[walls]\nkn = 2e9\n",
         "[packing]\ntype = \"random\"\nwidth = 300.0\nheight = 200.0\nseed = 9\n[bonds]\n"
         "target_cn = 4.75\nrattlers = \"error\"\nfloppy = \"remove\"\n[explicit]\ndt = 1e-3\n"
-        "max_steps = 77\n[test]\ndisplacement = 0.02\nvelocity = 0.5\n"}) {
-    const CaseConfig a = parse_case(text, "a.toml");
-    const CaseConfig b = parse_case(to_toml(a, "two lines\nof comment"), "b.toml");
-    EXPECT_TRUE(a.packing == b.packing) << to_toml(a);
-    EXPECT_TRUE(a.bonds == b.bonds) << to_toml(a);
-    EXPECT_TRUE(a.walls == b.walls);
-    EXPECT_TRUE(a.test == b.test);
-    EXPECT_TRUE(a.solver == b.solver);
-    EXPECT_TRUE(a.explicit_ == b.explicit_);
-  }
-}
+        "max_steps = 77\n[test]\ndisplacement = 0.02\nvelocity = 0.5\n"),
+    [](const auto& i) { return i.index == 0 ? "triangle" : "random"; });
