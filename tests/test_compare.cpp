@@ -4,6 +4,7 @@
 
 #include "drivers/run_compare.hpp"
 #include "drivers/run_punch.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -13,27 +14,33 @@ CaseConfig shipped(const std::string& name, const std::vector<std::string>& set 
 }
 } // namespace
 
-TEST(Compare, FemHalfReproducesTheExactUniaxialSolution) {
+// Parameter: fem.plane.
+class FemHalf : public testing::TestWithParam<const char*> {};
+
+TEST_P(FemHalf, ReproducesTheExactUniaxialSolution) {
   // A punch as wide as the specimen is the UCS platen: the FEM's force must be E W U / H, and
   // plane strain's E/(1 - nu^2) W U / H, whatever constants the UCS gave.
-  for (const char* plane : {"stress", "strain"}) {
-    const CaseConfig c = parse_case(
-        "[packing]\ntype = \"triangle\"\nN = 20\n[bonds]\ngap = 0.2\nks_ratio = 0.2\n"
-        "[test]\ntype = \"punch\"\npunch_width = 1e6\ndisplacement = 0.01\n[fem]\nelement = "
-        "\"q8\"\n",
-        "uniaxial.toml", {std::string("fem.plane=") + plane});
-    const Comparison r = run_compare(c, "");
-    const double W = r.summary["dem"]["width"].get<double>();
-    const double H = r.summary["dem"]["height"].get<double>();
-    const double modulus =
-        std::string(plane) == "stress" ? r.fem_E : r.fem_E / (1 - r.fem_nu * r.fem_nu);
-    EXPECT_NEAR(r.fem_punch_force / (modulus * W * 0.01 / H), 1.0, 1e-9) << plane;
-    // The particle model under a full platen is the UCS itself: Eq. 30 read back.
-    if (std::string(plane) == "stress") {
-      EXPECT_NEAR(r.dem_punch_force / r.fem_punch_force, 1.0, 1e-9);
-    }
+  const char* plane = GetParam();
+  const CaseConfig c = parse_case(
+      "[packing]\ntype = \"triangle\"\nN = 20\n[bonds]\ngap = 0.2\nks_ratio = 0.2\n"
+      "[test]\ntype = \"punch\"\npunch_width = 1e6\ndisplacement = 0.01\n[fem]\nelement = "
+      "\"q8\"\n",
+      "uniaxial.toml", {std::string("fem.plane=") + plane});
+  const Comparison r = run_compare(c, "");
+  const double W = r.summary["dem"]["width"].get<double>();
+  const double H = r.summary["dem"]["height"].get<double>();
+  const double modulus =
+      std::string(plane) == "stress" ? r.fem_E : r.fem_E / (1 - r.fem_nu * r.fem_nu);
+  EXPECT_NEAR(r.fem_punch_force / (modulus * W * 0.01 / H), 1.0, 1e-9) << plane;
+  // The particle model under a full platen is the UCS itself: Eq. 30 read back.
+  if (std::string(plane) == "stress") {
+    EXPECT_NEAR(r.dem_punch_force / r.fem_punch_force, 1.0, 1e-9);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Compare, FemHalf, testing::Values("stress", "strain"), [](const auto& i) {
+  return test::param_name("plane " + std::string(i.param));
+});
 
 TEST(Compare, PunchT100MatchesPlaneStressFem) {
   // Paper Fig. 6 (CN 5.92, ks = 0): uy within 3% on both lines against Q9, on a mesh where
