@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "drivers/run_case.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -75,12 +76,19 @@ TEST(RandomPoisson, ShearStiffnessLowersNuAndMakesItNegative) {
   }
 }
 
-TEST(RandomPoisson, BendingSpacingMattersOnlySlightly) {
-  for (double cn : {5.0, 6.0}) {
-    const double a = nu_fit(point(cn, 0.2, 0.0)), b = nu_fit(point(cn, 0.2, 0.8));
-    EXPECT_LT(std::abs(a - b), 0.03) << "CN " << cn << ": " << a << " vs " << b;
-  }
+// Parameter: the contact number.
+class BendingSpacing : public testing::TestWithParam<double> {};
+
+TEST_P(BendingSpacing, MattersOnlySlightly) {
+  const double cn = GetParam();
+  const double a = nu_fit(point(cn, 0.2, 0.0)), b = nu_fit(point(cn, 0.2, 0.8));
+  EXPECT_LT(std::abs(a - b), 0.03) << "CN " << cn << ": " << a << " vs " << b;
 }
+
+INSTANTIATE_TEST_SUITE_P(RandomPoisson, BendingSpacing, testing::Values(5.0, 6.0),
+                         [](const auto& i) {
+                           return test::param_name({{"cn", i.param}});
+                         });
 
 TEST(RandomPoisson, TwoSeedsAgreeOnASixThousandDiskSpecimen) {
   const StaticRun a = point(5.0, 0.2, 0.0, 1230, 1), b = point(5.0, 0.2, 0.0, 1230, 2);
