@@ -6,6 +6,7 @@
 #include "drivers/run_case.hpp"
 #include "model/RandomPacking.hpp"
 #include "tests/ThreadRanks.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -58,42 +59,54 @@ TEST(RandomPacking, SameOnOneAndTwoThreads) {
 // The relaxation shared by ranks moves every disk as one process does: each rank ends with the
 // disks of its strips, and together they are the serial packing bit for bit. Boxes wide, tall and
 // small enough that some ranks hold one strip, or none.
-TEST(RandomPacking, SameOnAnyNumberOfRanks) {
-  struct Box {
-    double w, h;
-    std::uint64_t seed;
-  };
-  for (const Box box : {Box{800, 300, 3}, Box{300, 900, 5}, Box{150, 150, 2}}) {
-    RandomPacking r;
-    r.width = box.w;
-    r.height = box.h;
-    r.seed = box.seed;
-    const Particles whole = r.build();
-    for (int ranks : {2, 3, 5, 12}) {
-      if (ranks == 12 && box.w > 150) continue; // 12 ranks on 5 strips: most hold none
-      std::vector<PackingPiece> pieces(ranks);
-      test::ThreadRanks::run(ranks, [&](Exchange& ex) { pieces[ex.rank()] = r.build_piece(ex); });
-      std::vector<int> seen(whole.size(), 0);
-      std::size_t holding = 0;
-      for (const PackingPiece& piece : pieces) {
-        ASSERT_EQ(piece.total, static_cast<std::int64_t>(whole.size()));
-        holding += piece.particles.size() > 0;
-        for (std::size_t k = 0; k < piece.particles.size(); ++k) {
-          const auto id = static_cast<std::size_t>(piece.id[k]);
-          ASSERT_LT(id, whole.size());
-          ++seen[id];
-          ASSERT_EQ(piece.particles.x[k], whole.x[id])
-              << box.w << " x " << box.h << ", " << ranks << " ranks, disk " << id;
-          ASSERT_EQ(piece.particles.y[k], whole.y[id]);
-          ASSERT_EQ(piece.particles.radius[k], whole.radius[id]);
-          ASSERT_EQ(piece.particles.mass[k], whole.mass[id]);
-        }
+namespace {
+struct Box {
+  double w, h;
+  std::uint64_t seed;
+};
+} // namespace
+
+class RanksPacking : public testing::TestWithParam<Box> {};
+
+TEST_P(RanksPacking, SameOnAnyNumberOfRanks) {
+  const Box box = GetParam();
+  RandomPacking r;
+  r.width = box.w;
+  r.height = box.h;
+  r.seed = box.seed;
+  const Particles whole = r.build();
+  for (int ranks : {2, 3, 5, 12}) {
+    if (ranks == 12 && box.w > 150) continue; // 12 ranks on 5 strips: most hold none
+    std::vector<PackingPiece> pieces(ranks);
+    test::ThreadRanks::run(ranks, [&](Exchange& ex) { pieces[ex.rank()] = r.build_piece(ex); });
+    std::vector<int> seen(whole.size(), 0);
+    std::size_t holding = 0;
+    for (const PackingPiece& piece : pieces) {
+      ASSERT_EQ(piece.total, static_cast<std::int64_t>(whole.size()));
+      holding += piece.particles.size() > 0;
+      for (std::size_t k = 0; k < piece.particles.size(); ++k) {
+        const auto id = static_cast<std::size_t>(piece.id[k]);
+        ASSERT_LT(id, whole.size());
+        ++seen[id];
+        ASSERT_EQ(piece.particles.x[k], whole.x[id])
+            << box.w << " x " << box.h << ", " << ranks << " ranks, disk " << id;
+        ASSERT_EQ(piece.particles.y[k], whole.y[id]);
+        ASSERT_EQ(piece.particles.radius[k], whole.radius[id]);
+        ASSERT_EQ(piece.particles.mass[k], whole.mass[id]);
       }
-      EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(whole.size()));
-      EXPECT_GE(holding, 2u) << "the disks were not shared out";
     }
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(whole.size()));
+    EXPECT_GE(holding, 2u) << "the disks were not shared out";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(RandomPacking, RanksPacking,
+                         testing::Values(Box{800, 300, 3}, Box{300, 900, 5}, Box{150, 150, 2}),
+                         [](const auto& i) {
+                           const std::string box =
+                               test::param_name(i.param.w) + "x" + test::param_name(i.param.h);
+                           return test::param_name(box, {{"seed", double(i.param.seed)}});
+                         });
 
 TEST(RandomPacking, TallBoxIsDenseAndInside) {
   // A box taller than wide is cut into strips along its height.
