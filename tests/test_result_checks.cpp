@@ -13,6 +13,8 @@
 #include "drivers/run_cutting.hpp"
 #include "drivers/run_explicit.hpp"
 #include "io/CaseFile.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -98,24 +100,30 @@ TEST(ResultChecks, AStaticSolveBeyondItsResidualBoundIsRefused) {
 // The cases that exited 0 with garbage. Each is refused now, by the result check when no key
 // bound stops it first (the case file's bounds may refuse some of these values up front: either
 // is an error naming the problem, never exit 0).
-TEST(ResultChecks, StaticRunsThatLostTheirAnswerFail) {
-  for (const std::string set : {"loads.gravity=1e300", "walls.kn=1e300"}) {
-    std::string message;
-    try {
-      run_static_case(parse_case(small_ucs, "g.toml", {set}), "");
-    } catch (const ModelError& e) { // ResultError or a mechanism
-      message = e.what();
-    } catch (const CaseError& e) {
-      message = e.what();
-    }
-    EXPECT_FALSE(message.empty()) << set << " gave a result";
+// Parameter: the --set that loses the answer.
+class StaticRunsThatLostTheirAnswer : public testing::TestWithParam<std::string> {};
+
+TEST_P(StaticRunsThatLostTheirAnswer, Fail) {
+  const std::string set = GetParam();
+  std::string message;
+  try {
+    run_static_case(parse_case(small_ucs, "g.toml", {set}), "");
+  } catch (const ModelError& e) { // ResultError or a mechanism
+    message = e.what();
+  } catch (const CaseError& e) {
+    message = e.what();
   }
+  EXPECT_FALSE(message.empty()) << set << " gave a result";
 }
 
+INSTANTIATE_TEST_SUITE_P(ResultChecks, StaticRunsThatLostTheirAnswer,
+                         testing::Values("loads.gravity=1e300", "walls.kn=1e300"),
+                         [](const auto& i) { return test::param_name(i.param); });
+
 TEST(ResultChecks, ACutterFasterThanItsTimeStepAllowsIsRefused) {
-  const std::string cut = "[packing]\ntype = \"random\"\nwidth = 60.0\nheight = 30.0\nrmin = 2.0\n"
-                          "rmax = 4.0\n[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\n"
-                          "tensile_strength = 2e6\ncohesion = 4e6\n[test]\ntype = \"cutting\"\n";
+  const std::string cut = test::rock_case(60, 30) +
+                          "ks_ratio = 0.2\ntensile_strength = 2e6\ncohesion = 4e6\n[test]\n"
+                          "type = \"cutting\"\n";
   // Before: the cutter crossed the cut length in a step or two and the run reported a cut.
   const std::string m = thrown<CaseError>(
       [&] { run_cutting_case(parse_case(cut, "cut.toml", {"test.cutter_speed=1e4"}), {}); });
