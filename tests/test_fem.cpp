@@ -12,6 +12,7 @@
 #include "reference/fem/FemProblem.hpp"
 #include "reference/fem/Field.hpp"
 #include "reference/fem/Mesh.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem::fem;
 
@@ -21,6 +22,14 @@ constexpr PlaneCondition all_planes[] = {PlaneCondition::Stress, PlaneCondition:
 
 std::string label(ElementType t, PlaneCondition p) {
   return to_string(t) + ", " + to_string(p);
+}
+
+std::string element_name(const testing::TestParamInfo<ElementType>& i) {
+  return bdem::test::param_name(to_string(i.param));
+}
+std::string
+element_and_plane_name(const testing::TestParamInfo<std::tuple<ElementType, PlaneCondition>>& i) {
+  return bdem::test::param_name(label(std::get<0>(i.param), std::get<1>(i.param)));
 }
 
 template <class F>
@@ -34,32 +43,42 @@ void expect_invalid(F&& f, const std::string& fragment) {
 }
 } // namespace
 
-TEST(FemElement, ShapeFunctionsInterpolateAndSumToOne) {
-  for (ElementType t : all_types) {
-    const int n = nodes_per_element(t);
-    for (int b = 0; b < n; ++b) {
-      const auto r = node_reference_coordinates(t, b);
-      const ShapeValues s = shape_functions(t, r[0], r[1]);
-      for (int a = 0; a < n; ++a)
-        EXPECT_NEAR(s.N[a], a == b ? 1 : 0, 1e-15) << to_string(t) << " " << a << " at " << b;
-    }
-    const ShapeValues s = shape_functions(t, 0.31, -0.72);
-    double sum = 0, dx = 0, dy = 0;
+// Parameters: each element type; each with each plane condition.
+class EachElement : public testing::TestWithParam<ElementType> {};
+class EachElementAndPlane : public testing::TestWithParam<std::tuple<ElementType, PlaneCondition>> {
+};
+
+INSTANTIATE_TEST_SUITE_P(Fem, EachElement, testing::ValuesIn(all_types), element_name);
+INSTANTIATE_TEST_SUITE_P(Fem, EachElementAndPlane,
+                         testing::Combine(testing::ValuesIn(all_types),
+                                          testing::ValuesIn(all_planes)),
+                         element_and_plane_name);
+
+TEST_P(EachElement, ShapeFunctionsInterpolateAndSumToOne) {
+  const ElementType t = GetParam();
+  const int n = nodes_per_element(t);
+  for (int b = 0; b < n; ++b) {
+    const auto r = node_reference_coordinates(t, b);
+    const ShapeValues s = shape_functions(t, r[0], r[1]);
     for (int a = 0; a < n; ++a)
-      sum += s.N[a], dx += s.dN_dxi[a], dy += s.dN_deta[a];
-    EXPECT_NEAR(sum, 1, 1e-15);
-    EXPECT_NEAR(dx, 0, 1e-15);
-    EXPECT_NEAR(dy, 0, 1e-15);
-    // Derivatives against central differences.
-    const double d = 1e-6;
-    const ShapeValues px = shape_functions(t, 0.31 + d, -0.72),
-                      mx = shape_functions(t, 0.31 - d, -0.72);
-    const ShapeValues py = shape_functions(t, 0.31, -0.72 + d),
-                      my = shape_functions(t, 0.31, -0.72 - d);
-    for (int a = 0; a < n; ++a) {
-      EXPECT_NEAR(s.dN_dxi[a], (px.N[a] - mx.N[a]) / (2 * d), 1e-9);
-      EXPECT_NEAR(s.dN_deta[a], (py.N[a] - my.N[a]) / (2 * d), 1e-9);
-    }
+      EXPECT_NEAR(s.N[a], a == b ? 1 : 0, 1e-15) << to_string(t) << " " << a << " at " << b;
+  }
+  const ShapeValues s = shape_functions(t, 0.31, -0.72);
+  double sum = 0, dx = 0, dy = 0;
+  for (int a = 0; a < n; ++a)
+    sum += s.N[a], dx += s.dN_dxi[a], dy += s.dN_deta[a];
+  EXPECT_NEAR(sum, 1, 1e-15);
+  EXPECT_NEAR(dx, 0, 1e-15);
+  EXPECT_NEAR(dy, 0, 1e-15);
+  // Derivatives against central differences.
+  const double d = 1e-6;
+  const ShapeValues px = shape_functions(t, 0.31 + d, -0.72),
+                    mx = shape_functions(t, 0.31 - d, -0.72);
+  const ShapeValues py = shape_functions(t, 0.31, -0.72 + d),
+                    my = shape_functions(t, 0.31, -0.72 - d);
+  for (int a = 0; a < n; ++a) {
+    EXPECT_NEAR(s.dN_dxi[a], (px.N[a] - mx.N[a]) / (2 * d), 1e-9);
+    EXPECT_NEAR(s.dN_deta[a], (py.N[a] - my.N[a]) / (2 * d), 1e-9);
   }
 }
 
@@ -96,83 +115,82 @@ TEST(FemElasticity, ConstitutiveMatricesHaveTheClosedFormModuli) {
   }
 }
 
-TEST(FemMesh, CountsSidesAndSegments) {
+TEST_P(EachElement, MeshCountsSidesAndSegments) {
   // round(3 / 0.4) = 8 (7.5 rounds up), round(1.1 / 0.4) = 3.
-  for (ElementType t : all_types) {
-    const Mesh m = make_rectangle_mesh(-1, 2, 3, 1.1, 0.4, t);
-    EXPECT_EQ(m.nx, 8);
-    EXPECT_EQ(m.ny, 3);
-    const long fine = (2 * 8 + 1) * (2 * 3 + 1);
-    const long expected = t == ElementType::Q4 ? 9 * 4 : t == ElementType::Q9 ? fine : fine - 8 * 3;
-    EXPECT_EQ(m.nodes(), expected) << to_string(t);
-    const auto top = nodes_on_side(m, Side::Top);
-    EXPECT_EQ(static_cast<long>(top.size()), (t == ElementType::Q4 ? 1 : 2) * 8 + 1);
-    EXPECT_TRUE(
-        std::is_sorted(top.begin(), top.end(), [&](long a, long b) { return m.x(a) < m.x(b); }));
-    EXPECT_EQ(m.x(top.back()), 2.0);
-    EXPECT_EQ(m.y(top.back()), 3.1);
-    // Ends of a segment that fall on nodes are included.
-    const auto seg = nodes_in_segment(m, Side::Top, -1 + 3 * 2.0 / 8, -1 + 3 * 5.0 / 8);
-    EXPECT_EQ(static_cast<long>(seg.size()), (t == ElementType::Q4 ? 1 : 2) * 3 + 1);
-    EXPECT_EQ(nodes_on_side(m, Side::Left).size(), nodes_on_side(m, Side::Right).size());
-  }
-  EXPECT_EQ(make_rectangle_mesh(0, 0, 1, 1, 5, ElementType::Q4).nx, 1); // at least one element
+  const ElementType t = GetParam();
+  const Mesh m = make_rectangle_mesh(-1, 2, 3, 1.1, 0.4, t);
+  EXPECT_EQ(m.nx, 8);
+  EXPECT_EQ(m.ny, 3);
+  const long fine = (2 * 8 + 1) * (2 * 3 + 1);
+  const long expected = t == ElementType::Q4 ? 9 * 4 : t == ElementType::Q9 ? fine : fine - 8 * 3;
+  EXPECT_EQ(m.nodes(), expected) << to_string(t);
+  const auto top = nodes_on_side(m, Side::Top);
+  EXPECT_EQ(static_cast<long>(top.size()), (t == ElementType::Q4 ? 1 : 2) * 8 + 1);
+  EXPECT_TRUE(
+      std::is_sorted(top.begin(), top.end(), [&](long a, long b) { return m.x(a) < m.x(b); }));
+  EXPECT_EQ(m.x(top.back()), 2.0);
+  EXPECT_EQ(m.y(top.back()), 3.1);
+  // Ends of a segment that fall on nodes are included.
+  const auto seg = nodes_in_segment(m, Side::Top, -1 + 3 * 2.0 / 8, -1 + 3 * 5.0 / 8);
+  EXPECT_EQ(static_cast<long>(seg.size()), (t == ElementType::Q4 ? 1 : 2) * 3 + 1);
+  EXPECT_EQ(nodes_on_side(m, Side::Left).size(), nodes_on_side(m, Side::Right).size());
 }
 
-TEST(FemAssembly, RigidMotionsCostNoForceAndThePatternIsLowerSorted) {
-  for (ElementType t : all_types) {
-    const Mesh m = make_rectangle_mesh(0.5, -0.3, 2, 1.5, 0.5, t);
-    const auto K = assemble_stiffness(m, {3e9, 0.25, PlaneCondition::Strain});
-    for (long c = 0; c < K.n; ++c) {
-      EXPECT_EQ(K.rowind[K.colptr[c]], c); // diagonal first
-      for (long k = K.colptr[c] + 1; k < K.colptr[c + 1]; ++k)
-        ASSERT_LT(K.rowind[k - 1], K.rowind[k]);
+TEST(FemMesh, HasAtLeastOneElement) {
+  EXPECT_EQ(make_rectangle_mesh(0, 0, 1, 1, 5, ElementType::Q4).nx, 1);
+}
+
+TEST_P(EachElement, AssemblyRigidMotionsCostNoForceAndThePatternIsLowerSorted) {
+  const ElementType t = GetParam();
+  const Mesh m = make_rectangle_mesh(0.5, -0.3, 2, 1.5, 0.5, t);
+  const auto K = assemble_stiffness(m, {3e9, 0.25, PlaneCondition::Strain});
+  for (long c = 0; c < K.n; ++c) {
+    EXPECT_EQ(K.rowind[K.colptr[c]], c); // diagonal first
+    for (long k = K.colptr[c] + 1; k < K.colptr[c + 1]; ++k)
+      ASSERT_LT(K.rowind[k - 1], K.rowind[k]);
+  }
+  for (int mode = 0; mode < 3; ++mode) {
+    std::vector<double> u(m.dofs());
+    for (long p = 0; p < m.nodes(); ++p) {
+      u[2 * p] = mode == 0 ? 1 : mode == 1 ? 0 : -m.y(p);
+      u[2 * p + 1] = mode == 0 ? 0 : mode == 1 ? 1 : m.x(p);
     }
-    for (int mode = 0; mode < 3; ++mode) {
-      std::vector<double> u(m.dofs());
-      for (long p = 0; p < m.nodes(); ++p) {
-        u[2 * p] = mode == 0 ? 1 : mode == 1 ? 0 : -m.y(p);
-        u[2 * p + 1] = mode == 0 ? 0 : mode == 1 ? 1 : m.x(p);
-      }
-      const auto f = K.multiply(u);
-      const double kmax = *std::max_element(K.values.begin(), K.values.end());
-      for (double v : f)
-        EXPECT_NEAR(v, 0, 1e-12 * kmax) << to_string(t) << " mode " << mode;
-    }
+    const auto f = K.multiply(u);
+    const double kmax = *std::max_element(K.values.begin(), K.values.end());
+    for (double v : f)
+      EXPECT_NEAR(v, 0, 1e-12 * kmax) << to_string(t) << " mode " << mode;
   }
 }
 
-TEST(FemPatch, LinearFieldIsReproducedToRoundOff) {
+TEST_P(EachElementAndPlane, PatchLinearFieldIsReproducedToRoundOff) {
   // u = a + G x on the boundary: every node inside and every point between must follow it.
   auto linear = [](double x, double y) -> std::array<double, 2> {
     return {1e-3 + 2e-4 * x - 3e-4 * y, -5e-4 + 1e-4 * x + 4e-4 * y};
   };
-  for (ElementType t : all_types)
-    for (PlaneCondition p : all_planes) {
-      const Mesh m = make_rectangle_mesh(-1.2, 0.7, 3, 2.2, 0.5, t); // 6 x 4, 0.5 x 0.55
-      Constraints bc;
-      for (Side s : {Side::Bottom, Side::Right, Side::Top, Side::Left})
-        for (long n : nodes_on_side(m, s)) {
-          const auto v = linear(m.x(n), m.y(n));
-          bc.fix(n, 0, v[0]);
-          bc.fix(n, 1, v[1]);
-        }
-      const Solution sol = solve(m, {2e9, 0.3, p}, bc);
-      EXPECT_GT(sol.unknowns, 0);
-      EXPECT_LT(sol.residual, 1e-13);
-      const double scale = 2e-3;
-      double worst = 0;
-      for (long n = 0; n < m.nodes(); ++n) {
-        const auto v = linear(m.x(n), m.y(n));
-        worst = std::max({worst, std::abs(sol.u[2 * n] - v[0]), std::abs(sol.u[2 * n + 1] - v[1])});
-      }
-      EXPECT_LT(worst / scale, 1e-12) << label(t, p);
-      for (double x : {-1.2, -0.37, 0.5, 1.8})
-        for (double y : {0.7, 1.234, 2.9}) {
-          const auto uh = displacement_at(m, sol.u, x, y), v = linear(x, y);
-          EXPECT_NEAR(uh[0], v[0], 1e-12 * scale) << label(t, p);
-          EXPECT_NEAR(uh[1], v[1], 1e-12 * scale) << label(t, p);
-        }
+  const auto [t, p] = GetParam();
+  const Mesh m = make_rectangle_mesh(-1.2, 0.7, 3, 2.2, 0.5, t); // 6 x 4, 0.5 x 0.55
+  Constraints bc;
+  for (Side s : {Side::Bottom, Side::Right, Side::Top, Side::Left})
+    for (long n : nodes_on_side(m, s)) {
+      const auto v = linear(m.x(n), m.y(n));
+      bc.fix(n, 0, v[0]);
+      bc.fix(n, 1, v[1]);
+    }
+  const Solution sol = solve(m, {2e9, 0.3, p}, bc);
+  EXPECT_GT(sol.unknowns, 0);
+  EXPECT_LT(sol.residual, 1e-13);
+  const double scale = 2e-3;
+  double worst = 0;
+  for (long n = 0; n < m.nodes(); ++n) {
+    const auto v = linear(m.x(n), m.y(n));
+    worst = std::max({worst, std::abs(sol.u[2 * n] - v[0]), std::abs(sol.u[2 * n + 1] - v[1])});
+  }
+  EXPECT_LT(worst / scale, 1e-12) << label(t, p);
+  for (double x : {-1.2, -0.37, 0.5, 1.8})
+    for (double y : {0.7, 1.234, 2.9}) {
+      const auto uh = displacement_at(m, sol.u, x, y), v = linear(x, y);
+      EXPECT_NEAR(uh[0], v[0], 1e-12 * scale) << label(t, p);
+      EXPECT_NEAR(uh[1], v[1], 1e-12 * scale) << label(t, p);
     }
 }
 
@@ -200,70 +218,66 @@ struct Manufactured {
 };
 } // namespace
 
-TEST(FemManufactured, L2ErrorConvergesAtTheElementOrder) {
+TEST_P(EachElementAndPlane, ManufacturedL2ErrorConvergesAtTheElementOrder) {
   const Manufactured ms;
-  for (ElementType t : all_types)
-    for (PlaneCondition p : all_planes) {
-      const Material mat{2.5e9, 0.3, p};
-      const Eigen::Matrix3d D = constitutive_matrix(mat);
-      const VectorField exact = [&](double x, double y) { return ms.u(x, y); };
-      const VectorField b = [&](double x, double y) { return ms.body_force(D, x, y); };
-      std::vector<double> errors;
-      for (double h : {0.5, 0.25, 0.125, 0.0625}) { // 4 x 2 to 32 x 16 elements
-        const Mesh m = make_rectangle_mesh(ms.x0, ms.y0, ms.W, ms.H, h, t);
-        Constraints bc;
-        for (Side s : {Side::Bottom, Side::Right, Side::Top, Side::Left})
-          for (long n : nodes_on_side(m, s)) {
-            const auto v = ms.u(m.x(n), m.y(n));
-            bc.fix(n, 0, v[0]);
-            bc.fix(n, 1, v[1]);
-          }
-        const Solution sol = solve(m, mat, bc, body_force_load(m, b));
-        EXPECT_LT(sol.residual, 1e-10);
-        const double norm = displacement_l2_error(m, std::vector<double>(m.dofs(), 0.0), exact);
-        errors.push_back(displacement_l2_error(m, sol.u, exact) / norm);
+  const auto [t, p] = GetParam();
+  const Material mat{2.5e9, 0.3, p};
+  const Eigen::Matrix3d D = constitutive_matrix(mat);
+  const VectorField exact = [&](double x, double y) { return ms.u(x, y); };
+  const VectorField b = [&](double x, double y) { return ms.body_force(D, x, y); };
+  std::vector<double> errors;
+  for (double h : {0.5, 0.25, 0.125, 0.0625}) { // 4 x 2 to 32 x 16 elements
+    const Mesh m = make_rectangle_mesh(ms.x0, ms.y0, ms.W, ms.H, h, t);
+    Constraints bc;
+    for (Side s : {Side::Bottom, Side::Right, Side::Top, Side::Left})
+      for (long n : nodes_on_side(m, s)) {
+        const auto v = ms.u(m.x(n), m.y(n));
+        bc.fix(n, 0, v[0]);
+        bc.fix(n, 1, v[1]);
       }
-      const double expected = t == ElementType::Q4 ? 2 : 3;
-      std::string report;
-      for (std::size_t k = 0; k + 1 < errors.size(); ++k) {
-        const double rate = std::log2(errors[k] / errors[k + 1]);
-        char text[32];
-        std::snprintf(text, sizeof text, " %.3f", rate);
-        report += text;
-        EXPECT_NEAR(rate, expected, 0.2) << label(t, p) << " refinement " << k;
-      }
-      std::printf("[ rates    ] %s: relative L2 error %.3e -> %.3e, rates%s\n", label(t, p).c_str(),
-                  errors.front(), errors.back(), report.c_str());
-    }
+    const Solution sol = solve(m, mat, bc, body_force_load(m, b));
+    EXPECT_LT(sol.residual, 1e-10);
+    const double norm = displacement_l2_error(m, std::vector<double>(m.dofs(), 0.0), exact);
+    errors.push_back(displacement_l2_error(m, sol.u, exact) / norm);
+  }
+  const double expected = t == ElementType::Q4 ? 2 : 3;
+  std::string report;
+  for (std::size_t k = 0; k + 1 < errors.size(); ++k) {
+    const double rate = std::log2(errors[k] / errors[k + 1]);
+    char text[32];
+    std::snprintf(text, sizeof text, " %.3f", rate);
+    report += text;
+    EXPECT_NEAR(rate, expected, 0.2) << label(t, p) << " refinement " << k;
+  }
+  std::printf("[ rates    ] %s: relative L2 error %.3e -> %.3e, rates%s\n", label(t, p).c_str(),
+              errors.front(), errors.back(), report.c_str());
 }
 
-TEST(FemUniaxial, ReactionAndLateralFieldMatchTheClosedForms) {
+TEST_P(EachElementAndPlane, UniaxialReactionAndLateralFieldMatchTheClosedForms) {
   const double x0 = 0.3, y0 = 0.1, W = 2, H = 3, U = 1e-3, E = 7e9, nu = 0.27;
-  for (ElementType t : all_types)
-    for (PlaneCondition p : all_planes) {
-      const Mesh m = make_rectangle_mesh(x0, y0, W, H, 0.25, t);
-      Constraints bc;
-      bc.rollers(m, Side::Bottom);
-      const long pin = nearest_node(m, x0 + W / 2, y0); // the x-translation's pin
-      bc.fix(pin, 0, 0.0);
-      bc.punch(m, Side::Top, x0, x0 + W, -U); // the whole top
-      const Solution sol = solve(m, {E, nu, p}, bc);
-      const bool stress = p == PlaneCondition::Stress;
-      const double modulus = stress ? E : E / (1 - nu * nu);
-      const double lateral = stress ? nu : nu / (1 - nu);
-      const double force = modulus * W * U / H;
-      const auto top = nodes_on_side(m, Side::Top), bottom = nodes_on_side(m, Side::Bottom);
-      EXPECT_NEAR(total_reaction(sol, top, 1) / -force, 1, 1e-10) << label(t, p);
-      EXPECT_NEAR(total_reaction(sol, bottom, 1) / force, 1, 1e-10) << label(t, p);
-      EXPECT_NEAR(sol.reaction[2 * pin] / force, 0, 1e-10) << label(t, p);
-      double worst_x = 0, worst_y = 0;
-      for (long n = 0; n < m.nodes(); ++n) {
-        worst_x = std::max(worst_x, std::abs(sol.u[2 * n] - lateral * U / H * (m.x(n) - m.x(pin))));
-        worst_y = std::max(worst_y, std::abs(sol.u[2 * n + 1] + U * (m.y(n) - y0) / H));
-      }
-      EXPECT_LT(worst_x / (lateral * U * W / H), 1e-10) << label(t, p);
-      EXPECT_LT(worst_y / U, 1e-10) << label(t, p);
-    }
+  const auto [t, p] = GetParam();
+  const Mesh m = make_rectangle_mesh(x0, y0, W, H, 0.25, t);
+  Constraints bc;
+  bc.rollers(m, Side::Bottom);
+  const long pin = nearest_node(m, x0 + W / 2, y0); // the x-translation's pin
+  bc.fix(pin, 0, 0.0);
+  bc.punch(m, Side::Top, x0, x0 + W, -U); // the whole top
+  const Solution sol = solve(m, {E, nu, p}, bc);
+  const bool stress = p == PlaneCondition::Stress;
+  const double modulus = stress ? E : E / (1 - nu * nu);
+  const double lateral = stress ? nu : nu / (1 - nu);
+  const double force = modulus * W * U / H;
+  const auto top = nodes_on_side(m, Side::Top), bottom = nodes_on_side(m, Side::Bottom);
+  EXPECT_NEAR(total_reaction(sol, top, 1) / -force, 1, 1e-10) << label(t, p);
+  EXPECT_NEAR(total_reaction(sol, bottom, 1) / force, 1, 1e-10) << label(t, p);
+  EXPECT_NEAR(sol.reaction[2 * pin] / force, 0, 1e-10) << label(t, p);
+  double worst_x = 0, worst_y = 0;
+  for (long n = 0; n < m.nodes(); ++n) {
+    worst_x = std::max(worst_x, std::abs(sol.u[2 * n] - lateral * U / H * (m.x(n) - m.x(pin))));
+    worst_y = std::max(worst_y, std::abs(sol.u[2 * n + 1] + U * (m.y(n) - y0) / H));
+  }
+  EXPECT_LT(worst_x / (lateral * U * W / H), 1e-10) << label(t, p);
+  EXPECT_LT(worst_y / U, 1e-10) << label(t, p);
 }
 
 TEST(FemUniaxial, APartialPunchPressesOnlyItsNodes) {
