@@ -13,6 +13,7 @@
 #include "drivers/run_strength.hpp"
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
+#include "tests/builders.hpp"
 
 using namespace bdem;
 namespace fs = std::filesystem;
@@ -93,22 +94,23 @@ void expect_resume_is_whole(const fs::path& base, const CaseConfig& c, Runner ru
 }
 
 TEST_F(CheckpointTest, ResumedCuttingRunIsTheUninterruptedRun) {
-  const CaseConfig c = parse_case(
-      "[packing]\ntype = \"random\"\nwidth = 60.0\nheight = 30.0\nrmin = 2.0\nrmax = 4.0\n"
-      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
-      "cohesion = 4e6\nfriction_angle = 30.0\n[test]\ntype = \"cutting\"\ncut_depth = 6.0\n"
-      "cut_length = 10.0\n[explicit]\ndamping = 0.1\nsafety = 0.25\n",
-      "cut.toml");
+  const CaseConfig c =
+      parse_case(test::rock_case(60, 30) +
+                     "ks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\ncohesion = "
+                     "4e6\nfriction_angle = 30.0\n"
+                     "[test]\ntype = \"cutting\"\ncut_depth = 6.0\ncut_length = 10.0\n[explicit]\n"
+                     "damping = 0.1\nsafety = 0.25\n",
+                 "cut.toml");
   expect_resume_is_whole<CuttingRun>(base_, c, run_cutting_case, 3000, 7000,
                                      {"cutting", "broken_bonds", "energy", "fragments"});
 }
 
 TEST_F(CheckpointTest, ResumedStrengthRunIsTheUninterruptedRun) {
   const CaseConfig c = parse_case(
-      "[packing]\ntype = \"random\"\nwidth = 40.0\nheight = 80.0\nrmin = 2.0\nrmax = 4.0\n"
-      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
-      "cohesion = 4e6\nfriction_angle = 30.0\n[test]\ntype = \"ucs_failure\"\n"
-      "velocity = 0.005\n[explicit]\ndamping = 0.7\n",
+      test::rock_case(40, 80) +
+          "ks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\ncohesion = 4e6\nfriction_angle = "
+          "30.0\n"
+          "[test]\ntype = \"ucs_failure\"\nvelocity = 0.005\n[explicit]\ndamping = 0.7\n",
       "ucs.toml");
   // Stopped after the first break and before the peak: the curve, the peak so far and the first
   // break come back from the checkpoint.
