@@ -27,6 +27,7 @@
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/Hdf5File.hpp"
+#include "tests/builders.hpp"
 #include "tests/run_bdem.hpp"
 
 using namespace bdem;
@@ -38,11 +39,10 @@ namespace {
 
 // A cutting run: disks, bonds (some broken by the checkpoint), contacts, the cutter's wall
 // contacts and the driver's own state all travel in its checkpoint.
-const char* kCase = "[packing]\ntype = \"random\"\nwidth = 60.0\nheight = 30.0\nrmin = 2.0\n"
-                    "rmax = 4.0\n[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\n"
-                    "tensile_strength = 2e6\ncohesion = 4e6\nfriction_angle = 30.0\n[test]\n"
-                    "type = \"cutting\"\ncut_depth = 6.0\ncut_length = 10.0\n[explicit]\n"
-                    "damping = 0.1\nsafety = 0.25\n";
+const std::string kCase = test::rock_case(60, 30) +
+                          "ks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\ncohesion = 4e6\n"
+                          "friction_angle = 30.0\n[test]\ntype = \"cutting\"\ncut_depth = 6.0\n"
+                          "cut_length = 10.0\n[explicit]\ndamping = 0.1\nsafety = 0.25\n";
 constexpr long kStep = 6000; // the checkpoint's step
 
 class CheckpointFaults : public ::testing::Test {
@@ -369,7 +369,7 @@ TEST_F(CheckpointFaults, TruncatedFileIsRefused) {
 TEST_F(CheckpointFaults, CaseTextSwappedInTheFileIsRefused) {
   // Another valid case, of the same model, in place of /case_toml: its checksum and the case's do
   // not match it.
-  const std::string other = std::string(kCase) + "max_steps = 7000\n";
+  const std::string other = kCase + "max_steps = 7000\n";
   fresh();
   const hid_t f = H5Fopen(work_.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   H5Ldelete(f, "/case_toml", H5P_DEFAULT);
