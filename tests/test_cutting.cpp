@@ -8,6 +8,7 @@
 #include "drivers/CuttingTest.hpp"
 #include "drivers/run_cutting.hpp"
 #include "io/CaseFile.hpp"
+#include "tests/builders.hpp"
 #include "tests/hdf5_read.hpp"
 
 using namespace bdem;
@@ -15,12 +16,13 @@ using namespace h5read;
 namespace fs = std::filesystem;
 
 TEST(Cutting, CutterCutsAndTheWallsHoldTheBlock) {
-  const CaseConfig c = parse_case(
-      "[packing]\ntype = \"random\"\nwidth = 120.0\nheight = 60.0\nrmin = 2.0\nrmax = 4.0\n"
-      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
-      "cohesion = 4e6\nfriction_angle = 30.0\n[test]\ntype = \"cutting\"\ncut_depth = 10.0\n"
-      "cut_length = 30.0\n[explicit]\ndamping = 0.1\nsafety = 0.25\n",
-      "cut.toml");
+  const CaseConfig c =
+      parse_case(test::rock_case(120, 60) +
+                     "ks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\ncohesion = "
+                     "4e6\nfriction_angle = 30.0\n"
+                     "[test]\ntype = \"cutting\"\ncut_depth = 10.0\ncut_length = 30.0\n[explicit]\n"
+                     "damping = 0.1\nsafety = 0.25\n",
+                 "cut.toml");
   const CuttingRun run = run_cutting_case(c, {});
   const auto& j = run.summary;
   EXPECT_EQ(j.at("stopped_by"), "cut_length");
@@ -62,9 +64,9 @@ TEST(Cutting, CutterCutsAndTheWallsHoldTheBlock) {
 TEST(Cutting, FramesAtSetTimes) {
   // --frame-times: a frame at the first step reaching each time, besides the first and last.
   const CaseConfig c = parse_case(
-      "[packing]\ntype = \"random\"\nwidth = 60.0\nheight = 30.0\nrmin = 2.0\nrmax = 4.0\n"
-      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
-      "[test]\ntype = \"cutting\"\ncut_depth = 6.0\ncut_length = 6.0\n[explicit]\nsafety = 0.25\n",
+      test::rock_case(60, 30) +
+          "ks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n[test]\ntype = \"cutting\"\n"
+          "cut_depth = 6.0\ncut_length = 6.0\n[explicit]\nsafety = 0.25\n",
       "cut.toml");
   const fs::path dir =
       fs::temp_directory_path() / ("bdem_frame_times_" + std::to_string(::getpid()));
