@@ -14,6 +14,7 @@
 #include "drivers/static_start.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/CaseFile.hpp"
+#include "tests/builders.hpp"
 
 using namespace bdem;
 
@@ -29,10 +30,9 @@ double weight(const Model& m) {
 // A 60 m x 30 m random block on the cutting case's walls, unbreakable, under 9.81 m/s^2; the
 // cutter creeps (1 mm/s) so it stays clear of the block over the steps run here.
 CaseConfig block_case(const std::string& extra = "") {
-  return parse_case("[packing]\ntype = \"random\"\nwidth = 60.0\nheight = 30.0\nrmin = 2.0\n"
-                    "rmax = 4.0\n[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\n"
-                    "[loads]\ngravity = 9.81\n[test]\ntype = \"cutting\"\ncutter_speed = 0.001\n"
-                    "[explicit]\ndamping = 0.0\n" +
+  return parse_case(test::rock_case(60, 30) +
+                        "ks_ratio = 0.2\ndwr = 0.5\n[loads]\ngravity = 9.81\n[test]\n"
+                        "type = \"cutting\"\ncutter_speed = 0.001\n[explicit]\ndamping = 0.0\n" +
                         extra,
                     "block.toml");
 }
@@ -69,7 +69,7 @@ TEST(StaticStart, ExplicitRunBegunFromItCarriesTheWeightAndStaysThere) {
   const StaticStart st = static_start(c, m);
   EXPECT_GT(st.wall_contacts, 5u);
   EXPECT_LT(st.force_residual, 1e-8);
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
+  ExplicitSolver s(m, test::free_dofs(m), explicit_params(c, m));
   s.start_from(st.u, st.forces);
   // The walls' push (before any step) is the weight: the bottom takes it, the sides what the
   // Poisson effect spreads, the cutter nothing.
@@ -82,7 +82,7 @@ TEST(StaticStart, ExplicitRunBegunFromItCarriesTheWeightAndStaysThere) {
   EXPECT_EQ(f[3].fy, 0.0);
   // Undamped, the run from equilibrium stays in it; the same run from rest falls onto the bottom
   // and rings.
-  ExplicitSolver rest(m, DofMap(m.particles.size(), true), explicit_params(c, m));
+  ExplicitSolver rest(m, test::free_dofs(m), explicit_params(c, m));
   double ke_static = 0, ke_rest = 0, drift = 0, u_max = 0;
   for (int k = 0; k < 2000; ++k) {
     s.step();
@@ -111,9 +111,9 @@ TEST(StaticStart, ASpecimenOnAFrictionlessPlatenRestsOnIt) {
   // Nothing holds the specimen sideways (its sliding gets zero amplitude) and the top platen,
   // touching its highest disk at the start, is let go of as the weight pulls the disk away.
   const CaseConfig c = parse_case(
-      "[packing]\ntype = \"random\"\nwidth = 30.0\nheight = 60.0\nrmin = 2.0\nrmax = 4.0\n"
-      "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n"
-      "[loads]\ngravity = 9.81\n[test]\ntype = \"ucs_failure\"\n",
+      test::rock_case(30, 60) +
+          "ks_ratio = 0.2\ndwr = 0.5\ntensile_strength = 2e6\n[loads]\ngravity = 9.81\n[test]\n"
+          "type = \"ucs_failure\"\n",
       "ucs.toml");
   double tp = 0, tb = 0;
   Model m = build_network(c, nullptr, tp, tb);
@@ -121,7 +121,7 @@ TEST(StaticStart, ASpecimenOnAFrictionlessPlatenRestsOnIt) {
   const StaticStart st = static_start(c, m);
   EXPECT_GE(st.rounds, 2) << "the top platen's contact must have been dropped";
   EXPECT_EQ(st.overstressed, 0u);
-  ExplicitSolver s(m, DofMap(m.particles.size(), true), explicit_params(c, m));
+  ExplicitSolver s(m, test::free_dofs(m), explicit_params(c, m));
   s.start_from(st.u, st.forces);
   const auto& f = s.segment_walls()->wall_forces();
   EXPECT_NEAR(f[0].fy, -weight(m), 1e-6 * weight(m));
