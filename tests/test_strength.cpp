@@ -1,5 +1,5 @@
-// Strength tests driven past the peak (drivers/StrengthTest, drivers/run_strength): the UCS's secant
-// modulus is the static solver's E of the same specimen, strengths scale with the bonds'
+// Strength tests driven past the peak (drivers/StrengthTest, drivers/run_strength): the UCS's
+// secant modulus is the static solver's E of the same specimen, strengths scale with the bonds'
 // strengths, the Brazilian disk splits along its loaded diameter in tension, the energy books
 // close, and bad requests are refused.
 #include <gtest/gtest.h>
@@ -12,6 +12,7 @@
 #include "drivers/run_case.hpp"
 #include "drivers/run_strength.hpp"
 #include "io/CaseFile.hpp"
+#include "tests/builders.hpp"
 
 using namespace bdem;
 
@@ -21,9 +22,8 @@ namespace {
 // cases/ucs_failure.toml.
 std::string material(const std::string& test, double strength_scale = 1,
                      const std::string& test_keys = "") {
-  return "[packing]\ntype = \"random\"\nwidth = 80.0\nheight = 160.0\nrmin = 2.0\nrmax = 4.0\n"
-         "[bonds]\ntarget_cn = 5.0\nks_ratio = 0.2\ndwr = 0.5\ntensile_strength = " +
-         std::to_string(2e6 * strength_scale) +
+  return test::rock_case(80, 160) +
+         "ks_ratio = 0.2\ndwr = 0.5\ntensile_strength = " + std::to_string(2e6 * strength_scale) +
          "\ncohesion = " + std::to_string(4e6 * strength_scale) +
          "\nfriction_angle = 30.0\n[test]\ntype = \"" + test +
          "\"\nvelocity = " + std::to_string(0.01 * strength_scale) + "\n" + test_keys +
@@ -167,9 +167,7 @@ TEST(Strength, RefusesWhatItCannotRun) {
     }
     return std::string("(no error)");
   };
-  const std::string unbreakable =
-      "[packing]\ntype = \"random\"\nwidth = 40.0\nheight = 80.0\nrmin = 2.0\nrmax = 4.0\n"
-      "[bonds]\ntarget_cn = 5.0\n[test]\ntype = \"ucs_failure\"\n";
+  const std::string unbreakable = test::rock_case(40, 80) + "[test]\ntype = \"ucs_failure\"\n";
   EXPECT_NE(message(unbreakable, [](const CaseConfig& c) { run_strength_case(c, {}); })
                 .find("needs bonds that can break"),
             std::string::npos);
