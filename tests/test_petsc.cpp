@@ -10,11 +10,11 @@
 
 #include "assembly/assemble_stiffness.hpp"
 #include "drivers/run_case.hpp"
-#include "model/TrianglePacking.hpp"
+#include "partition/parts.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
-#include "triangle_model.hpp"
-#include "partition/parts.hpp"
+#include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -44,9 +44,7 @@ private:
 };
 
 StaticRun ucs(int N, double r, const std::string& solver) {
-  const std::string text = "[packing]\ntype = \"triangle\"\nN = " + std::to_string(N) +
-                           "\ndiameter = 20.0\n[bonds]\nkn = 1e9\n";
-  const CaseConfig c = parse_case(text, "ucs_petsc.toml",
+  const CaseConfig c = parse_case(test::lattice_case(N), "ucs_petsc.toml",
                                   {"bonds.ks_ratio=" + std::to_string(r), "bonds.gap=0.2",
                                    "test.displacement=0.01", "solver.type=" + solver});
   return run_static_case(c, "");
@@ -155,81 +153,92 @@ TEST(Petsc, NonConvergenceThrowsWithTheReason) {
   }
 }
 
-TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
-  // With rotations (ks > 0, bending sub-springs) and without them (ks = 0, dwr = 0: the
-  // rotation is eliminated and the mode is (-y, x) alone).
-  for (const auto& [r, dwr] : {std::pair{0.3, 0.5}, std::pair{0.0, 0.0}}) {
-    const Model m = test::triangle_model(12, 0.01, r, dwr);
-    const double ks = m.law.ks;
-    const DofMap dofs(m.particles.size(), ks != 0 || dwr != 0); // no walls, no pins: free-free
-    StiffnessAssembler a(m, dofs);
-    a.assemble();
-    const SymmetricMatrix& K = a.matrix();
-    const auto modes = rigid_body_modes(K);
-    ASSERT_EQ(modes.size(), 3u);
-    // Scale of K: its largest diagonal entry, times the mode's size.
-    double kmax = 0;
-    for (double d : K.diagonal())
-      kmax = std::max(kmax, std::abs(d));
-    for (std::size_t k = 0; k < modes.size(); ++k) {
-      ASSERT_EQ(static_cast<long>(modes[k].size()), K.n);
-      EXPECT_LT(norm(K.multiply(modes[k])), 1e-12 * kmax * norm(modes[k]))
-          << "mode " << k << ", ks " << ks;
-    }
-    // And a generic vector is not annihilated (the check has teeth).
-    std::vector<double> v(K.n);
-    for (long i = 0; i < K.n; ++i)
-      v[i] = std::sin(0.37 * static_cast<double>(i));
-    EXPECT_GT(norm(K.multiply(v)), 1e-3 * kmax * norm(v));
+// ks/kn = r and dwr: with rotations (ks > 0, bending sub-springs) and without them (ks = 0,
+// dwr = 0: the rotation is eliminated and the mode is (-y, x) alone).
+class RigidBodyModes : public testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(RigidBodyModes, AreNullVectorsOfTheFreeStiffness) {
+  const auto [r, dwr] = GetParam();
+  const Model m = test::triangle_model(12, 0.01, r, dwr);
+  const double ks = m.law.ks;
+  const DofMap dofs = test::free_dofs(m, ks != 0 || dwr != 0); // no walls, no pins: free-free
+  StiffnessAssembler a(m, dofs);
+  a.assemble();
+  const SymmetricMatrix& K = a.matrix();
+  const auto modes = rigid_body_modes(K);
+  ASSERT_EQ(modes.size(), 3u);
+  // Scale of K: its largest diagonal entry, times the mode's size.
+  double kmax = 0;
+  for (double d : K.diagonal())
+    kmax = std::max(kmax, std::abs(d));
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    ASSERT_EQ(static_cast<long>(modes[k].size()), K.n);
+    EXPECT_LT(norm(K.multiply(modes[k])), 1e-12 * kmax * norm(modes[k]))
+        << "mode " << k << ", ks " << ks;
   }
+  // And a generic vector is not annihilated (the check has teeth).
+  std::vector<double> v(K.n);
+  for (long i = 0; i < K.n; ++i)
+    v[i] = std::sin(0.37 * static_cast<double>(i));
+  EXPECT_GT(norm(K.multiply(v)), 1e-3 * kmax * norm(v));
 }
+
+INSTANTIATE_TEST_SUITE_P(Petsc, RigidBodyModes,
+                         testing::Values(std::pair{0.3, 0.5}, std::pair{0.0, 0.0}),
+                         [](const auto& i) {
+                           return test::param_name({{"r", i.param.first}, {"dwr", i.param.second}});
+                         });
 
 // The two ways into PETSc: from the model (what solve_static uses: block rows in Hilbert order,
 // each rank its own) and from an assembled SymmetricMatrix in the model's order (what the
 // mechanism diagnosis uses), on a UCS model whose pinned DOFs are padded; both against CHOLMOD.
-TEST(Petsc, ModelAndAssembledPathsGiveCholmodsAnswer) {
+// Parameter: ks/kn.
+class ModelAndAssembledPaths : public testing::TestWithParam<double> {};
+
+TEST_P(ModelAndAssembledPaths, GiveCholmodsAnswer) {
   const ScopedPetscOptions o("-ksp_rtol 1e-12");
-  for (double r : {0.0, 0.2}) {
-    const std::string text = "[packing]\ntype = \"triangle\"\nN = 30\ndiameter = 20.0\n"
-                             "[bonds]\nkn = 1e9\ngap = 0.2\n[test]\ndisplacement = 0.01\n";
-    const CaseConfig c = parse_case(text, "paths.toml", {"bonds.ks_ratio=" + std::to_string(r)});
-    const PreparedUcs prep = prepare_ucs(c, nullptr);
-    const Model& m = prep.model;
-    const DofMap& dofs = prep.dofs;
-    ASSERT_LT(dofs.size(), 3 * static_cast<long>(m.particles.size())); // pins: padding in PETSc
-    StiffnessAssembler a(m, dofs);
-    a.assemble();
-    const auto f = a.wall_load();
-    CholmodSolver direct;
-    direct.analyse(a.matrix());
-    direct.factor(a.matrix());
-    const auto x_ref = direct.solve(f);
+  const double r = GetParam();
+  const std::string text = test::lattice_case(30) + "[test]\ndisplacement = 0.01\n";
+  const CaseConfig c = parse_case(text, "paths.toml", {"bonds.ks_ratio=" + std::to_string(r)});
+  const PreparedUcs prep = prepare_ucs(c, nullptr);
+  const Model& m = prep.model;
+  const DofMap& dofs = prep.dofs;
+  ASSERT_LT(dofs.size(), 3 * static_cast<long>(m.particles.size())); // pins: padding in PETSc
+  StiffnessAssembler a(m, dofs);
+  a.assemble();
+  const auto f = a.wall_load();
+  CholmodSolver direct;
+  direct.analyse(a.matrix());
+  direct.factor(a.matrix());
+  const auto x_ref = direct.solve(f);
 
-    PetscSolver from_model;
-    EXPECT_TRUE(from_model.builds_from_model());
-    EXPECT_FALSE(from_model.factor_model(m, dofs)); // a new pattern
-    const auto x1 = from_model.solve(f);
-    EXPECT_LT(relative_difference(x1, x_ref), 1e-9) << "ks/kn " << r;
-    EXPECT_TRUE(from_model.factor_model(m, dofs)); // the same pattern again: kept
-    EXPECT_EQ(from_model.stats().analyses, 1);
-    EXPECT_LT(relative_difference(from_model.solve(f), x_ref), 1e-9);
+  PetscSolver from_model;
+  EXPECT_TRUE(from_model.builds_from_model());
+  EXPECT_FALSE(from_model.factor_model(m, dofs)); // a new pattern
+  const auto x1 = from_model.solve(f);
+  EXPECT_LT(relative_difference(x1, x_ref), 1e-9) << "ks/kn " << r;
+  EXPECT_TRUE(from_model.factor_model(m, dofs)); // the same pattern again: kept
+  EXPECT_EQ(from_model.stats().analyses, 1);
+  EXPECT_LT(relative_difference(from_model.solve(f), x_ref), 1e-9);
 
-    PetscSolver assembled;
-    assembled.analyse(a.matrix());
-    assembled.factor(a.matrix());
-    EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9) << "ks/kn " << r;
-  }
+  PetscSolver assembled;
+  assembled.analyse(a.matrix());
+  assembled.factor(a.matrix());
+  EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9) << "ks/kn " << r;
 }
+
+INSTANTIATE_TEST_SUITE_P(Petsc, ModelAndAssembledPaths, testing::Values(0.0, 0.2),
+                         [](const auto& i) {
+                           return test::param_name({{"r", i.param}});
+                         });
 
 // A mechanism on the PETSc path (which never assembles a SymmetricMatrix) is still diagnosed:
 // the solve falls back to the assembled matrix and names the particle, as CHOLMOD's does.
 TEST(Petsc, MechanismIsDiagnosedThroughTheAssembledFallback) {
-  Model m = test::triangle_model(10, 0.01, 0.2, 0.0);
-  const int lone = static_cast<int>(m.particles.size());
-  m.particles.add(200, 100, 1.0, 2700); // bonded to nothing, touching no wall
-  m.bonds = find_bonds(m.particles, 0.2);
-  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
-  ucs.apply(m);
+  // A disk bonded to nothing, touching no wall.
+  const Model m = test::t10_ucs_model(0.2, 0.0, {{200, 100, 1.0}});
+  const int lone = static_cast<int>(m.particles.size()) - 1;
+  const UcsTest ucs = test::t10_ucs();
   PetscSolver s;
   try {
     solve_static(m, ucs.dofs(m), s);
@@ -244,8 +253,7 @@ TEST(Petsc, MechanismIsDiagnosedThroughTheAssembledFallback) {
 // Solves that change only values (a stiffness sweep) keep PETSc's structure: one analysis.
 TEST(Petsc, ValueOnlyChangesKeepTheStructure) {
   const ScopedPetscOptions o("-ksp_rtol 1e-12");
-  const std::string text = "[packing]\ntype = \"triangle\"\nN = 20\ndiameter = 20.0\n"
-                           "[bonds]\nkn = 1e9\ngap = 0.2\n[solver]\ntype = \"petsc\"\n";
+  const std::string text = test::lattice_case(20) + "[solver]\ntype = \"petsc\"\n";
   StaticSession session;
   for (double r : {0.2, 0.4, 0.6}) {
     const CaseConfig c = parse_case(text, "sweep.toml", {"bonds.ks_ratio=" + std::to_string(r)});
@@ -264,9 +272,7 @@ TEST(Petsc, ValueOnlyChangesKeepTheStructure) {
 // is reported (not diagnosed: no rank of a distributed run holds the whole matrix).
 TEST(Petsc, OneRanksPartSolvesAsTheWholeModel) {
   const ScopedPetscOptions o("-ksp_rtol 1e-12");
-  const std::string text = "[packing]\ntype = \"triangle\"\nN = 30\ndiameter = 20.0\n"
-                           "[bonds]\nkn = 1e9\ngap = 0.2\nks_ratio = 0.2\n[test]\n"
-                           "displacement = 0.01\n";
+  const std::string text = test::lattice_case(30) + "ks_ratio = 0.2\n[test]\ndisplacement = 0.01\n";
   const PreparedUcs prep = prepare_ucs(parse_case(text, "part.toml", {}), nullptr);
   PetscSolver whole_solver, part_solver;
   const StaticResult whole = solve_static(prep.model, prep.dofs, whole_solver);
@@ -291,11 +297,8 @@ TEST(Petsc, OneRanksPartSolvesAsTheWholeModel) {
   EXPECT_NEAR(b.E, a.E, 1e-9 * a.E);
   EXPECT_EQ(b.fit_particles, a.fit_particles);
 
-  Model loose = test::triangle_model(10, 0.01, 0.2, 0.0);
-  loose.particles.add(200, 100, 1.0, 2700); // bonded to nothing, touching no wall
-  loose.bonds = find_bonds(loose.particles, 0.2);
-  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
-  ucs.apply(loose);
+  const Model loose = test::t10_ucs_model(0.2, 0.0, {{200, 100, 1.0}}); // a disk bonded to nothing
+  const UcsTest ucs = test::t10_ucs();
   const Model loose_part = cut_part(loose, 0, 1);
   PetscSolver s;
   EXPECT_THROW(solve_static(loose_part, part_dofs(ucs.dofs(loose), loose_part.part), s),
@@ -305,18 +308,11 @@ TEST(Petsc, OneRanksPartSolvesAsTheWholeModel) {
 // Faults (ctest label `faults`): the PETSc path fails where CHOLMOD does, with the same
 // diagnosis, and never takes an answer its own check has not passed.
 namespace {
-// T10 lattice (ks/kn = r) with three more disks bonded in a triangle: floating right of the
+// T10 UCS model (ks/kn = r) with three more disks bonded in a triangle: floating right of the
 // specimen, or hanging from the last disk of row 4 (x = 190) on one bond.
 Model with_triangle(double r, bool hanging) {
-  Model m = test::triangle_model(10, 0.01, r, 0.0);
   const double h = 20 * std::sqrt(3.0) / 2, x = hanging ? 210 : 400, y = hanging ? 10 + 4 * h : 100;
-  m.particles.add(x, y, 10, 2700);
-  m.particles.add(x + 20, y, 10, 2700);
-  m.particles.add(x + 10, y + h, 10, 2700);
-  m.bonds = find_bonds(m.particles, 0.2);
-  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
-  ucs.apply(m);
-  return m;
+  return test::t10_ucs_model(r, 0.0, {{x, y, 10}, {x + 20, y, 10}, {x + 10, y + h, 10}});
 }
 
 std::string mechanism_message(const Model& m, const DofMap& dofs) {
@@ -333,35 +329,42 @@ std::string mechanism_message(const Model& m, const DofMap& dofs) {
 // CG converges on these systems (the load does no work on the mechanism) to one of their
 // equilibria; the check after the set-up finds the null space and names the three disks, as
 // CHOLMOD's diagnosis does: floating, and hanging on one bond with rotations (ks > 0) and
-// without them (ks = 0, dwr = 0: a central-force hinge).
-TEST(PetscFaults, FloatingAndHangingClustersAreNamed) {
-  for (const bool hanging : {false, true})
-    for (const double r : {0.0, 0.2}) {
-      const Model m = with_triangle(r, hanging);
-      const long first = static_cast<long>(m.particles.size()) - 3;
-      const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
-      const std::string msg = mechanism_message(m, ucs.dofs(m));
-      EXPECT_NE(msg.find("3 particles move"), std::string::npos) << hanging << " " << r << msg;
-      EXPECT_NE(msg.find(std::to_string(first) + ", " + std::to_string(first + 1) + ", " +
-                         std::to_string(first + 2)),
-                std::string::npos)
-          << msg;
-      CholmodSolver direct; // the reference names the same disks
-      try {
-        solve_static(m, ucs.dofs(m), direct);
-        ADD_FAILURE() << "CHOLMOD solved it";
-      } catch (const ModelError& e) {
-        EXPECT_EQ(std::string(e.what()), msg);
-      }
-    }
+// without them (ks = 0, dwr = 0: a central-force hinge). Parameters: hanging, ks/kn.
+class ClustersOffTheSpecimen : public testing::TestWithParam<std::tuple<bool, double>> {};
+
+TEST_P(ClustersOffTheSpecimen, AreNamed) {
+  const auto [hanging, r] = GetParam();
+  const Model m = with_triangle(r, hanging);
+  const long first = static_cast<long>(m.particles.size()) - 3;
+  const UcsTest ucs = test::t10_ucs();
+  const std::string msg = mechanism_message(m, ucs.dofs(m));
+  EXPECT_NE(msg.find("3 particles move"), std::string::npos) << hanging << " " << r << msg;
+  EXPECT_NE(msg.find(std::to_string(first) + ", " + std::to_string(first + 1) + ", " +
+                     std::to_string(first + 2)),
+            std::string::npos)
+      << msg;
+  CholmodSolver direct; // the reference names the same disks
+  try {
+    solve_static(m, ucs.dofs(m), direct);
+    ADD_FAILURE() << "CHOLMOD solved it";
+  } catch (const ModelError& e) {
+    EXPECT_EQ(std::string(e.what()), msg);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(PetscFaults, ClustersOffTheSpecimen,
+                         testing::Combine(testing::Bool(), testing::Values(0.0, 0.2)),
+                         [](const auto& i) {
+                           return test::param_name(std::get<0>(i.param) ? "hanging" : "floating",
+                                                   {{"r", std::get<1>(i.param)}});
+                         });
 
 // A rank's part (what every rank of a distributed run holds) is diagnosed on PETSc's own
 // distributed matrix, with ids in the whole model's numbering (here the part is the whole model
 // in curve order, so the part's local ids differ from the model's).
 TEST(PetscFaults, MechanismInAPartIsNamedInTheWholeModelsIds) {
   const Model m = with_triangle(0.2, true);
-  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 10));
+  const UcsTest ucs = test::t10_ucs();
   const Model part = cut_part(m, 0, 1);
   const long first = static_cast<long>(m.particles.size()) - 3;
   const std::string msg = mechanism_message(part, part_dofs(ucs.dofs(m), part.part));
@@ -372,22 +375,28 @@ TEST(PetscFaults, MechanismInAPartIsNamedInTheWholeModelsIds) {
 
 // Options that stop early, or make no iterations, never give an accepted answer: bdem's own
 // ||b - K u|| / ||b|| against the tolerance asked for decides, with PETSc's reason said.
-TEST(PetscFaults, AnswersThatMissTheToleranceAreRefused) {
-  for (const char* options :
-       {"-ksp_max_it 2", "-ksp_max_it 0", "-ksp_type preonly -pc_type jacobi"}) {
-    const ScopedPetscOptions o(options);
-    try {
-      ucs(20, 0.2, "petsc");
-      ADD_FAILURE() << options << " gave an accepted answer";
-    } catch (const SolveFailed& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find("true residual"), std::string::npos) << msg;
-      EXPECT_NE(msg.find("_ITS"), std::string::npos) << options << ": " << msg;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << options << ": " << e.what();
-    }
+// Parameter: the PETSc options.
+class AnswersThatMissTheTolerance : public testing::TestWithParam<const char*> {};
+
+TEST_P(AnswersThatMissTheTolerance, AreRefused) {
+  const char* options = GetParam();
+  const ScopedPetscOptions o(options);
+  try {
+    ucs(20, 0.2, "petsc");
+    ADD_FAILURE() << options << " gave an accepted answer";
+  } catch (const SolveFailed& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("true residual"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("_ITS"), std::string::npos) << options << ": " << msg;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << options << ": " << e.what();
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(PetscFaults, AnswersThatMissTheTolerance,
+                         testing::Values("-ksp_max_it 2", "-ksp_max_it 0",
+                                         "-ksp_type preonly -pc_type jacobi"),
+                         [](const auto& i) { return test::param_name(i.param); });
 
 // A misspelt option is refused by name (PETSc's options-left list), not silently ignored;
 // -options_left 0 lets the run go on with a warning.
