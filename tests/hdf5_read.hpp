@@ -1,7 +1,7 @@
 #pragma once
 // What the writer tests share: reading result.h5 back with the HDF5 C API (a failed open fails
-// the test instead of leaking), the text and folder listings of a result, a fresh folder per test,
-// and the model they write.
+// the test instead of leaking), the text and folder listings of a result, a fresh folder per test
+// (the model they write is tests/builders.hpp's tiny_model).
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -14,8 +14,6 @@
 #include <system_error>
 #include <utility>
 #include <vector>
-
-#include "model/Model.hpp"
 
 #define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << (msg)
 
@@ -126,20 +124,5 @@ protected:
 private:
   std::string prefix_;
 };
-
-/// 3 particles on a bent chain, bonds 0-1 and 1-2, values that would show any mix-up of columns.
-inline bdem::Model tiny_model() {
-  bdem::Model m;
-  m.particles.add(0.0, 0.0, 0.5, 2600);
-  m.particles.add(1.1, 0.1, 0.625, 2600);
-  m.particles.add(2.25, -0.3, 0.375, 2600);
-  m.bonds.i = {0, 1};
-  m.bonds.j = {1, 2};
-  m.bonds.nx = {0.9958932064677039, 0.9434563530497265};
-  m.bonds.ny = {0.0905357460425185, -0.3314850048828503};
-  m.bonds.length = {1.1045361017187261, 1.2196310917650468};
-  m.bonds.gap = {-0.0204638982812739, 0.2196310917650468};
-  return m;
-}
 
 } // namespace h5read

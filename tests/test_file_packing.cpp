@@ -14,14 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "io/FilePacking.hpp"
 #include "io/Hdf5File.hpp"
 #include "io/ResultWriter.hpp"
-#include "io/FilePacking.hpp"
 #include "tests/ThreadRanks.hpp"
+#include "tests/builders.hpp"
 #include "tests/hdf5_read.hpp"
 
 using namespace bdem;
 using namespace h5read;
+using bdem::test::tiny_model;
 namespace fs = std::filesystem;
 
 namespace {

@@ -16,11 +16,13 @@
 #include <vector>
 
 #include "io/FrameWriter.hpp"
+#include "tests/builders.hpp"
 #include "tests/hdf5_read.hpp"
 
 using bdem::BondForce;
 using bdem::Model;
 using namespace h5read;
+using bdem::test::tiny_model;
 namespace fs = std::filesystem;
 
 namespace {

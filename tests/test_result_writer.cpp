@@ -12,10 +12,12 @@
 #include <vector>
 
 #include "io/ResultWriter.hpp"
+#include "tests/builders.hpp"
 #include "tests/hdf5_read.hpp"
 
 using namespace bdem;
 using namespace h5read;
+using bdem::test::tiny_model;
 namespace fs = std::filesystem;
 
 namespace {
