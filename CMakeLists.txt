@@ -113,12 +113,16 @@ bdem_folder(model USES parallel SOURCES
   model/Fragments.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES model linalg SOURCES
-  assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
-bdem_folder(solvers USES linalg parallel assembly model SOURCES
-  solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/particle_multigrid.cpp
+  assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
+  assembly/rigid_body_modes.cpp)
+bdem_folder(solvers USES linalg parallel SOURCES
+  solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_system.cpp
+  solvers/petsc_options.cpp solvers/petsc_block_matrix.cpp solvers/petsc_assembled_matrix.cpp
+  solvers/petsc_mechanism_probe.cpp solvers/particle_multigrid.cpp solvers/pc_particle_mg.cpp
   solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   LINKS petsc::petsc cholmod::cholmod)
-bdem_folder(statics USES solvers assembly model parallel SOURCES statics/StaticSolve.cpp)
+bdem_folder(statics USES solvers assembly model parallel SOURCES
+  statics/StaticSolve.cpp statics/solver_input.cpp)
 bdem_folder(explicit USES assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp)
 bdem_folder(reference USES solvers model linalg SOURCES

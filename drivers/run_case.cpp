@@ -12,10 +12,11 @@
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "model/TrianglePacking.hpp"
-#include "solvers/PetscSolver.hpp"
-#include "solvers/diagnose_mechanism.hpp"
 #include "parallel/petsc_runtime.hpp"
 #include "partition/parts.hpp"
+#include "solvers/PetscSolver.hpp"
+#include "solvers/diagnose_mechanism.hpp"
+#include "statics/solver_input.hpp"
 
 namespace bdem {
 
@@ -44,11 +45,11 @@ void remove_floppy(const CaseConfig& c, Model& m, const Test& test, DofMap& dofs
       mech = diagnose_mechanism(K, *solver);
     }
     if (!mech.found) return;
-    if (mech.particles.size() + 2 > m.particles.size())
+    if (mech.nodes.size() + 2 > m.particles.size())
       throw ModelError("bonds.floppy = \"remove\": every particle is floppy at this dGap (" +
-                       mech.describe() + ")");
-    m.floppy_removed += mech.particles.size();
-    remove_particles(c, m, mech.particles);
+                       describe_mechanism(mech.nodes) + ")");
+    m.floppy_removed += mech.nodes.size(); // the stiffness matrix's nodes are the particles
+    remove_particles(c, m, mech.nodes);
     test.apply(m);
     dofs = test.dofs(m);
   }

@@ -1,6 +1,9 @@
 #pragma once
 // One interface for every backend of the static solve: analyse a sparsity pattern once, factor (or
 // set up) for given values, solve. A stiffness sweep calls factor() again without analyse().
+// Backends see matrices, vectors, a near-null space and which components are unknowns; what the
+// blocks are (particles, FEM nodes) is their callers' business.
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -8,21 +11,19 @@
 #include <vector>
 
 #include "linalg/SymmetricMatrix.hpp"
+#include "solvers/BlockSystem.hpp"
 
 namespace bdem {
 
-struct Model;
-class DofMap;
-
 /// The system has (numerically) no unique solution: a mechanism. `unknown` is where the backend
-/// noticed it (-1 if it cannot say); diagnose_mechanism() finds which particles are involved,
-/// unless the backend found them itself on its own operator (`particles`: the ids, in the whole
-/// model's numbering, of the particles the mechanism moves, ascending).
+/// noticed it (-1 if it cannot say); diagnose_mechanism() finds which nodes are involved, unless
+/// the backend found them itself on its own operator (`blocks`: the names of the blocks the
+/// mechanism moves, as BlockDistribution gave them, ascending).
 struct SingularSystem : std::runtime_error {
   long unknown;
-  std::vector<long> particles;
+  std::vector<long> blocks;
   SingularSystem(const std::string& what, long at, std::vector<long> moved = {})
-      : std::runtime_error(what), unknown(at), particles(std::move(moved)) {}
+      : std::runtime_error(what), unknown(at), blocks(std::move(moved)) {}
 };
 
 /// An iterative solve whose answer fails bdem's own check: the true residual ||b - A x|| / ||b||
@@ -37,9 +38,20 @@ struct SolverOptionError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// What a caller may say about the unknowns of the matrices it gives analyse(), for backends
+/// whose preconditioner uses it (PETSc's multigrid aggregates whole blocks and interpolates the
+/// near-null space; CHOLMOD needs none of it). Unknown i is component `component[i]` of its
+/// node's block (SymmetricMatrix::node_ptr) of `block_size` components, so a node with fewer
+/// unknowns lacks the others; `near_null_space` holds vectors in the unknowns.
+struct UnknownLayout {
+  int block_size = 0;
+  std::vector<std::int8_t> component;
+  std::vector<std::vector<double>> near_null_space;
+};
+
 struct SolverStats {
   double analyse_seconds = 0, factor_seconds = 0, solve_seconds = 0;
-  double assemble_seconds = 0; ///< backends that assemble from the model (factor_model)
+  double assemble_seconds = 0; ///< backends that fill their own matrix (factor_blocks)
   double probe_seconds = 0;    ///< PETSc: the mechanism check after the set-up
   double factor_nnz = 0;       ///< entries of the factor (direct solvers)
   double factor_flops = 0;     ///< floating-point operations of one numeric factorisation
@@ -56,8 +68,9 @@ struct SolverStats {
 
 struct SolverOptions {
   std::string type = "cholmod"; ///< or "petsc" (Krylov + preconditioner; ignores ordering)
-  /// Fill-reducing ordering of the particle graph, expanded to each particle's unknowns:
-  /// "geometric" (nested dissection by particle coordinates), "nested_dissection" (METIS), "amd";
+  /// Fill-reducing ordering of the node graph (SymmetricMatrix::node_ptr), expanded to each
+  /// node's unknowns: "geometric" (nested dissection by node coordinates), "nested_dissection"
+  /// (METIS), "amd";
   /// or "cholmod" (CHOLMOD's own choice on the full matrix).
   std::string ordering = "geometric";
 };
@@ -70,15 +83,18 @@ public:
   /// Numeric factorisation of A + shift * I (shift > 0 only for diagnosing mechanisms).
   virtual void factor(const SymmetricMatrix& A, double shift = 0.0) = 0;
   virtual std::vector<double> solve(const std::vector<double>& b) = 0;
-  /// Backends that build their own operator straight from the model (PETSc: every MPI rank
-  /// assembles its own rows, and no SymmetricMatrix is formed) say so; solve_static then calls
-  /// factor_model() instead of analyse() and factor(), and keeps the assembled path for
-  /// diagnosing a mechanism.
-  virtual bool builds_from_model() const { return false; }
-  /// Assemble the model's stiffness (bond law and wall springs) and set up for it. Returns true
-  /// when the sparsity pattern of the previous call was kept (only values changed).
-  virtual bool factor_model(const Model&, const DofMap&) {
-    throw std::logic_error(name() + " does not assemble from the model");
+  /// The layout of the unknowns of the matrices given to analyse() from now on (a hint: a
+  /// backend that has no use for it ignores it).
+  virtual void set_unknown_layout(UnknownLayout) {}
+  /// Backends that build their own operator from block rows (PETSc: every MPI rank fills its own
+  /// rows, and no SymmetricMatrix is formed) say so; solve_static then calls factor_blocks()
+  /// instead of analyse() and factor(), and keeps the assembled path for diagnosing a mechanism.
+  virtual bool builds_from_blocks() const { return false; }
+  /// Fill the operator from the system's block rows and set up for it. Returns true when the
+  /// structure of the previous call was kept (an equal structure_key: only values changed).
+  /// Throws SingularSystem naming the blocks when the operator has a null space.
+  virtual bool factor_blocks(BlockSystem) {
+    throw std::logic_error(name() + " does not build its matrix from block rows");
   }
   /// True when the last factorisation hints at a (numerically) singular matrix that did not
   /// stop it: a pivot at round-off level. The caller then looks for a mechanism.

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <numeric>
 #include <random>
-#include <sstream>
 
 namespace bdem {
 namespace {
@@ -13,16 +12,6 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 }
 } // namespace
 
-std::string Mechanism::describe(std::size_t max_ids) const {
-  std::ostringstream s;
-  s << particles.size() << (particles.size() == 1 ? " particle moves" : " particles move")
-    << " without deforming any bond or wall spring (floating or floppy); first ids:";
-  for (std::size_t k = 0; k < std::min(max_ids, particles.size()); ++k)
-    s << (k ? ", " : " ") << particles[k];
-  if (particles.size() > max_ids) s << ", ...";
-  return s.str();
-}
-
 Mechanism diagnose_mechanism(const SymmetricMatrix& K, LinearSolver& solver) {
   Mechanism m;
   const auto d = K.diagonal();
@@ -30,10 +19,10 @@ Mechanism diagnose_mechanism(const SymmetricMatrix& K, LinearSolver& solver) {
   for (long p = 0; p < K.nodes(); ++p)
     for (long k = K.node_ptr[p]; k < K.node_ptr[p + 1]; ++k)
       if (!(d[k] > 0)) {
-        m.particles.push_back(p);
+        m.nodes.push_back(p);
         break;
       }
-  if (!m.particles.empty()) {
+  if (!m.nodes.empty()) {
     m.found = true;
     return m;
   }
@@ -70,7 +59,7 @@ Mechanism diagnose_mechanism(const SymmetricMatrix& K, LinearSolver& solver) {
     amax = std::max(amax, amp[p]);
   }
   for (long p = 0; p < K.nodes(); ++p)
-    if (amp[p] > 1e-3 * amax) m.particles.push_back(p);
+    if (amp[p] > 1e-3 * amax) m.nodes.push_back(p);
   return m;
 }
 

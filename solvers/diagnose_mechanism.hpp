@@ -1,9 +1,9 @@
 #pragma once
-// Which particles can move without deforming anything? Inverse iteration on the unit-diagonal
-// scaled matrix plus sigma*I (sigma = 1e-10) amplifies the null space by ~1/sigma over every
-// deforming mode; a Rayleigh quotient below 1e-11 confirms the softest mode is a mechanism, and the
-// particles it moves are the ones to name. The solver is left holding a shifted factor.
-#include <string>
+// Which nodes (SymmetricMatrix::node_ptr: the particles of a stiffness matrix) can move without
+// deforming anything? Inverse iteration on the unit-diagonal scaled matrix plus sigma*I
+// (sigma = 1e-10) amplifies the null space by ~1/sigma over every deforming mode; a Rayleigh
+// quotient below 1e-11 confirms the softest mode is a mechanism, and the nodes it moves are the
+// ones to name. The solver is left holding a shifted factor.
 #include <vector>
 
 #include "linalg/SymmetricMatrix.hpp"
@@ -13,10 +13,9 @@ namespace bdem {
 
 struct Mechanism {
   bool found = false;
-  std::vector<long> particles; ///< ids of particles that move in the mechanism mode(s), ascending
-  double rayleigh = 0;         ///< Rayleigh quotient of the softest mode of the scaled matrix
-  std::vector<double> mode;    ///< that mode, unit length, in the scaled unknowns S^-1 x
-  std::string describe(std::size_t max_ids = 10) const;
+  std::vector<long> nodes;  ///< the nodes that move in the mechanism mode(s), ascending
+  double rayleigh = 0;      ///< Rayleigh quotient of the softest mode of the scaled matrix
+  std::vector<double> mode; ///< that mode, unit length, in the scaled unknowns S^-1 x
 };
 
 Mechanism diagnose_mechanism(const SymmetricMatrix& K, LinearSolver& solver);

@@ -13,10 +13,10 @@ namespace {
 
 // The largest eigenvalue of D^-1 A, from the Lanczos numbers of a few CG steps on a random
 // right-hand side (what GAMG does for its own smoothing).
-double largest_eigenvalue(Mat A) {
+double largest_eigenvalue(Mat A, const std::string& prefix) {
   KSP k = nullptr;
   petsc_check(KSPCreate(PetscObjectComm(reinterpret_cast<PetscObject>(A)), &k), "KSPCreate");
-  petsc_check(KSPSetOptionsPrefix(k, "bdem_esteig_"), "KSPSetOptionsPrefix");
+  petsc_check(KSPSetOptionsPrefix(k, prefix.c_str()), "KSPSetOptionsPrefix");
   petsc_check(KSPSetType(k, KSPCG), "KSPSetType");
   petsc_check(KSPSetOperators(k, A, A), "KSPSetOperators");
   PC pc = nullptr;
@@ -288,17 +288,18 @@ MatNullSpace orthonormal_null_space(MPI_Comm comm, std::vector<Vec>& vecs) {
   return nsp;
 }
 
-ParticleMultigridInfo set_up_particle_multigrid(KSP ksp, Mat A) {
+ParticleHierarchy particle_hierarchy(Mat A, const std::string& esteig_prefix) {
   const MPI_Comm comm = PetscObjectComm(reinterpret_cast<PetscObject>(A));
   const Events& ev = events();
-  ParticleMultigridInfo info;
+  ParticleHierarchy h;
+  ParticleMultigridInfo& info = h.info;
   PetscInt r0 = 0, r1 = 0, bs = 1;
   petsc_check(MatGetOwnershipRange(A, &r0, &r1), "MatGetOwnershipRange");
   petsc_check(MatGetBlockSize(A, &bs), "MatGetBlockSize");
   const PetscInt blocks = (r1 - r0) / bs;
   MatNullSpace nsp = nullptr;
   petsc_check(MatGetNearNullSpace(A, &nsp), "MatGetNearNullSpace");
-  if (!nsp) throw std::logic_error("set_up_particle_multigrid: no near-null space on A");
+  if (!nsp) throw std::logic_error("particle multigrid: no near-null space on the matrix");
   PetscBool has_const = PETSC_FALSE;
   PetscInt nm = 0;
   const Vec* modes = nullptr;
@@ -320,7 +321,7 @@ ParticleMultigridInfo set_up_particle_multigrid(KSP ksp, Mat A) {
 
   // One damped-Jacobi smoothing of the prolongator, P = (I - 4/(3 emax) D^-1 A) P0.
   PetscLogEventBegin(ev.smooth, 0, 0, 0, 0);
-  info.emax = largest_eigenvalue(A);
+  info.emax = largest_eigenvalue(A, esteig_prefix);
   if (!(info.emax > 0) || !std::isfinite(info.emax)) // the same on every rank: a collective KSP
     throw std::runtime_error("particle multigrid: the largest eigenvalue of D^-1 A came out " +
                              std::to_string(info.emax) + " (a matrix with zero or NaN entries?)");
@@ -376,53 +377,12 @@ ParticleMultigridInfo set_up_particle_multigrid(KSP ksp, Mat A) {
   petsc_check(MatNullSpaceDestroy(&cnsp), "MatNullSpaceDestroy");
   PetscLogEventEnd(ev.coarse, 0, 0, 0, 0);
 
-  PC pc = nullptr;
-  petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");
-  petsc_check(PCSetType(pc, PCMG), "PCSetType");
-  petsc_check(PCMGSetLevels(pc, 2, nullptr), "PCMGSetLevels");
-  petsc_check(PCMGSetGalerkin(pc, PC_MG_GALERKIN_NONE), "PCMGSetGalerkin");
-  petsc_check(PCMGSetInterpolation(pc, 1, P), "PCMGSetInterpolation");
-  KSP coarse = nullptr, smoother = nullptr;
-  petsc_check(PCMGGetCoarseSolve(pc, &coarse), "PCMGGetCoarseSolve");
-  petsc_check(KSPSetOperators(coarse, Ac, Ac), "KSPSetOperators");
-  petsc_check(KSPSetType(coarse, KSPPREONLY), "KSPSetType");
-  PC cpc = nullptr;
-  petsc_check(KSPGetPC(coarse, &cpc), "KSPGetPC");
-  petsc_check(PCSetType(cpc, PCGAMG), "PCSetType");
-  { // Our aggregates are aggressive already: GAMG's first level squares no graph. (PETSc 3.18
-    // reads this from the options at set-up whatever PCGAMGSetAggressiveLevels said, so it goes
-    // into the options, unless the user's are there.)
-    const char* prefix = nullptr;
-    petsc_check(PCGetOptionsPrefix(cpc, &prefix), "PCGetOptionsPrefix");
-    const std::string p = std::string("-") + (prefix ? prefix : "");
-    PetscBool square = PETSC_FALSE, aggressive = PETSC_FALSE;
-    petsc_check(
-        PetscOptionsHasName(nullptr, nullptr, (p + "pc_gamg_square_graph").c_str(), &square),
-        "options");
-    petsc_check(PetscOptionsHasName(nullptr, nullptr, (p + "pc_gamg_aggressive_coarsening").c_str(),
-                                    &aggressive),
-                "options");
-    if (!square && !aggressive)
-      petsc_check(PetscOptionsSetValue(nullptr, (p + "pc_gamg_square_graph").c_str(), "0"),
-                  "options");
-  }
-  petsc_check(PCMGGetSmoother(pc, 1, &smoother), "PCMGGetSmoother");
-  petsc_check(KSPSetType(smoother, KSPCHEBYSHEV), "KSPSetType");
-  // GAMG's bounds for its own levels: [0.1, 1.1] times the estimate.
-  petsc_check(KSPChebyshevSetEigenvalues(smoother, 1.1 * info.emax, 0.1 * info.emax),
-              "KSPChebyshevSetEigenvalues");
-  petsc_check(KSPSetTolerances(smoother, PETSC_DEFAULT, PETSC_DEFAULT, PETSC_DEFAULT, 2),
-              "KSPSetTolerances");
-  PC spc = nullptr;
-  petsc_check(KSPGetPC(smoother, &spc), "KSPGetPC");
-  petsc_check(PCSetType(spc, PCJACOBI), "PCSetType");
-  petsc_check(PCSetFromOptions(pc), "PCSetFromOptions");
-  PetscInt M = 0, N = 0;
-  petsc_check(MatGetSize(Ac, &M, &N), "MatGetSize");
-  info.coarse_rows = M;
-  petsc_check(MatDestroy(&P), "MatDestroy");
-  petsc_check(MatDestroy(&Ac), "MatDestroy");
-  return info;
+  PetscInt rows = 0;
+  petsc_check(MatGetSize(Ac, &rows, nullptr), "MatGetSize");
+  info.coarse_rows = rows;
+  h.P = P;
+  h.Ac = Ac;
+  return h;
 }
 
 } // namespace bdem

@@ -12,6 +12,7 @@
 // Galerkin coarse matrix, with its own near-null space, goes to GAMG.
 #include <petscksp.h>
 
+#include <string>
 #include <vector>
 
 namespace bdem {
@@ -21,7 +22,7 @@ namespace bdem {
 /// `vecs` comes back empty.
 MatNullSpace orthonormal_null_space(MPI_Comm comm, std::vector<Vec>& vecs);
 
-/// What set_up_particle_multigrid built.
+/// What the multigrid built for its matrix.
 struct ParticleMultigridInfo {
   long aggregates = 0;      ///< over all ranks
   long coarse_rows = 0;     ///< rows of the coarse matrix
@@ -29,13 +30,29 @@ struct ParticleMultigridInfo {
   double emax = 0;          ///< the estimate of the largest eigenvalue of D^-1 A
 };
 
-/// Makes the KSP's preconditioner PCMG on two levels for A (AIJ, block size = unknowns per
-/// particle, the near-null space set with MatSetNearNullSpace): on A, Chebyshev (2 steps) with
-/// Jacobi, the eigenvalue bounds from the estimate made for the prolongator; on P^T A P, a
-/// PREONLY KSP with PCGAMG (options prefix mg_coarse_; no graph squaring, the aggregates
-/// being aggressive already). Options given for those levels (-mg_levels_ksp_max_it,
-/// -mg_coarse_pc_gamg_threshold, ...) apply; -bdem_esteig_ksp_max_it sets the estimate's CG
-/// steps (10). Collective on A's communicator.
-ParticleMultigridInfo set_up_particle_multigrid(KSP ksp, Mat A);
+/// The PC type (PCRegister): PCMG on two levels for its matrix A (AIJ, block size = unknowns per
+/// block, the near-null space set with MatSetNearNullSpace), built again at every set-up. On A,
+/// Chebyshev (2 steps) with Jacobi, the eigenvalue bounds from the estimate made for the
+/// prolongator; on P^T A P, a PREONLY KSP with PCGAMG (prefix mg_coarse_; no graph squaring, the
+/// aggregates being aggressive already). The levels take their options as PCMG's do
+/// (<prefix>mg_levels_ksp_max_it, <prefix>mg_coarse_pc_gamg_threshold, ...); the estimate's CG
+/// (10 steps) is under <prefix>esteig_. Set the PC's prefix before its type. -ksp_view shows
+/// what it built.
+inline constexpr const char* PCBDEMPMG = "bdempmg";
+
+/// PCRegister(PCBDEMPMG, ...), once per process; PETSc must be running.
+void register_particle_multigrid();
+
+/// What a PC of type PCBDEMPMG built at its last set-up; false for any other PC, or before one.
+bool particle_multigrid_info(PC pc, ParticleMultigridInfo& info);
+
+/// The hierarchy the PC is made of, for A as above (collective on A's communicator): the
+/// smoothed prolongator P and the Galerkin coarse matrix P^T A P with its own near-null space;
+/// the caller destroys both.
+struct ParticleHierarchy {
+  Mat P = nullptr, Ac = nullptr;
+  ParticleMultigridInfo info;
+};
+ParticleHierarchy particle_hierarchy(Mat A, const std::string& esteig_prefix);
 
 } // namespace bdem

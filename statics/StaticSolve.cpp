@@ -5,8 +5,9 @@
 #include <cmath>
 
 #include "assembly/assemble_stiffness.hpp"
-#include "solvers/diagnose_mechanism.hpp"
 #include "parallel/petsc_runtime.hpp"
+#include "solvers/diagnose_mechanism.hpp"
+#include "statics/solver_input.hpp"
 
 namespace bdem {
 namespace {
@@ -51,7 +52,7 @@ std::vector<double> solve_orthogonal_to_mechanisms(const SymmetricMatrix& K,
   if (!(norm(r) <= 1e-10 * nb))
     throw ModelError("the model has a mechanism and soft modes too close to it to separate "
                      "them (bonds.floppy = \"remove\" drops the particles instead): " +
-                     m.describe());
+                     describe_mechanism(m.nodes));
   if (static_cast<long>(m.mode.size()) == K.n) {
     double c = 0;
     for (long k = 0; k < K.n; ++k)
@@ -118,17 +119,17 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
     double n = static_cast<double>(dofs.first(model.owned()));
     mpi_sum(&n, 1);
     r.unknowns = static_cast<long>(n);
-    if (!solver.builds_from_model() || options.zero_mechanisms)
+    if (!solver.builds_from_blocks() || options.zero_mechanisms)
       throw ModelError("a distributed model is solved by the PETSc backend's own assembly only "
                        "(bonds.floppy = \"zero\" needs the whole matrix): run on one process");
   }
-  // A backend that assembles its own (distributed) operator: no SymmetricMatrix at all. Should
-  // it meet a mechanism, the assembled path below diagnoses it.
+  // A backend that builds its own (distributed) operator from the block rows: no SymmetricMatrix
+  // at all. Should it meet a mechanism, the assembled path below diagnoses it.
   bool flagged = false;
-  if (solver.builds_from_model() && !options.zero_mechanisms) {
+  if (solver.builds_from_blocks() && !options.zero_mechanisms) {
     const std::vector<double> f = load_of(model, dofs);
     try {
-      r.analysis_reused = solver.factor_model(model, dofs);
+      r.analysis_reused = solver.factor_blocks(block_system(model, dofs));
       const std::vector<double> x = solver.solve(f);
       r.stats = solver.stats();
       if (r.analysis_reused) r.stats.analyse_seconds = 0;
@@ -137,13 +138,10 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
       finish(model, dofs, f, x, r);
       return r;
     } catch (const SingularSystem& e) {
-      // The backend found the particles on its own (distributed) operator.
-      if (!e.particles.empty()) {
-        Mechanism m;
-        m.found = true;
-        m.particles = e.particles;
-        throw ModelError("the model has a mechanism: " + m.describe());
-      }
+      // The backend found the blocks on its own (distributed) operator: they are the particles,
+      // named by their ids in the whole model (block_system).
+      if (!e.blocks.empty())
+        throw ModelError("the model has a mechanism: " + describe_mechanism(e.blocks));
       // A failed preconditioner or a breakdown, with no particles named: the assembled
       // diagnosis below needs the whole matrix, which no rank of a distributed run holds.
       if (model.part.active())
@@ -162,7 +160,10 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   r.analysis_reused = solver.analysed_for(K);
   Mechanism mech;
   try {
-    if (!r.analysis_reused) solver.analyse(K);
+    if (!r.analysis_reused) {
+      solver.set_unknown_layout(unknown_layout(model, dofs));
+      solver.analyse(K);
+    }
     // An iterative backend that flagged the system need not fail on it again (CG converges on
     // many singular systems): diagnose first.
     if (flagged) mech = diagnose_mechanism(K, solver);
@@ -177,13 +178,15 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
     // Ill-conditioned but not singular: the shifted factor the diagnosis left is not the answer.
     if (!mech.found) solver.factor(K);
   }
+  // The matrix's nodes are the particles.
   if (mech.found && !options.zero_mechanisms)
-    throw ModelError("the model has a mechanism: " + mech.describe());
+    throw ModelError("the model has a mechanism: " + describe_mechanism(mech.nodes));
   if (mech.found && mech.mode.empty()) // a DOF without any stiffness: nothing holds it at all
-    throw ModelError("the model has a mechanism that no bond touches: " + mech.describe());
+    throw ModelError("the model has a mechanism that no bond touches: " +
+                     describe_mechanism(mech.nodes));
   const std::vector<double> x =
       mech.found ? solve_orthogonal_to_mechanisms(K, f, solver, mech) : solver.solve(f);
-  r.mechanism_particles = mech.found ? mech.particles.size() : 0;
+  r.mechanism_particles = mech.found ? mech.nodes.size() : 0;
   r.stats = solver.stats();
   if (r.analysis_reused) r.stats.analyse_seconds = 0;
   const auto Kx = K.multiply(x);

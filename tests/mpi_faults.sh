@@ -3,7 +3,7 @@
 # The PETSc path under mpiexec -n 2 fails as CHOLMOD does on one process: a floating or
 # hanging cluster is named (exit 3, ids in the whole model's numbering); options that stop
 # short of the tolerance exit 3 with the true residual and PETSc's reason; a misspelt option
-# exits 2 by name; an error on one rank only ends the job with that rank's message, prefixed
+# exits 2 by name; both hold for options under bdem's prefix (-bdem_ksp_max_it) too; an error on one rank only ends the job with that rank's message, prefixed
 # with it, instead of leaving the other rank waiting. Every run has a timeout.
 set -eu
 bdem=$1 mpiexec=$2 src=$3 work=$4
@@ -53,6 +53,12 @@ run misspelt 2 --petsc "-ksp_rtoll 1e-12"
 grep -q "never used 1 option: -ksp_rtoll 1e-12" "$work/misspelt.log" ||
   fail "the misspelt option is not named" "$work/misspelt.log"
 [ ! -e "$work/misspelt/summary.json" ] || fail "the refused run wrote a summary" "$work/misspelt.log"
+run max_it_prefixed 3 --petsc "-bdem_ksp_max_it 2"
+grep -q "DIVERGED_ITS after 2 iterations: true residual" "$work/max_it_prefixed.log" ||
+  fail "-bdem_ksp_max_it 2: no reason or residual" "$work/max_it_prefixed.log"
+run misspelt_prefixed 2 --petsc "-bdem_ksp_rtoll 1e-12"
+grep -q "never used 1 option: -bdem_ksp_rtoll 1e-12" "$work/misspelt_prefixed.log" ||
+  fail "the misspelt prefixed option is not named" "$work/misspelt_prefixed.log"
 # PETSc opens an ASCII monitor file on rank 0 only: rank 0 fails, rank 1 goes on into the solve
 # and would wait for rank 0 forever. The job must end with rank 0's reason.
 run one_rank 1 --petsc "-ksp_monitor ascii:$work/no_such_folder/monitor.txt"

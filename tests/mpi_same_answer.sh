@@ -2,7 +2,8 @@
 # Usage: mpi_same_answer.sh BDEM MPIEXEC SOURCE_DIR WORK_DIR
 # `bdem static` on 2 and 3 MPI ranks (solver.type = petsc; each rank solves its part of the
 # model) gives the 1-rank nu and E: CG + multigrid to 1e-8 relative, MUMPS's parallel Cholesky to
-# 1e-10; and the result.h5 the ranks write together holds the 1-rank file's particles, bonds
+# 1e-10; the registered particle multigrid picked by name under bdem's prefix is the default one
+# (the same 2-rank answer, to round-off); and the result.h5 the ranks write together holds the 1-rank file's particles, bonds
 # and parameters, with its displacements. Also: CHOLMOD under mpirun is refused.
 set -eu
 bdem=$1 mpiexec=$2 src=$3 work=$4
@@ -19,12 +20,13 @@ compare() { # compare NAME TOL DIR1 DIR2 [KEYS]
     a=$(value "$3/summary.json" $key)
     b=$(value "$4/summary.json" $key)
     python3 -c "
-import sys
+import os, sys
 a, b, tol = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
 rel = abs(a - b) / abs(a)
-print('%s %s: 1 rank %.15g, 2 ranks %.15g, relative difference %.3e (tolerance %g)'
-      % (sys.argv[4], sys.argv[5], a, b, rel, tol))
-sys.exit(0 if rel <= tol else 1)" "$a" "$b" "$2" "$1" $key
+print('%s %s: %s %.15g, %s %.15g, relative difference %.3e (tolerance %g)'
+      % (sys.argv[4], sys.argv[5], os.path.basename(sys.argv[6]), a, os.path.basename(sys.argv[7]),
+         b, rel, tol))
+sys.exit(0 if rel <= tol else 1)" "$a" "$b" "$2" "$1" $key "$3" "$4"
   done
 }
 run() { # run NAME NP PETSC_OPTIONS [CASE SETS]
@@ -47,6 +49,7 @@ for np in 1 2; do
   run mumps $np "-ksp_type preonly -pc_type cholesky -pc_factor_mat_solver_type mumps"
 done
 run gamg 3 "-ksp_rtol 1e-12"
+run pmg 2 "-bdem_pc_type bdempmg -bdem_ksp_rtol 1e-12"
 # A random packing (CN target, rattlers removed) is relaxed by strips across the ranks, its dGap
 # found over them and each block bonded: nothing whole on any rank.
 random_sets="--set solver.type=petsc --set packing.width=600 --set packing.height=600"
@@ -75,6 +78,7 @@ compare gravity 1e-8 "$work/gravity_np1" "$work/gravity_np2" "nu E top_wall_forc
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np2"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np3"
 compare mumps 1e-10 "$work/mumps_np1" "$work/mumps_np2"
+compare pmg 1e-14 "$work/gamg_np2" "$work/pmg_np2" "nu E iterations"
 
 # The collective result.h5 (h5py: python3-h5py, which scripts/setup installs).
 py=""

@@ -1,16 +1,20 @@
-// bdem's finest multigrid level on matrices built here, where the answer is known: particles held
-// only by springs to the ground (each its own aggregate, whose rotation mode depends on its
-// translations: the dropped-column path) and a chain of bonded particles (aggregates of a
-// 2-ring: five particles of a chain).
+// bdem's finest multigrid level (the PC type bdempmg, picked as any PC type is) on matrices built
+// here, where the answer is known: particles held only by springs to the ground (each its own
+// aggregate, whose rotation mode depends on its translations: the dropped-column path) and a
+// chain of bonded particles (aggregates of a 2-ring: five particles of a chain).
 #include <gtest/gtest.h>
 
 #include <petscksp.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <vector>
 
-#include "solvers/particle_multigrid.hpp"
 #include "parallel/petsc_runtime.hpp"
+#include "solvers/particle_multigrid.hpp"
 
 using namespace bdem;
 
@@ -57,6 +61,29 @@ struct System {
     KSPSetTolerances(ksp, 1e-12, PETSC_DEFAULT, PETSC_DEFAULT, 200);
     KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED);
   }
+  /// The KSP's PC as the registered type, set up for A: what it built. The type is set in code,
+  /// or picked by name from the options (-<prefix>pc_type bdempmg) as any PETSc type is.
+  ParticleMultigridInfo set_up_particle_multigrid(const char* options_prefix = nullptr) {
+    register_particle_multigrid();
+    PC pc = nullptr;
+    KSPGetPC(ksp, &pc);
+    if (options_prefix) {
+      const std::string name = std::string("-") + options_prefix + "pc_type";
+      KSPSetOptionsPrefix(ksp, options_prefix);
+      PetscOptionsSetValue(nullptr, name.c_str(), PCBDEMPMG);
+      EXPECT_EQ(KSPSetFromOptions(ksp), 0);
+      PetscOptionsClearValue(nullptr, name.c_str());
+    } else {
+      EXPECT_EQ(PCSetType(pc, PCBDEMPMG), 0);
+    }
+    EXPECT_EQ(KSPSetUp(ksp), 0);
+    PCType type = nullptr;
+    PCGetType(pc, &type);
+    EXPECT_STREQ(type, PCBDEMPMG);
+    ParticleMultigridInfo info;
+    EXPECT_TRUE(particle_multigrid_info(pc, info));
+    return info;
+  }
   ~System() {
     KSPDestroy(&ksp);
     VecDestroy(&x);
@@ -75,7 +102,7 @@ TEST(ParticleMultigrid, GroundedParticlesAreTheirOwnAggregatesAndSolveExactly) {
   for (PetscInt r = 0; r < 2 * n; ++r)
     MatSetValue(s.A, r, r, 1e6 * (1 + r % 7), INSERT_VALUES);
   s.finish();
-  const ParticleMultigridInfo info = set_up_particle_multigrid(s.ksp, s.A);
+  const ParticleMultigridInfo info = s.set_up_particle_multigrid();
   EXPECT_EQ(info.aggregates, n);      // no couplings: every particle alone
   EXPECT_EQ(info.dropped_columns, n); // the rotation of one point is a translation
   EXPECT_EQ(info.coarse_rows, 3 * n);
@@ -113,10 +140,26 @@ TEST(ParticleMultigrid, ChainOfBondedParticlesSolvesLikeTheSprings) {
     MatSetValue(s.A, 2 * p + 1, 2 * p + 1, g, INSERT_VALUES);
   }
   s.finish();
-  const ParticleMultigridInfo info = set_up_particle_multigrid(s.ksp, s.A);
+  const ParticleMultigridInfo info = s.set_up_particle_multigrid("chain_");
   // A root takes itself and two neighbours each side: n / 5 aggregates.
   EXPECT_EQ(info.aggregates, n / 5);
   EXPECT_EQ(info.dropped_columns, 0);
+  // -ksp_view shows what it built, under the KSP's prefix.
+  const std::string path = testing::TempDir() + "bdem_pmg_view.txt";
+  PetscViewer viewer = nullptr;
+  PetscViewerCreate(PETSC_COMM_SELF, &viewer);
+  PetscViewerSetType(viewer, PETSCVIEWERASCII);
+  PetscViewerFileSetMode(viewer, FILE_MODE_WRITE);
+  PetscViewerFileSetName(viewer, path.c_str());
+  KSPView(s.ksp, viewer);
+  PetscViewerDestroy(&viewer);
+  std::ifstream in(path);
+  const std::string view((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(path.c_str());
+  EXPECT_NE(view.find("PC Object: (chain_)"), std::string::npos) << view;
+  EXPECT_NE(view.find("type: bdempmg"), std::string::npos) << view;
+  EXPECT_NE(view.find("bdem particle multigrid: 12 aggregates, 36 coarse rows"), std::string::npos)
+      << view;
   const double F = 1e6;
   VecSet(s.b, 0.0);
   VecSetValue(s.b, 2 * (n - 1), F, INSERT_VALUES);

@@ -2,6 +2,7 @@
 // level, its failure reporting, and the rigid-body modes it hands to the multigrid against the
 // assembled stiffness.
 #include <gtest/gtest.h>
+#include <petscsys.h>
 
 #include <cmath>
 #include <sstream>
@@ -9,12 +10,14 @@
 #include <vector>
 
 #include "assembly/assemble_stiffness.hpp"
+#include "assembly/rigid_body_modes.hpp"
 #include "drivers/run_case.hpp"
 #include "model/TrianglePacking.hpp"
+#include "partition/parts.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
+#include "statics/solver_input.hpp"
 #include "triangle_model.hpp"
-#include "partition/parts.hpp"
 
 using namespace bdem;
 
@@ -117,12 +120,58 @@ TEST(Petsc, ParticleMultigridConvergesLikeGamg) {
   EXPECT_EQ(run.summary["multigrid"]["coarse_rows"].get<long>(), 3 * aggregates);
 }
 
-// -bdem_particle_mg 0 gives GAMG on every level, as -pc_type gamg does.
+// -bdem_particle_mg 0 gives GAMG on every level, as -bdem_pc_type gamg (or -pc_type gamg) does.
 TEST(Petsc, ParticleMultigridCanBeSwitchedOff) {
-  const ScopedPetscOptions o("-bdem_particle_mg 0");
-  const StaticRun run = ucs(20, 0.2, "petsc");
-  EXPECT_EQ(run.summary["ordering"], "cg+gamg");
-  EXPECT_FALSE(run.summary.contains("multigrid"));
+  for (const char* options : {"-bdem_particle_mg 0", "-bdem_pc_type gamg", "-pc_type gamg"}) {
+    const ScopedPetscOptions o(options);
+    const StaticRun run = ucs(20, 0.2, "petsc");
+    EXPECT_EQ(run.summary["ordering"], "cg+gamg") << options;
+    EXPECT_FALSE(run.summary.contains("multigrid")) << options;
+  }
+}
+
+// The particle multigrid is a registered PC type: -bdem_pc_type bdempmg (or -pc_type bdempmg)
+// picks it as any other type is picked, and it is the default's own preconditioner: the same
+// aggregates, iterations and answer, bit for bit.
+TEST(Petsc, RegisteredParticleMultigridIsTheDefault) {
+  const StaticRun def = ucs(30, 0.2, "petsc");
+  ASSERT_TRUE(def.summary.contains("multigrid"));
+  for (const char* options : {"-bdem_pc_type bdempmg", "-pc_type bdempmg"}) {
+    const ScopedPetscOptions o(options);
+    const StaticRun run = ucs(30, 0.2, "petsc");
+    EXPECT_EQ(run.summary["ordering"], "cg+mg/gamg") << options;
+    EXPECT_EQ(run.summary["multigrid"], def.summary["multigrid"]) << options;
+    EXPECT_EQ(run.result.stats.iterations, def.result.stats.iterations) << options;
+    EXPECT_EQ(run.result.u, def.result.u) << options;
+  }
+}
+
+// bdem's solver objects take their options under the prefix bdem_, and the same options without
+// it still reach them: both spellings change the solve, and where both are given the prefixed
+// one wins (the plain one is not refused as unused: it was read under its other name).
+TEST(Petsc, OptionsReachTheSolveWithAndWithoutThePrefix) {
+  for (const char* options : {"-ksp_rtol 1e-3", "-bdem_ksp_rtol 1e-3"}) {
+    const ScopedPetscOptions o(options);
+    const StaticRun run = ucs(20, 0.2, "petsc");
+    EXPECT_GT(run.result.stats.residual, 1e-8) << options << ": the tolerance did not apply";
+    EXPECT_LT(run.result.stats.residual, 1e-3) << options;
+  }
+  const ScopedPetscOptions o("-ksp_rtol 1e-3 -bdem_ksp_rtol 1e-13");
+  EXPECT_LT(ucs(20, 0.2, "petsc").result.stats.residual, 1e-13);
+}
+
+// The prefixed copies of plain options live only while bdem's objects read them: after a solve
+// the database holds what the user put there and nothing else, so a later solve (a sweep's next
+// point, the next test) is not steered by options that were removed since.
+TEST(Petsc, PrefixedCopiesOfPlainOptionsDoNotOutliveTheSolve) {
+  {
+    const ScopedPetscOptions o("-ksp_max_it 2");
+    EXPECT_THROW(ucs(20, 0.2, "petsc"), SolveFailed);
+    PetscBool copy = PETSC_TRUE;
+    ASSERT_EQ(PetscOptionsHasName(nullptr, nullptr, "-bdem_ksp_max_it", &copy), 0);
+    EXPECT_FALSE(copy);
+  }
+  EXPECT_LT(ucs(20, 0.2, "petsc").result.stats.residual, 1e-10);
 }
 
 TEST(Petsc, DefaultToleranceIsTenToTheMinusTen) {
@@ -165,7 +214,9 @@ TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
     StiffnessAssembler a(m, dofs);
     a.assemble();
     const SymmetricMatrix& K = a.matrix();
-    const auto modes = rigid_body_modes(K);
+    // About a point away from the specimen too: a rotation about any point is rigid.
+    const auto modes =
+        rigid_body_modes(m.particles.x, m.particles.y, dofs, dofs.rotations() ? 3 : 2, 57.0, -31.0);
     ASSERT_EQ(modes.size(), 3u);
     // Scale of K: its largest diagonal entry, times the mode's size.
     double kmax = 0;
@@ -184,9 +235,11 @@ TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
   }
 }
 
-// The two ways into PETSc: from the model (what solve_static uses: block rows in Hilbert order,
-// each rank its own) and from an assembled SymmetricMatrix in the model's order (what the
-// mechanism diagnosis uses), on a UCS model whose pinned DOFs are padded; both against CHOLMOD.
+// The two ways into PETSc: from block rows (what solve_static uses: in Hilbert order, each rank
+// its own) and from an assembled SymmetricMatrix in the model's order (what the mechanism
+// diagnosis uses), with the layout of its unknowns and without one (a generic matrix: the
+// block-constant near-null space), on a UCS model whose pinned DOFs are padded; all against
+// CHOLMOD.
 TEST(Petsc, ModelAndAssembledPathsGiveCholmodsAnswer) {
   const ScopedPetscOptions o("-ksp_rtol 1e-12");
   for (double r : {0.0, 0.2}) {
@@ -205,19 +258,23 @@ TEST(Petsc, ModelAndAssembledPathsGiveCholmodsAnswer) {
     direct.factor(a.matrix());
     const auto x_ref = direct.solve(f);
 
-    PetscSolver from_model;
-    EXPECT_TRUE(from_model.builds_from_model());
-    EXPECT_FALSE(from_model.factor_model(m, dofs)); // a new pattern
-    const auto x1 = from_model.solve(f);
+    PetscSolver from_blocks;
+    EXPECT_TRUE(from_blocks.builds_from_blocks());
+    EXPECT_FALSE(from_blocks.factor_blocks(block_system(m, dofs))); // a new structure
+    const auto x1 = from_blocks.solve(f);
     EXPECT_LT(relative_difference(x1, x_ref), 1e-9) << "ks/kn " << r;
-    EXPECT_TRUE(from_model.factor_model(m, dofs)); // the same pattern again: kept
-    EXPECT_EQ(from_model.stats().analyses, 1);
-    EXPECT_LT(relative_difference(from_model.solve(f), x_ref), 1e-9);
+    EXPECT_TRUE(from_blocks.factor_blocks(block_system(m, dofs))); // the same again: kept
+    EXPECT_EQ(from_blocks.stats().analyses, 1);
+    EXPECT_LT(relative_difference(from_blocks.solve(f), x_ref), 1e-9);
 
-    PetscSolver assembled;
-    assembled.analyse(a.matrix());
-    assembled.factor(a.matrix());
-    EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9) << "ks/kn " << r;
+    for (const bool laid_out : {true, false}) {
+      PetscSolver assembled;
+      if (laid_out) assembled.set_unknown_layout(unknown_layout(m, dofs));
+      assembled.analyse(a.matrix());
+      assembled.factor(a.matrix());
+      EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9)
+          << "ks/kn " << r << (laid_out ? "" : ", no layout");
+    }
   }
 }
 
@@ -403,6 +460,30 @@ TEST(PetscFaults, UnusedOptionsAreRefusedByName) {
   }
   const ScopedPetscOptions o("-ksp_rtoll 1e-12 -options_left 0");
   EXPECT_LT(ucs(20, 0.2, "petsc").result.residual, 1e-10);
+}
+
+// Options under bdem's prefix act on the static solve as the plain ones do: one that stops early
+// fails the solve with PETSc's reason, a misspelt one is refused by its name.
+TEST(PetscFaults, PrefixedOptionsAreCheckedAsThePlainOnes) {
+  {
+    const ScopedPetscOptions o("-bdem_ksp_max_it 1");
+    try {
+      ucs(20, 0.2, "petsc");
+      ADD_FAILURE() << "-bdem_ksp_max_it 1 gave an accepted answer";
+    } catch (const SolveFailed& e) {
+      EXPECT_NE(std::string(e.what()).find("DIVERGED_ITS after 1 iterations"), std::string::npos)
+          << e.what();
+    }
+  }
+  const ScopedPetscOptions o("-bdem_ksp_rtoll 1e-12");
+  try {
+    ucs(20, 0.2, "petsc");
+    ADD_FAILURE() << "-bdem_ksp_rtoll was ignored";
+  } catch (const SolverOptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("never used 1 option: -bdem_ksp_rtoll 1e-12"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // bonds.floppy = "remove" with the PETSc backend removes what it removes with CHOLMOD and gives

@@ -44,6 +44,31 @@ SymmetricMatrix reduce(const SymmetricMatrix& K, const std::vector<long>& free_i
   R.node_xy = K.node_xy;
   return R;
 }
+
+// For a backend's multigrid: each free DOF's component (ux, uy) within its node, and the mesh's
+// rigid-body modes in the free DOFs (the translations and the rotation about the nodes'
+// centroid).
+UnknownLayout layout_of(const SymmetricMatrix& K, const std::vector<long>& free_index, long n) {
+  const long nodes = K.nodes();
+  double xc = 0, yc = 0;
+  for (long p = 0; p < nodes; ++p)
+    xc += K.node_xy[2 * p], yc += K.node_xy[2 * p + 1];
+  if (nodes > 0) xc /= nodes, yc /= nodes;
+  UnknownLayout l;
+  l.block_size = 2;
+  l.component.resize(n);
+  l.near_null_space.assign(3, std::vector<double>(n, 0.0));
+  for (long d = 0; d < 2 * nodes; ++d) {
+    const long i = free_index[d];
+    if (i < 0) continue;
+    const int c = static_cast<int>(d % 2);
+    const double x = K.node_xy[d - c] - xc, y = K.node_xy[d - c + 1] - yc;
+    l.component[i] = static_cast<std::int8_t>(c);
+    l.near_null_space[c][i] = 1;
+    l.near_null_space[2][i] = c == 0 ? -y : x;
+  }
+  return l;
+}
 } // namespace
 
 void Constraints::fix(long node, int component, double value) {
@@ -121,6 +146,7 @@ Solution solve(const Mesh& mesh, const Material& material, const Constraints& co
     const std::string singular = "the FEM system is singular: the constraints leave a rigid-body "
                                  "mode free (pin a node component)";
     try {
+      solver->set_unknown_layout(layout_of(K, free_index, s.unknowns));
       solver->analyse(R);
       solver->factor(R);
     } catch (const SingularSystem& e) {
