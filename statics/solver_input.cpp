@@ -6,28 +6,45 @@
 #include <sstream>
 
 #include "assembly/BlockRows.hpp"
-#include "assembly/rigid_body_modes.hpp"
+#include "model/DofLayout.hpp"
 #include "model/spatial_order.hpp"
 #include "parallel/petsc_runtime.hpp"
 
 namespace bdem {
 namespace {
 
-int components(const DofMap& dofs) {
-  return dofs.rotations() ? 3 : 2;
+// The rigid-body modes (model/DofLayout: built there, in one place) in the unknowns. They turn
+// about the centroid of the particles given; a rank's part holds only some of the model's, so
+// its rotation is moved to the whole model's centroid (the owned particles summed over the
+// ranks): a rotation about another point is the same rotation plus a translation, and every rank
+// must hand over the same modes.
+std::vector<std::vector<double>> rigid_modes(const Model& model, const DofMap& dofs) {
+  // DofMap's components are the disk's (ux, uy, theta); eliminated rotations are no unknowns.
+  const DofLayout L = DofLayout::disk2d();
+  const Particles& P = model.particles;
+  const std::size_t n = P.size();
+  auto full = rigid_body_modes(L, {P.x.data(), P.y.data(), nullptr}, n);
+  if (model.part.active()) {
+    double here[2] = {0, 0}, whole[3] = {0, 0, 0};
+    for (std::size_t p = 0; p < n; ++p)
+      here[0] += P.x[p], here[1] += P.y[p];
+    for (std::size_t p = 0; p < model.owned(); ++p)
+      whole[0] += P.x[p], whole[1] += P.y[p], whole[2] += 1;
+    mpi_sum(whole, 3);
+    // e_z x (c_here - c_whole), added along the translations (modes 0 and 1).
+    const double dx = (n ? here[0] / static_cast<double>(n) : 0) -
+                      (whole[2] > 0 ? whole[0] / whole[2] : 0),
+                 dy = (n ? here[1] / static_cast<double>(n) : 0) -
+                      (whole[2] > 0 ? whole[1] / whole[2] : 0);
+    const std::size_t nc = static_cast<std::size_t>(L.components);
+    for (std::size_t i = 0; i < nc * n; ++i)
+      full[2][i] += -dy * full[0][i] + dx * full[1][i];
+  }
+  std::vector<std::vector<double>> modes;
+  for (const auto& m : full)
+    modes.push_back(dofs.restrict_to_unknowns(m));
+  return modes;
 }
-
-// The rigid-body modes about the centroid of the whole model's particles (a part's owned ones
-// summed over the ranks, so every rank turns about the same point).
-std::vector<std::vector<double>> modes_about_centroid(const Model& model, const DofMap& dofs) {
-  double c[3] = {0, 0, 0};
-  for (std::size_t p = 0; p < model.owned(); ++p)
-    c[0] += model.particles.x[p], c[1] += model.particles.y[p], c[2] += 1;
-  if (model.part.active()) mpi_sum(c, 3);
-  const double xc = c[2] > 0 ? c[0] / c[2] : 0, yc = c[2] > 0 ? c[1] / c[2] : 0;
-  return rigid_body_modes(model.particles.x, model.particles.y, dofs, components(dofs), xc, yc);
-}
-
 } // namespace
 
 BlockSystem block_system(const Model& model, const DofMap& dofs) {
@@ -36,7 +53,7 @@ BlockSystem block_system(const Model& model, const DofMap& dofs) {
   s.distribution = model.part.active()
                        ? BlockDistribution::parts(model.part.owned, model.part.global_id)
                        : BlockDistribution::whole(hilbert_order(model.particles));
-  s.near_null_space = modes_about_centroid(model, dofs);
+  s.near_null_space = rigid_modes(model, dofs);
   s.structure_key = structure_key(model, dofs);
   return s;
 }
@@ -73,12 +90,12 @@ std::uint64_t structure_key(const Model& m, const DofMap& dofs) {
 
 UnknownLayout unknown_layout(const Model& model, const DofMap& dofs) {
   UnknownLayout l;
-  l.block_size = components(dofs);
+  l.block_size = dofs.rotations() ? 3 : 2;
   l.component.resize(dofs.size());
   for (std::size_t p = 0; p < dofs.particles(); ++p)
     for (int c = 0; c < l.block_size; ++c)
       if (const long i = dofs.index(p, c); i >= 0) l.component[i] = static_cast<std::int8_t>(c);
-  l.near_null_space = modes_about_centroid(model, dofs);
+  l.near_null_space = rigid_modes(model, dofs);
   return l;
 }
 

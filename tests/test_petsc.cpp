@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "assembly/assemble_stiffness.hpp"
-#include "assembly/rigid_body_modes.hpp"
 #include "drivers/run_case.hpp"
 #include "model/TrianglePacking.hpp"
 #include "partition/parts.hpp"
@@ -204,9 +203,10 @@ TEST(Petsc, NonConvergenceThrowsWithTheReason) {
   }
 }
 
+// The near-null space the static solve hands the solvers (model/DofLayout's rigid-body modes in
+// the unknowns), with rotations (ks > 0, bending sub-springs) and without them (ks = 0, dwr = 0:
+// the rotation is eliminated and the mode is (-y, x) alone).
 TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
-  // With rotations (ks > 0, bending sub-springs) and without them (ks = 0, dwr = 0: the
-  // rotation is eliminated and the mode is (-y, x) alone).
   for (const auto& [r, dwr] : {std::pair{0.3, 0.5}, std::pair{0.0, 0.0}}) {
     const Model m = test::triangle_model(12, 0.01, r, dwr);
     const double ks = m.law.ks;
@@ -214,10 +214,10 @@ TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
     StiffnessAssembler a(m, dofs);
     a.assemble();
     const SymmetricMatrix& K = a.matrix();
-    // About a point away from the specimen too: a rotation about any point is rigid.
-    const auto modes =
-        rigid_body_modes(m.particles.x, m.particles.y, dofs, dofs.rotations() ? 3 : 2, 57.0, -31.0);
+    const UnknownLayout layout = unknown_layout(m, dofs);
+    const auto& modes = layout.near_null_space;
     ASSERT_EQ(modes.size(), 3u);
+    EXPECT_EQ(layout.block_size, dofs.rotations() ? 3 : 2);
     // Scale of K: its largest diagonal entry, times the mode's size.
     double kmax = 0;
     for (double d : K.diagonal())
@@ -232,6 +232,36 @@ TEST(Petsc, RigidBodyModesAreNullVectorsOfTheFreeStiffness) {
     for (long i = 0; i < K.n; ++i)
       v[i] = std::sin(0.37 * static_cast<double>(i));
     EXPECT_GT(norm(K.multiply(v)), 1e-3 * kmax * norm(v));
+  }
+}
+
+// Every rank hands the same modes: a part's rotation turns about the whole model's centroid
+// (its owned particles summed over the ranks; here, on one process, the owned particles of rank
+// 0 of 2), not about the centroid of the particles it holds, ghosts and all.
+TEST(Petsc, APartsRotationTurnsAboutTheOwnedParticlesCentroid) {
+  const Model m = test::triangle_model(12, 0.01, 0.3, 0.5);
+  const DofMap whole(m.particles.size(), true);
+  const Model part = cut_part(m, 0, 2);
+  const DofMap dofs = part_dofs(whole, part.part);
+  ASSERT_GT(part.particles.size(), part.owned()); // ghosts
+  double c[2] = {0, 0}, all[2] = {0, 0};
+  for (std::size_t p = 0; p < part.particles.size(); ++p) {
+    const double x = part.particles.x[p], y = part.particles.y[p];
+    all[0] += x, all[1] += y;
+    if (p < part.owned()) c[0] += x, c[1] += y;
+  }
+  const double n = static_cast<double>(part.particles.size()),
+               o = static_cast<double>(part.owned());
+  // The shift matters: the local particles' centroid lies elsewhere.
+  EXPECT_GT(std::hypot(all[0] / n - c[0] / o, all[1] / n - c[1] / o), 1.0);
+  const BlockSystem s = block_system(part, dofs);
+  ASSERT_EQ(s.near_null_space.size(), 3u);
+  const auto& rotation = s.near_null_space[2];
+  for (std::size_t p = 0; p < part.particles.size(); ++p) {
+    const double x = part.particles.x[p] - c[0] / o, y = part.particles.y[p] - c[1] / o;
+    EXPECT_NEAR(rotation[dofs.index(p, 0)], -y, 1e-9) << p;
+    EXPECT_NEAR(rotation[dofs.index(p, 1)], x, 1e-9) << p;
+    EXPECT_EQ(rotation[dofs.index(p, 2)], 1.0) << p;
   }
 }
 
