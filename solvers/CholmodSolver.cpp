@@ -132,7 +132,7 @@ void CholmodSolver::analyse(const SymmetricMatrix& A) {
     c.nmethods = 0; // CHOLMOD's default strategy on the full matrix
     impl_->L = cholmod_l_analyze(&As, &c);
   } else {
-    // Order the particle graph (one node per particle), then expand to the particle's unknowns.
+    // Order the node graph (one node per particle), then expand to the node's unknowns.
     const long nodes = A.nodes();
     std::vector<long> node_of(A.n);
     for (long p = 0; p < nodes; ++p)

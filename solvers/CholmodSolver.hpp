@@ -1,7 +1,8 @@
 #pragma once
-// Supernodal Cholesky (CHOLMOD, SuiteSparse) with a fill-reducing ordering computed on the particle
-// graph, a third the size of the matrix graph for three unknowns per particle, and expanded to each
-// particle's unknowns; the dense supernode kernels run in the linked (Open)BLAS.
+// Supernodal Cholesky (CHOLMOD, SuiteSparse) with a fill-reducing ordering computed on the node
+// graph (SymmetricMatrix::node_ptr: a particle's unknowns), a third the size of the matrix graph
+// for three unknowns per node, and expanded to each node's unknowns; the dense supernode kernels
+// run in the linked (Open)BLAS.
 #include <memory>
 
 #include "solvers/LinearSolver.hpp"

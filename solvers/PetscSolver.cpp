@@ -98,7 +98,7 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
     throw SolveFailed(msg);
   }
   std::vector<double> out(S.n);
-  if (S.part) { // the owned particles' values and the ghosts'
+  if (S.part) { // the owned blocks' values and the ghosts'
     petsc_check(VecScatterBegin(S.to_ghosts, S.x, S.x_ghost, INSERT_VALUES, SCATTER_FORWARD),
                 "VecScatter");
     petsc_check(VecScatterEnd(S.to_ghosts, S.x, S.x_ghost, INSERT_VALUES, SCATTER_FORWARD),

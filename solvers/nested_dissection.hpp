@@ -1,9 +1,10 @@
 #pragma once
-// Geometric nested dissection of the particle graph (George 1973; the coordinate-bisection form of
-// Miller, Teng, Thurston and Vavasis): split the particles at the median of the longer extent,
-// order both halves recursively, the separator last. Particles know where they are, so the split
-// needs no graph partitioner, and on a lattice each separator is one row or column of particles:
-// close to the optimal fill of a 2D grid, in O(E log n).
+// Geometric nested dissection of the node graph (George 1973; the coordinate-bisection form of
+// Miller, Teng, Thurston and Vavasis): split the nodes (particles) at the median of the longer
+// extent, order both halves recursively, the separator last. Nodes know where they are
+// (SymmetricMatrix::node_xy), so the split needs no graph partitioner, and on a lattice each
+// separator is one row or column of particles: close to the optimal fill of a 2D grid, in
+// O(E log n).
 #include <vector>
 
 namespace bdem {
