@@ -85,6 +85,8 @@ void PetscSolver::build_structure(const BlockSystem& system) {
   S.pad.clear();
   S.extra.clear();
   S.source.clear();
+  S.pad.reserve(static_cast<std::size_t>(S.bs) * blocks);
+  if (S.part) S.source.reserve(static_cast<std::size_t>(S.bs) * blocks);
   for (long p = 0; p < blocks; ++p)
     for (int c = 0; c < S.bs; ++c) {
       const PetscInt row = static_cast<PetscInt>(S.bs * S.pos[p] + c);
