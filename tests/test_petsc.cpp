@@ -2,6 +2,7 @@
 // level, its failure reporting, and the rigid-body modes it hands to the multigrid against the
 // assembled stiffness.
 #include <gtest/gtest.h>
+#include <petscsys.h>
 
 #include <cmath>
 #include <sstream>
@@ -10,9 +11,11 @@
 
 #include "assembly/assemble_stiffness.hpp"
 #include "drivers/run_case.hpp"
+#include "model/TrianglePacking.hpp"
 #include "partition/parts.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
+#include "statics/solver_input.hpp"
 #include "tests/builders.hpp"
 #include "tests/param_name.hpp"
 
@@ -115,12 +118,58 @@ TEST(Petsc, ParticleMultigridConvergesLikeGamg) {
   EXPECT_EQ(run.summary["multigrid"]["coarse_rows"].get<long>(), 3 * aggregates);
 }
 
-// -bdem_particle_mg 0 gives GAMG on every level, as -pc_type gamg does.
+// -bdem_particle_mg 0 gives GAMG on every level, as -bdem_pc_type gamg (or -pc_type gamg) does.
 TEST(Petsc, ParticleMultigridCanBeSwitchedOff) {
-  const ScopedPetscOptions o("-bdem_particle_mg 0");
-  const StaticRun run = ucs(20, 0.2, "petsc");
-  EXPECT_EQ(run.summary["ordering"], "cg+gamg");
-  EXPECT_FALSE(run.summary.contains("multigrid"));
+  for (const char* options : {"-bdem_particle_mg 0", "-bdem_pc_type gamg", "-pc_type gamg"}) {
+    const ScopedPetscOptions o(options);
+    const StaticRun run = ucs(20, 0.2, "petsc");
+    EXPECT_EQ(run.summary["ordering"], "cg+gamg") << options;
+    EXPECT_FALSE(run.summary.contains("multigrid")) << options;
+  }
+}
+
+// The particle multigrid is a registered PC type: -bdem_pc_type bdempmg (or -pc_type bdempmg)
+// picks it as any other type is picked, and it is the default's own preconditioner: the same
+// aggregates, iterations and answer, bit for bit.
+TEST(Petsc, RegisteredParticleMultigridIsTheDefault) {
+  const StaticRun def = ucs(30, 0.2, "petsc");
+  ASSERT_TRUE(def.summary.contains("multigrid"));
+  for (const char* options : {"-bdem_pc_type bdempmg", "-pc_type bdempmg"}) {
+    const ScopedPetscOptions o(options);
+    const StaticRun run = ucs(30, 0.2, "petsc");
+    EXPECT_EQ(run.summary["ordering"], "cg+mg/gamg") << options;
+    EXPECT_EQ(run.summary["multigrid"], def.summary["multigrid"]) << options;
+    EXPECT_EQ(run.result.stats.iterations, def.result.stats.iterations) << options;
+    EXPECT_EQ(run.result.u, def.result.u) << options;
+  }
+}
+
+// bdem's solver objects take their options under the prefix bdem_, and the same options without
+// it still reach them: both spellings change the solve, and where both are given the prefixed
+// one wins (the plain one is not refused as unused: it was read under its other name).
+TEST(Petsc, OptionsReachTheSolveWithAndWithoutThePrefix) {
+  for (const char* options : {"-ksp_rtol 1e-3", "-bdem_ksp_rtol 1e-3"}) {
+    const ScopedPetscOptions o(options);
+    const StaticRun run = ucs(20, 0.2, "petsc");
+    EXPECT_GT(run.result.stats.residual, 1e-8) << options << ": the tolerance did not apply";
+    EXPECT_LT(run.result.stats.residual, 1e-3) << options;
+  }
+  const ScopedPetscOptions o("-ksp_rtol 1e-3 -bdem_ksp_rtol 1e-13");
+  EXPECT_LT(ucs(20, 0.2, "petsc").result.stats.residual, 1e-13);
+}
+
+// The prefixed copies of plain options live only while bdem's objects read them: after a solve
+// the database holds what the user put there and nothing else, so a later solve (a sweep's next
+// point, the next test) is not steered by options that were removed since.
+TEST(Petsc, PrefixedCopiesOfPlainOptionsDoNotOutliveTheSolve) {
+  {
+    const ScopedPetscOptions o("-ksp_max_it 2");
+    EXPECT_THROW(ucs(20, 0.2, "petsc"), SolveFailed);
+    PetscBool copy = PETSC_TRUE;
+    ASSERT_EQ(PetscOptionsHasName(nullptr, nullptr, "-bdem_ksp_max_it", &copy), 0);
+    EXPECT_FALSE(copy);
+  }
+  EXPECT_LT(ucs(20, 0.2, "petsc").result.stats.residual, 1e-10);
 }
 
 TEST(Petsc, DefaultToleranceIsTenToTheMinusTen) {
@@ -153,8 +202,9 @@ TEST(Petsc, NonConvergenceThrowsWithTheReason) {
   }
 }
 
-// ks/kn = r and dwr: with rotations (ks > 0, bending sub-springs) and without them (ks = 0,
-// dwr = 0: the rotation is eliminated and the mode is (-y, x) alone).
+// The near-null space the static solve hands the solvers (model/DofLayout's rigid-body modes in
+// the unknowns). ks/kn = r and dwr: with rotations (ks > 0, bending sub-springs) and without them
+// (ks = 0, dwr = 0: the rotation is eliminated and the mode is (-y, x) alone).
 class RigidBodyModes : public testing::TestWithParam<std::pair<double, double>> {};
 
 TEST_P(RigidBodyModes, AreNullVectorsOfTheFreeStiffness) {
@@ -165,8 +215,10 @@ TEST_P(RigidBodyModes, AreNullVectorsOfTheFreeStiffness) {
   StiffnessAssembler a(m, dofs);
   a.assemble();
   const SymmetricMatrix& K = a.matrix();
-  const auto modes = rigid_body_modes(K);
+  const UnknownLayout layout = unknown_layout(m, dofs);
+  const auto& modes = layout.near_null_space;
   ASSERT_EQ(modes.size(), 3u);
+  EXPECT_EQ(layout.block_size, dofs.rotations() ? 3 : 2);
   // Scale of K: its largest diagonal entry, times the mode's size.
   double kmax = 0;
   for (double d : K.diagonal())
@@ -189,10 +241,41 @@ INSTANTIATE_TEST_SUITE_P(Petsc, RigidBodyModes,
                            return test::param_name({{"r", i.param.first}, {"dwr", i.param.second}});
                          });
 
-// The two ways into PETSc: from the model (what solve_static uses: block rows in Hilbert order,
-// each rank its own) and from an assembled SymmetricMatrix in the model's order (what the
-// mechanism diagnosis uses), on a UCS model whose pinned DOFs are padded; both against CHOLMOD.
-// Parameter: ks/kn.
+// Every rank hands the same modes: a part's rotation turns about the whole model's centroid
+// (its owned particles summed over the ranks; here, on one process, the owned particles of rank
+// 0 of 2), not about the centroid of the particles it holds, ghosts and all.
+TEST(Petsc, APartsRotationTurnsAboutTheOwnedParticlesCentroid) {
+  const Model m = test::triangle_model(12, 0.01, 0.3, 0.5);
+  const DofMap whole(m.particles.size(), true);
+  const Model part = cut_part(m, 0, 2);
+  const DofMap dofs = part_dofs(whole, part.part);
+  ASSERT_GT(part.particles.size(), part.owned()); // ghosts
+  double c[2] = {0, 0}, all[2] = {0, 0};
+  for (std::size_t p = 0; p < part.particles.size(); ++p) {
+    const double x = part.particles.x[p], y = part.particles.y[p];
+    all[0] += x, all[1] += y;
+    if (p < part.owned()) c[0] += x, c[1] += y;
+  }
+  const double n = static_cast<double>(part.particles.size()),
+               o = static_cast<double>(part.owned());
+  // The shift matters: the local particles' centroid lies elsewhere.
+  EXPECT_GT(std::hypot(all[0] / n - c[0] / o, all[1] / n - c[1] / o), 1.0);
+  const BlockSystem s = block_system(part, dofs);
+  ASSERT_EQ(s.near_null_space.size(), 3u);
+  const auto& rotation = s.near_null_space[2];
+  for (std::size_t p = 0; p < part.particles.size(); ++p) {
+    const double x = part.particles.x[p] - c[0] / o, y = part.particles.y[p] - c[1] / o;
+    EXPECT_NEAR(rotation[dofs.index(p, 0)], -y, 1e-9) << p;
+    EXPECT_NEAR(rotation[dofs.index(p, 1)], x, 1e-9) << p;
+    EXPECT_EQ(rotation[dofs.index(p, 2)], 1.0) << p;
+  }
+}
+
+// The two ways into PETSc: from block rows (what solve_static uses: in Hilbert order, each rank
+// its own) and from an assembled SymmetricMatrix in the model's order (what the mechanism
+// diagnosis uses), with the layout of its unknowns and without one (a generic matrix: the
+// block-constant near-null space), on a UCS model whose pinned DOFs are padded; all against
+// CHOLMOD. Parameter: ks/kn.
 class ModelAndAssembledPaths : public testing::TestWithParam<double> {};
 
 TEST_P(ModelAndAssembledPaths, GiveCholmodsAnswer) {
@@ -212,19 +295,23 @@ TEST_P(ModelAndAssembledPaths, GiveCholmodsAnswer) {
   direct.factor(a.matrix());
   const auto x_ref = direct.solve(f);
 
-  PetscSolver from_model;
-  EXPECT_TRUE(from_model.builds_from_model());
-  EXPECT_FALSE(from_model.factor_model(m, dofs)); // a new pattern
-  const auto x1 = from_model.solve(f);
+  PetscSolver from_blocks;
+  EXPECT_TRUE(from_blocks.builds_from_blocks());
+  EXPECT_FALSE(from_blocks.factor_blocks(block_system(m, dofs))); // a new structure
+  const auto x1 = from_blocks.solve(f);
   EXPECT_LT(relative_difference(x1, x_ref), 1e-9) << "ks/kn " << r;
-  EXPECT_TRUE(from_model.factor_model(m, dofs)); // the same pattern again: kept
-  EXPECT_EQ(from_model.stats().analyses, 1);
-  EXPECT_LT(relative_difference(from_model.solve(f), x_ref), 1e-9);
+  EXPECT_TRUE(from_blocks.factor_blocks(block_system(m, dofs))); // the same again: kept
+  EXPECT_EQ(from_blocks.stats().analyses, 1);
+  EXPECT_LT(relative_difference(from_blocks.solve(f), x_ref), 1e-9);
 
-  PetscSolver assembled;
-  assembled.analyse(a.matrix());
-  assembled.factor(a.matrix());
-  EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9) << "ks/kn " << r;
+  for (const bool laid_out : {true, false}) {
+    PetscSolver assembled;
+    if (laid_out) assembled.set_unknown_layout(unknown_layout(m, dofs));
+    assembled.analyse(a.matrix());
+    assembled.factor(a.matrix());
+    EXPECT_LT(relative_difference(assembled.solve(f), x_ref), 1e-9)
+        << "ks/kn " << r << (laid_out ? "" : ", no layout");
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Petsc, ModelAndAssembledPaths, testing::Values(0.0, 0.2),
@@ -412,6 +499,30 @@ TEST(PetscFaults, UnusedOptionsAreRefusedByName) {
   }
   const ScopedPetscOptions o("-ksp_rtoll 1e-12 -options_left 0");
   EXPECT_LT(ucs(20, 0.2, "petsc").result.residual, 1e-10);
+}
+
+// Options under bdem's prefix act on the static solve as the plain ones do: one that stops early
+// fails the solve with PETSc's reason, a misspelt one is refused by its name.
+TEST(PetscFaults, PrefixedOptionsAreCheckedAsThePlainOnes) {
+  {
+    const ScopedPetscOptions o("-bdem_ksp_max_it 1");
+    try {
+      ucs(20, 0.2, "petsc");
+      ADD_FAILURE() << "-bdem_ksp_max_it 1 gave an accepted answer";
+    } catch (const SolveFailed& e) {
+      EXPECT_NE(std::string(e.what()).find("DIVERGED_ITS after 1 iterations"), std::string::npos)
+          << e.what();
+    }
+  }
+  const ScopedPetscOptions o("-bdem_ksp_rtoll 1e-12");
+  try {
+    ucs(20, 0.2, "petsc");
+    ADD_FAILURE() << "-bdem_ksp_rtoll was ignored";
+  } catch (const SolverOptionError& e) {
+    EXPECT_NE(std::string(e.what()).find("never used 1 option: -bdem_ksp_rtoll 1e-12"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // bonds.floppy = "remove" with the PETSc backend removes what it removes with CHOLMOD and gives
