@@ -11,7 +11,6 @@
 
 #include "assembly/assemble_stiffness.hpp"
 #include "drivers/run_case.hpp"
-#include "model/TrianglePacking.hpp"
 #include "partition/parts.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
@@ -119,30 +118,43 @@ TEST(Petsc, ParticleMultigridConvergesLikeGamg) {
 }
 
 // -bdem_particle_mg 0 gives GAMG on every level, as -bdem_pc_type gamg (or -pc_type gamg) does.
-TEST(Petsc, ParticleMultigridCanBeSwitchedOff) {
-  for (const char* options : {"-bdem_particle_mg 0", "-bdem_pc_type gamg", "-pc_type gamg"}) {
-    const ScopedPetscOptions o(options);
-    const StaticRun run = ucs(20, 0.2, "petsc");
-    EXPECT_EQ(run.summary["ordering"], "cg+gamg") << options;
-    EXPECT_FALSE(run.summary.contains("multigrid")) << options;
-  }
+// Parameter: the options that switch it off.
+class ParticleMultigridOff : public testing::TestWithParam<const char*> {};
+
+TEST_P(ParticleMultigridOff, CanBeSwitchedOff) {
+  const char* options = GetParam();
+  const ScopedPetscOptions o(options);
+  const StaticRun run = ucs(20, 0.2, "petsc");
+  EXPECT_EQ(run.summary["ordering"], "cg+gamg") << options;
+  EXPECT_FALSE(run.summary.contains("multigrid")) << options;
 }
+
+INSTANTIATE_TEST_SUITE_P(Petsc, ParticleMultigridOff,
+                         testing::Values("-bdem_particle_mg 0", "-bdem_pc_type gamg",
+                                         "-pc_type gamg"),
+                         [](const auto& i) { return test::param_name(i.param); });
 
 // The particle multigrid is a registered PC type: -bdem_pc_type bdempmg (or -pc_type bdempmg)
 // picks it as any other type is picked, and it is the default's own preconditioner: the same
 // aggregates, iterations and answer, bit for bit.
-TEST(Petsc, RegisteredParticleMultigridIsTheDefault) {
+// Parameter: the options that pick it.
+class RegisteredParticleMultigrid : public testing::TestWithParam<const char*> {};
+
+TEST_P(RegisteredParticleMultigrid, IsTheDefault) {
   const StaticRun def = ucs(30, 0.2, "petsc");
   ASSERT_TRUE(def.summary.contains("multigrid"));
-  for (const char* options : {"-bdem_pc_type bdempmg", "-pc_type bdempmg"}) {
-    const ScopedPetscOptions o(options);
-    const StaticRun run = ucs(30, 0.2, "petsc");
-    EXPECT_EQ(run.summary["ordering"], "cg+mg/gamg") << options;
-    EXPECT_EQ(run.summary["multigrid"], def.summary["multigrid"]) << options;
-    EXPECT_EQ(run.result.stats.iterations, def.result.stats.iterations) << options;
-    EXPECT_EQ(run.result.u, def.result.u) << options;
-  }
+  const char* options = GetParam();
+  const ScopedPetscOptions o(options);
+  const StaticRun run = ucs(30, 0.2, "petsc");
+  EXPECT_EQ(run.summary["ordering"], "cg+mg/gamg") << options;
+  EXPECT_EQ(run.summary["multigrid"], def.summary["multigrid"]) << options;
+  EXPECT_EQ(run.result.stats.iterations, def.result.stats.iterations) << options;
+  EXPECT_EQ(run.result.u, def.result.u) << options;
 }
+
+INSTANTIATE_TEST_SUITE_P(Petsc, RegisteredParticleMultigrid,
+                         testing::Values("-bdem_pc_type bdempmg", "-pc_type bdempmg"),
+                         [](const auto& i) { return test::param_name(i.param); });
 
 // bdem's solver objects take their options under the prefix bdem_, and the same options without
 // it still reach them: both spellings change the solve, and where both are given the prefixed
@@ -246,7 +258,7 @@ INSTANTIATE_TEST_SUITE_P(Petsc, RigidBodyModes,
 // 0 of 2), not about the centroid of the particles it holds, ghosts and all.
 TEST(Petsc, APartsRotationTurnsAboutTheOwnedParticlesCentroid) {
   const Model m = test::triangle_model(12, 0.01, 0.3, 0.5);
-  const DofMap whole(m.particles.size(), true);
+  const DofMap whole = test::free_dofs(m);
   const Model part = cut_part(m, 0, 2);
   const DofMap dofs = part_dofs(whole, part.part);
   ASSERT_GT(part.particles.size(), part.owned()); // ghosts
