@@ -114,10 +114,12 @@ bdem_folder(parallel SOURCES parallel/petsc_runtime.cpp LINKS petsc::petsc)
 bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp)
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
-  model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp model/Model.cpp model/spatial_order.cpp
+  model/Bonds.cpp model/Walls.cpp model/spatial_order.cpp
   model/Fragments.cpp model/DofLayout.cpp)
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
-bdem_folder(interactions USES model)
+bdem_folder(interactions USES model SOURCES
+  interactions/bonded_disk.cpp interactions/wall_spring.cpp interactions/model_forces.cpp
+  interactions/law_registry.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)

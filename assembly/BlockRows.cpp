@@ -4,69 +4,120 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "assembly/assemble_stiffness.hpp"
+
 namespace bdem {
 
 BlockRowAssembler::BlockRowAssembler(const Model& model, const DofMap& dofs)
-    : model_(model), dofs_(dofs), bs_(dofs.rotations() ? 3 : 2) {
+    : model_(model), dofs_(dofs), bs_(dofs.block_size()) {
   const std::size_t n = model.particles.size();
-  const Bonds& B = model.bonds;
-  if (B.size() >= (std::size_t{1} << 31))
-    throw std::length_error("BlockRowAssembler: more than 2^31 bonds");
+  for (int c = 0; c < dofs.components(); ++c)
+    if (dofs.unknown_components() >> c & 1u) comp_.push_back(c);
+  interactions_ = model_interactions(model);
+  const auto& interactions = interactions_;
+  // Each particle's incident tuples, interaction by interaction (the rows are summed in this
+  // order), and its distinct neighbours.
+  std::vector<std::int32_t> ids;
+  inc_ptr_.assign(interactions.size() * n + 1, 0);
+  std::vector<std::int64_t> nbr_count(n + 1, 0);
+  for (std::size_t i = 0; i < interactions.size(); ++i) {
+    const Interaction& in = *interactions[i];
+    if (in.size() >= (std::size_t{1} << 31))
+      throw std::length_error("BlockRowAssembler: more than 2^31 tuples");
+    ids.resize(static_cast<std::size_t>(in.max_arity()));
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      const int a = in.particles(k, ids.data());
+      for (int x = 0; x < a; ++x) {
+        ++inc_ptr_[i * n + ids[x] + 1];
+        nbr_count[ids[x] + 1] += a - 1;
+      }
+    }
+  }
+  std::partial_sum(inc_ptr_.begin(), inc_ptr_.end(), inc_ptr_.begin());
+  std::partial_sum(nbr_count.begin(), nbr_count.end(), nbr_count.begin());
+  inc_.resize(inc_ptr_.back());
+  std::vector<std::int32_t> all_nbr(nbr_count.back());
+  {
+    std::vector<std::int64_t> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+    std::vector<std::int64_t> nfill(nbr_count.begin(), nbr_count.end() - 1);
+    for (std::size_t i = 0; i < interactions.size(); ++i) {
+      const Interaction& in = *interactions[i];
+      ids.resize(static_cast<std::size_t>(in.max_arity()));
+      for (std::size_t k = 0; k < in.size(); ++k) {
+        const int a = in.particles(k, ids.data());
+        for (int x = 0; x < a; ++x) {
+          inc_[fill[i * n + ids[x]]++] = static_cast<std::uint32_t>(k);
+          for (int y = 0; y < a; ++y)
+            if (y != x) all_nbr[nfill[ids[x]]++] = ids[y];
+        }
+      }
+    }
+  }
+  // Bonds come sorted by (i, j) from find_bonds, which leaves every particle's bonds in the
+  // order of its neighbours; a bond list from elsewhere is put in that order here (rows are
+  // short), so a row sums its bonds by increasing neighbour.
+  const Interaction& bonds = *interactions[0];
+  if (bonds.max_arity() == 2) {
+    std::int32_t pq[2];
+    const auto other = [&](std::size_t p, std::uint32_t k) {
+      bonds.particles(k, pq);
+      return static_cast<std::size_t>(pq[0]) == p ? pq[1] : pq[0];
+    };
+    std::vector<std::pair<std::int32_t, std::uint32_t>> tmp;
+    for (std::size_t p = 0; p < n; ++p) {
+      const auto a = inc_ptr_[p], e = inc_ptr_[p + 1];
+      tmp.clear();
+      for (auto k = a; k < e; ++k)
+        tmp.emplace_back(other(p, inc_[k]), inc_[k]);
+      if (std::is_sorted(tmp.begin(), tmp.end())) continue;
+      std::sort(tmp.begin(), tmp.end());
+      for (auto k = a; k < e; ++k)
+        inc_[k] = tmp[k - a].second;
+    }
+  }
   ptr_.assign(n + 1, 0);
-  for (std::size_t b = 0; b < B.size(); ++b)
-    ++ptr_[B.i[b] + 1], ++ptr_[B.j[b] + 1];
-  std::partial_sum(ptr_.begin(), ptr_.end(), ptr_.begin());
-  nbr_.resize(ptr_.back());
-  bond_.resize(ptr_.back());
-  std::vector<std::int64_t> fill(ptr_.begin(), ptr_.end() - 1);
-  for (std::size_t b = 0; b < B.size(); ++b) {
-    const auto k = fill[B.i[b]]++, l = fill[B.j[b]]++;
-    nbr_[k] = B.j[b], bond_[k] = static_cast<std::uint32_t>(b);
-    nbr_[l] = B.i[b], bond_[l] = static_cast<std::uint32_t>(b);
-  }
-  // Bonds come sorted by (i, j) from find_bonds, which makes every row sorted already; a bond
-  // list from elsewhere is sorted here (rows are short).
-  std::vector<std::pair<std::int32_t, std::uint32_t>> tmp;
+  nbr_.reserve(all_nbr.size());
   for (std::size_t p = 0; p < n; ++p) {
-    const auto a = ptr_[p], e = ptr_[p + 1];
-    if (std::is_sorted(nbr_.begin() + a, nbr_.begin() + e)) continue;
-    tmp.clear();
-    for (auto k = a; k < e; ++k)
-      tmp.emplace_back(nbr_[k], bond_[k]);
-    std::sort(tmp.begin(), tmp.end());
-    for (auto k = a; k < e; ++k)
-      nbr_[k] = tmp[k - a].first, bond_[k] = tmp[k - a].second;
+    const auto first = all_nbr.begin() + nbr_count[p], last = all_nbr.begin() + nbr_count[p + 1];
+    std::sort(first, last);
+    nbr_.insert(nbr_.end(), first, std::unique(first, last));
+    ptr_[p + 1] = static_cast<std::int64_t>(nbr_.size());
   }
-  walls_ = model.wall_contacts;
-  std::stable_sort(walls_.begin(), walls_.end(), [](const WallContact& a, const WallContact& b) {
-    return a.particle < b.particle;
-  });
 }
 
 void BlockRowAssembler::row(std::size_t p, double* out) const {
-  const int bs = bs_, deg = degree(p), width = bs * (1 + deg);
+  const int bs = bs_, deg = degree(p), width = bs * (1 + deg), nc = dofs_.components();
   std::fill(out, out + bs * width, 0.0);
-  const BondLaw law(model_.law);
-  const Bonds& B = model_.bonds;
-  const auto add = [&](int block, const double* K6, int row0, int col0) {
-    for (int r = 0; r < bs; ++r)
-      for (int c = 0; c < bs; ++c) // K6 is 6x6 column-major
-        out[r * width + block * bs + c] += K6[(col0 + c) * 6 + row0 + r];
+  const std::size_t n = particles();
+  const std::int32_t* nb = neighbours(p);
+  const auto block_of = [&](std::int32_t q) {
+    return q == static_cast<std::int32_t>(p)
+               ? 0
+               : 1 + static_cast<int>(std::lower_bound(nb, nb + deg, q) - nb);
   };
-  for (int k = 0; k < deg; ++k) {
-    const auto b = bond_[ptr_[p] + k];
-    const Matrix6 Kb = law.stiffness(model_.frame(b));
-    const int op = static_cast<std::size_t>(B.i[b]) == p ? 0 : 3, oq = 3 - op;
-    add(0, Kb.data(), op, op);
-    add(1 + k, Kb.data(), op, oq);
-  }
-  const auto first = std::lower_bound(walls_.begin(), walls_.end(), static_cast<int>(p),
-                                      [](const WallContact& c, int q) { return c.particle < q; });
-  for (auto it = first; it != walls_.end() && it->particle == static_cast<int>(p); ++it) {
-    const Wall& w = model_.walls[it->wall];
-    double Kw[36];
-    wall_spring_stiffness(w, Kw);
-    add(0, Kw, 0, 0);
+  // A bond's tuple and tangent fit on the stack; a larger tuple takes the heap.
+  std::int32_t ids_here[8];
+  double Kt_here[64];
+  std::vector<std::int32_t> ids_heap;
+  std::vector<double> Kt_heap;
+  for (std::size_t i = 0; i < interactions_.size(); ++i) {
+    const Interaction& in = *interactions_[i];
+    const std::size_t arity = static_cast<std::size_t>(in.max_arity()), m = arity * nc;
+    std::int32_t* ids = arity <= 8 ? ids_here : (ids_heap.resize(arity), ids_heap.data());
+    double* Kt = m * m <= 64 ? Kt_here : (Kt_heap.resize(m * m), Kt_heap.data());
+    for (auto e = inc_ptr_[i * n + p]; e < inc_ptr_[i * n + p + 1]; ++e) {
+      const int a = in.particles(inc_[e], ids), ld = a * nc;
+      in.tangent(inc_[e], Kt);
+      int at = 0; // p's place in the tuple
+      while (ids[at] != static_cast<std::int32_t>(p))
+        ++at;
+      for (int y = 0; y < a; ++y) {
+        const int block = block_of(ids[y]);
+        for (int r = 0; r < bs; ++r)
+          for (int c = 0; c < bs; ++c) // Kt is column-major
+            out[r * width + block * bs + c] += Kt[(y * nc + comp_[c]) * ld + at * nc + comp_[r]];
+      }
+    }
   }
   // Unknowns only: a pinned or eliminated DOF's row and column are not part of the system.
   const auto q_of = [&](int block) {
@@ -75,7 +126,7 @@ void BlockRowAssembler::row(std::size_t p, double* out) const {
   for (int r = 0; r < bs; ++r)
     for (int block = 0; block <= deg; ++block)
       for (int c = 0; c < bs; ++c)
-        if (!dofs_.active(p, r) || !dofs_.active(q_of(block), c))
+        if (!dofs_.active(p, comp_[r]) || !dofs_.active(q_of(block), comp_[c]))
           out[r * width + block * bs + c] = 0.0;
 }
 

@@ -1,13 +1,15 @@
 #pragma once
 // The global stiffness by particle rows, both triangles: for particle p its diagonal block and
-// the block K_pq of every bonded neighbour q, computed on demand from the same bond law and wall
-// springs as StiffnessAssembler. A backend that keeps its own (distributed) matrix fills each
-// rank's rows from this, so the whole matrix never exists in one place and no intermediate copy
-// of it is held.
+// the block K_pq of every neighbour q (sharing a tuple of an interaction), computed on demand
+// from the same interactions' tangents as StiffnessAssembler. A backend that keeps its own
+// (distributed) matrix fills each rank's rows from this, so the whole matrix never exists in one
+// place and no intermediate copy of it is held.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "assembly/DofMap.hpp"
+#include "interactions/Interaction.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -16,10 +18,12 @@ class BlockRowAssembler {
 public:
   BlockRowAssembler(const Model& model, const DofMap& dofs);
 
-  /// Unknowns per particle block: 3 (ux, uy, theta), or 2 when rotations are eliminated.
+  /// Unknowns per particle block (DofMap::block_size): 3 for disks (ux, uy, theta), 2 when
+  /// their rotations are eliminated or for points (ux, uy).
   int block_size() const { return bs_; }
   std::size_t particles() const { return ptr_.size() - 1; }
-  /// Bonded neighbours of p in increasing id (p itself is not listed).
+  /// Neighbours of p (particles sharing a tuple with it) in increasing id (p itself is not
+  /// listed).
   int degree(std::size_t p) const { return static_cast<int>(ptr_[p + 1] - ptr_[p]); }
   const std::int32_t* neighbours(std::size_t p) const { return nbr_.data() + ptr_[p]; }
 
@@ -33,10 +37,12 @@ private:
   const Model& model_;
   const DofMap& dofs_;
   int bs_;
-  std::vector<std::int64_t> ptr_;   ///< CSR over particles
-  std::vector<std::int32_t> nbr_;   ///< neighbour of each entry
-  std::vector<std::uint32_t> bond_; ///< the bond behind each entry
-  std::vector<WallContact> walls_;  ///< wall contacts sorted by particle
+  std::vector<int> comp_; ///< the layout component of each of a block's bs_ unknowns
+  std::vector<std::unique_ptr<Interaction>> interactions_; ///< model_interactions(model_)
+  std::vector<std::int64_t> ptr_;                          ///< CSR over particles
+  std::vector<std::int32_t> nbr_;     ///< distinct neighbours (sharing a tuple), increasing
+  std::vector<std::int64_t> inc_ptr_; ///< CSR over (interaction, particle)
+  std::vector<std::uint32_t> inc_;    ///< the tuples of an interaction a particle is in
 };
 
 } // namespace bdem

@@ -5,17 +5,34 @@
 
 namespace bdem {
 
-DofMap::DofMap(std::size_t particles, bool rotations)
-    : mask_(particles, rotations ? 0b111 : 0b011), first_(particles + 1, 0), rotations_(rotations) {
+namespace {
+bool has_rotation(const DofLayout& L, std::uint8_t mask) {
+  for (int c = 0; c < L.components; ++c)
+    if ((mask >> c & 1u) && L.is_rotation(c)) return true;
+  return false;
+}
+} // namespace
+
+DofMap::DofMap(std::size_t particles, const DofLayout& layout, std::uint8_t mask)
+    : layout_(layout), unknown_(static_cast<std::uint8_t>(mask & layout.all())),
+      mask_(particles, unknown_), first_(particles + 1, 0),
+      rotations_(has_rotation(layout, unknown_)) {
   renumber();
 }
 
+DofMap::DofMap(std::size_t particles, bool rotations)
+    : DofMap(particles, DofLayout::disk2d(), rotations ? 0b111 : 0b011) {}
+
 void DofMap::pin(int particle, int component) {
   if (particle < 0 || static_cast<std::size_t>(particle) >= mask_.size() || component < 0 ||
-      component > 2)
+      component >= layout_.components)
     throw std::out_of_range("DofMap::pin: no such DOF");
   mask_[particle] &= static_cast<std::uint8_t>(~(1u << component));
   renumber();
+}
+
+int DofMap::block_size() const {
+  return std::popcount(unknown_);
 }
 
 void DofMap::renumber() {
@@ -30,31 +47,31 @@ long DofMap::index(std::size_t p, int c) const {
 }
 
 std::vector<double> DofMap::expand(const std::vector<double>& x) const {
-  std::vector<double> u(3 * mask_.size(), 0.0);
+  const std::size_t nc = static_cast<std::size_t>(layout_.components);
+  std::vector<double> u(nc * mask_.size(), 0.0);
   for (std::size_t p = 0; p < mask_.size(); ++p) {
     long k = first_[p];
-    for (int c = 0; c < 3; ++c)
-      if (active(p, c)) u[3 * p + c] = x[k++];
+    for (std::size_t c = 0; c < nc; ++c)
+      if (active(p, static_cast<int>(c))) u[nc * p + c] = x[k++];
   }
   return u;
 }
 
 std::vector<double> DofMap::restrict_to_unknowns(const std::vector<double>& u) const {
+  const std::size_t nc = static_cast<std::size_t>(layout_.components);
   std::vector<double> x(size());
   for (std::size_t p = 0; p < mask_.size(); ++p) {
     long k = first_[p];
-    for (int c = 0; c < 3; ++c)
-      if (active(p, c)) x[k++] = u[3 * p + c];
+    for (std::size_t c = 0; c < nc; ++c)
+      if (active(p, static_cast<int>(c))) x[k++] = u[nc * p + c];
   }
   return x;
 }
 
 DofMap part_dofs(const DofMap& whole, const Partition& part) {
-  DofMap d(part.global_id.size(), whole.rotations());
+  DofMap d(part.global_id.size(), whole.layout_, whole.unknown_);
   for (std::size_t p = 0; p < part.global_id.size(); ++p)
-    for (int c = 0; c < (whole.rotations() ? 3 : 2); ++c)
-      if (!whole.active(static_cast<std::size_t>(part.global_id[p]), c))
-        d.mask_[p] &= static_cast<std::uint8_t>(~(1u << c));
+    d.mask_[p] = whole.mask_[static_cast<std::size_t>(part.global_id[p])];
   d.renumber();
   return d;
 }

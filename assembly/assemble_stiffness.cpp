@@ -2,40 +2,109 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
+
+#include "interactions/law_registry.hpp"
+#include "interactions/wall_spring.hpp"
 
 namespace bdem {
 
+std::vector<std::unique_ptr<Interaction>> model_interactions(const Model& m) {
+  std::vector<std::unique_ptr<Interaction>> all;
+  all.push_back(model_bonds(m));
+  all.push_back(std::make_unique<WallSprings>(m.walls, m.wall_contacts, m.layout));
+  return all;
+}
+
+namespace {
+// Calls f(a, b) for every pair a < b of positions in a tuple of `arity` particles, in the order
+// the pair slots are kept.
+template <class F>
+void for_each_pair(int arity, F f) {
+  for (int a = 0; a < arity; ++a)
+    for (int b = a + 1; b < arity; ++b)
+      f(a, b);
+}
+} // namespace
+
 // Column c of particle p (its k-th unknown) holds: p's own unknowns k.. (the diagonal block's lower
-// part), then, for each bonded neighbour q > p in increasing order, all of q's unknowns. Particle
-// ids increase with unknown indices, so the rows of every column come out sorted.
+// part), then, for each neighbour q > p (sharing a tuple with p) in increasing order, all of q's
+// unknowns. Particle ids increase with unknown indices, so the rows of every column come out
+// sorted.
 StiffnessAssembler::StiffnessAssembler(const Model& model, const DofMap& dofs)
     : model_(model), dofs_(dofs) {
   const std::size_t n = model.particles.size();
-  const Bonds& B = model.bonds;
-  // Upper neighbours of each particle, CSR, in bond order (bonds are sorted by (i, j)).
+  const auto interactions = model_interactions(model);
+  // Every pair of every tuple, as (upper particle, pair number) under its lower particle: CSR.
   std::vector<long> up_ptr(n + 1, 0);
-  for (std::size_t b = 0; b < B.size(); ++b)
-    ++up_ptr[std::min(B.i[b], B.j[b]) + 1];
+  std::vector<std::int32_t> ids;
+  long pairs = 0;
+  for (const auto& in : interactions) {
+    if (in->layout().components != dofs.components())
+      throw std::invalid_argument("StiffnessAssembler: the " + in->style() +
+                                  " interaction's layout is not the unknowns'");
+    ids.resize(static_cast<std::size_t>(in->max_arity()));
+    for (std::size_t k = 0; k < in->size(); ++k) {
+      const int a = in->particles(k, ids.data());
+      for_each_pair(a, [&](int x, int y) {
+        ++up_ptr[std::min(ids[x], ids[y]) + 1];
+        ++pairs;
+      });
+    }
+  }
   std::partial_sum(up_ptr.begin(), up_ptr.end(), up_ptr.begin());
-  std::vector<long> bond_at(B.size());
+  std::vector<std::pair<std::int32_t, long>> up(pairs); // (upper particle, pair number)
   {
     std::vector<long> fill(up_ptr.begin(), up_ptr.end() - 1);
-    for (std::size_t b = 0; b < B.size(); ++b)
-      bond_at[fill[std::min(B.i[b], B.j[b])]++] = b;
+    long number = 0;
+    for (const auto& in : interactions) {
+      ids.resize(static_cast<std::size_t>(in->max_arity()));
+      for (std::size_t k = 0; k < in->size(); ++k) {
+        const int a = in->particles(k, ids.data());
+        for_each_pair(a, [&](int x, int y) {
+          up[fill[std::min(ids[x], ids[y])]++] = {std::max(ids[x], ids[y]), number++};
+        });
+      }
+    }
   }
-  bond_slot_.assign(B.size(), 0);
-  degree_rows_.assign(n, 0);
+  // Per particle: the distinct upper neighbours in increasing id (bonds from find_bonds come
+  // sorted already), each pair's slot at its neighbour's rows.
+  std::vector<long> slot(pairs, 0);
+  std::vector<long> degree_rows(n, 0);
+  std::vector<std::int32_t> nbr; // distinct upper neighbours, CSR over nbr_ptr
+  std::vector<long> nbr_ptr(n + 1, 0);
+  nbr.reserve(pairs);
   for (std::size_t p = 0; p < n; ++p) {
-    // Sort this particle's upper neighbours by id (already sorted for find_bonds output).
-    auto first = bond_at.begin() + up_ptr[p], last = bond_at.begin() + up_ptr[p + 1];
-    std::sort(first, last,
-              [&](long a, long b) { return std::max(B.i[a], B.j[a]) < std::max(B.i[b], B.j[b]); });
+    const auto first = up.begin() + up_ptr[p], last = up.begin() + up_ptr[p + 1];
+    if (!std::is_sorted(first, last)) std::sort(first, last);
     long off = 0;
     for (auto it = first; it != last; ++it) {
-      bond_slot_[*it] = off;
-      off += dofs.count(std::max(B.i[*it], B.j[*it]));
+      if (it == first || it->first != (it - 1)->first) {
+        if (it != first) off += dofs.count((it - 1)->first);
+        nbr.push_back(it->first);
+      }
+      slot[it->second] = off;
     }
-    degree_rows_[p] = off;
+    if (first != last) off += dofs.count((last - 1)->first);
+    degree_rows[p] = off;
+    nbr_ptr[p + 1] = static_cast<long>(nbr.size());
+  }
+  {
+    std::vector<std::pair<std::int32_t, long>>().swap(up);
+    // Split the slots by interaction, pairs in tuple order.
+    long at = 0;
+    pair_slot_.resize(interactions.size());
+    for (std::size_t i = 0; i < interactions.size(); ++i) {
+      const auto& in = interactions[i];
+      ids.resize(static_cast<std::size_t>(in->max_arity()));
+      long count = 0;
+      for (std::size_t k = 0; k < in->size(); ++k) {
+        const int a = in->particles(k, ids.data());
+        count += a * (a - 1) / 2;
+      }
+      pair_slot_[i].assign(slot.begin() + at, slot.begin() + at + count);
+      at += count;
+    }
   }
   K_.n = dofs.size();
   K_.node_ptr = dofs.node_ptr();
@@ -47,7 +116,7 @@ StiffnessAssembler::StiffnessAssembler(const Model& model, const DofMap& dofs)
   K_.colptr.assign(K_.n + 1, 0);
   for (std::size_t p = 0; p < n; ++p)
     for (int k = 0; k < dofs.count(p); ++k)
-      K_.colptr[dofs.first(p) + k + 1] = dofs.count(p) - k + degree_rows_[p];
+      K_.colptr[dofs.first(p) + k + 1] = dofs.count(p) - k + degree_rows[p];
   std::partial_sum(K_.colptr.begin(), K_.colptr.end(), K_.colptr.begin());
   K_.rowind.resize(K_.colptr.back());
   K_.values.assign(K_.colptr.back(), 0.0);
@@ -56,35 +125,35 @@ StiffnessAssembler::StiffnessAssembler(const Model& model, const DofMap& dofs)
       long pos = K_.colptr[dofs.first(p) + k];
       for (int l = k; l < dofs.count(p); ++l)
         K_.rowind[pos++] = dofs.first(p) + l;
-      for (long m = up_ptr[p]; m < up_ptr[p + 1]; ++m) {
-        const long b = bond_at[m];
-        const int q = std::max(B.i[b], B.j[b]);
-        for (int l = 0; l < dofs.count(q); ++l)
-          K_.rowind[pos++] = dofs.first(q) + l;
-      }
+      for (long m = nbr_ptr[p]; m < nbr_ptr[p + 1]; ++m)
+        for (int l = 0; l < dofs.count(nbr[m]); ++l)
+          K_.rowind[pos++] = dofs.first(nbr[m]) + l;
     }
 }
 
-// Adds the 3x3 block Kb(row0.., col0..) (Kb is 6x6 column-major) for rows of particle q and
-// columns of particle p. slot < 0 selects p's own diagonal block (q == p), lower part only.
-void StiffnessAssembler::add_block(int p, int q, long slot, const double* Kb, int row0, int col0) {
+// Adds the block Kt(row0.., col0..) (Kt is ld x ld column-major, the layout's components per
+// particle) for rows of particle q and columns of particle p. slot < 0 selects p's own diagonal
+// block (q == p), lower part only.
+void StiffnessAssembler::add_block(int p, int q, long slot, const double* Kt, int ld, int row0,
+                                   int col0) {
+  const int nc = dofs_.components();
   int k = 0;
-  for (int cp = 0; cp < 3; ++cp) {
+  for (int cp = 0; cp < nc; ++cp) {
     if (!dofs_.active(p, cp)) continue;
     const long col = dofs_.first(p) + k;
     long pos;
     int l = 0;
     if (slot < 0) {
       pos = K_.colptr[col];
-      for (int cq = 0; cq < 3; ++cq) {
+      for (int cq = 0; cq < nc; ++cq) {
         if (!dofs_.active(q, cq)) continue;
-        if (l >= k) K_.values[pos++] += Kb[(col0 + cp) * 6 + row0 + cq];
+        if (l >= k) K_.values[pos++] += Kt[(col0 + cp) * ld + row0 + cq];
         ++l;
       }
     } else {
       pos = K_.colptr[col] + (dofs_.count(p) - k) + slot;
-      for (int cq = 0; cq < 3; ++cq)
-        if (dofs_.active(q, cq)) K_.values[pos++] += Kb[(col0 + cp) * 6 + row0 + cq];
+      for (int cq = 0; cq < nc; ++cq)
+        if (dofs_.active(q, cq)) K_.values[pos++] += Kt[(col0 + cp) * ld + row0 + cq];
     }
     ++k;
   }
@@ -92,25 +161,25 @@ void StiffnessAssembler::add_block(int p, int q, long slot, const double* Kb, in
 
 void StiffnessAssembler::assemble() {
   std::fill(K_.values.begin(), K_.values.end(), 0.0);
-  const BondLaw law(model_.law);
-  const Bonds& B = model_.bonds;
-  for (std::size_t b = 0; b < B.size(); ++b) {
-    const Matrix6 Kb = law.stiffness(model_.frame(b));
-    int i = B.i[b], j = B.j[b];
-    int oi = 0, oj = 3; // offsets of i's and j's DOFs inside Kb
-    if (i > j) {
-      std::swap(i, j);
-      std::swap(oi, oj);
+  const auto interactions = model_interactions(model_);
+  const int nc = dofs_.components();
+  std::vector<std::int32_t> ids;
+  std::vector<double> Kt;
+  for (std::size_t i = 0; i < interactions.size(); ++i) {
+    const Interaction& in = *interactions[i];
+    ids.resize(static_cast<std::size_t>(in.max_arity()));
+    Kt.resize(static_cast<std::size_t>(in.max_arity() * nc * in.max_arity() * nc));
+    const long* slot = pair_slot_[i].data();
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      const int a = in.particles(k, ids.data()), ld = a * nc;
+      in.tangent(k, Kt.data());
+      for (int x = 0; x < a; ++x)
+        add_block(ids[x], ids[x], -1, Kt.data(), ld, x * nc, x * nc);
+      for_each_pair(a, [&](int x, int y) {
+        if (ids[x] > ids[y]) std::swap(x, y); // columns of the lower particle
+        add_block(ids[x], ids[y], *slot++, Kt.data(), ld, y * nc, x * nc);
+      });
     }
-    add_block(i, i, -1, Kb.data(), oi, oi);
-    add_block(j, j, -1, Kb.data(), oj, oj);
-    add_block(i, j, bond_slot_[b], Kb.data(), oj, oi);
-  }
-  for (const auto& c : model_.wall_contacts) {
-    const Wall& w = model_.walls[c.wall];
-    double Kw[36];
-    wall_spring_stiffness(w, Kw);
-    add_block(c.particle, c.particle, -1, Kw, 0, 0);
   }
 }
 
@@ -119,18 +188,22 @@ std::vector<double> StiffnessAssembler::wall_load() const {
 }
 
 std::vector<double> wall_load(const Model& model, const DofMap& dofs) {
-  std::vector<double> u3(3 * model.particles.size(), 0.0);
-  for (const auto& c : model.wall_contacts) {
-    const Wall& w = model.walls[c.wall];
-    const double un = w.nx * w.ux + w.ny * w.uy;
-    u3[3 * c.particle] += w.kn * un * w.nx;
-    u3[3 * c.particle + 1] += w.kn * un * w.ny;
-  }
+  // The wall springs' pull at u = 0: minus their internal force there.
+  const WallSprings walls(model.walls, model.wall_contacts, model.layout);
+  const std::size_t nc = static_cast<std::size_t>(model.layout.components);
+  const std::vector<double> zero(nc * model.particles.size(), 0.0);
+  std::vector<double> f(zero.size(), 0.0);
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    walls.add_internal_force(k, zero.data(), f.data());
+  for (double& v : f)
+    v = -v;
   // Weights: of the owned particles only, so a rank's part adds up to the whole.
-  if (model.gravity != 0)
+  if (model.gravity != 0) {
+    const std::size_t y = static_cast<std::size_t>(model.layout.translation(1));
     for (std::size_t p = 0; p < model.owned(); ++p)
-      u3[3 * p + 1] -= model.particles.mass[p] * model.gravity;
-  return dofs.restrict_to_unknowns(u3);
+      f[nc * p + y] -= model.particles.mass[p] * model.gravity;
+  }
+  return dofs.restrict_to_unknowns(f);
 }
 
 } // namespace bdem

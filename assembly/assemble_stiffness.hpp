@@ -1,15 +1,22 @@
 #pragma once
-// Global stiffness of a bonded model: bond contributions K_b = B^T D B (model/BondLaw) and the wall
-// springs, written straight into the compressed lower triangle. The pattern comes from the bond
-// graph in O(bonds) and is kept, so a sweep that changes only stiffness values refills the same
-// arrays (and a solver can reuse its symbolic analysis).
+// Global stiffness of a model from its interactions (interactions/: the bonds of its law and the
+// wall springs): each tuple's tangent block, written straight into the compressed lower triangle.
+// The pattern comes from the tuples (all particles of a tuple couple) in O(tuples) and is kept, so
+// a sweep that changes only stiffness values refills the same arrays (and a solver can reuse its
+// symbolic analysis).
+#include <memory>
 #include <vector>
 
 #include "assembly/DofMap.hpp"
+#include "interactions/Interaction.hpp"
 #include "linalg/SymmetricMatrix.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
+
+/// What acts on a model's particles, in assembly order: the bonds under the model's law, then
+/// the wall springs. They read the model, which must outlive them.
+std::vector<std::unique_ptr<Interaction>> model_interactions(const Model& m);
 
 class StiffnessAssembler {
 public:
@@ -24,15 +31,16 @@ public:
   std::vector<double> wall_load() const;
 
 private:
-  void add_block(int p, int q, long slot, const double* Kb, int row0, int col0);
+  void add_block(int p, int q, long slot, const double* Kt, int ld, int row0, int col0);
   const Model& model_;
   const DofMap& dofs_;
   SymmetricMatrix K_;
-  std::vector<long> bond_slot_; ///< offset of j's rows in particle i's columns, below the diagonal
-  std::vector<long> degree_rows_; ///< rows below the diagonal block in each of particle p's columns
+  /// Per interaction: for each pair (a < b) of each tuple's particles, in tuple order, the
+  /// offset of the later particle's rows in the earlier one's columns, below the diagonal.
+  std::vector<std::vector<long>> pair_slot_;
 };
 
-/// Load from the prescribed wall displacements (the wall springs pulled by them) and the disks'
+/// Load from the prescribed wall displacements (the wall springs' pull at u = 0) and the disks'
 /// weights (Model::gravity), in unknowns.
 std::vector<double> wall_load(const Model& model, const DofMap& dofs);
 

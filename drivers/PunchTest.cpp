@@ -75,10 +75,10 @@ int PunchTest::pinned_particle(const Model& m) const {
 }
 
 DofMap PunchTest::dofs(const Model& m) const {
-  DofMap d(m.particles.size(), rotations_have_stiffness(m.law));
+  DofMap d = model_unknowns(m);
   const int pin = pinned_particle(m);
   if (pin >= 0) d.pin(pin, 0);
-  if (m.law.ks == 0 && m.law.dwr != 0) d.pin(pin >= 0 ? pin : 0, 2);
+  pin_floating(m, d, pin >= 0 ? pin : 0);
   return d;
 }
 
@@ -96,7 +96,8 @@ PunchMeasures PunchTest::measure(const Model& m, const std::vector<double>& u,
   // A rank's part holds its owned disks' contacts: the sums add up over the ranks.
   double sum[2] = {0, 0};
   for (const auto& c : m.wall_contacts)
-    if (c.wall == w) sum[0] += -u[3 * c.particle + 1], sum[1] += 1;
+    if (c.wall == w)
+      sum[0] += -u[m.layout.components * c.particle + m.layout.translation(1)], sum[1] += 1;
   if (m.part.active()) mpi_sum(sum, 2);
   r.contacts = static_cast<int>(sum[1]);
   r.mean_settlement = r.contacts ? sum[0] / r.contacts : 0;

@@ -75,7 +75,7 @@ namespace {
 // `reduce` adds the sums up over the ranks of a distributed model.
 template <class Reduce>
 StrainFit fit_in(const Particles& p, std::size_t n, const Bounds& b, const std::vector<double>& u,
-                 double fraction, Reduce reduce) {
+                 std::size_t nc, double fraction, Reduce reduce) {
   const double xc = b.xmin + 0.5 * b.width(), yc = b.ymin + 0.5 * b.height();
   const double hx = 0.5 * fraction * b.width(), hy = 0.5 * fraction * b.height();
   // Normal equations of [1, x, y] for ux and uy, centred for conditioning; 3x3, solved by
@@ -88,8 +88,8 @@ StrainFit fit_in(const Particles& p, std::size_t n, const Bounds& b, const std::
     for (int a = 0; a < 3; ++a) {
       for (int c = 0; c < 3; ++c)
         S[a][c] += phi[a] * phi[c];
-      rx[a] += phi[a] * u[3 * k];
-      ry[a] += phi[a] * u[3 * k + 1];
+      rx[a] += phi[a] * u[nc * k];
+      ry[a] += phi[a] * u[nc * k + 1];
     }
     count += 1;
   }
@@ -128,15 +128,18 @@ StrainFit fit_in(const Particles& p, std::size_t n, const Bounds& b, const std::
 }
 } // namespace
 
-StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction) {
-  return fit_in(p, p.size(), disk_bounds(p), u, fraction, [](double*, int) {});
+StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction,
+                     int components) {
+  return fit_in(p, p.size(), disk_bounds(p), u, static_cast<std::size_t>(components), fraction,
+                [](double*, int) {});
 }
 
 StrainFit fit_strain(const Model& m, const Bounds& bounds, const std::vector<double>& u,
                      double fraction) {
+  const auto nc = static_cast<std::size_t>(m.layout.components);
   if (!m.part.active())
-    return fit_in(m.particles, m.particles.size(), bounds, u, fraction, [](double*, int) {});
-  return fit_in(m.particles, m.owned(), bounds, u, fraction, mpi_sum);
+    return fit_in(m.particles, m.particles.size(), bounds, u, nc, fraction, [](double*, int) {});
+  return fit_in(m.particles, m.owned(), bounds, u, nc, fraction, mpi_sum);
 }
 
 double triangle_measure_row_y(double d, int rows) {
@@ -175,7 +178,7 @@ int UcsTest::pinned_particle(const Model& m) const {
 }
 
 DofMap UcsTest::dofs(const Model& m) const {
-  DofMap d(m.particles.size(), rotations_have_stiffness(m.law));
+  DofMap d = model_unknowns(m);
   const int pin = pinned_particle(m);
   // On a part the pinned disk may be owned here, a ghost here (its column is pinned too), or
   // elsewhere.
@@ -187,7 +190,7 @@ DofMap UcsTest::dofs(const Model& m) const {
   }
   if (k < 0) return d;
   d.pin(k, 0);
-  if (m.law.ks == 0 && m.law.dwr != 0) d.pin(k, 2);
+  pin_floating(m, d, k);
   return d;
 }
 
@@ -262,14 +265,15 @@ UcsMeasures UcsTest::measure_at(const UcsFrame& f, const Model& m, const std::ve
   const UcsPoints& pt = f.points;
   // The four displacements Eq. 29 reads; on a part, the ranks owning the points supply them.
   double v[4] = {0, 0, 0, 0};
-  const int want[4] = {pt.A, pt.B, pt.C, pt.D}, comp[4] = {0, 0, 1, 1};
+  const int nc = m.layout.components, ux = m.layout.translation(0), uy = m.layout.translation(1);
+  const int want[4] = {pt.A, pt.B, pt.C, pt.D}, comp[4] = {ux, ux, uy, uy};
   if (!m.part.active()) {
     for (int k = 0; k < 4; ++k)
-      v[k] = u[3 * want[k] + comp[k]];
+      v[k] = u[nc * want[k] + comp[k]];
   } else {
     for (std::size_t p = 0; p < m.owned(); ++p)
       for (int k = 0; k < 4; ++k)
-        if (m.part.global_id[p] == want[k]) v[k] = u[3 * p + comp[k]];
+        if (m.part.global_id[p] == want[k]) v[k] = u[nc * p + comp[k]];
     mpi_sum(v, 4);
   }
   UcsMeasures r;

@@ -30,7 +30,9 @@ struct StrainFit {
   double exx = 0, eyy = 0, exy = 0, eyx = 0; ///< dux/dx, duy/dy, dux/dy, duy/dx
   int particles = 0;
 };
-StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction = 0.5);
+/// u holds `components` values per particle, ux and uy first.
+StrainFit fit_strain(const Particles& p, const std::vector<double>& u, double fraction = 0.5,
+                     int components = 3);
 /// The same over a model's owned particles within the middle `fraction` of `bounds`; on a
 /// rank's part the sums are added up over the ranks (collective).
 StrainFit fit_strain(const Model& m, const Bounds& bounds, const std::vector<double>& u,
@@ -54,8 +56,9 @@ public:
 
   /// Adds the bottom (fixed) and top (moving) walls at the specimen's bounds and their contacts.
   void apply(Model& m) const;
-  /// Unknowns: rotations unless they carry no stiffness; pins remove the rigid modes the
-  /// frictionless walls leave (x-translation, and the uniform rotation when ks = 0, dWR > 0).
+  /// Unknowns: the components the law makes stiff (model_unknowns); pins remove the rigid modes
+  /// the frictionless walls leave (x-translation, and what the law leaves floating: the uniform
+  /// rotation when ks = 0, dWR > 0).
   DofMap dofs(const Model& m) const;
   /// The bottom-row particle nearest x = W/2 (ties to the smaller x) carries the pins. Ids are
   /// the whole model's; on a rank's part these (and points, frame) are chosen over all ranks,

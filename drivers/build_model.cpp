@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "interactions/law_registry.hpp"
 #include "io/FilePacking.hpp"
 #include "model/RandomPacking.hpp"
 #include "model/TrianglePacking.hpp"
@@ -198,7 +199,17 @@ BondLawParams bond_law_params(const BondsConfig& b) {
   if (b.tensile_strength) law.tensile_strength = *b.tensile_strength;
   if (b.cohesion) law.cohesion = *b.cohesion;
   law.friction_angle = b.friction_angle * std::numbers::pi / 180;
+  try { // the law's own checks: keys it cannot take
+    bond_law_style(law.name).check(law);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(e.what());
+  }
   return law;
+}
+
+void set_bond_law(const BondsConfig& b, Model& m) {
+  m.law = bond_law_params(b);
+  m.layout = bond_law_style(m.law.name).layout;
 }
 
 void form_bonds(const CaseConfig& c, Model& m) {
@@ -285,7 +296,7 @@ Model build_model(const CaseConfig& c) {
   Model m;
   m.particles = build_packing(c.packing, c.rows());
   form_bonds(c, m);
-  m.law = bond_law_params(c.bonds);
+  set_bond_law(c.bonds, m);
   m.gravity = c.loads.gravity;
   return m;
 }

@@ -11,7 +11,10 @@ Particles build_packing(const PackingConfig& p, int rows);
 /// Collective: this rank's share of the same packing (a random one relaxed by all the ranks
 /// together, a packing file read by parts).
 PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex);
+/// The law's parameters from the case's bonds (CaseError for keys the law cannot take).
 BondLawParams bond_law_params(const BondsConfig& b);
+/// Sets m.law from the case's bonds and m.layout from the law's style.
+void set_bond_law(const BondsConfig& b, Model& m);
 /// Bonds by Eq. 12 with bonds.gap, or with the gap that gives bonds.target_cn; sets m.bond_gap.
 void form_bonds(const CaseConfig& c, Model& m);
 /// Bonds by Eq. 12 at m.bond_gap, then rattler removal as bonds.rattlers says.

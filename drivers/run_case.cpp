@@ -8,14 +8,15 @@
 #include "drivers/PunchTest.hpp"
 #include "drivers/build_model.hpp"
 #include "drivers/result_checks.hpp"
+#include "interactions/model_forces.hpp"
 #include "io/OutputSet.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "model/TrianglePacking.hpp"
-#include "solvers/PetscSolver.hpp"
-#include "solvers/diagnose_mechanism.hpp"
 #include "parallel/petsc_runtime.hpp"
 #include "partition/parts.hpp"
+#include "solvers/PetscSolver.hpp"
+#include "solvers/diagnose_mechanism.hpp"
 
 namespace bdem {
 
@@ -91,7 +92,7 @@ Model build_network(const CaseConfig& c, GeometryCache* cache, double& t_packing
   }
   t_bonds = since(t);
   if (cache) cache->seconds += t_packing + t_bonds;
-  model.law = bond_law_params(c.bonds);
+  set_bond_law(c.bonds, model);
   model.gravity = c.loads.gravity;
   return model;
 }
@@ -232,7 +233,7 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
     m.part.bonds = static_cast<std::int64_t>(left);
   }
   t_bonds += since(t);
-  m.law = bond_law_params(c.bonds);
+  set_bond_law(c.bonds, m);
   m.gravity = c.loads.gravity;
   return m;
 }

@@ -134,6 +134,7 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   PunchRun dem = run_punch_case(c, "", &session, false); // lines read it whole
   cmp.dem_punch_force = dem.measures.force;
   const Particles& p = dem.model.particles;
+  const auto nc = static_cast<std::size_t>(dem.model.layout.components);
   const Bounds b = disk_bounds(p);
   double rmean = 0;
   for (double r : p.radius)
@@ -168,7 +169,7 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   if (pin_x) {
     double sum = 0;
     for (std::size_t k = 0; k < p.size(); ++k)
-      sum += dem.result.u[3 * k] - fem::displacement_at(fe.mesh, fe.solution.u, p.x[k], p.y[k])[0];
+      sum += dem.result.u[nc * k] - fem::displacement_at(fe.mesh, fe.solution.u, p.x[k], p.y[k])[0];
     cmp.rigid_shift_x = sum / static_cast<double>(p.size());
   }
 
@@ -183,8 +184,8 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
       s.x = p.x[k];
       s.y = p.y[k];
       s.s = line.axis == 'y' ? s.x : s.y;
-      s.dem_ux = dem.result.u[3 * k] - cmp.rigid_shift_x;
-      s.dem_uy = dem.result.u[3 * k + 1];
+      s.dem_ux = dem.result.u[nc * k] - cmp.rigid_shift_x;
+      s.dem_uy = dem.result.u[nc * k + 1];
       const auto u = fem::displacement_at(fe.mesh, fe.solution.u, s.x, s.y);
       const auto uf = fem::displacement_at(fine.mesh, fine.solution.u, s.x, s.y);
       s.fem_ux = u[0], s.fem_uy = u[1], s.fem_fine_ux = uf[0], s.fem_fine_uy = uf[1];

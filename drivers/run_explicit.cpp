@@ -17,6 +17,11 @@
 namespace bdem {
 
 ExplicitParams explicit_params(const CaseConfig& c, const Model& m) {
+  // The explicit solver integrates the bonded disks' three DOFs (explicit/).
+  if (!m.layout.same_as(DofLayout::disk2d()))
+    throw CaseError(c.file + ": bonds.law = \"" + m.law.name +
+                    "\": the explicit solver runs the bonded-disk law only (bonds.law = "
+                    "\"bonded_disk\"); bdem static and bdem analyze take this law");
   check_explicit_scales(c, m);
   ExplicitParams p;
   p.damping = c.explicit_.damping;
@@ -190,12 +195,14 @@ Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
   x.explicit_run = run_explicit_case(c, eo);
   const auto& us = x.static_run.result.u;
   const auto& ue = x.explicit_run.u;
+  // Both full vectors of the model's layout: the translations compared.
+  const auto nc = static_cast<std::size_t>(x.static_run.model.layout.components);
   double num = 0, den = 0;
-  for (std::size_t k = 0; k < us.size() / 3; ++k)
-    for (int a = 0; a < 2; ++a) {
-      const double d = ue[3 * k + a] - us[3 * k + a];
+  for (std::size_t k = 0; k < us.size() / nc; ++k)
+    for (std::size_t a = 0; a < 2; ++a) {
+      const double d = ue[nc * k + a] - us[nc * k + a];
       num += d * d;
-      den += us[3 * k + a] * us[3 * k + a];
+      den += us[nc * k + a] * us[nc * k + a];
     }
   x.u_rel_l2 = den > 0 ? std::sqrt(num / den) : 0.0;
   const auto& ms = x.static_run.measures;

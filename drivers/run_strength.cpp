@@ -35,7 +35,7 @@ Model build_specimen(const CaseConfig& c, double& t_packing, double& t_bonds) {
   t = Clock::now();
   form_bonds(c, m);
   t_bonds = since(t);
-  m.law = bond_law_params(c.bonds);
+  set_bond_law(c.bonds, m);
   m.gravity = c.loads.gravity;
   return m;
 }

@@ -5,6 +5,8 @@
 
 #include "assembly/DofMap.hpp"
 #include "explicit/ExplicitSolver.hpp"
+#include "interactions/bonded_disk.hpp"
+#include "interactions/model_forces.hpp"
 #include "solvers/LinearSolver.hpp"
 #include "statics/StaticSolve.hpp"
 
@@ -52,7 +54,8 @@ StaticStart static_start(const CaseConfig& c, const Model& m) {
     on[k] = near[k].overlap0 >= 0;
     any_load |= near[k].overlap0 > 0;
   }
-  out.u.assign(3 * n, 0.0);
+  const auto nc = static_cast<std::size_t>(m.layout.components);
+  out.u.assign(nc * n, 0.0);
   if (!any_load) { // nothing loads it: the reference is the equilibrium
     out.forces = bond_forces(m, out.u);
     return out;
@@ -61,11 +64,12 @@ StaticStart static_start(const CaseConfig& c, const Model& m) {
   sm.particles = m.particles;
   sm.bonds = m.bonds;
   sm.law = m.law;
+  sm.layout = m.layout;
   sm.gravity = m.gravity;
   auto solver = make_solver({c.solver.type, c.solver.ordering});
   StaticOptions opt;
   opt.zero_mechanisms = true;
-  const DofMap dofs(n, rotations_have_stiffness(m.law));
+  const DofMap dofs = model_unknowns(m);
   for (out.rounds = 1; out.rounds <= 50; ++out.rounds) {
     sm.walls.clear();
     sm.wall_contacts.clear();
@@ -86,7 +90,7 @@ StaticStart static_start(const CaseConfig& c, const Model& m) {
     bool changed = false;
     for (std::size_t k = 0; k < near.size(); ++k) {
       const Press& p = near[k];
-      const double press = p.overlap0 - (p.nx * out.u[3 * p.disk] + p.ny * out.u[3 * p.disk + 1]);
+      const double press = p.overlap0 - (p.nx * out.u[nc * p.disk] + p.ny * out.u[nc * p.disk + 1]);
       const bool now = press > 0;
       changed |= now != static_cast<bool>(on[k]);
       on[k] = now;
@@ -100,11 +104,11 @@ StaticStart static_start(const CaseConfig& c, const Model& m) {
     out.wall_contacts += o != 0;
   out.forces = bond_forces(m, out.u);
   if (m.law.breakable()) {
-    const BondLaw law(m.law);
+    const BondedDiskLaw law(m.law);
     for (std::size_t b = 0; b < m.bonds.size(); ++b) {
       const int i = m.bonds.i[b], j = m.bonds.j[b];
       const double w = 2 * std::min(m.particles.radius[i], m.particles.radius[j]);
-      out.overstressed += law.breaks(m.frame(b), out.forces[b], w) != BondBreak::none;
+      out.overstressed += law.breaks(law.frame(m, b), out.forces[b], w) != BondBreak::none;
     }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "model/BondLaw.hpp"
+#include "interactions/bonded_disk.hpp"
 #include "model/Bonds.hpp"
 
 namespace bdem {
@@ -169,7 +169,7 @@ double Contacts::pass(const DiskState& s, double dt) {
       const BondFrame f{dx / d, dy / d, s.r[i] - 0.5 * depth, s.r[j] - 0.5 * depth, 0.0};
       const double qi[3] = {s.vx[i], s.vy[i], s.w[i]}, qj[3] = {s.vx[j], s.vy[j], s.w[j]};
       const double normal = kn * overlap;
-      double shear = fs_[c] + ks * BondLaw::strain(f, qi, qj).shear * dt;
+      double shear = fs_[c] + ks * BondedDiskLaw::strain(f, qi, qj).shear * dt;
       const double cap = mu * normal;
       if (std::abs(shear) > cap) { // sliding: the excess is friction's work
         // Friction's work: the disks' work on the spring (trapezoidal in its force, from the
@@ -180,7 +180,7 @@ double Contacts::pass(const DiskState& s, double dt) {
       fn_[c] = normal;
       fs_[c] = shear;
       double gi[3], gj[3];
-      BondLaw::internal_forces(f, BondForce{-normal, shear, 0.0}, gi, gj);
+      BondedDiskLaw::internal_forces(f, BondForce{-normal, shear, 0.0}, gi, gj);
       nodal_[c] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
     }
     energy[t] = e;

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "assembly/assemble_stiffness.hpp"
+#include "interactions/bonded_disk.hpp"
+#include "interactions/wall_spring.hpp"
 
 namespace bdem {
 namespace {
@@ -85,14 +87,14 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
                                          free.active(k, 2) << 2);
   }
   const Bonds& B = model.bonds;
-  const BondLaw law(model.law);
+  const BondedDiskLaw law(model.law);
   bi_ = B.i;
   bj_ = B.j;
   li_.resize(m_);
   lj_.resize(m_);
   db_.resize(m_);
   for (std::size_t b = 0; b < m_; ++b) {
-    const BondFrame f = model.frame(b);
+    const BondFrame f = law.frame(model, b);
     li_[b] = f.li;
     lj_[b] = f.lj;
     db_[b] = f.db; // sub-spring spacing; the law turns it into the bending stiffness
@@ -165,7 +167,7 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
     BondLawParams cp;
     cp.kn = p.contacts->kn;
     cp.ks = p.contacts->ks;
-    const BondLaw contact_law(cp);
+    const BondedDiskLaw contact_law(cp);
     for (const auto& c : contacts_->all_pairs()) {
       const double dx = P.x[c.second] - P.x[c.first], dy = P.y[c.second] - P.y[c.first];
       const double l = std::sqrt(dx * dx + dy * dy);
@@ -233,7 +235,7 @@ void ExplicitSolver::start_from(const std::vector<double>& u, const std::vector<
     const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
     fn_[b] = F[b].normal, fs_[b] = F[b].shear, mo_[b] = F[b].moment;
     double gi[3], gj[3];
-    BondLaw::internal_forces(now, F[b], gi, gj);
+    BondedDiskLaw::internal_forces(now, F[b], gi, gj);
     nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
   }
   // The segment walls press as the overlaps at u say, without shear (the static walls had
@@ -370,7 +372,7 @@ void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
 
 double ExplicitSolver::bond_pass() {
   const double dt = dt_;
-  const BondLaw law(model_.law);
+  const BondedDiskLaw law(model_.law);
   const bool breakable = model_.law.breakable();
   const int threads = omp_get_max_threads();
   Partials part(threads);
@@ -394,7 +396,7 @@ double ExplicitSolver::bond_pass() {
       const double mx = dx - 0.5 * dt * (qj[0] - qi[0]), my = dy - 0.5 * dt * (qj[1] - qi[1]);
       const double lm = std::sqrt(mx * mx + my * my), l = std::sqrt(dx * dx + dy * dy);
       const BondFrame mid{mx / lm, my / lm, li_[b], lj_[b], db_[b]};
-      const BondStrain rate = BondLaw::strain(mid, qi, qj);
+      const BondStrain rate = BondedDiskLaw::strain(mid, qi, qj);
       const BondForce inc =
           law.force(mid, BondStrain{rate.normal * dt, rate.shear * dt, rate.rotation * dt});
       const BondForce F{fn_[b] + inc.normal, fs_[b] + inc.shear, mo_[b] + inc.moment};
@@ -418,7 +420,7 @@ double ExplicitSolver::bond_pass() {
       fs_[b] = F.shear;
       mo_[b] = F.moment;
       double gi[3], gj[3];
-      BondLaw::internal_forces(now, F, gi, gj);
+      BondedDiskLaw::internal_forces(now, F, gi, gj);
       nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]}; // on i; j gets -fx, -fy and its moment
       sum += std::sqrt(F.normal * F.normal + F.shear * F.shear);
     }

@@ -50,6 +50,16 @@ public:
   virtual double energy(std::size_t k, const double* u) const = 0;
 };
 
+/// The bonds of a law (interactions/law_registry.hpp makes them): an interaction whose tuple k is
+/// bond k of the model (Model::bonds), which also gives the forces a bond carries, for the
+/// outputs and for an explicit run started from a static state.
+class BondInteraction : public Interaction {
+public:
+  /// Bond k's forces at displacements u (a full vector): normal (tension positive), shear and
+  /// moment; the parts a law does not have are 0.
+  virtual BondForce force(std::size_t k, const double* u) const = 0;
+};
+
 /// The explicit solver's particle state as structure of arrays: what a dynamic interaction reads.
 struct MotionState {
   std::size_t n = 0;

@@ -38,7 +38,7 @@ std::string exact(double v) {
 /// Temporal collection. The n connectivity integers are the bulk of the text, so only the first
 /// frame spells them out; the others pull that Topology element in by XInclude, which both of
 /// ParaView's XDMF readers resolve (the XDMF 3 one also reuses the item it already built).
-std::string xdmf_text(std::size_t n, const std::vector<double>& times) {
+std::string xdmf_text(std::size_t n, const DofLayout& layout, const std::vector<double>& times) {
   std::ostringstream x;
   // A locale with digit grouping would turn 1000 into "1,000" in Dimensions.
   x.imbue(std::locale::classic());
@@ -60,9 +60,11 @@ std::string xdmf_text(std::size_t n, const std::vector<double>& times) {
     }
     xdmf::write_particle_geometry(x, indent, n);
     xdmf::write_node_attribute(x, indent, "displacement", "Vector", n, frame + "/displacement_xyz");
-    xdmf::write_node_attribute(x, indent, "velocity", "Matrix", n, frame + "/velocity");
+    xdmf::write_node_attribute(x, indent, "velocity", "Matrix", n, frame + "/velocity",
+                               layout.components);
     // Matrix, not Vector: theta is no z displacement, so this must not become the active vector.
-    xdmf::write_node_attribute(x, indent, "ux_uy_theta", "Matrix", n, frame + "/displacement");
+    xdmf::write_node_attribute(x, indent, xdmf::component_names(layout), "Matrix", n,
+                               frame + "/displacement", layout.components);
     x << "      </Grid>\n";
   }
   x << "    </Grid>\n"
@@ -82,6 +84,7 @@ struct FrameWriter::Impl {
 
   fs::path h5_final, xdmf_final;
   std::size_t n = 0, m = 0; ///< the sizes /particles and /bonds were written with
+  DofLayout layout;         ///< of the model: the columns of displacement and velocity
   // Declared before `file`, so the file is closed before a set of its own removes its temporary.
   std::unique_ptr<OutputSet> own;
   OutputSet* set = nullptr;
@@ -125,6 +128,7 @@ FrameWriter::Impl::Impl(std::unique_ptr<OutputSet> own_set, OutputSet* shared, s
 
   n = model.particles.size();
   m = model.bonds.size();
+  layout = model.layout;
   try {
     const hdf5::QuietErrors quiet;
     h5_tmp = set->stage(prefix + "result.h5");
@@ -152,19 +156,18 @@ void FrameWriter::Impl::write_frame(long step, double time, const std::vector<do
                "cannot create group " + name);
   const hid_t g = group.get();
 
-  hdf5::write_dataset(g, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3},
+  const auto nc = static_cast<std::size_t>(layout.components);
+  hdf5::write_dataset(g, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, nc},
                       displacement.data());
   // Only for result.xdmf: an XDMF vector has three components, and ParaView's XDMF 3 reader cannot
   // cut (ux, uy, 0) out of displacement with any DataItem it evaluates.
-  buffer.resize(3 * n);
-  for (std::size_t k = 0; k < n; ++k) {
-    buffer[3 * k] = displacement[3 * k];
-    buffer[3 * k + 1] = displacement[3 * k + 1];
-    buffer[3 * k + 2] = 0.0;
-  }
+  buffer.assign(3 * n, 0.0);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < layout.dim; ++a)
+      buffer[3 * k + a] = displacement[nc * k + layout.translation(a)];
   hdf5::write_dataset(g, "displacement_xyz", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3},
                       buffer.data());
-  hdf5::write_dataset(g, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, velocity.data());
+  hdf5::write_dataset(g, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, nc}, velocity.data());
   buffer.resize(3 * m);
   for (std::size_t k = 0; k < m; ++k) {
     buffer[3 * k] = bond_forces[k].normal;
@@ -238,12 +241,14 @@ void FrameWriter::write_frame(long step, double time, const std::vector<double>&
   // Checked before anything is written, so a bad frame costs neither the file nor the writer.
   const std::string frame =
       "frame " + std::to_string(w.steps.size()) + " (step " + std::to_string(step) + "): ";
-  if (displacement.size() != 3 * w.n)
+  const auto nc = static_cast<std::size_t>(w.layout.components);
+  const std::string per = " per particle = " + std::to_string(nc * w.n);
+  if (displacement.size() != nc * w.n)
     throw failed(w.h5_final, frame + "displacement has " + std::to_string(displacement.size()) +
-                                 " values, expected 3 per particle = " + std::to_string(3 * w.n));
-  if (velocity.size() != 3 * w.n)
+                                 " values, expected " + std::to_string(nc) + per);
+  if (velocity.size() != nc * w.n)
     throw failed(w.h5_final, frame + "velocity has " + std::to_string(velocity.size()) +
-                                 " values, expected 3 per particle = " + std::to_string(3 * w.n));
+                                 " values, expected " + std::to_string(nc) + per);
   if (broken && broken->size() != w.m)
     throw failed(w.h5_final, frame + "broken has " + std::to_string(broken->size()) +
                                  " flags, expected one per bond = " + std::to_string(w.m));
@@ -284,7 +289,7 @@ void FrameWriter::finish(const std::map<std::string, double>& numeric_parameters
     w.finish_hdf5(numeric_parameters, text_parameters);
   });
   attempt(w.xdmf_final,
-          [&] { w.set->write_text(w.prefix + "result.xdmf", xdmf_text(w.n, w.times)); });
+          [&] { w.set->write_text(w.prefix + "result.xdmf", xdmf_text(w.n, w.layout, w.times)); });
   if (w.own) attempt(w.h5_final, [&] { w.own->commit(); });
   w.state = Impl::State::finished;
 }

@@ -27,8 +27,8 @@ public:
   FrameWriter& operator=(const FrameWriter&) = delete;
 
   /// Appends frame k (k = 0, 1, ...) as group /frames/<k> with datasets
-  ///   displacement n x 3 (ux, uy, theta), displacement_xyz n x 3 (ux, uy, 0),
-  ///   velocity n x 3 (vx, vy, omega), bond_force m x 3 (normal, shear, moment)
+  ///   displacement n x c (the model's layout: ux, uy, theta for disks, c = 3), displacement_xyz
+  ///   n x 3 (ux, uy, 0), velocity n x c (vx, vy, omega), bond_force m x 3 (normal, shear, moment)
   /// and attributes step (int64) and time (double) on the group.
   /// With `broken` (one flag per bond, BondBreak as an int: 0 intact, 1 tension, 2 shear) the
   /// frame also holds bond_broken m (int8).

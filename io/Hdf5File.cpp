@@ -211,12 +211,24 @@ void write_particle_geometry(std::ostream& x, const std::string& indent, std::si
 }
 
 void write_node_attribute(std::ostream& x, const std::string& indent, const std::string& name,
-                          const std::string& type, std::size_t n, const std::string& dataset) {
+                          const std::string& type, std::size_t n, const std::string& dataset,
+                          int columns) {
   x << indent << "<Attribute Name=\"" << name << "\" AttributeType=\"" << type
     << "\" Center=\"Node\">\n"
     << indent << "  ";
-  write_hdf_item(x, n, " 3", dataset);
+  std::string dims(1, ' '); // " 3": the columns after n
+  dims += std::to_string(columns);
+  write_hdf_item(x, n, dims.c_str(), dataset);
   x << "\n" << indent << "</Attribute>\n";
+}
+
+std::string component_names(const DofLayout& layout) {
+  std::string s;
+  for (int c = 0; c < layout.components; ++c) {
+    if (c > 0) s += '_';
+    s += layout.name[static_cast<std::size_t>(c)];
+  }
+  return s;
 }
 
 } // namespace xdmf

@@ -90,10 +90,15 @@ void write_polyvertex_topology(std::ostream& x, const std::string& indent, std::
 /// XY geometry from /particles/position, then the scalar attribute radius from /particles/radius.
 void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n);
 
-/// A node attribute read from `dataset` of result.h5, an n x 3 array of doubles. `type` is the
-/// XDMF AttributeType ("Vector", "Matrix").
+/// A node attribute read from `dataset` of result.h5, an n x columns array of doubles. `type` is
+/// the XDMF AttributeType ("Vector", "Matrix").
 void write_node_attribute(std::ostream& x, const std::string& indent, const std::string& name,
-                          const std::string& type, std::size_t n, const std::string& dataset);
+                          const std::string& type, std::size_t n, const std::string& dataset,
+                          int columns = 3);
+
+/// The attribute name of a full vector's columns: the layout's component names joined by "_"
+/// ("ux_uy_theta" for disks, "ux_uy" for points).
+std::string component_names(const DofLayout& layout);
 
 } // namespace xdmf
 

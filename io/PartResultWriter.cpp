@@ -5,6 +5,7 @@
 #include <hdf5.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -81,8 +82,10 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
   const long long n = P.particles;
 
-  // Each owned particle's record (id, x, y, r, ux, uy, theta) to the rank writing its row.
-  constexpr int rec = 7;
+  // Each owned particle's record (id, x, y, r, then its layout's components: ux, uy, theta for
+  // disks) to the rank writing its row.
+  const DofLayout& L = m.layout;
+  const int nc = L.components, rec = 4 + nc;
   std::vector<int> send(ranks, 0), recv(ranks, 0), sdis(ranks + 1, 0), rdis(ranks + 1, 0);
   for (std::size_t k = 0; k < P.owned; ++k)
     send[row_owner(P.global_id[k], n, ranks)] += rec;
@@ -92,14 +95,9 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
   std::vector<int> fill(sdis.begin(), sdis.end() - 1);
   for (std::size_t k = 0; k < P.owned; ++k) {
     double* o = &sbuf[fill[row_owner(P.global_id[k], n, ranks)]];
-    const double v[rec] = {static_cast<double>(P.global_id[k]),
-                           m.particles.x[k],
-                           m.particles.y[k],
-                           m.particles.radius[k],
-                           out.displacement[3 * k],
-                           out.displacement[3 * k + 1],
-                           out.displacement[3 * k + 2]};
-    std::copy(v, v + rec, o);
+    o[0] = static_cast<double>(P.global_id[k]);
+    o[1] = m.particles.x[k], o[2] = m.particles.y[k], o[3] = m.particles.radius[k];
+    std::copy_n(&out.displacement[static_cast<std::size_t>(nc) * k], nc, o + 4);
     fill[row_owner(P.global_id[k], n, ranks)] += rec;
   }
   MPI_Alltoall(send.data(), 1, MPI_INT, recv.data(), 1, MPI_INT, MPI_COMM_WORLD);
@@ -112,14 +110,15 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
   const long long row0 = first_row(n, rank, ranks), rows = first_row(n, rank + 1, ranks) - row0;
   if (static_cast<long long>(rbuf.size()) != rec * rows)
     throw std::runtime_error("the ranks' parts do not cover every particle once");
-  std::vector<double> position(2 * rows), radius(rows), disp(3 * rows), xyz(3 * rows, 0.0);
+  std::vector<double> position(2 * rows), radius(rows), disp(nc * rows), xyz(3 * rows, 0.0);
   for (std::size_t q = 0; q < rbuf.size(); q += rec) {
     const long long k = static_cast<long long>(rbuf[q]) - row0;
     position[2 * k] = rbuf[q + 1], position[2 * k + 1] = rbuf[q + 2];
     radius[k] = rbuf[q + 3];
-    for (int c = 0; c < 3; ++c)
-      disp[3 * k + c] = rbuf[q + 4 + c];
-    xyz[3 * k] = rbuf[q + 4], xyz[3 * k + 1] = rbuf[q + 5];
+    for (int c = 0; c < nc; ++c)
+      disp[nc * k + c] = rbuf[q + 4 + c];
+    for (int a = 0; a < L.dim; ++a)
+      xyz[3 * k + a] = rbuf[q + 4 + L.translation(a)];
   }
   rbuf = {};
 
@@ -157,7 +156,8 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
   write_rows(file.get(), "/particles/radius", f64, d, N, 0, R0, R, radius.data(), xfer.get());
   write_rows(file.get(), "/bonds/pairs", H5T_STD_I64LE, H5T_NATIVE_INT64, static_cast<hsize_t>(nb),
              2, static_cast<hsize_t>(b0), static_cast<hsize_t>(mine), pairs.data(), xfer.get());
-  write_rows(file.get(), "/solution/displacement", f64, d, N, 3, R0, R, disp.data(), xfer.get());
+  write_rows(file.get(), "/solution/displacement", f64, d, N, static_cast<hsize_t>(nc), R0, R,
+             disp.data(), xfer.get());
   write_rows(file.get(), "/solution/displacement_xyz", f64, d, N, 3, R0, R, xyz.data(), xfer.get());
   write_rows(file.get(), "/solution/bond_force", f64, d, static_cast<hsize_t>(nb), 3,
              static_cast<hsize_t>(b0), static_cast<hsize_t>(mine), force.data(), xfer.get());

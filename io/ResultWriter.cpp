@@ -26,6 +26,8 @@ namespace fs = std::filesystem;
 void write_hdf5(const fs::path& path, const StaticOutput& out) {
   const hsize_t n = out.model->particles.size();
   const hsize_t m = out.model->bonds.size();
+  const DofLayout& L = out.model->layout;
+  const auto nc = static_cast<std::size_t>(L.components);
 
   hdf5::Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
                     "cannot create " + path.string());
@@ -36,14 +38,13 @@ void write_hdf5(const fs::path& path, const StaticOutput& out) {
   hdf5::write_model(file.get(), *out.model);
 
   hdf5::write_dataset(file.get(), "/solution/displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                      {n, 3}, out.displacement.data());
+                      {n, nc}, out.displacement.data());
   // Only for result.xdmf: an XDMF vector has three components, and the (ux, uy, 0) it needs cannot
   // be cut out of /solution/displacement by any DataItem that ParaView's XDMF 3 reader evaluates.
   std::vector<double> xyz(3 * n, 0.0);
-  for (std::size_t k = 0; k < n; ++k) {
-    xyz[3 * k] = out.displacement[3 * k];
-    xyz[3 * k + 1] = out.displacement[3 * k + 1];
-  }
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < L.dim; ++a)
+      xyz[3 * k + a] = out.displacement[nc * k + L.translation(a)];
   hdf5::write_dataset(file.get(), "/solution/displacement_xyz", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                       {n, 3}, xyz.data());
   std::vector<double> forces(3 * m);
@@ -69,7 +70,7 @@ void write_hdf5(const fs::path& path, const StaticOutput& out) {
 /// reference into result.h5, the vector comes from /solution/displacement_xyz, and the connectivity
 /// 0..n-1 is written inline. Heavy data is referenced by bare file name: readers resolve it against
 /// the .xdmf's own folder, so a result folder can be moved or copied whole.
-std::string xdmf_text(std::size_t n) {
+std::string xdmf_text(std::size_t n, const DofLayout& layout) {
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<Xdmf Version=\"3.0\">\n"
@@ -80,7 +81,8 @@ std::string xdmf_text(std::size_t n) {
   xdmf::write_particle_geometry(x, indent, n);
   xdmf::write_node_attribute(x, indent, "displacement", "Vector", n, "/solution/displacement_xyz");
   // Matrix, not Vector: theta is no z displacement, so this must not become the active vector.
-  xdmf::write_node_attribute(x, indent, "ux_uy_theta", "Matrix", n, "/solution/displacement");
+  xdmf::write_node_attribute(x, indent, xdmf::component_names(layout), "Matrix", n,
+                             "/solution/displacement", layout.components);
   x << "    </Grid>\n"
     << "  </Domain>\n"
     << "</Xdmf>\n";
@@ -95,9 +97,10 @@ std::string check(const StaticOutput& out) {
   if (const std::string problem = validate_model(*out.model); !problem.empty()) return problem;
   const std::size_t n = out.model->particles.size();
   const std::size_t m = out.model->bonds.size();
-  if (out.displacement.size() != 3 * n)
-    return "displacement has " + std::to_string(out.displacement.size()) +
-           " values, expected 3 per particle = " + std::to_string(3 * n);
+  const auto nc = static_cast<std::size_t>(out.model->layout.components);
+  if (out.displacement.size() != nc * n)
+    return "displacement has " + std::to_string(out.displacement.size()) + " values, expected " +
+           std::to_string(nc) + " per particle = " + std::to_string(nc * n);
   if (out.bond_forces.size() != m)
     return "bond_forces has " + std::to_string(out.bond_forces.size()) +
            " entries, expected one per bond = " + std::to_string(m);
@@ -118,9 +121,9 @@ std::runtime_error failed(const fs::path& target, const std::string& what) {
   return std::runtime_error("cannot write " + target.string() + ": " + what);
 }
 
-void stage_xdmf(OutputSet& set, const std::string& prefix, std::size_t n) {
+void stage_xdmf(OutputSet& set, const std::string& prefix, std::size_t n, const DofLayout& layout) {
   try {
-    set.write_text(prefix + "result.xdmf", xdmf_text(n));
+    set.write_text(prefix + "result.xdmf", xdmf_text(n, layout));
   } catch (const std::exception& e) {
     throw failed(set.folder() / (prefix + "result.xdmf"), e.what());
   }
@@ -150,7 +153,8 @@ void write_part_result(OutputSet& set, const StaticOutput& out, const std::strin
   }
   if (!all_ranks_ok(error.empty()))
     throw failed(h5_final, error.empty() ? "another rank failed to write its part" : error);
-  if (set.writes()) stage_xdmf(set, prefix, static_cast<std::size_t>(out.model->part.particles));
+  if (set.writes())
+    stage_xdmf(set, prefix, static_cast<std::size_t>(out.model->part.particles), out.model->layout);
 }
 } // namespace
 
@@ -170,7 +174,7 @@ void write_static_result(OutputSet& set, const StaticOutput& out, const std::str
   } catch (const std::exception& e) {
     throw failed(h5_final, e.what());
   }
-  stage_xdmf(set, prefix, out.model->particles.size());
+  stage_xdmf(set, prefix, out.model->particles.size(), out.model->layout);
 }
 
 void write_static_result(const std::string& dir, const StaticOutput& out) {

@@ -15,7 +15,7 @@ class OutputSet;
 
 struct StaticOutput {
   const Model* model = nullptr;
-  std::vector<double> displacement;   ///< 3n: ux, uy, theta per particle
+  std::vector<double> displacement;   ///< full vector of the model's layout (disks: ux, uy, theta)
   std::vector<BondForce> bond_forces; ///< per bond: normal, shear, moment
   /// Written as attributes of the root group ("parameters" in the file's vocabulary).
   std::map<std::string, double> numeric_parameters;
@@ -26,7 +26,7 @@ struct StaticOutput {
 ///   /particles/position      n x 2 (x, y)
 ///   /particles/radius        n
 ///   /bonds/pairs             m x 2, 0-based particle ids (int64)
-///   /solution/displacement   n x 3 (ux, uy, theta)
+///   /solution/displacement   n x c, the model's layout (disks: ux, uy, theta; points: ux, uy)
 ///   /solution/bond_force     m x 3 (normal, shear, moment)
 ///   /solution/displacement_xyz n x 3 (ux, uy, 0): the vector ParaView draws; its XDMF 3 reader
 ///                            cannot build one from hyperslabs of /solution/displacement

@@ -31,6 +31,14 @@ int DofLayout::count(DofKind k) const {
   return n;
 }
 
+int DofLayout::translation(int a) const {
+  for (int c = 0; c < components; ++c)
+    if (kind[static_cast<std::size_t>(c)] == DofKind::translation &&
+        axis[static_cast<std::size_t>(c)] == a)
+      return c;
+  return -1;
+}
+
 bool DofLayout::same_as(const DofLayout& o) const {
   if (dim != o.dim || components != o.components) return false;
   for (std::size_t c = 0; c < static_cast<std::size_t>(components); ++c)

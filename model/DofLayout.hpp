@@ -26,6 +26,8 @@ struct DofLayout {
   static DofLayout point2d();
 
   int count(DofKind k) const;
+  /// The component of the translation along `axis` (0 x, 1 y, 2 z), or -1 when it has none.
+  int translation(int axis) const;
   bool is_rotation(int c) const { return kind[static_cast<std::size_t>(c)] == DofKind::rotation; }
   /// The bit mask of every component.
   std::uint8_t all() const { return static_cast<std::uint8_t>((1u << components) - 1u); }

@@ -1,10 +1,11 @@
 #pragma once
 // A bonded particle model assembled from named parts: a packing (particles), bonds with their law,
-// and walls. The solvers take this and nothing else.
+// and walls.
 #include <vector>
 
 #include "model/BondLaw.hpp"
 #include "model/Bonds.hpp"
+#include "model/DofLayout.hpp"
 #include "model/Particles.hpp"
 #include "model/Partition.hpp"
 #include "model/Walls.hpp"
@@ -12,6 +13,10 @@
 namespace bdem {
 
 struct Model {
+  /// What each particle carries (its dimension and DOFs): the bond law's (its style's layout,
+  /// set when the model is built), 2D disks unless the law says otherwise. Full vectors of the
+  /// model (displacements, forces) hold layout.components values per particle.
+  DofLayout layout = DofLayout::disk2d();
   Particles particles;
   Bonds bonds;
   double bond_gap = 0;              ///< the dGap of Eq. 12 the bonds were formed with
@@ -28,19 +33,6 @@ struct Model {
 
   /// Particles this process answers for: all of a whole model, the owned ones of a part.
   std::size_t owned() const { return part.active() ? part.owned : particles.size(); }
-
-  BondFrame frame(std::size_t b) const {
-    return BondLaw(law).frame(bonds.nx[b], bonds.ny[b], particles.radius[bonds.i[b]],
-                              particles.radius[bonds.j[b]], bonds.gap[b]);
-  }
 };
-
-/// Bond forces (normal, shear, moment per bond) for displacements u (ux, uy, theta per particle).
-std::vector<BondForce> bond_forces(const Model& m, const std::vector<double>& u);
-
-/// Net generalised force on every particle (3n): external wall-spring forces and weights minus the
-/// bonds' internal forces, evaluated from the bond law directly (not from an assembled matrix), so
-/// it is an independent check of a solve.
-std::vector<double> residual_forces(const Model& m, const std::vector<double>& u);
 
 } // namespace bdem

@@ -1,6 +1,7 @@
 #pragma once
-// Rigid frictionless planar walls. A disk that touches a wall gets a normal spring to it; a
-// prescribed wall displacement then enters the static problem as a load.
+// Rigid frictionless planar walls. A disk that touches a wall gets a normal spring to it (the
+// interaction interactions/wall_spring.hpp); a prescribed wall displacement then enters the
+// static problem as a load.
 #include <string>
 #include <vector>
 
@@ -42,10 +43,6 @@ struct WallContact {
   int particle;
 };
 
-/// Stiffness of one disk-wall spring, kn n n^T on the disk's (ux, uy), written into K, a 6x6
-/// column-major block (the layout of a bond's stiffness) that is zero elsewhere.
-void wall_spring_stiffness(const Wall& w, double K[36]);
-
 /// The index of the wall called `name`, or -1.
 int wall_index(const std::vector<Wall>& walls, const std::string& name);
 
@@ -53,14 +50,10 @@ int wall_index(const std::vector<Wall>& walls, const std::string& name);
 std::vector<WallContact> find_wall_contacts(const Particles& p, const std::vector<Wall>& walls,
                                             double tolerance);
 
-/// Force the specimen exerts on each wall (x, y), and its normal part, compression positive.
+/// Force the specimen exerts on each wall (x, y), and its normal part, compression positive
+/// (interactions/wall_spring.hpp computes it).
 struct WallReaction {
   double fx = 0, fy = 0, normal = 0;
 };
-
-/// u holds ux, uy, theta per particle (size 3n).
-std::vector<WallReaction> wall_reactions(const std::vector<Wall>& walls,
-                                         const std::vector<WallContact>& contacts,
-                                         const std::vector<double>& u);
 
 } // namespace bdem

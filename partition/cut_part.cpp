@@ -5,10 +5,10 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "partition/BlockGrid.hpp"
 #include "model/Model.hpp"
 #include "model/TrianglePacking.hpp"
 #include "model/spatial_order.hpp"
+#include "partition/BlockGrid.hpp"
 
 namespace bdem {
 
@@ -59,6 +59,7 @@ Model cut_part(const Model& whole, int rank, int ranks) {
       part.wall_contacts.push_back({c.wall, static_cast<int>(local[c.particle])});
   part.walls = whole.walls;
   part.law = whole.law;
+  part.layout = whole.layout;
   part.bond_gap = whole.bond_gap;
   part.rattlers_removed = whole.rattlers_removed;
   part.floppy_removed = whole.floppy_removed;

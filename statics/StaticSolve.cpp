@@ -5,8 +5,11 @@
 #include <cmath>
 
 #include "assembly/assemble_stiffness.hpp"
-#include "solvers/diagnose_mechanism.hpp"
+#include "interactions/law_registry.hpp"
+#include "interactions/model_forces.hpp"
+#include "interactions/wall_spring.hpp"
 #include "parallel/petsc_runtime.hpp"
+#include "solvers/diagnose_mechanism.hpp"
 
 namespace bdem {
 namespace {
@@ -18,8 +21,14 @@ double norm(const std::vector<double>& v) {
 }
 } // namespace
 
-bool rotations_have_stiffness(const BondLawParams& law) {
-  return law.ks != 0 || law.dwr != 0;
+DofMap model_unknowns(const Model& m) {
+  return DofMap(m.particles.size(), m.layout, bond_law_style(m.law.name).stiff_components(m.law));
+}
+
+void pin_floating(const Model& m, DofMap& dofs, int particle) {
+  const std::uint8_t floating = bond_law_style(m.law.name).floating_components(m.law);
+  for (int c = 0; c < 8; ++c)
+    if (floating >> c & 1u) dofs.pin(particle, c);
 }
 
 namespace {
@@ -82,10 +91,11 @@ void finish(const Model& model, const DofMap& dofs, const std::vector<double>& f
   double most[2] = {0, 0}; // max |f|, max |net|
   for (double v : f)
     most[0] = std::max(most[0], std::abs(v));
+  const int nc = dofs.components();
   for (std::size_t p = 0; p < model.owned(); ++p)
-    for (int c = 0; c < 3; ++c)
-      if (dofs.active(p, c)) most[1] = std::max(most[1], std::abs(net[3 * p + c]));
-  r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u);
+    for (int c = 0; c < nc; ++c)
+      if (dofs.active(p, c)) most[1] = std::max(most[1], std::abs(net[nc * p + c]));
+  r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u, model.layout);
   if (model.part.active()) {
     mpi_max(most, 2);
     for (auto& w : r.reactions) {

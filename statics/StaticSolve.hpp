@@ -15,7 +15,7 @@ struct ModelError : std::runtime_error {
 };
 
 struct StaticResult {
-  std::vector<double> u; ///< 3n: ux, uy, theta per particle (eliminated/pinned DOFs are zero)
+  std::vector<double> u; ///< full vector (Model::layout; eliminated/pinned DOFs are zero)
   std::vector<WallReaction> reactions;
   double residual = 0;       ///< ||K x - f|| / ||f|| of the assembled system
   double force_residual = 0; ///< max |net force| on a free DOF from the bond law / max |f|
@@ -26,8 +26,13 @@ struct StaticResult {
   SolverStats stats;
 };
 
-/// Rotations carry stiffness unless ks = 0 and dWR = 0; only then are they eliminated.
-bool rotations_have_stiffness(const BondLawParams& law);
+/// The unknowns of a model: each particle's components that its bond law makes stiff (the
+/// others, which no spring touches, are eliminated).
+DofMap model_unknowns(const Model& m);
+/// Pins on `particle` the components whose uniform value the model's law does not resist (beyond
+/// the rigid-body motions; the bonded disk's rotations when ks = 0 and dWR > 0), which removes
+/// that mode.
+void pin_floating(const Model& m, DofMap& dofs, int particle);
 
 struct StaticOptions {
   /// A mechanism is an error (false), or is given zero amplitude (true): the answer is then the

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "assembly/assemble_stiffness.hpp"
+#include "interactions/model_forces.hpp"
 #include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "triangle_model.hpp"

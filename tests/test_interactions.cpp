@@ -1,0 +1,169 @@
+// Every interaction's action, tangent and energy against each other: the action is the gradient
+// of the energy (finite differences) and the tangent the gradient of the action (exact for these
+// linear laws), tuple by tuple; the wall springs' reactions balance the forces they put on the
+// disks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "interactions/bonded_disk.hpp"
+#include "interactions/law_registry.hpp"
+#include "interactions/wall_spring.hpp"
+#include "triangle_model.hpp"
+
+using namespace bdem;
+
+namespace {
+// The internal force of tuple k alone at u (a full vector).
+std::vector<double> action(const Interaction& in, std::size_t k, const std::vector<double>& u) {
+  std::vector<double> r(u.size(), 0.0);
+  in.add_internal_force(k, u.data(), r.data());
+  return r;
+}
+
+void expect_consistent(const Interaction& in, std::size_t particles) {
+  const int nc = in.layout().components;
+  const std::size_t n = particles * static_cast<std::size_t>(nc);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1e-3, 1e-3);
+  std::vector<double> u(n), du(n);
+  for (std::size_t a = 0; a < n; ++a)
+    u[a] = U(rng), du[a] = U(rng);
+  std::vector<std::int32_t> ids(static_cast<std::size_t>(in.max_arity()));
+  ASSERT_GT(in.size(), 0u);
+  for (std::size_t k = 0; k < in.size(); ++k) {
+    const int arity = in.particles(k, ids.data());
+    ASSERT_GE(arity, 1);
+    ASSERT_LE(arity, in.max_arity());
+    const int m = arity * nc;
+    std::vector<double> K(static_cast<std::size_t>(m * m));
+    in.tangent(k, K.data());
+    // The tangent is symmetric (these laws have an energy) and is the action's gradient.
+    const auto at = [&](int a) { return static_cast<std::size_t>(ids[a / nc]) * nc + a % nc; };
+    const auto r0 = action(in, k, u);
+    std::vector<double> u1 = u;
+    for (std::size_t a = 0; a < n; ++a)
+      u1[a] += du[a];
+    const auto r1 = action(in, k, u1);
+    double scale = 0;
+    for (double v : K)
+      scale = std::max(scale, std::abs(v));
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b)
+        EXPECT_NEAR(K[a * m + b], K[b * m + a], 1e-14 * scale);
+    for (int a = 0; a < m; ++a) {
+      double Kdu = 0;
+      for (int b = 0; b < m; ++b)
+        Kdu += K[b * m + a] * du[at(b)];
+      EXPECT_NEAR(r1[at(a)] - r0[at(a)], Kdu, 1e-9 * scale * 1e-3) << in.style() << " " << k;
+    }
+    // Nothing outside the tuple's particles moves.
+    double inside = 0, total = 0;
+    for (int a = 0; a < m; ++a)
+      inside += std::abs(r1[at(a)]);
+    for (double v : r1)
+      total += std::abs(v);
+    EXPECT_DOUBLE_EQ(inside, total);
+    // The action is the energy's gradient: E(u + h du) - E(u - h du) = 2 h r . du.
+    const double h = 1e-3;
+    std::vector<double> up = u, um = u;
+    for (std::size_t a = 0; a < n; ++a)
+      up[a] += h * du[a], um[a] -= h * du[a];
+    const auto rm = action(in, k, u);
+    double rdu = 0;
+    for (std::size_t a = 0; a < n; ++a)
+      rdu += rm[a] * du[a];
+    EXPECT_NEAR(in.energy(k, up.data()) - in.energy(k, um.data()), 2 * h * rdu, 1e-9 * scale * 1e-6)
+        << in.style() << " " << k;
+  }
+}
+} // namespace
+
+TEST(Interactions, BondedDiskActionTangentAndEnergyAgree) {
+  for (const auto& [r, dwr] : {std::pair{0.3, 0.5}, std::pair{0.0, 0.0}, std::pair{0.0, 0.7}}) {
+    const Model m = test::triangle_model(5, 1.01, r, dwr);
+    const BondedDiskBonds bonds(m);
+    EXPECT_EQ(bonds.style(), "bonded_disk");
+    EXPECT_EQ(bonds.layout().components, 3);
+    expect_consistent(bonds, m.particles.size());
+    // The tangent is the law's B^T D B and the force the law's.
+    const BondedDiskLaw law(m.law);
+    double K[36];
+    bonds.tangent(4, K);
+    const Matrix6 Kb = law.stiffness(law.frame(m, 4));
+    for (int a = 0; a < 36; ++a)
+      EXPECT_EQ(K[a], Kb.data()[a]);
+  }
+}
+
+TEST(Interactions, WallSpringsActionTangentEnergyAndReactions) {
+  Model m = test::triangle_model(5, 0.01, 0.2, 0.0);
+  const Bounds b = disk_bounds(m.particles);
+  m.walls = {Wall{"bottom", 0, 1, b.ymin, 2e9, 1e-3, 2e-3},
+             Wall{"slope", 0.6, -0.8, 0.6 * b.xmax - 0.8 * b.ymax - 40, 1e9, -1e-3, 0}};
+  m.wall_contacts = find_wall_contacts(m.particles, m.walls, 50);
+  for (const DofLayout& L : {DofLayout::disk2d(), DofLayout::point2d()}) {
+    const WallSprings walls(m.walls, m.wall_contacts, L);
+    expect_consistent(walls, m.particles.size());
+    // What the springs push the disks with, the disks push the walls back with.
+    const std::size_t n = m.particles.size() * static_cast<std::size_t>(L.components);
+    std::vector<double> u(n, 0.0), r(n, 0.0);
+    for (std::size_t a = 0; a < n; ++a)
+      u[a] = 1e-4 * std::sin(static_cast<double>(a));
+    for (std::size_t k = 0; k < walls.size(); ++k)
+      walls.add_internal_force(k, u.data(), r.data());
+    const auto R = walls.reactions(u.data());
+    double fx = 0, fy = 0;
+    for (const WallReaction& w : R)
+      fx += w.fx, fy += w.fy;
+    double rx = 0, ry = 0;
+    for (std::size_t p = 0; p < m.particles.size(); ++p)
+      rx += r[p * L.components], ry += r[p * L.components + 1];
+    EXPECT_NEAR(fx, rx, 1e-9 * std::abs(rx));
+    EXPECT_NEAR(fy, ry, 1e-9 * std::abs(ry));
+    ASSERT_EQ(R.size(), 2u);
+    EXPECT_NEAR(R[0].normal, -(R[0].fx * m.walls[0].nx + R[0].fy * m.walls[0].ny), 1e-6);
+  }
+}
+
+TEST(LawRegistry, NamesTheRegisteredLawsAndRefusesOthers) {
+  const auto names = bond_law_names();
+  ASSERT_FALSE(names.empty());
+  EXPECT_EQ(names.front(), "bonded_disk");
+  for (const std::string& n : names)
+    EXPECT_EQ(bond_law_style(n).name, n);
+  try {
+    bond_law_style("bonded_disks");
+    ADD_FAILURE() << "an unknown law was accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bonds.law"), std::string::npos) << what;
+    EXPECT_NE(what.find("\"bonded_disks\""), std::string::npos) << what;
+    for (const std::string& n : names)
+      EXPECT_NE(what.find("\"" + n + "\""), std::string::npos) << what;
+  }
+}
+
+TEST(LawRegistry, BondedDiskEliminatesRotationsOnlyWithoutShearAndBending) {
+  const BondLawStyle& s = bond_law_style("bonded_disk");
+  EXPECT_TRUE(s.layout.same_as(DofLayout::disk2d()));
+  BondLawParams p;
+  for (const auto& [ks, dwr] : {std::pair{0.0, 0.0}, std::pair{0.3, 0.0}, std::pair{0.0, 0.5}}) {
+    p.ks = ks * p.kn;
+    p.dwr = dwr;
+    EXPECT_EQ(s.stiff_components(p), ks == 0 && dwr == 0 ? 0b011 : 0b111);
+    // A uniform rotation is free when only the bending springs hold the rotations.
+    EXPECT_EQ(s.floating_components(p), ks == 0 && dwr != 0 ? 0b100 : 0);
+    EXPECT_NO_THROW(s.check(p));
+  }
+  // The registry's bonds are the law's.
+  const Model m = test::triangle_model(4, 0.01, 0.2, 0.3);
+  const auto bonds = s.bonds(m);
+  EXPECT_EQ(bonds->style(), "bonded_disk");
+  EXPECT_EQ(bonds->size(), m.bonds.size());
+}
