@@ -119,7 +119,7 @@ bdem_folder(model USES parallel SOURCES
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
 bdem_folder(interactions USES model SOURCES
   interactions/bonded_disk.cpp interactions/wall_spring.cpp interactions/model_forces.cpp
-  interactions/law_registry.cpp)
+  interactions/law_registry.cpp interactions/central.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
@@ -133,7 +133,7 @@ bdem_folder(explicit USES interactions assembly model SOURCES
 bdem_folder(reference USES solvers model linalg SOURCES
   reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
   reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)
-bdem_folder(io USES explicit partition model parallel SOURCES
+bdem_folder(io USES explicit interactions partition model parallel SOURCES
   io/CaseKeys.cpp io/CaseKeyText.cpp io/CaseReader.cpp io/case_checks.cpp io/case_paths.cpp
   io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp
   io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp

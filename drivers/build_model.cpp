@@ -148,7 +148,7 @@ MemoryEstimate estimate_memory(const CaseConfig& c, double particles, double bon
       c.solver.type == "cholmod" &&
       (c.test.type == "ucs" || c.test.type == "punch" || c.explicit_.start == "static");
   if (factors) {
-    const double dofs = 3 * particles;
+    const double dofs = bond_law_style(c.bonds.law).layout.components * particles;
     e.factor_entries = std::min(3.3 * dofs * std::log2(std::max(2.0, dofs)) * (per / 3),
                                 dofs * (dofs + 1) / 2); // at most a dense triangle
   }
@@ -192,6 +192,7 @@ PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
 
 BondLawParams bond_law_params(const BondsConfig& b) {
   BondLawParams law;
+  law.name = b.law;
   law.kn = b.kn;
   law.ks = b.ks_ratio * b.kn;
   law.dwr = b.dwr;

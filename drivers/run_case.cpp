@@ -280,6 +280,8 @@ nlohmann::json run_parameters(const CaseConfig& c, const Model& m) {
                       {"displacement", c.test.displacement}};
   if (c.bonds.target_cn) p["target_cn"] = *c.bonds.target_cn;
   if (c.packing.type == "random") p["seed"] = c.packing.seed; // what makes the packing again
+  // Another law than the default is named (the default's summaries stay as they were).
+  if (c.bonds.law != BondLawParams{}.name) p["law"] = c.bonds.law;
   return p;
 }
 

@@ -70,14 +70,13 @@ std::unique_ptr<BondInteraction> bonds(const Model& m) {
 } // namespace
 
 const BondLawStyle& bonded_disk_style() {
-  static const BondLawStyle style{
-      "bonded_disk",
-      "Sec. 2.1's bonded disks: normal, shear and bending springs on ux, uy, theta",
-      DofLayout::disk2d(),
-      stiff_components,
-      floating_components,
-      check,
-      bonds};
+  static const BondLawStyle style{"bonded_disk",
+                                  "Sec. 2.1: normal, shear and bending springs on ux, uy, theta",
+                                  DofLayout::disk2d(),
+                                  stiff_components,
+                                  floating_components,
+                                  check,
+                                  bonds};
   return style;
 }
 

@@ -8,7 +8,8 @@ namespace bdem {
 // (interactions/name.cpp) defines. The first is the default (BondLawParams::name).
 // clang-format off
 #define BDEM_BOND_LAWS(X) \
-  X(bonded_disk)
+  X(bonded_disk)          \
+  X(central)
 // clang-format on
 
 #define BDEM_DECLARE_STYLE(law) const BondLawStyle& law##_style();

@@ -5,8 +5,23 @@
 #include <set>
 #include <stdexcept>
 
+#include "interactions/law_registry.hpp"
+
 namespace bdem {
 namespace {
+
+// bonds.law's help: the registered laws with their descriptions (interactions/law_registry).
+std::string law_help() {
+  std::string h = "the force law of the bonds; registered laws:";
+  for (const std::string& name : bond_law_names()) {
+    h += name == bond_law_names().front() ? " " : ", ";
+    h += name;
+    h += " (";
+    h += bond_law_style(name).description;
+    h += ")";
+  }
+  return h;
+}
 
 // Scales. Lengths from a micrometre to a thousand kilometres, stiffnesses from 1e-6 to 1e24 N/m,
 // densities from 1e-3 to 1e6 kg/m^3, accelerations up to 1e6 m/s^2: the largest products the
@@ -157,9 +172,7 @@ std::vector<CaseKey> build_table() {
       number("packing.density", case_field<&C::packing, &P::density>(), {1e-3, 1e6},
              "density (kg/m^3)"),
 
-      text("bonds.law", case_field<&C::bonds, &B::law>(), {"bonded_disk", "central"},
-           "the force law of the bonds; registered laws: bonded_disk (Sec. 2.1), central "
-           "(normal springs only, no rotations)"),
+      text("bonds.law", case_field<&C::bonds, &B::law>(), bond_law_names(), law_help()),
       number("bonds.gap", case_field<&C::bonds, &B::gap>(), {0, kLengthMax}, "dGap (m), Eq. 12")
           .by_default("0.01 d"),
       number("bonds.target_cn", case_field<&C::bonds, &B::target_cn>(), {0, 100, true},

@@ -72,6 +72,12 @@ for np in 1 2; do
   run gravity $np "-ksp_rtol 1e-12" "$case_file" "$sets --set loads.gravity=9.81"
 done
 compare gravity 1e-8 "$work/gravity_np1" "$work/gravity_np2" "nu E top_wall_force"
+# The central-force lattice (bonds.law = "central": points with ux, uy only) on the ranks' parts.
+for np in 1 2; do
+  run central $np "-ksp_rtol 1e-12" "$case_file" \
+    "--set packing.N=100 --set bonds.law=central --set solver.type=petsc"
+done
+compare central 1e-8 "$work/central_np1" "$work/central_np2" "nu E top_wall_force dofs"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np2"
 compare gamg 1e-8 "$work/gamg_np1" "$work/gamg_np3"
 compare mumps 1e-10 "$work/mumps_np1" "$work/mumps_np2"
