@@ -161,6 +161,29 @@ TEST_F(ResultWriter, WritesEveryValueAndTheXdmfDescription) {
   EXPECT_EQ(x.find(base_.string()), std::string::npos) << x;
 }
 
+TEST_F(ResultWriter, APointLatticeWritesItsTwoComponents) {
+  // bonds.law = "central": the model's layout has ux, uy only; the displacement dataset and the
+  // XDMF attribute follow it, the ParaView vector is (ux, uy, 0) as for disks.
+  Model m = tiny_model();
+  m.layout = DofLayout::point2d();
+  StaticOutput out = tiny_output(m);
+  out.displacement = {1e-3, -2e-3, 4.5e-3, -5.5e-3, 7.25e-3, 8e-3};
+  write_static_result(base_.string(), out);
+  H5 file(H5Fopen((base_ / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  EXPECT_EQ(dims_of(file.get(), "/solution/displacement"), (std::vector<hsize_t>{3, 2}));
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/displacement", H5T_NATIVE_DOUBLE),
+            out.displacement);
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/displacement_xyz", H5T_NATIVE_DOUBLE),
+            (std::vector<double>{1e-3, -2e-3, 0, 4.5e-3, -5.5e-3, 0, 7.25e-3, 8e-3, 0}));
+  const std::string x = slurp(base_ / "result.xdmf");
+  EXPECT_HAS(x, "<Attribute Name=\"ux_uy\" AttributeType=\"Matrix\" Center=\"Node\">");
+  EXPECT_HAS(x, "Dimensions=\"3 2\" NumberType=\"Float\" Precision=\"8\" "
+                "Format=\"HDF\">result.h5:/solution/displacement<");
+  // Three values a particle are a disk's, not this model's.
+  out.displacement = tiny_output(tiny_model()).displacement;
+  EXPECT_THROW(write_static_result((base_ / "again").string(), out), std::runtime_error);
+}
 TEST_F(ResultWriter, RewritingReplacesTheOldResult) {
   const Model m = tiny_model();
   StaticOutput out = tiny_output(m);
