@@ -114,10 +114,12 @@ bdem_folder(parallel SOURCES parallel/petsc_runtime.cpp LINKS petsc::petsc)
 bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp)
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
-  model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp model/Model.cpp model/spatial_order.cpp
+  model/Bonds.cpp model/Walls.cpp model/spatial_order.cpp
   model/Fragments.cpp model/DofLayout.cpp)
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
-bdem_folder(interactions USES model)
+bdem_folder(interactions USES model SOURCES
+  interactions/bonded_disk.cpp interactions/wall_spring.cpp interactions/model_forces.cpp
+  interactions/law_registry.cpp interactions/central.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
@@ -134,7 +136,7 @@ bdem_folder(explicit USES interactions assembly model SOURCES
 bdem_folder(reference USES solvers model linalg SOURCES
   reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
   reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)
-bdem_folder(io USES explicit partition model parallel SOURCES
+bdem_folder(io USES explicit interactions partition model parallel SOURCES
   io/CaseKeys.cpp io/CaseKeyText.cpp io/CaseReader.cpp io/case_checks.cpp io/case_paths.cpp
   io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp
   io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp

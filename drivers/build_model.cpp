@@ -11,6 +11,7 @@
 
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/packings/PackingStyle.hpp"
+#include "interactions/law_registry.hpp"
 
 namespace bdem {
 
@@ -101,7 +102,7 @@ MemoryEstimate estimate_memory(const CaseConfig& c, double particles, double bon
       c.solver.type == "cholmod" &&
       (find_loading_test(c.test.type).runs(Command::static_solve) || c.explicit_.start == "static");
   if (factors) {
-    const double dofs = 3 * particles;
+    const double dofs = bond_law_style(c.bonds.law).layout.components * particles;
     e.factor_entries = std::min(3.3 * dofs * std::log2(std::max(2.0, dofs)) * (per / 3),
                                 dofs * (dofs + 1) / 2); // at most a dense triangle
   }
@@ -122,6 +123,7 @@ PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
 
 BondLawParams bond_law_params(const BondsConfig& b) {
   BondLawParams law;
+  law.name = b.law;
   law.kn = b.kn;
   law.ks = b.ks_ratio * b.kn;
   law.dwr = b.dwr;
@@ -129,7 +131,17 @@ BondLawParams bond_law_params(const BondsConfig& b) {
   if (b.tensile_strength) law.tensile_strength = *b.tensile_strength;
   if (b.cohesion) law.cohesion = *b.cohesion;
   law.friction_angle = b.friction_angle * std::numbers::pi / 180;
+  try { // the law's own checks: keys it cannot take
+    bond_law_style(law.name).check(law);
+  } catch (const std::invalid_argument& e) {
+    throw CaseError(e.what());
+  }
   return law;
+}
+
+void set_bond_law(const BondsConfig& b, Model& m) {
+  m.law = bond_law_params(b);
+  m.layout = bond_law_style(m.law.name).layout;
 }
 
 void form_bonds(const CaseConfig& c, Model& m) {
@@ -216,7 +228,7 @@ Model build_model(const CaseConfig& c) {
   Model m;
   m.particles = build_packing(c.packing, c.rows());
   form_bonds(c, m);
-  m.law = bond_law_params(c.bonds);
+  set_bond_law(c.bonds, m);
   m.gravity = c.loads.gravity;
   return m;
 }

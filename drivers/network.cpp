@@ -45,7 +45,7 @@ Model build_network(const CaseConfig& c, GeometryCache* cache, double& t_packing
   }
   t_bonds = since(t);
   if (cache) cache->seconds += t_packing + t_bonds;
-  model.law = bond_law_params(c.bonds);
+  set_bond_law(c.bonds, model);
   model.gravity = c.loads.gravity;
   return model;
 }
@@ -178,7 +178,7 @@ Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_pack
     m.part.bonds = static_cast<std::int64_t>(left);
   }
   t_bonds += since(t);
-  m.law = bond_law_params(c.bonds);
+  set_bond_law(c.bonds, m);
   m.gravity = c.loads.gravity;
   return m;
 }

@@ -1,6 +1,7 @@
 #include "drivers/static_session.hpp"
 
 #include "drivers/packings/PackingStyle.hpp"
+#include "interactions/model_forces.hpp"
 #include "io/OutputSet.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
@@ -18,6 +19,8 @@ nlohmann::json run_parameters(const CaseConfig& c, const Model& m) {
                       {"displacement", c.test.displacement}};
   if (c.bonds.target_cn) p["target_cn"] = *c.bonds.target_cn;
   find_packing(c.packing.type).describe(c.packing, p);
+  // Another law than the default is named (the default's summaries stay as they were).
+  if (c.bonds.law != BondLawParams{}.name) p["law"] = c.bonds.law;
   return p;
 }
 
