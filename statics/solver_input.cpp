@@ -19,8 +19,8 @@ namespace {
 // ranks): a rotation about another point is the same rotation plus a translation, and every rank
 // must hand over the same modes.
 std::vector<std::vector<double>> rigid_modes(const Model& model, const DofMap& dofs) {
-  // DofMap's components are the disk's (ux, uy, theta); eliminated rotations are no unknowns.
-  const DofLayout L = DofLayout::disk2d();
+  // The model's layout (the DofMap's); eliminated and pinned components are no unknowns.
+  const DofLayout& L = dofs.layout();
   const Particles& P = model.particles;
   const std::size_t n = P.size();
   auto full = rigid_body_modes(L, {P.x.data(), P.y.data(), nullptr}, n);
@@ -80,7 +80,7 @@ std::uint64_t structure_key(const Model& m, const DofMap& dofs) {
         static_cast<std::uint32_t>(m.bonds.j[b]));
   for (const auto& c : m.wall_contacts)
     mix((static_cast<std::uint64_t>(c.wall) << 32) | static_cast<std::uint32_t>(c.particle));
-  mix(dofs.rotations());
+  mix(static_cast<std::uint64_t>(dofs.components()) << 8 | dofs.unknown_components());
   // A part's blocks are named by their ids in the whole model.
   mix(m.part.owned);
   for (std::int64_t id : m.part.global_id)
@@ -90,7 +90,7 @@ std::uint64_t structure_key(const Model& m, const DofMap& dofs) {
 
 UnknownLayout unknown_layout(const Model& model, const DofMap& dofs) {
   UnknownLayout l;
-  l.block_size = dofs.rotations() ? 3 : 2;
+  l.block_size = dofs.block_size();
   l.component.resize(dofs.size());
   for (std::size_t p = 0; p < dofs.particles(); ++p)
     for (int c = 0; c < l.block_size; ++c)
