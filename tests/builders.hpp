@@ -90,9 +90,13 @@ inline void add_ucs_walls(Model& m, double kn, double top_uy, double tolerance) 
 
 // --- the T10 UCS and its mechanisms --------------------------------------------------------------
 
-/// The UCS test of the T10 lattice: U = 0.01 m, wall springs of 1e9 N/m.
+/// The UCS test of the T`N` lattice (triangle(N)): U = 0.01 m, wall springs of 1e9 N/m.
+inline UcsTest lattice_ucs(int N) {
+  return UcsTest(0.01, 1e9, triangle_measure_row_y(20, N));
+}
+/// The UCS test of the T10 lattice.
 inline UcsTest t10_ucs() {
-  return UcsTest(0.01, 1e9, triangle_measure_row_y(20, 10));
+  return lattice_ucs(10);
 }
 
 /// A disk added to a specimen (density 2700).
