@@ -28,7 +28,7 @@ Ucs t100(const std::string& law) {
   u.m = test::triangle_model(100, 0.01, 0.0, 0.0);
   u.m.law.name = law;
   u.m.layout = bond_law_style(law).layout;
-  const UcsTest ucs(0.01, 1e9, triangle_measure_row_y(20, 100));
+  const UcsTest ucs = test::lattice_ucs(100);
   ucs.apply(u.m);
   CholmodSolver s;
   u.r = solve_static(u.m, ucs.dofs(u.m), s);
@@ -42,7 +42,7 @@ TEST(CentralLaw, T100MatchesTheAffineTheoryAndTheBondedDiskWithoutShear) {
   ASSERT_EQ(c.m.layout.components, 2);
   ASSERT_EQ(c.r.u.size(), 2 * c.m.particles.size());
   ASSERT_EQ(d.r.u.size(), 3 * d.m.particles.size());
-  // Affine theory at r = 0 (the tolerance and E scale of Ucs.T100MatchesTheAffineClosedForms).
+  // Affine theory at r = 0 (the tolerance and E scale of Ucs/T100.MatchesTheAffineClosedForms).
   double alpha = 0;
   for (double l : c.m.bonds.length)
     alpha += l * l;
