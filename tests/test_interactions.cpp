@@ -15,6 +15,7 @@
 #include "interactions/law_registry.hpp"
 #include "interactions/wall_spring.hpp"
 #include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -84,52 +85,66 @@ void expect_consistent(const Interaction& in, std::size_t particles) {
 }
 } // namespace
 
-TEST(Interactions, BondedDiskActionTangentAndEnergyAgree) {
-  for (const auto& [r, dwr] : {std::pair{0.3, 0.5}, std::pair{0.0, 0.0}, std::pair{0.0, 0.7}}) {
-    const Model m = test::triangle_model(5, 1.01, r, dwr);
-    const BondedDiskBonds bonds(m);
-    EXPECT_EQ(bonds.style(), "bonded_disk");
-    EXPECT_EQ(bonds.layout().components, 3);
-    expect_consistent(bonds, m.particles.size());
-    // The tangent is the law's B^T D B and the force the law's.
-    const BondedDiskLaw law(m.law);
-    double K[36];
-    bonds.tangent(4, K);
-    const Matrix6 Kb = law.stiffness(law.frame(m, 4));
-    for (int a = 0; a < 36; ++a)
-      EXPECT_EQ(K[a], Kb.data()[a]);
-  }
+// ks/kn = r and dwr: shear and bending, neither (rotations eliminated), bending alone.
+class BondedDiskAgreement : public testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(BondedDiskAgreement, ActionTangentAndEnergyAgree) {
+  const auto [r, dwr] = GetParam();
+  const Model m = test::triangle_model(5, 1.01, r, dwr);
+  const BondedDiskBonds bonds(m);
+  EXPECT_EQ(bonds.style(), "bonded_disk");
+  EXPECT_EQ(bonds.layout().components, 3);
+  expect_consistent(bonds, m.particles.size());
+  // The tangent is the law's B^T D B and the force the law's.
+  const BondedDiskLaw law(m.law);
+  double K[36];
+  bonds.tangent(4, K);
+  const Matrix6 Kb = law.stiffness(law.frame(m, 4));
+  for (int a = 0; a < 36; ++a)
+    EXPECT_EQ(K[a], Kb.data()[a]);
 }
 
-TEST(Interactions, WallSpringsActionTangentEnergyAndReactions) {
+INSTANTIATE_TEST_SUITE_P(Interactions, BondedDiskAgreement,
+                         testing::Values(std::pair{0.3, 0.5}, std::pair{0.0, 0.0},
+                                         std::pair{0.0, 0.7}),
+                         [](const auto& i) {
+                           return test::param_name({{"r", i.param.first}, {"dwr", i.param.second}});
+                         });
+
+// Parameter: points (ux, uy), else disks (ux, uy, theta).
+class WallSpringsLayout : public testing::TestWithParam<bool> {};
+
+TEST_P(WallSpringsLayout, ActionTangentEnergyAndReactions) {
   Model m = test::triangle_model(5, 0.01, 0.2, 0.0);
   const Bounds b = disk_bounds(m.particles);
   m.walls = {Wall{"bottom", 0, 1, b.ymin, 2e9, 1e-3, 2e-3},
              Wall{"slope", 0.6, -0.8, 0.6 * b.xmax - 0.8 * b.ymax - 40, 1e9, -1e-3, 0}};
   m.wall_contacts = find_wall_contacts(m.particles, m.walls, 50);
-  for (const DofLayout& L : {DofLayout::disk2d(), DofLayout::point2d()}) {
-    const WallSprings walls(m.walls, m.wall_contacts, L);
-    expect_consistent(walls, m.particles.size());
-    // What the springs push the disks with, the disks push the walls back with.
-    const std::size_t n = m.particles.size() * static_cast<std::size_t>(L.components);
-    std::vector<double> u(n, 0.0), r(n, 0.0);
-    for (std::size_t a = 0; a < n; ++a)
-      u[a] = 1e-4 * std::sin(static_cast<double>(a));
-    for (std::size_t k = 0; k < walls.size(); ++k)
-      walls.add_internal_force(k, u.data(), r.data());
-    const auto R = walls.reactions(u.data());
-    double fx = 0, fy = 0;
-    for (const WallReaction& w : R)
-      fx += w.fx, fy += w.fy;
-    double rx = 0, ry = 0;
-    for (std::size_t p = 0; p < m.particles.size(); ++p)
-      rx += r[p * L.components], ry += r[p * L.components + 1];
-    EXPECT_NEAR(fx, rx, 1e-9 * std::abs(rx));
-    EXPECT_NEAR(fy, ry, 1e-9 * std::abs(ry));
-    ASSERT_EQ(R.size(), 2u);
-    EXPECT_NEAR(R[0].normal, -(R[0].fx * m.walls[0].nx + R[0].fy * m.walls[0].ny), 1e-6);
-  }
+  const DofLayout L = GetParam() ? DofLayout::point2d() : DofLayout::disk2d();
+  const WallSprings walls(m.walls, m.wall_contacts, L);
+  expect_consistent(walls, m.particles.size());
+  // What the springs push the disks with, the disks push the walls back with.
+  const std::size_t n = m.particles.size() * static_cast<std::size_t>(L.components);
+  std::vector<double> u(n, 0.0), r(n, 0.0);
+  for (std::size_t a = 0; a < n; ++a)
+    u[a] = 1e-4 * std::sin(static_cast<double>(a));
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    walls.add_internal_force(k, u.data(), r.data());
+  const auto R = walls.reactions(u.data());
+  double fx = 0, fy = 0;
+  for (const WallReaction& w : R)
+    fx += w.fx, fy += w.fy;
+  double rx = 0, ry = 0;
+  for (std::size_t p = 0; p < m.particles.size(); ++p)
+    rx += r[p * L.components], ry += r[p * L.components + 1];
+  EXPECT_NEAR(fx, rx, 1e-9 * std::abs(rx));
+  EXPECT_NEAR(fy, ry, 1e-9 * std::abs(ry));
+  ASSERT_EQ(R.size(), 2u);
+  EXPECT_NEAR(R[0].normal, -(R[0].fx * m.walls[0].nx + R[0].fy * m.walls[0].ny), 1e-6);
 }
+
+INSTANTIATE_TEST_SUITE_P(Interactions, WallSpringsLayout, testing::Bool(),
+                         [](const auto& i) { return i.param ? "point2d" : "disk2d"; });
 
 TEST(LawRegistry, NamesTheRegisteredLawsAndRefusesOthers) {
   const auto names = bond_law_names();
