@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "interactions/bonded_disk.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -150,23 +151,32 @@ TEST(BondLaw, InternalForcesAreTheTransposeOfTheStrain) {
   }
 }
 
-TEST(BondLaw, EnergyIsHalfTheWorkOfTheStiffness) {
+// ks/kn and dwr: both springs, no shear, no bending.
+class LawEnergy : public testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(LawEnergy, IsHalfTheWorkOfTheStiffness) {
   // F . D^-1 F / 2 = q^T K q / 2, and with ks = 0 or dWR = 0 the spring without stiffness holds
   // nothing (no division by zero).
-  for (const auto& [ks, dwr] : {std::pair{0.4, 0.6}, std::pair{0.0, 0.6}, std::pair{0.4, 0.0}}) {
-    BondLawParams p = params();
-    p.ks = ks * p.kn;
-    p.dwr = dwr;
-    const BondedDiskLaw law(p);
-    const BondFrame f = pair.frame(law);
-    Vector6 q;
-    q << 0.01, -0.02, 0.003, -0.005, 0.04, -0.001;
-    const BondForce F = law.force(f, BondedDiskLaw::strain(f, q.data(), q.data() + 3));
-    const double want = 0.5 * q.dot(law.stiffness(f) * q);
-    EXPECT_NEAR(law.energy(f, F), want, 1e-12 * want);
-    const BondEnergy e = law.energy_parts(f, F);
-    EXPECT_NEAR(e.normal, 0.5 * F.normal * F.normal / p.kn, 1e-12 * want);
-    EXPECT_EQ(e.shear == 0, ks == 0);
-    EXPECT_EQ(e.bending == 0, dwr == 0);
-  }
+  const auto [ks, dwr] = GetParam();
+  BondLawParams p = params();
+  p.ks = ks * p.kn;
+  p.dwr = dwr;
+  const BondedDiskLaw law(p);
+  const BondFrame f = pair.frame(law);
+  Vector6 q;
+  q << 0.01, -0.02, 0.003, -0.005, 0.04, -0.001;
+  const BondForce F = law.force(f, BondedDiskLaw::strain(f, q.data(), q.data() + 3));
+  const double want = 0.5 * q.dot(law.stiffness(f) * q);
+  EXPECT_NEAR(law.energy(f, F), want, 1e-12 * want);
+  const BondEnergy e = law.energy_parts(f, F);
+  EXPECT_NEAR(e.normal, 0.5 * F.normal * F.normal / p.kn, 1e-12 * want);
+  EXPECT_EQ(e.shear == 0, ks == 0);
+  EXPECT_EQ(e.bending == 0, dwr == 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(BondLaw, LawEnergy,
+                         testing::Values(std::pair{0.4, 0.6}, std::pair{0.0, 0.6},
+                                         std::pair{0.4, 0.0}),
+                         [](const auto& i) {
+                           return test::param_name({{"r", i.param.first}, {"dwr", i.param.second}});
+                         });
