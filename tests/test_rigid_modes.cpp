@@ -12,6 +12,7 @@
 #include "interactions/law_registry.hpp"
 #include "statics/StaticSolve.hpp"
 #include "tests/builders.hpp"
+#include "tests/param_name.hpp"
 
 using namespace bdem;
 
@@ -48,59 +49,66 @@ const Case kCases[] = {{"bonded_disk", 0.3, 0.5, 3},
                        {"bonded_disk", 0.0, 0.0, 3}, // rotations eliminated
                        {"bonded_disk", 0.0, 0.5, 4}, // and the uniform rotation floats
                        {"central", 0.0, 0.0, 3}};
+
+std::string case_name(const testing::TestParamInfo<Case>& i) {
+  return test::param_name(i.param.law, {{"r", i.param.r}, {"dwr", i.param.dwr}});
+}
 } // namespace
 
-TEST(RigidBodyModes, AnnihilateTheFreeT100StiffnessForEveryLaw) {
-  for (const Case& c : kCases) {
-    const Model m = lattice(100, c.law, c.r, c.dwr);
-    const DofMap dofs = model_unknowns(m);
-    StiffnessAssembler a(m, dofs);
-    a.assemble();
-    const auto modes = modes_in_unknowns(m, dofs);
-    ASSERT_EQ(modes.size(), 3u) << c.law;
-    const double K = max_abs(a.matrix().values);
-    for (std::size_t k = 0; k < modes.size(); ++k) {
-      ASSERT_EQ(static_cast<long>(modes[k].size()), dofs.size());
-      const double Km = max_abs(a.matrix().multiply(modes[k]));
-      EXPECT_LT(Km, 1e-11 * K * max_abs(modes[k])) << c.law << " r " << c.r << " mode " << k;
-    }
-    // A deformation is no mode: the check can fail.
-    std::vector<double> stretch(modes[0].size(), 0.0);
-    for (std::size_t p = 0; p < m.particles.size(); ++p)
-      stretch[dofs.index(p, 0)] = 1e-3 * m.particles.x[p];
-    EXPECT_GT(max_abs(a.matrix().multiply(stretch)), 1e-3 * K * 1e-3);
+// Parameter: a law with its ks/kn and dwr, and the free lattice's null-space dimension.
+class ForEachLaw : public testing::TestWithParam<Case> {};
+
+INSTANTIATE_TEST_SUITE_P(RigidBodyModes, ForEachLaw, testing::ValuesIn(kCases), case_name);
+
+TEST_P(ForEachLaw, AnnihilateTheFreeT100Stiffness) {
+  const Case& c = GetParam();
+  const Model m = lattice(100, c.law, c.r, c.dwr);
+  const DofMap dofs = model_unknowns(m);
+  StiffnessAssembler a(m, dofs);
+  a.assemble();
+  const auto modes = modes_in_unknowns(m, dofs);
+  ASSERT_EQ(modes.size(), 3u) << c.law;
+  const double K = max_abs(a.matrix().values);
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    ASSERT_EQ(static_cast<long>(modes[k].size()), dofs.size());
+    const double Km = max_abs(a.matrix().multiply(modes[k]));
+    EXPECT_LT(Km, 1e-11 * K * max_abs(modes[k])) << c.law << " r " << c.r << " mode " << k;
   }
+  // A deformation is no mode: the check can fail.
+  std::vector<double> stretch(modes[0].size(), 0.0);
+  for (std::size_t p = 0; p < m.particles.size(); ++p)
+    stretch[dofs.index(p, 0)] = 1e-3 * m.particles.x[p];
+  EXPECT_GT(max_abs(a.matrix().multiply(stretch)), 1e-3 * K * 1e-3);
 }
 
-TEST(RigidBodyModes, SpanTheNullSpaceOfAFreeRigidLattice) {
-  for (const Case& c : kCases) {
-    const Model m = lattice(6, c.law, c.r, c.dwr);
-    const DofMap dofs = model_unknowns(m);
-    const bool no_rotations = std::string(c.law) == "central" || (c.r == 0 && c.dwr == 0);
-    EXPECT_EQ(dofs.block_size(), no_rotations ? 2 : 3);
-    StiffnessAssembler a(m, dofs);
-    a.assemble();
-    const SymmetricMatrix& K = a.matrix();
-    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(K.n, K.n);
-    for (long col = 0; col < K.n; ++col)
-      for (long k = K.colptr[col]; k < K.colptr[col + 1]; ++k)
-        D(K.rowind[k], col) = D(col, K.rowind[k]) = K.values[k];
-    // Diagonal scaling: rotations and translations differ in units.
-    const Eigen::VectorXd s = D.diagonal().cwiseSqrt().cwiseInverse();
-    const Eigen::MatrixXd Ds = s.asDiagonal() * D * s.asDiagonal();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ds);
-    int zero = 0;
-    for (long k = 0; k < K.n; ++k)
-      zero += es.eigenvalues()[k] < 1e-10 * es.eigenvalues().maxCoeff();
-    EXPECT_EQ(zero, c.null_dim) << c.law << " r " << c.r << " dwr " << c.dwr;
-    // The modes lie in that null space and are independent: rank 3.
-    const auto modes = modes_in_unknowns(m, dofs);
-    Eigen::MatrixXd M(K.n, 3);
-    for (int k = 0; k < 3; ++k)
-      M.col(k) = Eigen::Map<const Eigen::VectorXd>(modes[k].data(), K.n);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(M.transpose() * M);
-    EXPECT_GT(gram.eigenvalues()[0], 1e-6 * gram.eigenvalues()[2]);
-  }
+TEST_P(ForEachLaw, SpanTheNullSpaceOfAFreeRigidLattice) {
+  const Case& c = GetParam();
+  const Model m = lattice(6, c.law, c.r, c.dwr);
+  const DofMap dofs = model_unknowns(m);
+  const bool no_rotations = std::string(c.law) == "central" || (c.r == 0 && c.dwr == 0);
+  EXPECT_EQ(dofs.block_size(), no_rotations ? 2 : 3);
+  StiffnessAssembler a(m, dofs);
+  a.assemble();
+  const SymmetricMatrix& K = a.matrix();
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(K.n, K.n);
+  for (long col = 0; col < K.n; ++col)
+    for (long k = K.colptr[col]; k < K.colptr[col + 1]; ++k)
+      D(K.rowind[k], col) = D(col, K.rowind[k]) = K.values[k];
+  // Diagonal scaling: rotations and translations differ in units.
+  const Eigen::VectorXd s = D.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd Ds = s.asDiagonal() * D * s.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ds);
+  int zero = 0;
+  for (long k = 0; k < K.n; ++k)
+    zero += es.eigenvalues()[k] < 1e-10 * es.eigenvalues().maxCoeff();
+  EXPECT_EQ(zero, c.null_dim) << c.law << " r " << c.r << " dwr " << c.dwr;
+  // The modes lie in that null space and are independent: rank 3.
+  const auto modes = modes_in_unknowns(m, dofs);
+  Eigen::MatrixXd M(K.n, 3);
+  for (int k = 0; k < 3; ++k)
+    M.col(k) = Eigen::Map<const Eigen::VectorXd>(modes[k].data(), K.n);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(M.transpose() * M);
+  EXPECT_GT(gram.eigenvalues()[0], 1e-6 * gram.eigenvalues()[2]);
 }
 
 TEST(RigidBodyModes, APointLatticeRotatesWithoutAnyRotationalDof) {
