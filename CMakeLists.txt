@@ -117,7 +117,7 @@ bdem_folder(model USES parallel SOURCES
   model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp model/Model.cpp model/spatial_order.cpp
   model/Fragments.cpp model/DofLayout.cpp)
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
-bdem_folder(interactions USES model)
+bdem_folder(interactions USES model SOURCES interactions/bonded_disk_dynamics.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)

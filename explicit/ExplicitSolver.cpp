@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "assembly/assemble_stiffness.hpp"
+#include "interactions/bonded_disk_dynamics.hpp"
+#include "parallel/ThreadPartials.hpp"
 
 namespace bdem {
 namespace {
@@ -43,29 +45,11 @@ void check_time(double time, long steps, double dt) {
   }
 }
 
-// Deterministic parallel sum and max: static schedule, per-thread partials combined in thread
-// order, so a given thread count always adds in the same order.
-struct Partials {
-  std::vector<double> sum, sum2, sum3, max;
-  explicit Partials(int threads)
-      : sum(threads, 0.0), sum2(threads, 0.0), sum3(threads, 0.0), max(threads, 0.0) {}
-  static double add(const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v)
-      s += x;
-    return s;
-  }
-  double total() const { return add(sum); }
-  double total2() const { return add(sum2); }
-  double total3() const { return add(sum3); }
-  double maximum() const { return *std::max_element(max.begin(), max.end()); }
-};
-
 } // namespace
 
 ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p)
     : model_(model), params_(p), walls_(model.walls), n_(model.particles.size()),
-      m_(model.bonds.size()), kn_(model.law.kn), ks_(model.law.ks) {
+      bonds_(std::make_unique<BondedDiskDynamics>(model)) {
   if (!(p.damping >= 0 && p.damping < 1))
     throw std::invalid_argument("explicit.damping must lie in [0, 1)");
   if (!(p.safety > 0 && p.safety <= 1))
@@ -84,41 +68,7 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
     free_[k] = static_cast<std::uint8_t>(free.active(k, 0) | free.active(k, 1) << 1 |
                                          free.active(k, 2) << 2);
   }
-  const Bonds& B = model.bonds;
-  const BondLaw law(model.law);
-  bi_ = B.i;
-  bj_ = B.j;
-  li_.resize(m_);
-  lj_.resize(m_);
-  db_.resize(m_);
-  for (std::size_t b = 0; b < m_; ++b) {
-    const BondFrame f = model.frame(b);
-    li_[b] = f.li;
-    lj_[b] = f.lj;
-    db_[b] = f.db; // sub-spring spacing; the law turns it into the bending stiffness
-  }
-  for (auto* v : {&fn_, &fs_, &mo_})
-    v->assign(m_, 0.0);
-  nodal_.assign(m_, Nodal{0, 0, 0, 0});
-  broken_.assign(m_, BondBreak::none);
-  width_.resize(m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    width_[b] = 2 * std::min(P.radius[bi_[b]], P.radius[bj_[b]]);
   radius_ = P.radius;
-  if (2 * m_ + 1 > UINT32_MAX) throw std::length_error("explicit solver: too many bonds");
-  inc_ptr_.assign(n_ + 1, 0);
-  for (std::size_t b = 0; b < m_; ++b)
-    ++inc_ptr_[bi_[b] + 1], ++inc_ptr_[bj_[b] + 1];
-  for (std::size_t k = 0; k < n_; ++k)
-    inc_ptr_[k + 1] += inc_ptr_[k];
-  inc_.resize(inc_ptr_[n_]);
-  {
-    std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
-    for (std::size_t b = 0; b < m_; ++b) {
-      inc_[fill[bi_[b]]++] = static_cast<std::uint32_t>(2 * b);
-      inc_[fill[bj_[b]]++] = static_cast<std::uint32_t>(2 * b + 1);
-    }
-  }
   for (const auto& c : model.wall_contacts) {
     wall_particle_.push_back(c.particle);
     wall_id_.push_back(c.wall);
@@ -161,7 +111,7 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   if (p.contacts) {
     contacts_.emplace(*p.contacts, skin);
     const DiskState st = disk_state();
-    contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
+    contacts_->rebuild(st, [this](int i, int j) { return bonds_->joins(i, j); });
     BondLawParams cp;
     cp.kn = p.contacts->kn;
     cp.ks = p.contacts->ks;
@@ -218,24 +168,13 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
 
 void ExplicitSolver::start_from(const std::vector<double>& u, const std::vector<BondForce>& F) {
   if (steps_ != 0) throw std::logic_error("start_from: the run has begun");
-  if (u.size() != 3 * n_ || F.size() != m_)
+  if (u.size() != 3 * n_)
     throw std::invalid_argument("start_from: expected 3n displacements and a force per bond");
   for (std::size_t k = 0; k < n_; ++k) {
     ux_[k] = u[3 * k], uy_[k] = u[3 * k + 1], th_[k] = u[3 * k + 2];
     vx_[k] = vy_[k] = w_[k] = 0;
   }
-  // The bonds carry the static forces along their normals at u, as a bond pass would leave them.
-  for (std::size_t b = 0; b < m_; ++b) {
-    const int i = bi_[b], j = bj_[b];
-    const double dx = (x0_[j] + ux_[j]) - (x0_[i] + ux_[i]);
-    const double dy = (y0_[j] + uy_[j]) - (y0_[i] + uy_[i]);
-    const double l = std::sqrt(dx * dx + dy * dy);
-    const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
-    fn_[b] = F[b].normal, fs_[b] = F[b].shear, mo_[b] = F[b].moment;
-    double gi[3], gj[3];
-    BondLaw::internal_forces(now, F[b], gi, gj);
-    nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
-  }
+  bonds_->start_from(motion_state(), F);
   // The segment walls press as the overlaps at u say, without shear (the static walls had
   // none): a pass of no duration, which does no work and leaves no shear.
   if (segments_) {
@@ -279,48 +218,47 @@ void ExplicitSolver::step() {
     wall_prev_[k] = {walls_[k].ux, walls_[k].uy};
   const bool has_ext = !ext_x_.empty();
   const int threads = omp_get_max_threads();
-  Partials part(threads);
+  ThreadPartials part(threads);
   const auto t0 = std::chrono::steady_clock::now();
   // Waking threads costs more than small models' whole step.
 #pragma omp parallel if (n_ > 4096)
   {
     const int t = omp_get_thread_num();
+    const StaticShare share(n_, t, omp_get_num_threads());
     double ke = 0, fmax = 0, damped = 0, weight_height = 0;
-#pragma omp for schedule(static)
-    for (long p = 0; p < static_cast<long>(n_); ++p) {
-      double f[3] = {has_ext ? ext_x_[p] : 0.0, has_ext ? ext_y_[p] : 0.0, 0.0};
-      for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
-        const Nodal& g = nodal_[inc_[e] >> 1];
-        if ((inc_[e] & 1) == 0) {
-          f[0] += g.fx;
-          f[1] += g.fy;
-          f[2] += g.mi;
-        } else {
-          f[0] -= g.fx;
-          f[1] -= g.fy;
-          f[2] += g.mj;
+    // The forces on a block of particles, gathered from each interaction in turn.
+    constexpr std::size_t block = 256;
+    double force[3 * block];
+    for (std::size_t p0 = share.begin; p0 < share.end; p0 += block) {
+      const std::size_t p1 = std::min(p0 + block, share.end);
+      for (std::size_t p = p0; p < p1; ++p) {
+        double* f = force + 3 * (p - p0);
+        f[0] = has_ext ? ext_x_[p] : 0.0, f[1] = has_ext ? ext_y_[p] : 0.0, f[2] = 0.0;
+      }
+      bonds_->gather(p0, p1, force);
+      for (std::size_t p = p0; p < p1; ++p) {
+        double* f = force + 3 * (p - p0);
+        if (contacts_) contacts_->gather(p, f);
+        if (segments_) segments_->gather(p, f);
+        if (gravity) {
+          f[1] -= gravity / inv_m_[p];
+          weight_height += uy_[p] / inv_m_[p]; // sum m uy(n): gravity's work so far
         }
-      }
-      if (contacts_) contacts_->gather(static_cast<std::size_t>(p), f);
-      if (segments_) segments_->gather(static_cast<std::size_t>(p), f);
-      if (gravity) {
-        f[1] -= gravity / inv_m_[p];
-        weight_height += uy_[p] / inv_m_[p]; // sum m uy(n): gravity's work so far
-      }
-      double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
-      double* u[3] = {&ux_[p], &uy_[p], &th_[p]};
-      const double inv[3] = {inv_m_[p], inv_m_[p], inv_i_[p]};
-      for (int c = 0; c < 3; ++c) {
-        if (!((free_[p] >> c) & 1)) continue;
-        if (c < 2) fmax = std::max(fmax, std::abs(f[c]));
-        const double vold = *v[c];
-        // Cundall's local damping: a force share alpha*|f| always against the motion.
-        const double drag = alpha * std::abs(f[c]) * (vold > 0 ? 1.0 : vold < 0 ? -1.0 : 0.0);
-        const double vnew = vold + dt * (f[c] - drag) * inv[c];
-        ke += 0.5 * vold * vnew / inv[c];
-        damped += drag * 0.5 * (vold + vnew) * dt; // the damping force's work, at mid-step speed
-        *v[c] = vnew;
-        *u[c] += dt * vnew;
+        double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
+        double* u[3] = {&ux_[p], &uy_[p], &th_[p]};
+        const double inv[3] = {inv_m_[p], inv_m_[p], inv_i_[p]};
+        for (int c = 0; c < 3; ++c) {
+          if (!((free_[p] >> c) & 1)) continue;
+          if (c < 2) fmax = std::max(fmax, std::abs(f[c]));
+          const double vold = *v[c];
+          // Cundall's local damping: a force share alpha*|f| always against the motion.
+          const double drag = alpha * std::abs(f[c]) * (vold > 0 ? 1.0 : vold < 0 ? -1.0 : 0.0);
+          const double vnew = vold + dt * (f[c] - drag) * inv[c];
+          ke += 0.5 * vold * vnew / inv[c];
+          damped += drag * 0.5 * (vold + vnew) * dt; // the damping force's work, at mid-step speed
+          *v[c] = vnew;
+          *u[c] += dt * vnew;
+        }
       }
     }
     part.sum[t] = ke;
@@ -336,21 +274,18 @@ void ExplicitSolver::step() {
   }
   const double fmax = part.maximum();
   const auto t1 = std::chrono::steady_clock::now();
-  const double bonds = bond_pass();
+  const double bonds = bond_update();
   const auto t2 = std::chrono::steady_clock::now();
   potential_ = wall_energy_n + bonds + contact_pass() + segment_pass();
   timings_.particles += std::chrono::duration<double>(t1 - t0).count();
   timings_.bonds += std::chrono::duration<double>(t2 - t1).count();
   if (steps_ == 0) initial_elastic_ = potential_;
-  unbalanced_ = mean_bond_force_ > 0 ? fmax / mean_bond_force_ : (fmax > 0 ? INFINITY : 0.0);
+  const double mean = bonds_->mean_force();
+  unbalanced_ = mean > 0 ? fmax / mean : (fmax > 0 ? INFINITY : 0.0);
   time_ += dt;
   ++steps_;
 }
 
-// Bond forces from u(n+1), v(n+1/2): increments along the mid-step normal (exact for a rigid
-// rotation: the chord of each particle's arc is normal to the bisector), directions at n+1.
-// Returns the bonds' elastic energy before the update (at step n): kn, ks and the bending
-// stiffness kn d_b^2 / 4 of Eq. 4.
 void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
                                            const std::vector<double>& v_half) {
   if (u_next.size() != 3 * n_ || v_half.size() != 3 * n_)
@@ -363,87 +298,24 @@ void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
     vy_[k] = v_half[3 * k + 1];
     w_[k] = v_half[3 * k + 2];
   }
-  potential_ = bond_pass() + contact_pass() + segment_pass();
+  potential_ = bond_update() + contact_pass() + segment_pass();
   time_ += dt_;
   ++steps_;
 }
 
-double ExplicitSolver::bond_pass() {
-  const double dt = dt_;
-  const BondLaw law(model_.law);
-  const bool breakable = model_.law.breakable();
-  const int threads = omp_get_max_threads();
-  Partials part(threads);
-  std::vector<double> released(threads, 0.0);
-  std::vector<std::size_t> breaks(threads, 0);
-#pragma omp parallel if (m_ > 8192)
-  {
-    const int t = omp_get_thread_num();
-    double sum = 0, energy = 0, lost = 0;
-    std::size_t now_broken = 0;
-#pragma omp for schedule(static)
-    for (long b = 0; b < static_cast<long>(m_); ++b) {
-      if (broken_[b] != BondBreak::none) continue; // its pair is a contact now
-      const int i = bi_[b], j = bj_[b];
-      energy += (kn_ > 0 ? 0.5 * fn_[b] * fn_[b] / kn_ : 0.0) +
-                (ks_ > 0 ? 0.5 * fs_[b] * fs_[b] / ks_ : 0.0) +
-                (db_[b] > 0 ? 2 * mo_[b] * mo_[b] / (kn_ * db_[b] * db_[b]) : 0.0);
-      const double dx = (x0_[j] + ux_[j]) - (x0_[i] + ux_[i]);
-      const double dy = (y0_[j] + uy_[j]) - (y0_[i] + uy_[i]);
-      const double qi[3] = {vx_[i], vy_[i], w_[i]}, qj[3] = {vx_[j], vy_[j], w_[j]};
-      const double mx = dx - 0.5 * dt * (qj[0] - qi[0]), my = dy - 0.5 * dt * (qj[1] - qi[1]);
-      const double lm = std::sqrt(mx * mx + my * my), l = std::sqrt(dx * dx + dy * dy);
-      const BondFrame mid{mx / lm, my / lm, li_[b], lj_[b], db_[b]};
-      const BondStrain rate = BondLaw::strain(mid, qi, qj);
-      const BondForce inc =
-          law.force(mid, BondStrain{rate.normal * dt, rate.shear * dt, rate.rotation * dt});
-      const BondForce F{fn_[b] + inc.normal, fs_[b] + inc.shear, mo_[b] + inc.moment};
-      const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
-      if (breakable) {
-        if (const BondBreak how = law.breaks(now, F, width_[b]); how != BondBreak::none) {
-          broken_[b] = how;
-          ++now_broken;
-          // What the books held for it at the step's start (the increment to F never acts on
-          // the disks), less a compressed bond's normal part: the contact its pair becomes
-          // takes that compression over (exactly for bonds formed touching).
-          lost += (kn_ > 0 && fn_[b] > 0 ? 0.5 * fn_[b] * fn_[b] / kn_ : 0.0) +
-                  (ks_ > 0 ? 0.5 * fs_[b] * fs_[b] / ks_ : 0.0) +
-                  (db_[b] > 0 ? 2 * mo_[b] * mo_[b] / (kn_ * db_[b] * db_[b]) : 0.0);
-          fn_[b] = fs_[b] = mo_[b] = 0;
-          nodal_[b] = Nodal{0, 0, 0, 0};
-          continue;
-        }
-      }
-      fn_[b] = F.normal;
-      fs_[b] = F.shear;
-      mo_[b] = F.moment;
-      double gi[3], gj[3];
-      BondLaw::internal_forces(now, F, gi, gj);
-      nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]}; // on i; j gets -fx, -fy and its moment
-      sum += std::sqrt(F.normal * F.normal + F.shear * F.shear);
-    }
-    part.sum[t] = sum;
-    part.sum2[t] = energy;
-    released[t] = lost;
-    breaks[t] = now_broken;
-  }
-  std::size_t newly = 0;
-  for (int t = 0; t < threads; ++t) {
-    breakage_energy_ += released[t];
-    newly += breaks[t];
-  }
-  broken_count_ += newly;
-  if (newly && contacts_) contacts_->invalidate(); // the broken bonds' pairs are candidates now
-  const std::size_t intact = m_ - broken_count_;
-  mean_bond_force_ = intact ? part.total() / static_cast<double>(intact) : 0.0;
-  return part.total2();
+double ExplicitSolver::bond_update() {
+  const double e = bonds_->update(motion_state(), dt_);
+  // The broken bonds' pairs are contact candidates now.
+  if (bonds_->newly_broken() && contacts_) contacts_->invalidate();
+  return e;
 }
 
 double ExplicitSolver::contact_pass() {
   if (!contacts_) return 0;
   const DiskState st = disk_state();
   const auto t0 = std::chrono::steady_clock::now();
-  if (contacts_->stale(st)) contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
+  if (contacts_->stale(st))
+    contacts_->rebuild(st, [this](int i, int j) { return bonds_->joins(i, j); });
   const auto t1 = std::chrono::steady_clock::now();
   const double e = contacts_->pass(st, dt_);
   timings_.detection += std::chrono::duration<double>(t1 - t0).count();
@@ -454,15 +326,8 @@ double ExplicitSolver::contact_pass() {
 void ExplicitSolver::save(SavedState& out) const {
   out.put("disks/ux", ux_), out.put("disks/uy", uy_), out.put("disks/theta", th_);
   out.put("disks/vx", vx_), out.put("disks/vy", vy_), out.put("disks/omega", w_);
-  out.put("bonds/normal", fn_), out.put("bonds/shear", fs_), out.put("bonds/moment", mo_);
-  std::vector<double> nodal, walls, prev;
-  for (const Nodal& g : nodal_)
-    nodal.insert(nodal.end(), {g.fx, g.fy, g.mi, g.mj});
-  out.put("bonds/nodal", nodal);
-  std::vector<std::int64_t> broken(m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    broken[b] = static_cast<std::int64_t>(broken_[b]);
-  out.put("bonds/broken", broken);
+  bonds_->save(out);
+  std::vector<double> walls;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     walls.insert(walls.end(),
                  {walls_[w].ux, walls_[w].uy, wall_prev_[w].first, wall_prev_[w].second});
@@ -475,11 +340,10 @@ void ExplicitSolver::save(SavedState& out) const {
   // ratio is infinite while no bond carries force, so that travels as a flag.
   const bool unbounded = std::isinf(unbalanced_);
   out.put("run/energies",
-          std::vector<double>{kinetic_, potential_, unbounded ? 0.0 : unbalanced_, mean_bond_force_,
-                              breakage_energy_, wall_work_, damping_work_, initial_elastic_,
-                              gravity_work_, mass_uy_start_});
+          std::vector<double>{kinetic_, potential_, unbounded ? 0.0 : unbalanced_,
+                              bonds_->mean_force(), bonds_->breakage_energy(), wall_work_,
+                              damping_work_, initial_elastic_, gravity_work_, mass_uy_start_});
   out.put_count("run/unbalanced_infinite", unbounded);
-  out.put_count("bonds/broken_count", static_cast<std::int64_t>(broken_count_));
   if (contacts_) contacts_->save(out);
   if (segments_) segments_->save(out);
 }
@@ -487,24 +351,12 @@ void ExplicitSolver::save(SavedState& out) const {
 void ExplicitSolver::restore(const SavedState& in) {
   in.take("disks/ux", ux_, n_), in.take("disks/uy", uy_, n_), in.take("disks/theta", th_, n_);
   in.take("disks/vx", vx_, n_), in.take("disks/vy", vy_, n_), in.take("disks/omega", w_, n_);
-  in.take("bonds/normal", fn_, m_), in.take("bonds/shear", fs_, m_);
-  in.take("bonds/moment", mo_, m_);
+  bonds_->restore(in);
   // After the arrays, whose lengths tell another model apart first.
   if (in.scalar("run/dt") != dt_)
     throw CheckpointError("'run/dt' differs from this run's time step (another model or other "
                           "explicit parameters)");
-  std::vector<double> nodal, walls;
-  in.take("bonds/nodal", nodal, 4 * m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    nodal_[b] = {nodal[4 * b], nodal[4 * b + 1], nodal[4 * b + 2], nodal[4 * b + 3]};
-  std::vector<std::int64_t> broken;
-  in.take("bonds/broken", broken, m_);
-  for (std::size_t b = 0; b < m_; ++b) {
-    if (broken[b] < 0 || broken[b] > 2)
-      throw CheckpointError("'bonds/broken' of bond " + std::to_string(b) + " is " +
-                            std::to_string(broken[b]) + ", not a break kind (0, 1 or 2)");
-    broken_[b] = static_cast<BondBreak>(broken[b]);
-  }
+  std::vector<double> walls;
   in.take("walls/displacement", walls, 4 * walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     walls_[w].ux = walls[4 * w], walls_[w].uy = walls[4 * w + 1];
@@ -516,19 +368,11 @@ void ExplicitSolver::restore(const SavedState& in) {
   check_time(time_, steps_, dt_);
   std::vector<double> e;
   in.take("run/energies", e, 10);
-  kinetic_ = e[0], potential_ = e[1], unbalanced_ = e[2], mean_bond_force_ = e[3];
-  breakage_energy_ = e[4], wall_work_ = e[5], damping_work_ = e[6], initial_elastic_ = e[7];
+  // e[3] and e[4], the bonds' mean force and breakage energy, are the bonds' to restore.
+  kinetic_ = e[0], potential_ = e[1], unbalanced_ = e[2];
+  wall_work_ = e[5], damping_work_ = e[6], initial_elastic_ = e[7];
   gravity_work_ = e[8], mass_uy_start_ = e[9];
   if (in.count_in("run/unbalanced_infinite", 0, 1) != 0) unbalanced_ = INFINITY;
-  const auto broken_now = static_cast<std::int64_t>(std::count_if(
-      broken_.begin(), broken_.end(), [](BondBreak k) { return k != BondBreak::none; }));
-  if (in.count("bonds/broken_count") != broken_now)
-    throw CheckpointError("'bonds/broken_count' is " +
-                          std::to_string(in.count("bonds/broken_count")) +
-                          ", but 'bonds/broken' "
-                          "flags " +
-                          std::to_string(broken_now) + " bonds broken");
-  broken_count_ = static_cast<std::size_t>(broken_now);
   if (contacts_) contacts_->restore(in, n_);
   if (segments_) segments_->restore(in, n_);
 }
@@ -543,7 +387,7 @@ EnergyBalance ExplicitSolver::energy() const {
   e.damping = damping_work_;
   e.friction =
       (contacts_ ? contacts_->dissipated() : 0.0) + (segments_ ? segments_->dissipated() : 0.0);
-  e.breakage = breakage_energy_;
+  e.breakage = bonds_->breakage_energy();
   return e;
 }
 
@@ -560,18 +404,22 @@ double ExplicitSolver::segment_pass() {
   return e;
 }
 
+MotionState ExplicitSolver::motion_state() const {
+  MotionState s;
+  s.n = n_;
+  s.components = 3;
+  s.x0[0] = x0_.data(), s.x0[1] = y0_.data();
+  s.u[0] = ux_.data(), s.u[1] = uy_.data(), s.u[2] = th_.data();
+  s.v[0] = vx_.data(), s.v[1] = vy_.data(), s.v[2] = w_.data();
+  s.radius = radius_.data();
+  s.step = steps_;
+  s.time = time_ + dt_;
+  return s;
+}
+
 DiskState ExplicitSolver::disk_state() const {
   return {x0_.data(), y0_.data(), ux_.data(), uy_.data(), radius_.data(),
           vx_.data(), vy_.data(), w_.data(),  n_};
-}
-
-bool ExplicitSolver::bonded(int a, int b) const {
-  for (long e = inc_ptr_[a]; e < inc_ptr_[a + 1]; ++e) {
-    const std::size_t bond = inc_[e] >> 1;
-    if (broken_[bond] != BondBreak::none) continue;
-    if (bi_[bond] == b || bj_[bond] == b) return true;
-  }
-  return false;
 }
 
 namespace {
@@ -595,10 +443,7 @@ std::vector<double> ExplicitSolver::velocity() const {
 }
 
 std::vector<BondForce> ExplicitSolver::bond_forces() const {
-  std::vector<BondForce> f(m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    f[b] = {fn_[b], fs_[b], mo_[b]};
-  return f;
+  return bonds_->forces();
 }
 
 std::vector<WallReaction> ExplicitSolver::wall_reactions() const {

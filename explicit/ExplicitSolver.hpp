@@ -10,6 +10,7 @@
 // particles, through a CSR of each particle's bonds): no atomics, and the same thread count gives
 // bit-identical runs.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "assembly/DofMap.hpp"
 #include "explicit/Contacts.hpp"
 #include "explicit/SegmentContacts.hpp"
+#include "interactions/Interaction.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -103,10 +105,10 @@ public:
   double unbalanced_ratio() const { return unbalanced_; }
 
   /// Per bond: BondBreak::none while intact, else how it broke.
-  const std::vector<BondBreak>& broken() const { return broken_; }
-  std::size_t broken_count() const { return broken_count_; }
+  const std::vector<BondBreak>& broken() const { return bonds_->broken(); }
+  std::size_t broken_count() const { return bonds_->broken_count(); }
   /// Elastic energy the bonds held when they broke (lost with them), since the start.
-  double breakage_energy() const { return breakage_energy_; }
+  double breakage_energy() const { return bonds_->breakage_energy(); }
   EnergyBalance energy() const;
   const ExplicitTimings& timings() const { return timings_; }
 
@@ -121,35 +123,20 @@ public:
   const SegmentContacts* segment_walls() const { return segments_ ? &*segments_ : nullptr; }
 
 private:
-  double bond_pass();
+  double bond_update();
   double contact_pass();
   double segment_pass();
   DiskState disk_state() const;
-  bool bonded(int a, int b) const;
+  MotionState motion_state() const;
   const Model& model_;
   ExplicitParams params_;
   std::vector<Wall> walls_;
-  std::size_t n_ = 0, m_ = 0;
+  std::size_t n_ = 0;
   // particles
   std::vector<double> x0_, y0_, ux_, uy_, th_, vx_, vy_, w_;
   std::vector<double> inv_m_, inv_i_;
   std::vector<std::uint8_t> free_; // bit c: DOF c integrates
-  std::vector<long> inc_ptr_;      // particle -> its bonds: entries 2*b + (0 for i, 1 for j)
-  std::vector<std::uint32_t> inc_;
-  // bonds
-  std::vector<std::int32_t> bi_, bj_;
-  std::vector<double> li_, lj_, db_; // lever arms and sub-spring spacing d_b (Eq. 1)
-  std::vector<double> fn_, fs_, mo_; // bond forces
-  /// What a bond applies to i (fx, fy, mi); j gets (-fx, -fy, mj). One 32-byte record per bond,
-  /// so the particle pass's gather touches one cache line per bond.
-  struct Nodal {
-    double fx, fy, mi, mj;
-  };
-  std::vector<Nodal> nodal_;
-  std::vector<double> width_; // 2 min(Ri, Rj): the breakage criterion's bond width
-  std::vector<BondBreak> broken_;
-  std::size_t broken_count_ = 0;
-  double breakage_energy_ = 0;
+  std::unique_ptr<DynamicBonds> bonds_;
   std::optional<Contacts> contacts_;
   std::optional<SegmentContacts> segments_;
   std::vector<double> radius_;
@@ -161,10 +148,9 @@ private:
   // walls
   std::vector<int> wall_particle_, wall_id_;
   std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)
-  double kn_, ks_;
   double dt_crit_ = 0, dt_ = 0, time_ = 0;
   long steps_ = 0;
-  double kinetic_ = 0, potential_ = 0, unbalanced_ = 0, mean_bond_force_ = 0;
+  double kinetic_ = 0, potential_ = 0, unbalanced_ = 0;
 };
 
 } // namespace bdem

@@ -58,6 +58,8 @@ struct MotionState {
   const double* u[6] = {};                           ///< displacements at n+1, by component
   const double* v[6] = {};                           ///< velocities at n+1/2, by component
   const double* radius = nullptr;
+  long step = 0;   ///< n: the steps taken before the one being taken (0: the first)
+  double time = 0; ///< of u
 };
 
 class DynamicInteraction {
@@ -79,9 +81,9 @@ public:
 /// A bond law's dynamic part: the bonds' forces, and their failure.
 class DynamicBonds : public DynamicInteraction {
 public:
-  /// Before the first step: begin with bond forces F (one per bond, as the static solve's bond
-  /// forces give them) instead of zero.
-  virtual void start_from(const std::vector<BondForce>& F) = 0;
+  /// Before the first step: begin at state s (at rest) with bond forces F (one per bond, as the
+  /// static solve's bond forces give them) instead of zero, acting along the bonds' frames at s.
+  virtual void start_from(const MotionState& s, const std::vector<BondForce>& F) = 0;
   /// Per bond: normal (tension positive), shear and moment (the parts a law does not have are 0).
   virtual std::vector<BondForce> forces() const = 0;
   /// Per bond: BondBreak::none while intact, else how it broke.
@@ -93,6 +95,8 @@ public:
   virtual double breakage_energy() const = 0;
   /// Mean |force| of the intact bonds at the last update (the unbalanced ratio's scale).
   virtual double mean_force() const = 0;
+  /// Whether an intact bond joins particles a and b (then their pair is no contact).
+  virtual bool joins(std::int32_t a, std::int32_t b) const = 0;
 };
 
 } // namespace bdem
