@@ -117,7 +117,9 @@ bdem_folder(model USES parallel SOURCES
   model/Bonds.cpp model/BondLaw.cpp model/Walls.cpp model/Model.cpp model/spatial_order.cpp
   model/Fragments.cpp model/DofLayout.cpp)
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
-bdem_folder(interactions USES model SOURCES interactions/bonded_disk_dynamics.cpp)
+bdem_folder(interactions USES model SOURCES
+  interactions/bonded_disk_dynamics.cpp interactions/Contacts.cpp interactions/SegmentContacts.cpp
+  interactions/WallSprings.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
@@ -127,7 +129,7 @@ bdem_folder(solvers USES linalg parallel assembly model SOURCES
   LINKS petsc::petsc cholmod::cholmod)
 bdem_folder(statics USES solvers assembly model parallel SOURCES statics/StaticSolve.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
-  explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp)
+  explicit/ExplicitSolver.cpp)
 bdem_folder(reference USES solvers model linalg SOURCES
   reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
   reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)

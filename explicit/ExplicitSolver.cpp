@@ -48,8 +48,9 @@ void check_time(double time, long steps, double dt) {
 } // namespace
 
 ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p)
-    : model_(model), params_(p), walls_(model.walls), n_(model.particles.size()),
-      bonds_(std::make_unique<BondedDiskDynamics>(model)) {
+    : model_(model), params_(p), n_(model.particles.size()),
+      bonds_(std::make_unique<BondedDiskDynamics>(model)),
+      walls_(model.walls, model.wall_contacts, n_, DofLayout::disk2d()) {
   if (!(p.damping >= 0 && p.damping < 1))
     throw std::invalid_argument("explicit.damping must lie in [0, 1)");
   if (!(p.safety > 0 && p.safety <= 1))
@@ -69,17 +70,6 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
                                          free.active(k, 2) << 2);
   }
   radius_ = P.radius;
-  for (const auto& c : model.wall_contacts) {
-    wall_particle_.push_back(c.particle);
-    wall_id_.push_back(c.wall);
-  }
-  if (!wall_particle_.empty()) {
-    ext_x_.assign(n_, 0.0);
-    ext_y_.assign(n_, 0.0);
-  }
-  for (const Wall& w : walls_)
-    wall_prev_.emplace_back(w.ux, w.uy);
-  wall_comp_prev_.assign(wall_particle_.size(), 0.0);
   // Stability limit from the assembled stiffness of the same unknowns.
   StiffnessAssembler a(model, free);
   a.assemble();
@@ -95,8 +85,8 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
     rmean += r / static_cast<double>(std::max<std::size_t>(1, n_));
   const double skin = p.skin > 0 ? p.skin : 0.5 * rmean;
   if (!model.segments.empty()) {
-    segments_.emplace(model.segments, skin);
-    segments_->rebuild(disk_state(), 0.0);
+    segments_.emplace(model.segments, skin, n_);
+    segments_->rebuild(motion_state(0.0), 0.0);
     // Any disk may come to touch every wall: each wall's contact stiffness on each disk.
     for (std::size_t k = 0; k < n_; ++k)
       for (const SegmentWall& w : model.segments) {
@@ -109,9 +99,8 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
       }
   }
   if (p.contacts) {
-    contacts_.emplace(*p.contacts, skin);
-    const DiskState st = disk_state();
-    contacts_->rebuild(st, [this](int i, int j) { return bonds_->joins(i, j); });
+    contacts_.emplace(*p.contacts, skin, n_, *bonds_);
+    contacts_->rebuild(motion_state(0.0));
     BondLawParams cp;
     cp.kn = p.contacts->kn;
     cp.ks = p.contacts->ks;
@@ -164,6 +153,11 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
       throw UnstableTimeStep("the model has no stiffness: no time step");
     dt_ = p.safety * dt_crit_;
   }
+  // The particle pass gathers the forces in this order (the walls' first).
+  if (!walls_.empty()) gathered_.push_back(&walls_);
+  gathered_.push_back(bonds_.get());
+  if (contacts_) gathered_.push_back(&*contacts_);
+  if (segments_) gathered_.push_back(&*segments_);
 }
 
 void ExplicitSolver::start_from(const std::vector<double>& u, const std::vector<BondForce>& F) {
@@ -174,49 +168,22 @@ void ExplicitSolver::start_from(const std::vector<double>& u, const std::vector<
     ux_[k] = u[3 * k], uy_[k] = u[3 * k + 1], th_[k] = u[3 * k + 2];
     vx_[k] = vy_[k] = w_[k] = 0;
   }
-  bonds_->start_from(motion_state(), F);
+  bonds_->start_from(motion_state(0.0), F);
   // The segment walls press as the overlaps at u say, without shear (the static walls had
-  // none): a pass of no duration, which does no work and leaves no shear.
-  if (segments_) {
-    segments_->rebuild(disk_state(), 0.0);
-    segments_->pass(disk_state(), 0.0, 0.0);
-  }
+  // none).
+  if (segments_) segments_->start_from(motion_state(0.0));
   if (contacts_) contacts_->invalidate();
 }
 
 void ExplicitSolver::set_wall_displacement(std::size_t wall, double ux, double uy) {
-  walls_.at(wall).ux = ux;
-  walls_.at(wall).uy = uy;
   // Before the first step this places the wall (the start state), it does not move it.
-  if (steps_ == 0) wall_prev_.at(wall) = {ux, uy};
+  walls_.set_displacement(wall, ux, uy, steps_ == 0);
 }
 
 void ExplicitSolver::step() {
   const double dt = dt_, alpha = params_.damping, gravity = model_.gravity;
-  // Wall springs act on few particles: add them up first, serially.
-  for (int p : wall_particle_)
-    ext_x_[p] = ext_y_[p] = 0.0;
-  double wall_energy_n = 0;
-  for (std::size_t c = 0; c < wall_particle_.size(); ++c) {
-    const Wall& w = walls_[wall_id_[c]];
-    const int p = wall_particle_[c];
-    const double comp = w.nx * (w.ux - ux_[p]) + w.ny * (w.uy - uy_[p]);
-    ext_x_[p] += w.kn * comp * w.nx;
-    ext_y_[p] += w.kn * comp * w.ny;
-    wall_energy_n += 0.5 * w.kn * comp * comp;
-    // The wall's work as the leapfrog's books have it: a wall moved by `move` since the last
-    // step does kn move (comp(n) + comp(n-1)) / 2 on a spring, with the compressions this step
-    // and the last one used (then work = change of kinetic + elastic energy exactly, for these
-    // linear springs, undamped).
-    const double move = w.nx * (w.ux - wall_prev_[wall_id_[c]].first) +
-                        w.ny * (w.uy - wall_prev_[wall_id_[c]].second);
-    if (steps_ == 0) wall_comp_prev_[c] = comp - move; // the start: placed, not yet moved
-    wall_work_ += w.kn * move * 0.5 * (comp + wall_comp_prev_[c]);
-    wall_comp_prev_[c] = comp;
-  }
-  for (std::size_t k = 0; k < walls_.size(); ++k)
-    wall_prev_[k] = {walls_[k].ux, walls_[k].uy};
-  const bool has_ext = !ext_x_.empty();
+  // The wall springs' forces at n: from u(n) and the walls where this step ends.
+  const double wall_energy_n = walls_.update(motion_state(time_), dt);
   const int threads = omp_get_max_threads();
   ThreadPartials part(threads);
   const auto t0 = std::chrono::steady_clock::now();
@@ -231,15 +198,11 @@ void ExplicitSolver::step() {
     double force[3 * block];
     for (std::size_t p0 = share.begin; p0 < share.end; p0 += block) {
       const std::size_t p1 = std::min(p0 + block, share.end);
+      std::fill(force, force + 3 * (p1 - p0), 0.0);
+      for (const DynamicInteraction* a : gathered_)
+        a->gather(p0, p1, force);
       for (std::size_t p = p0; p < p1; ++p) {
         double* f = force + 3 * (p - p0);
-        f[0] = has_ext ? ext_x_[p] : 0.0, f[1] = has_ext ? ext_y_[p] : 0.0, f[2] = 0.0;
-      }
-      bonds_->gather(p0, p1, force);
-      for (std::size_t p = p0; p < p1; ++p) {
-        double* f = force + 3 * (p - p0);
-        if (contacts_) contacts_->gather(p, f);
-        if (segments_) segments_->gather(p, f);
         if (gravity) {
           f[1] -= gravity / inv_m_[p];
           weight_height += uy_[p] / inv_m_[p]; // sum m uy(n): gravity's work so far
@@ -274,9 +237,10 @@ void ExplicitSolver::step() {
   }
   const double fmax = part.maximum();
   const auto t1 = std::chrono::steady_clock::now();
-  const double bonds = bond_update();
+  const double bonds = bonds_->update(motion_state(time_ + dt), dt);
   const auto t2 = std::chrono::steady_clock::now();
-  potential_ = wall_energy_n + bonds + contact_pass() + segment_pass();
+  const double contacts = contact_update(), segments = segment_update();
+  potential_ = wall_energy_n + bonds + contacts + segments;
   timings_.particles += std::chrono::duration<double>(t1 - t0).count();
   timings_.bonds += std::chrono::duration<double>(t2 - t1).count();
   if (steps_ == 0) initial_elastic_ = potential_;
@@ -298,41 +262,40 @@ void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
     vy_[k] = v_half[3 * k + 1];
     w_[k] = v_half[3 * k + 2];
   }
-  potential_ = bond_update() + contact_pass() + segment_pass();
+  const double bonds = bonds_->update(motion_state(time_ + dt_), dt_);
+  const double contacts = contact_update(), segments = segment_update();
+  potential_ = bonds + contacts + segments;
   time_ += dt_;
   ++steps_;
 }
 
-double ExplicitSolver::bond_update() {
-  const double e = bonds_->update(motion_state(), dt_);
-  // The broken bonds' pairs are contact candidates now.
-  if (bonds_->newly_broken() && contacts_) contacts_->invalidate();
+// Contacts and segment walls from the state at the step's end; their list checks and rebuilds
+// count as detection.
+template <class I>
+double ExplicitSolver::timed_update(I& interaction, double& detection) {
+  const double before = interaction.detection_seconds();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double e = interaction.update(motion_state(time_ + dt_), dt_);
+  const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double detecting = interaction.detection_seconds() - before;
+  detection += detecting;
+  timings_.contacts += spent - detecting;
   return e;
 }
 
-double ExplicitSolver::contact_pass() {
-  if (!contacts_) return 0;
-  const DiskState st = disk_state();
-  const auto t0 = std::chrono::steady_clock::now();
-  if (contacts_->stale(st))
-    contacts_->rebuild(st, [this](int i, int j) { return bonds_->joins(i, j); });
-  const auto t1 = std::chrono::steady_clock::now();
-  const double e = contacts_->pass(st, dt_);
-  timings_.detection += std::chrono::duration<double>(t1 - t0).count();
-  timings_.contacts += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  return e;
+double ExplicitSolver::contact_update() {
+  return contacts_ ? timed_update(*contacts_, timings_.detection) : 0.0;
+}
+
+double ExplicitSolver::segment_update() {
+  return segments_ ? timed_update(*segments_, timings_.detection) : 0.0;
 }
 
 void ExplicitSolver::save(SavedState& out) const {
   out.put("disks/ux", ux_), out.put("disks/uy", uy_), out.put("disks/theta", th_);
   out.put("disks/vx", vx_), out.put("disks/vy", vy_), out.put("disks/omega", w_);
   bonds_->save(out);
-  std::vector<double> walls;
-  for (std::size_t w = 0; w < walls_.size(); ++w)
-    walls.insert(walls.end(),
-                 {walls_[w].ux, walls_[w].uy, wall_prev_[w].first, wall_prev_[w].second});
-  out.put("walls/displacement", walls);
-  out.put("walls/spring_compression", wall_comp_prev_);
+  walls_.save(out);
   out.put("run/dt", dt_);
   out.put("run/time", time_);
   out.put_count("run/steps", steps_);
@@ -341,7 +304,7 @@ void ExplicitSolver::save(SavedState& out) const {
   const bool unbounded = std::isinf(unbalanced_);
   out.put("run/energies",
           std::vector<double>{kinetic_, potential_, unbounded ? 0.0 : unbalanced_,
-                              bonds_->mean_force(), bonds_->breakage_energy(), wall_work_,
+                              bonds_->mean_force(), bonds_->breakage_energy(), walls_.work(),
                               damping_work_, initial_elastic_, gravity_work_, mass_uy_start_});
   out.put_count("run/unbalanced_infinite", unbounded);
   if (contacts_) contacts_->save(out);
@@ -356,25 +319,20 @@ void ExplicitSolver::restore(const SavedState& in) {
   if (in.scalar("run/dt") != dt_)
     throw CheckpointError("'run/dt' differs from this run's time step (another model or other "
                           "explicit parameters)");
-  std::vector<double> walls;
-  in.take("walls/displacement", walls, 4 * walls_.size());
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    walls_[w].ux = walls[4 * w], walls_[w].uy = walls[4 * w + 1];
-    wall_prev_[w] = {walls[4 * w + 2], walls[4 * w + 3]};
-  }
-  in.take("walls/spring_compression", wall_comp_prev_, wall_particle_.size());
+  walls_.restore(in);
   steps_ = static_cast<long>(in.count_in("run/steps", 0, std::numeric_limits<long>::max()));
   time_ = in.scalar("run/time");
   check_time(time_, steps_, dt_);
   std::vector<double> e;
   in.take("run/energies", e, 10);
-  // e[3] and e[4], the bonds' mean force and breakage energy, are the bonds' to restore.
+  // e[3], e[4] and e[5] (the bonds' mean force and breakage energy, the walls' work) are the
+  // interactions' to restore.
   kinetic_ = e[0], potential_ = e[1], unbalanced_ = e[2];
-  wall_work_ = e[5], damping_work_ = e[6], initial_elastic_ = e[7];
+  damping_work_ = e[6], initial_elastic_ = e[7];
   gravity_work_ = e[8], mass_uy_start_ = e[9];
   if (in.count_in("run/unbalanced_infinite", 0, 1) != 0) unbalanced_ = INFINITY;
-  if (contacts_) contacts_->restore(in, n_);
-  if (segments_) segments_->restore(in, n_);
+  if (contacts_) contacts_->restore(in);
+  if (segments_) segments_->restore(in);
 }
 
 EnergyBalance ExplicitSolver::energy() const {
@@ -382,7 +340,7 @@ EnergyBalance ExplicitSolver::energy() const {
   e.kinetic = kinetic_;
   e.elastic = potential_;
   e.initial = initial_elastic_;
-  e.work = wall_work_ + (segments_ ? segments_->work() : 0.0);
+  e.work = walls_.work() + (segments_ ? segments_->work() : 0.0);
   e.gravity = gravity_work_;
   e.damping = damping_work_;
   e.friction =
@@ -391,20 +349,7 @@ EnergyBalance ExplicitSolver::energy() const {
   return e;
 }
 
-double ExplicitSolver::segment_pass() {
-  if (!segments_) return 0;
-  const DiskState st = disk_state();
-  const double t = time_ + dt_; // the positions are those at the step's end
-  const auto t0 = std::chrono::steady_clock::now();
-  if (segments_->stale(st, t)) segments_->rebuild(st, t);
-  const auto t1 = std::chrono::steady_clock::now();
-  const double e = segments_->pass(st, dt_, t);
-  timings_.detection += std::chrono::duration<double>(t1 - t0).count();
-  timings_.contacts += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  return e;
-}
-
-MotionState ExplicitSolver::motion_state() const {
+MotionState ExplicitSolver::motion_state(double time) const {
   MotionState s;
   s.n = n_;
   s.components = 3;
@@ -413,13 +358,8 @@ MotionState ExplicitSolver::motion_state() const {
   s.v[0] = vx_.data(), s.v[1] = vy_.data(), s.v[2] = w_.data();
   s.radius = radius_.data();
   s.step = steps_;
-  s.time = time_ + dt_;
+  s.time = time;
   return s;
-}
-
-DiskState ExplicitSolver::disk_state() const {
-  return {x0_.data(), y0_.data(), ux_.data(), uy_.data(), radius_.data(),
-          vx_.data(), vy_.data(), w_.data(),  n_};
 }
 
 namespace {
@@ -447,7 +387,7 @@ std::vector<BondForce> ExplicitSolver::bond_forces() const {
 }
 
 std::vector<WallReaction> ExplicitSolver::wall_reactions() const {
-  return bdem::wall_reactions(walls_, model_.wall_contacts, displacement());
+  return bdem::wall_reactions(walls_.walls(), model_.wall_contacts, displacement());
 }
 
 } // namespace bdem

@@ -16,9 +16,10 @@
 #include <vector>
 
 #include "assembly/DofMap.hpp"
-#include "explicit/Contacts.hpp"
-#include "explicit/SegmentContacts.hpp"
+#include "interactions/Contacts.hpp"
 #include "interactions/Interaction.hpp"
+#include "interactions/SegmentContacts.hpp"
+#include "interactions/WallSprings.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -66,6 +67,9 @@ public:
   /// solve, so the two answer the same problem). The model's walls move as set_wall_displacement
   /// says; the model must outlive the solver.
   ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p);
+  // The particle pass holds pointers to the interactions' members.
+  ExplicitSolver(const ExplicitSolver&) = delete;
+  ExplicitSolver& operator=(const ExplicitSolver&) = delete;
 
   /// 2 / sqrt(lambda_max(M^-1 K)), lambda_max bounded by Gershgorin's theorem on the assembled
   /// stiffness (walls included): a safe lower bound of the true stability limit.
@@ -81,7 +85,7 @@ public:
   /// bond, as the static solve's bond_forces gives them), e.g. a static equilibrium, instead of
   /// the unloaded reference. Segment walls press on the disks as their overlaps at u say.
   void start_from(const std::vector<double>& u, const std::vector<BondForce>& F);
-  const std::vector<Wall>& walls() const { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_.walls(); }
 
   /// Advance one step: u(n) -> u(n+1), v(n-1/2) -> v(n+1/2), bond forces to n+1.
   void step();
@@ -123,31 +127,29 @@ public:
   const SegmentContacts* segment_walls() const { return segments_ ? &*segments_ : nullptr; }
 
 private:
-  double bond_update();
-  double contact_pass();
-  double segment_pass();
-  DiskState disk_state() const;
-  MotionState motion_state() const;
+  template <class I>
+  double timed_update(I& interaction, double& detection);
+  double contact_update();
+  double segment_update();
+  /// The disks' state now, at `time`.
+  MotionState motion_state(double time) const;
   const Model& model_;
   ExplicitParams params_;
-  std::vector<Wall> walls_;
   std::size_t n_ = 0;
   // particles
   std::vector<double> x0_, y0_, ux_, uy_, th_, vx_, vy_, w_;
   std::vector<double> inv_m_, inv_i_;
   std::vector<std::uint8_t> free_; // bit c: DOF c integrates
+  std::vector<double> radius_;
+  // the interactions, and those the particle pass gathers, in order
   std::unique_ptr<DynamicBonds> bonds_;
+  WallSprings walls_;
   std::optional<Contacts> contacts_;
   std::optional<SegmentContacts> segments_;
-  std::vector<double> radius_;
-  std::vector<std::pair<double, double>> wall_prev_; // each wall's displacement at the last step
-  std::vector<double> wall_comp_prev_;               // each wall spring's last compression
-  double wall_work_ = 0, damping_work_ = 0, initial_elastic_ = 0;
+  std::vector<const DynamicInteraction*> gathered_;
+  double damping_work_ = 0, initial_elastic_ = 0;
   double gravity_work_ = 0, mass_uy_start_ = 0; // the weights' work, and sum m uy at step 0
   ExplicitTimings timings_;
-  // walls
-  std::vector<int> wall_particle_, wall_id_;
-  std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)
   double dt_crit_ = 0, dt_ = 0, time_ = 0;
   long steps_ = 0;
   double kinetic_ = 0, potential_ = 0, unbalanced_ = 0;
