@@ -118,8 +118,8 @@ bdem_folder(model USES parallel SOURCES
   model/Fragments.cpp model/DofLayout.cpp)
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
 bdem_folder(interactions USES model SOURCES
-  interactions/bonded_disk_dynamics.cpp interactions/Contacts.cpp interactions/SegmentContacts.cpp
-  interactions/WallSprings.cpp)
+  interactions/bonded_disk_dynamics.cpp interactions/disk_contact.cpp interactions/segment_wall.cpp
+  interactions/wall_spring_dynamics.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
@@ -129,7 +129,8 @@ bdem_folder(solvers USES linalg parallel assembly model SOURCES
   LINKS petsc::petsc cholmod::cholmod)
 bdem_folder(statics USES solvers assembly model parallel SOURCES statics/StaticSolve.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
-  explicit/ExplicitSolver.cpp)
+  explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
+  explicit/checkpoint_state.cpp)
 bdem_folder(reference USES solvers model linalg SOURCES
   reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
   reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)

@@ -1,25 +1,31 @@
 #pragma once
-// Damped explicit dynamics of the same bonded model the static solver takes: central-difference
-// (leapfrog) time integration of ux, uy, theta with the paper's incremental bond law (Eq. 3-11):
-// every step, the bond forces grow by D B v dt, B being model/BondLaw's kinematics evaluated with
-// the bond's normal at mid-step, and act along the bond's current normal. Cundall's local
-// non-viscous damping brings quasi-static loading to rest.
+// Damped explicit dynamics of the same model the static solver takes: central-difference
+// (leapfrog) time integration of every DOF of the model's layout (model/DofLayout: ux, uy, theta
+// of a disk; the translations of a point), the inertia of each by its kind (a translation: the
+// particle's mass; a rotation: its moment of inertia). The forces come from dynamic interactions
+// (interactions/Interaction.hpp): the law's bonds (the bonded-disk law's incremental update,
+// Eq. 3-11, in the co-rotational frame at mid-step), the wall springs, the contacts and the
+// segment walls; the solver contains no kinematics. Cundall's local non-viscous damping brings
+// quasi-static loading to rest.
 //
-// Data layout for speed: particle state as structure of arrays, bonds as contiguous arrays, a
-// bond pass (forces, parallel over bonds) and a particle pass (gather and integrate, parallel over
-// particles, through a CSR of each particle's bonds): no atomics, and the same thread count gives
-// bit-identical runs.
+// Data layout for speed: the particle state as structure of arrays (one per component), each
+// interaction updated once per step over its whole list (parallel inside), and a particle pass
+// (parallel over particles, static schedule) that gathers every interaction's forces on a block
+// of particles into a small buffer and integrates them: no atomics, no virtual call per bond or
+// per particle, and the same thread count gives bit-identical runs.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "assembly/DofMap.hpp"
-#include "interactions/Contacts.hpp"
 #include "interactions/Interaction.hpp"
-#include "interactions/SegmentContacts.hpp"
-#include "interactions/WallSprings.hpp"
+#include "interactions/disk_contact.hpp"
+#include "interactions/segment_wall.hpp"
+#include "interactions/wall_spring_dynamics.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -81,20 +87,24 @@ public:
   /// Before the first step: where the wall starts; after: where it has moved to by this step's
   /// end (the work it does on the disks counts).
   void set_wall_displacement(std::size_t wall, double ux, double uy);
-  /// Before the first step: begin at displacements u (3n, at rest) with bond forces F (one per
-  /// bond, as the static solve's bond_forces gives them), e.g. a static equilibrium, instead of
-  /// the unloaded reference. Segment walls press on the disks as their overlaps at u say.
+  /// Before the first step: begin at displacements u (a full vector of the layout, at rest) with
+  /// bond forces F (one per bond, as the static solve's bond_forces gives them), e.g. a static
+  /// equilibrium, instead of the unloaded reference. Segment walls press on the disks as their
+  /// overlaps at u say.
   void start_from(const std::vector<double>& u, const std::vector<BondForce>& F);
   const std::vector<Wall>& walls() const { return walls_.walls(); }
+  /// What each particle carries: the model's layout.
+  const DofLayout& layout() const { return layout_; }
 
-  /// Advance one step: u(n) -> u(n+1), v(n-1/2) -> v(n+1/2), bond forces to n+1.
+  /// Advance one step: u(n) -> u(n+1), v(n-1/2) -> v(n+1/2), the interactions' forces to n+1.
   void step();
   /// Advance one step along a prescribed motion instead of the equations of motion: the state
-  /// becomes u(n+1) (3n) and v(n+1/2) (3n), and the bonds respond as in step().
+  /// becomes u(n+1) and v(n+1/2) (full vectors), and the bonds, contacts and segment walls
+  /// respond as in step().
   void advance_kinematically(const std::vector<double>& u_next, const std::vector<double>& v_half);
 
-  std::vector<double> displacement() const; ///< 3n at the current step
-  std::vector<double> velocity() const;     ///< 3n, at the last half step
+  std::vector<double> displacement() const; ///< full vector at the current step
+  std::vector<double> velocity() const;     ///< full vector, at the last half step
   std::vector<BondForce> bond_forces() const;
   std::vector<WallReaction> wall_reactions() const;
 
@@ -105,7 +115,7 @@ public:
   double total_energy() const { return kinetic_ + potential_; }
   /// The elastic part of that (bonds and walls), summed during the step at no extra pass.
   double elastic_energy() const { return potential_; }
-  /// max |net force| on a free translational DOF / mean |bond force|, at the last step.
+  /// max |net force| on a free translation / mean |bond force|, at the last step.
   double unbalanced_ratio() const { return unbalanced_; }
 
   /// Per bond: BondBreak::none while intact, else how it broke.
@@ -127,23 +137,38 @@ public:
   const SegmentContacts* segment_walls() const { return segments_ ? &*segments_ : nullptr; }
 
 private:
-  template <class I>
-  double timed_update(I& interaction, double& detection);
-  double contact_update();
-  double segment_update();
-  /// The disks' state now, at `time`.
+  /// The particles' state now, at `time`.
   MotionState motion_state(double time) const;
+  /// The integration of the forces on particles [p0, p1) of one thread's share.
+  struct PassSums {
+    double kinetic = 0, fmax = 0, damped = 0, weight_height = 0;
+  };
+  template <int NC>
+  void integrate(std::size_t p0, std::size_t p1, double* force, PassSums& sums);
+  template <class I>
+  double timed_update(I& interaction);
+  /// Contacts and segment walls from the state at the step's end: their energies at its start.
+  std::pair<double, double> contact_updates();
+  /// The stability limit of the unknowns `free` (Gershgorin, with the contacts' and segment
+  /// walls' bounds), then the time step the parameters ask for.
+  void choose_time_step(const DofMap& free);
+
   const Model& model_;
   ExplicitParams params_;
+  DofLayout layout_;
   std::size_t n_ = 0;
-  // particles
-  std::vector<double> x0_, y0_, ux_, uy_, th_, vx_, vy_, w_;
-  std::vector<double> inv_m_, inv_i_;
-  std::vector<std::uint8_t> free_; // bit c: DOF c integrates
-  std::vector<double> radius_;
+  int nc_ = 0; // components per particle
+  // particles: reference coordinates by axis; displacements and velocities by component
+  std::array<std::vector<double>, 3> x0_;
+  std::array<std::vector<double>, 6> u_, v_;
+  std::vector<double> inv_mass_, inv_inertia_, radius_;
+  std::array<const double*, 6> inv_of_{}; // of component c: inv_mass_ or inv_inertia_
+  std::vector<std::uint8_t> free_;        // bit c: component c integrates
+  std::uint8_t translations_ = 0;         // bit c: component c is a translation
+  int cy_ = 1;                            // the y translation (gravity acts along -y)
   // the interactions, and those the particle pass gathers, in order
   std::unique_ptr<DynamicBonds> bonds_;
-  WallSprings walls_;
+  WallSpringDynamics walls_;
   std::optional<Contacts> contacts_;
   std::optional<SegmentContacts> segments_;
   std::vector<const DynamicInteraction*> gathered_;

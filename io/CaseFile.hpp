@@ -47,7 +47,7 @@ struct BondsConfig {
   bool operator==(const BondsConfig&) const = default;
 };
 
-/// Contacts of explicit runs (interactions/Contacts.hpp): broken bonds' pairs and any disks that
+/// Contacts of explicit runs (interactions/disk_contact.hpp): broken bonds' pairs and any disks that
 /// meet without a bond.
 struct ContactsConfig {
   std::string enabled = "auto";   ///< "auto" (when bonds can break), "yes" or "no"

@@ -16,12 +16,12 @@
 
 namespace bdem {
 
-class WallSprings final : public DynamicInteraction {
+class WallSpringDynamics final : public DynamicInteraction {
 public:
   /// The springs of `contacts` to `walls`, among `disks` particles of layout L (whose first two
   /// translations they push).
-  WallSprings(std::vector<Wall> walls, const std::vector<WallContact>& contacts, std::size_t disks,
-              const DofLayout& L);
+  WallSpringDynamics(std::vector<Wall> walls, const std::vector<WallContact>& contacts,
+                     std::size_t disks, const DofLayout& L);
 
   std::string style() const override { return "wall_spring"; }
   /// Forces from u(n) (the state at the step's start) and the walls' positions. Returns the

@@ -1,4 +1,4 @@
-#include "interactions/SegmentContacts.hpp"
+#include "interactions/segment_wall.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -43,6 +43,18 @@ double SegmentContacts::update(const MotionState& s, double dt) {
 void SegmentContacts::start_from(const MotionState& s) {
   rebuild(s, 0.0);
   pass(s, 0.0, 0.0);
+}
+
+void SegmentContacts::add_stiffness_bound(const MotionState& s, double* rows) const {
+  for (std::size_t k = 0; k < s.n; ++k)
+    for (const SegmentWall& w : walls_) {
+      const double R = s.radius[k];
+      const double bound[3] = {std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
+                               std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
+                               w.ks * R * (std::sqrt(2.0) + R)};
+      for (int comp = 0; comp < 3; ++comp)
+        rows[3 * k + comp] += bound[comp];
+    }
 }
 
 void SegmentContacts::rebuild(const MotionState& s, double t) {

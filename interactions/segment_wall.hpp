@@ -46,6 +46,9 @@ public:
   /// Where wall w's ends are at time t.
   void ends(std::size_t w, double t, double& ax, double& ay, double& bx, double& by) const;
 
+  /// Adds to rows (3 per disk: ux, uy, theta) a bound of the row sums |K| of the walls' contact
+  /// stiffness for the stability limit (Gershgorin): any disk may come to touch every wall.
+  void add_stiffness_bound(const MotionState& s, double* rows) const;
   /// Lists the candidate pairs of the state's positions, the walls at time t.
   void rebuild(const MotionState& s, double t);
   bool stale(const MotionState& s, double t) const;

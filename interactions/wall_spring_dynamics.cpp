@@ -1,11 +1,12 @@
-#include "interactions/WallSprings.hpp"
+#include "interactions/wall_spring_dynamics.hpp"
 
 #include <stdexcept>
 
 namespace bdem {
 
-WallSprings::WallSprings(std::vector<Wall> walls, const std::vector<WallContact>& contacts,
-                         std::size_t disks, const DofLayout& L)
+WallSpringDynamics::WallSpringDynamics(std::vector<Wall> walls,
+                                       const std::vector<WallContact>& contacts, std::size_t disks,
+                                       const DofLayout& L)
     : walls_(std::move(walls)), n_(disks), nc_(L.components), cx_(-1), cy_(-1) {
   for (int c = 0; c < L.components; ++c)
     if (L.kind[static_cast<std::size_t>(c)] == DofKind::translation) {
@@ -26,13 +27,13 @@ WallSprings::WallSprings(std::vector<Wall> walls, const std::vector<WallContact>
   comp_prev_.assign(particle_.size(), 0.0);
 }
 
-void WallSprings::set_displacement(std::size_t w, double ux, double uy, bool placed) {
+void WallSpringDynamics::set_displacement(std::size_t w, double ux, double uy, bool placed) {
   walls_.at(w).ux = ux;
   walls_.at(w).uy = uy;
   if (placed) prev_.at(w) = {ux, uy}; // the start state: placed, not moved
 }
 
-double WallSprings::update(const MotionState& s, double) {
+double WallSpringDynamics::update(const MotionState& s, double) {
   const double *ux = s.u[cx_], *uy = s.u[cy_];
   // Few particles touch a wall: serially.
   for (int p : particle_)
@@ -60,7 +61,7 @@ double WallSprings::update(const MotionState& s, double) {
   return energy;
 }
 
-void WallSprings::gather(std::size_t p0, std::size_t p1, double* f) const {
+void WallSpringDynamics::gather(std::size_t p0, std::size_t p1, double* f) const {
   if (fx_.empty()) return;
   for (std::size_t p = p0; p < p1; ++p, f += nc_) {
     f[cx_] += fx_[p];
@@ -68,7 +69,7 @@ void WallSprings::gather(std::size_t p0, std::size_t p1, double* f) const {
   }
 }
 
-void WallSprings::save(SavedState& out) const {
+void WallSpringDynamics::save(SavedState& out) const {
   std::vector<double> walls;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     walls.insert(walls.end(), {walls_[w].ux, walls_[w].uy, prev_[w].first, prev_[w].second});
@@ -76,7 +77,7 @@ void WallSprings::save(SavedState& out) const {
   out.put("walls/spring_compression", comp_prev_);
 }
 
-void WallSprings::restore(const SavedState& in) {
+void WallSpringDynamics::restore(const SavedState& in) {
   std::vector<double> walls;
   in.take("walls/displacement", walls, 4 * walls_.size());
   for (std::size_t w = 0; w < walls_.size(); ++w) {

@@ -1,4 +1,4 @@
-#include "interactions/Contacts.hpp"
+#include "interactions/disk_contact.hpp"
 
 #include <omp.h>
 
@@ -214,6 +214,38 @@ double Contacts::pass(const MotionState& s, double dt) {
     touching_ += touch[t];
   }
   return total;
+}
+
+void Contacts::add_stiffness_bound(const MotionState& s, double* rows) const {
+  BondLawParams cp;
+  cp.kn = p_.kn;
+  cp.ks = p_.ks;
+  const BondLaw law(cp);
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1], *r = s.radius;
+  for (std::size_t c = 0; c < pi_.size(); ++c) {
+    const int i = pi_[c], j = pj_[c];
+    const double dx = (x0[j] + ux[j]) - (x0[i] + ux[i]), dy = (y0[j] + uy[j]) - (y0[i] + uy[i]);
+    const double l = std::sqrt(dx * dx + dy * dy);
+    if (!(l > 0)) continue;
+    const Matrix6 K = law.stiffness(BondFrame{dx / l, dy / l, r[i], r[j], 0.0});
+    const int end[2] = {i, j};
+    for (int row = 0; row < 6; ++row) {
+      double sum = 0;
+      for (int q = 0; q < 6; ++q)
+        sum += std::abs(K(row, q));
+      rows[3 * end[row / 3] + row % 3] += sum;
+    }
+  }
+  const double h = std::sqrt(0.5);
+  for (std::size_t k = 0; k < s.n; ++k) {
+    const Matrix6 K = law.stiffness(BondFrame{h, h, r[k], r[k], 0.0});
+    for (int comp = 0; comp < 3; ++comp) {
+      double sum = 0;
+      for (int q = 0; q < 6; ++q)
+        sum += std::abs(K(comp, q));
+      rows[3 * k + comp] = std::max(rows[3 * k + comp], sum);
+    }
+  }
 }
 
 std::vector<Contacts::PairForce> Contacts::forces() const {

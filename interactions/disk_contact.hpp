@@ -54,6 +54,11 @@ public:
   void save(SavedState& out) const override;
   void restore(const SavedState& in) override;
 
+  /// Adds to rows (3 per disk: ux, uy, theta) a bound of the row sums |K| of the contacts'
+  /// stiffness for the stability limit (Gershgorin): the listed pairs at the state's positions,
+  /// each with its springs (a lever of its radius on each disk), and any disk as touching one of
+  /// its own size at least, along the diagonal (where |nx| + |ny| is largest).
+  void add_stiffness_bound(const MotionState& s, double* rows) const;
   /// Lists the candidate pairs of the current positions.
   void rebuild(const MotionState& s);
   /// Whether the list may miss a touching pair now (or was never built, or must take a broken
