@@ -55,8 +55,8 @@ struct MotionState {
   std::size_t n = 0;
   int components = 0;
   const double* x0[3] = {nullptr, nullptr, nullptr}; ///< reference coordinates, by axis
-  const double* u[6] = {};                           ///< displacements at n+1, by component
-  const double* v[6] = {};                           ///< velocities at n+1/2, by component
+  const double* u[6] = {}; ///< displacements by component, at `time` (n+1 in a step's update)
+  const double* v[6] = {}; ///< velocities by component, at the half step before (n+1/2)
   const double* radius = nullptr;
   long step = 0;   ///< n: the steps taken before the one being taken (0: the first)
   double time = 0; ///< of u
