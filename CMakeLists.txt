@@ -123,11 +123,14 @@ bdem_folder(interactions USES model SOURCES
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
-bdem_folder(solvers USES linalg parallel assembly model SOURCES
-  solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/particle_multigrid.cpp
+bdem_folder(solvers USES linalg parallel SOURCES
+  solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_system.cpp
+  solvers/petsc_options.cpp solvers/petsc_block_matrix.cpp solvers/petsc_assembled_matrix.cpp
+  solvers/petsc_mechanism_probe.cpp solvers/particle_multigrid.cpp solvers/pc_particle_mg.cpp
   solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   LINKS petsc::petsc cholmod::cholmod)
-bdem_folder(statics USES solvers assembly model parallel SOURCES statics/StaticSolve.cpp)
+bdem_folder(statics USES solvers assembly model parallel SOURCES
+  statics/StaticSolve.cpp statics/solver_input.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
   explicit/checkpoint_state.cpp)
