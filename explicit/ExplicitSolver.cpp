@@ -7,17 +7,21 @@
 #include <stdexcept>
 
 #include "interactions/bonded_disk_dynamics.hpp"
+#include "interactions/wall_spring.hpp"
 
 namespace bdem {
 
 ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p)
-    : model_(model), params_(p), layout_(DofLayout::disk2d()), n_(model.particles.size()),
+    : model_(model), params_(p), layout_(model.layout), n_(model.particles.size()),
       nc_(layout_.components), bonds_(std::make_unique<BondedDiskDynamics>(model)),
       walls_(model.walls, model.wall_contacts, n_, layout_) {
   if (!(p.damping >= 0 && p.damping < 1))
     throw std::invalid_argument("explicit.damping must lie in [0, 1)");
   if (!(p.safety > 0 && p.safety <= 1))
     throw std::invalid_argument("explicit.safety must lie in (0, 1]");
+  if (!free.layout().same_as(layout_))
+    throw std::invalid_argument("explicit solver: the unknowns are of another layout than the "
+                                "model's");
   const Particles& P = model.particles;
   x0_[0] = P.x;
   x0_[1] = P.y;
@@ -124,7 +128,7 @@ std::vector<BondForce> ExplicitSolver::bond_forces() const {
 }
 
 std::vector<WallReaction> ExplicitSolver::wall_reactions() const {
-  return bdem::wall_reactions(walls_.walls(), model_.wall_contacts, displacement());
+  return bdem::wall_reactions(walls_.walls(), model_.wall_contacts, displacement(), layout_);
 }
 
 EnergyBalance ExplicitSolver::energy() const {

@@ -11,7 +11,10 @@
 namespace bdem {
 
 BondedDiskDynamics::BondedDiskDynamics(const Model& m)
-    : model_(m), n_(m.particles.size()), m_(m.bonds.size()), kn_(m.law.kn), ks_(m.law.ks) {
+    : model_(m), law_(m.law), n_(m.particles.size()), m_(m.bonds.size()) {
+  if (!m.layout.same_as(DofLayout::disk2d()))
+    throw std::invalid_argument("bonded-disk bonds act on disks (ux, uy, theta): the model's "
+                                "particles are of another layout");
   const Bonds& B = m.bonds;
   bi_ = B.i;
   bj_ = B.j;
@@ -19,7 +22,7 @@ BondedDiskDynamics::BondedDiskDynamics(const Model& m)
   lj_.resize(m_);
   db_.resize(m_);
   for (std::size_t b = 0; b < m_; ++b) {
-    const BondFrame f = m.frame(b);
+    const BondFrame f = law_.frame(m, b);
     li_[b] = f.li;
     lj_[b] = f.lj;
     db_[b] = f.db; // sub-spring spacing; the law turns it into the bending stiffness
@@ -58,13 +61,13 @@ void BondedDiskDynamics::start_from(const MotionState& s, const std::vector<Bond
     const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
     fn_[b] = F[b].normal, fs_[b] = F[b].shear, mo_[b] = F[b].moment;
     double gi[3], gj[3];
-    BondLaw::internal_forces(now, F[b], gi, gj);
+    BondedDiskLaw::internal_forces(now, F[b], gi, gj);
     nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
   }
 }
 
 double BondedDiskDynamics::update(const MotionState& s, double dt) {
-  const BondLaw law(model_.law);
+  const BondedDiskLaw& law = law_;
   const bool breakable = model_.law.breakable();
   const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
   const double *vx = s.v[0], *vy = s.v[1], *w = s.v[2];
@@ -81,14 +84,14 @@ double BondedDiskDynamics::update(const MotionState& s, double dt) {
     for (long b = 0; b < static_cast<long>(m_); ++b) {
       if (broken_[b] != BondBreak::none) continue; // its pair is a contact now
       const int i = bi_[b], j = bj_[b];
-      energy += bonded_disk_energy(kn_, ks_, db_[b], BondForce{fn_[b], fs_[b], mo_[b]});
       const double dx = (x0[j] + ux[j]) - (x0[i] + ux[i]);
       const double dy = (y0[j] + uy[j]) - (y0[i] + uy[i]);
       const double qi[3] = {vx[i], vy[i], w[i]}, qj[3] = {vx[j], vy[j], w[j]};
       const double mx = dx - 0.5 * dt * (qj[0] - qi[0]), my = dy - 0.5 * dt * (qj[1] - qi[1]);
       const double lm = std::sqrt(mx * mx + my * my), l = std::sqrt(dx * dx + dy * dy);
       const BondFrame mid{mx / lm, my / lm, li_[b], lj_[b], db_[b]};
-      const BondStrain rate = BondLaw::strain(mid, qi, qj);
+      energy += law.energy(mid, BondForce{fn_[b], fs_[b], mo_[b]}); // at n: its d_b is the bond's
+      const BondStrain rate = BondedDiskLaw::strain(mid, qi, qj);
       const BondForce inc =
           law.force(mid, BondStrain{rate.normal * dt, rate.shear * dt, rate.rotation * dt});
       const BondForce F{fn_[b] + inc.normal, fs_[b] + inc.shear, mo_[b] + inc.moment};
@@ -100,8 +103,7 @@ double BondedDiskDynamics::update(const MotionState& s, double dt) {
           // What the books held for it at the step's start (the increment to F never acts on
           // the disks), less a compressed bond's normal part: the contact its pair becomes
           // takes that compression over (exactly for bonds formed touching).
-          lost += bonded_disk_energy(kn_, ks_, db_[b],
-                                     BondForce{fn_[b] > 0 ? fn_[b] : 0.0, fs_[b], mo_[b]});
+          lost += law.energy(now, BondForce{fn_[b] > 0 ? fn_[b] : 0.0, fs_[b], mo_[b]});
           fn_[b] = fs_[b] = mo_[b] = 0;
           nodal_[b] = Nodal{0, 0, 0, 0};
           continue;
@@ -111,7 +113,7 @@ double BondedDiskDynamics::update(const MotionState& s, double dt) {
       fs_[b] = F.shear;
       mo_[b] = F.moment;
       double gi[3], gj[3];
-      BondLaw::internal_forces(now, F, gi, gj);
+      BondedDiskLaw::internal_forces(now, F, gi, gj);
       nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]}; // on i; j gets -fx, -fy and its moment
       sum += std::sqrt(F.normal * F.normal + F.shear * F.shear);
     }

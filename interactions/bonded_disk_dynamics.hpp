@@ -1,7 +1,8 @@
 #pragma once
 // The dynamic part of the bonded-disk law (Sec. 2.1) for the explicit solver: the paper's
 // incremental bond law (Eq. 3-11). Every step the bond forces grow by D B v dt, B being the law's
-// kinematics (model/BondLaw) in the co-rotational frame of the bond's normal at mid-step, and act
+// kinematics (interactions/bonded_disk) in the co-rotational frame of the bond's normal at
+// mid-step, and act
 // along the bond's normal at the step's end; a bond whose forces meet the strength criterion
 // breaks (its pair becomes a contact, interactions/Contacts).
 //
@@ -13,18 +14,10 @@
 #include <vector>
 
 #include "interactions/Interaction.hpp"
+#include "interactions/bonded_disk.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
-
-/// The elastic energy F.D^-1.F / 2 a bonded-disk bond with forces F holds: normal kn, shear ks
-/// and bending kn d_b^2 / 4 (Eq. 4); a zero stiffness holds none. A contact is the law without
-/// the bending part (d_b = 0).
-inline double bonded_disk_energy(double kn, double ks, double db, const BondForce& F) {
-  return (kn > 0 ? 0.5 * F.normal * F.normal / kn : 0.0) +
-         (ks > 0 ? 0.5 * F.shear * F.shear / ks : 0.0) +
-         (db > 0 ? 2 * F.moment * F.moment / (kn * db * db) : 0.0);
-}
 
 class BondedDiskDynamics final : public DynamicBonds {
 public:
@@ -52,8 +45,8 @@ public:
 
 private:
   const Model& model_;
+  BondedDiskLaw law_;
   std::size_t n_ = 0, m_ = 0;
-  double kn_, ks_;
   std::vector<std::int32_t> bi_, bj_;
   std::vector<double> li_, lj_, db_; // lever arms and sub-spring spacing d_b (Eq. 1)
   std::vector<double> fn_, fs_, mo_; // bond forces

@@ -8,14 +8,22 @@
 #include <limits>
 #include <stdexcept>
 
-#include "interactions/bonded_disk_dynamics.hpp"
-#include "model/BondLaw.hpp"
+#include "interactions/bonded_disk.hpp"
 #include "model/Bonds.hpp"
 
 namespace bdem {
 namespace {
 constexpr long parallel_min = 8192; // pairs; below, one thread's pass beats waking the others
+
+// A contact's springs are the bonded-disk law's normal and shear springs, without bending.
+BondedDiskLaw contact_law(const ContactParams& p) {
+  BondLawParams law;
+  law.kn = p.kn;
+  law.ks = p.ks;
+  return BondedDiskLaw(law);
 }
+const BondFrame no_bending{0, 0, 0, 0, 0.0}; // d_b = 0: what the energy reads of a frame
+} // namespace
 
 double Contacts::update(const MotionState& s, double dt) {
   if (bonds_.newly_broken() > 0) invalidate(); // the broken bonds' pairs are candidates now
@@ -152,6 +160,7 @@ bool Contacts::stale(const MotionState& s) const {
 }
 
 double Contacts::pass(const MotionState& s, double dt) {
+  const BondedDiskLaw law = contact_law(p_);
   const long m = static_cast<long>(pi_.size());
   const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1], *r = s.radius;
   const double *vx = s.v[0], *vy = s.v[1], *w = s.v[2];
@@ -166,7 +175,7 @@ double Contacts::pass(const MotionState& s, double dt) {
     std::size_t on = 0;
 #pragma omp for schedule(static)
     for (long c = 0; c < m; ++c) {
-      e += bonded_disk_energy(kn, ks, 0.0, BondForce{fn_[c], fs_[c], 0.0});
+      e += law.energy(no_bending, BondForce{fn_[c], fs_[c], 0.0});
       const int i = pi_[c], j = pj_[c];
       const double dx = (x0[j] + ux[j]) - (x0[i] + ux[i]);
       const double dy = (y0[j] + uy[j]) - (y0[i] + uy[i]);
@@ -184,7 +193,7 @@ double Contacts::pass(const MotionState& s, double dt) {
       const BondFrame f{dx / d, dy / d, r[i] - 0.5 * depth, r[j] - 0.5 * depth, 0.0};
       const double qi[3] = {vx[i], vy[i], w[i]}, qj[3] = {vx[j], vy[j], w[j]};
       const double normal = kn * overlap;
-      double shear = fs_[c] + ks * BondLaw::strain(f, qi, qj).shear * dt;
+      double shear = fs_[c] + ks * BondedDiskLaw::strain(f, qi, qj).shear * dt;
       const double cap = mu * normal;
       if (std::abs(shear) > cap) { // sliding: the excess is friction's work
         // Friction's work: the disks' work on the spring (trapezoidal in its force, from the
@@ -195,7 +204,7 @@ double Contacts::pass(const MotionState& s, double dt) {
       fn_[c] = normal;
       fs_[c] = shear;
       double gi[3], gj[3];
-      BondLaw::internal_forces(f, BondForce{-normal, shear, 0.0}, gi, gj);
+      BondedDiskLaw::internal_forces(f, BondForce{-normal, shear, 0.0}, gi, gj);
       nodal_[c] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
     }
     energy[t] = e;
@@ -217,10 +226,7 @@ double Contacts::pass(const MotionState& s, double dt) {
 }
 
 void Contacts::add_stiffness_bound(const MotionState& s, double* rows) const {
-  BondLawParams cp;
-  cp.kn = p_.kn;
-  cp.ks = p_.ks;
-  const BondLaw law(cp);
+  const BondedDiskLaw law = contact_law(p_);
   const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1], *r = s.radius;
   for (std::size_t c = 0; c < pi_.size(); ++c) {
     const int i = pi_[c], j = pj_[c];

@@ -2,8 +2,8 @@
 // Contacts between disks not joined by an intact bond, as in classical DEM (paper Sec. 2.1: a
 // broken bond "turns into a contact pair"): a linear normal spring that only pushes, and a shear
 // spring whose force grows incrementally and is capped by Coulomb friction; no cohesion. The
-// kinematics are the bond law's (BondLaw::strain and internal_forces) with the contact point in
-// the middle of the overlap, so a contact and a bond see the same relative motion.
+// kinematics are the bond law's (BondedDiskLaw::strain and internal_forces) with the contact point
+// in the middle of the overlap, so a contact and a bond see the same relative motion.
 //
 // Pairs come from a Verlet list: every pair closer than Ri + Rj + skin when the list was built,
 // found with a cell grid (O(n)); it stays complete until some disk has moved by half the skin,

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "interactions/wall_spring.hpp"
+
 namespace bdem {
 
 WallSpringDynamics::WallSpringDynamics(std::vector<Wall> walls,
@@ -42,7 +44,7 @@ double WallSpringDynamics::update(const MotionState& s, double) {
   for (std::size_t c = 0; c < particle_.size(); ++c) {
     const Wall& w = walls_[wall_[c]];
     const int p = particle_[c];
-    const double comp = w.nx * (w.ux - ux[p]) + w.ny * (w.uy - uy[p]);
+    const double comp = wall_compression(w, ux[p], uy[p]);
     fx_[p] += w.kn * comp * w.nx;
     fy_[p] += w.kn * comp * w.ny;
     energy += 0.5 * w.kn * comp * comp;

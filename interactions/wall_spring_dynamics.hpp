@@ -1,7 +1,7 @@
 #pragma once
-// The planar walls' springs (model/Walls.hpp) in an explicit run: each disk-wall contact of the
-// model is a normal spring kn n n^T between the disk's translation and the wall's prescribed
-// displacement, the static solve's load (assembly) as a force. The walls move between steps; the
+// The planar walls' springs (model/Walls.hpp, the law in interactions/wall_spring.hpp) in an
+// explicit run: each disk-wall contact of the model is a normal spring kn n n^T between the
+// disk's translation and the wall's prescribed displacement. The walls move between steps; the
 // springs book the work their motion does, as the leapfrog's energy books need it.
 //
 // Unlike the other interactions, whose forces at n+1 come from the state at the step's end, a

@@ -10,6 +10,8 @@
 #include <string>
 
 #include "assembly/assemble_stiffness.hpp"
+#include "interactions/model_forces.hpp"
+#include "model/TrianglePacking.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "tests/builders.hpp"
 #include "tests/param_name.hpp"
