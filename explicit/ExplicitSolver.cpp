@@ -6,14 +6,14 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "interactions/bonded_disk_dynamics.hpp"
+#include "interactions/law_registry.hpp"
 #include "interactions/wall_spring.hpp"
 
 namespace bdem {
 
 ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p)
     : model_(model), params_(p), layout_(model.layout), n_(model.particles.size()),
-      nc_(layout_.components), bonds_(std::make_unique<BondedDiskDynamics>(model)),
+      nc_(layout_.components), bonds_(model_bond_dynamics(model)),
       walls_(model.walls, model.wall_contacts, n_, layout_) {
   if (!(p.damping >= 0 && p.damping < 1))
     throw std::invalid_argument("explicit.damping must lie in [0, 1)");
@@ -22,6 +22,11 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   if (!free.layout().same_as(layout_))
     throw std::invalid_argument("explicit solver: the unknowns are of another layout than the "
                                 "model's");
+  // Contacts and segment walls push and rub disks: they need the disks' rotations.
+  if ((p.contacts || !model.segments.empty()) && !layout_.same_as(DofLayout::disk2d()))
+    throw std::invalid_argument(
+        "contacts and segment walls act on disks (ux, uy, theta); bonds.law = \"" + model.law.name +
+        "\" has particles without rotations");
   const Particles& P = model.particles;
   x0_[0] = P.x;
   x0_[1] = P.y;
