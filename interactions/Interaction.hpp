@@ -76,8 +76,9 @@ class DynamicInteraction {
 public:
   virtual ~DynamicInteraction() = default;
   virtual std::string style() const = 0;
-  /// Forces at n+1 from u(n+1) and v(n+1/2) over the step dt. Returns the elastic energy the
-  /// interaction held at the step's start n (the energy books' share).
+  /// Forces at n+1 from u(n+1) and v(n+1/2) over the step dt (the wall springs': at n, from
+  /// the state at the step's start; interactions/wall_spring_dynamics.hpp). Returns the elastic
+  /// energy the interaction held at the step's start n (the energy books' share).
   virtual double update(const MotionState& s, double dt) = 0;
   /// Adds the forces acting on particles [p0, p1) into f: (p1 - p0) * components values,
   /// particle-major. Called from every thread on disjoint ranges.
