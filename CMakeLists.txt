@@ -119,7 +119,8 @@ bdem_folder(model USES parallel SOURCES
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
 bdem_folder(interactions USES model SOURCES
   interactions/bonded_disk.cpp interactions/wall_spring.cpp interactions/model_forces.cpp
-  interactions/law_registry.cpp interactions/central.cpp)
+  interactions/law_registry.cpp interactions/central.cpp interactions/bonded_disk_dynamics.cpp
+  interactions/disk_contact.cpp interactions/segment_wall.cpp interactions/wall_spring_dynamics.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
@@ -132,7 +133,8 @@ bdem_folder(solvers USES linalg parallel SOURCES
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
-  explicit/ExplicitSolver.cpp explicit/Contacts.cpp explicit/SegmentContacts.cpp)
+  explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
+  explicit/checkpoint_state.cpp)
 bdem_folder(reference USES solvers model linalg SOURCES
   reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
   reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)

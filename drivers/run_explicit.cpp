@@ -18,11 +18,12 @@
 namespace bdem {
 
 ExplicitParams explicit_params(const CaseConfig& c, const Model& m) {
-  // The explicit solver integrates the bonded disks' three DOFs (explicit/).
-  if (!m.layout.same_as(DofLayout::disk2d()))
-    throw CaseError(c.file + ": bonds.law = \"" + m.law.name +
-                    "\": the explicit solver runs the bonded-disk law only (bonds.law = "
-                    "\"bonded_disk\"); bdem static and bdem analyze take this law");
+  // Contacts push and rub disks: a law whose particles have no rotations has none.
+  if (c.contacts_on() && !m.layout.same_as(DofLayout::disk2d()))
+    throw CaseError(c.file + ": contacts act on disks (ux, uy, theta); bonds.law = \"" +
+                    m.law.name +
+                    "\" has particles without rotations: leave contacts.enabled "
+                    "out");
   check_explicit_scales(c, m);
   ExplicitParams p;
   p.damping = c.explicit_.damping;

@@ -45,7 +45,7 @@ struct ExplicitRunOptions {
 
 struct ExplicitRun {
   Model model;
-  std::vector<double> u; ///< 3n at the end
+  std::vector<double> u; ///< at the end: the layout's components per particle
   UcsMeasures measures;
   long steps = 0;
   bool converged = false; ///< reached the static tolerance (else stopped by max_steps)

@@ -1,538 +1,139 @@
+// The explicit solver's construction (the state of the model's layout, the interactions), its
+// start, and what it tells of its state. The step is in leapfrog_step.cpp, the time step in
+// stable_time_step.cpp, the checkpoint state in checkpoint_state.cpp.
 #include "explicit/ExplicitSolver.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <limits>
-#include <omp.h>
-#include <sstream>
+#include <stdexcept>
 
-#include "assembly/assemble_stiffness.hpp"
-#include "interactions/bonded_disk.hpp"
+#include "interactions/law_registry.hpp"
 #include "interactions/wall_spring.hpp"
 
 namespace bdem {
-namespace {
-
-// Gershgorin's bound on lambda_max(M^-1 K): max over rows of (sum |K_rc| + extra_r) / M_r.
-double gershgorin_bound(const SymmetricMatrix& K, const std::vector<double>& mass_of_unknown,
-                        std::vector<double> row) {
-  row.resize(K.n, 0.0);
-  for (long c = 0; c < K.n; ++c)
-    for (long k = K.colptr[c]; k < K.colptr[c + 1]; ++k) {
-      const double a = std::abs(K.values[k]);
-      row[K.rowind[k]] += a;
-      if (K.rowind[k] != c) row[c] += a;
-    }
-  double lam = 0;
-  for (long r = 0; r < K.n; ++r)
-    lam = std::max(lam, row[r] / mass_of_unknown[r]);
-  return lam;
-}
-
-// A checkpoint's time is its step count times dt, summed step by step: the rounding of n
-// additions is below n^2 eps dt, so for any run of fewer than ~10^7 steps a count off by one step
-// is told apart from it.
-void check_time(double time, long steps, double dt) {
-  const double n = static_cast<double>(steps);
-  const double slack = dt * (1e-9 + n * n * std::numeric_limits<double>::epsilon());
-  if (!(std::abs(time - n * dt) <= slack)) {
-    std::ostringstream m;
-    m.precision(17);
-    m << "'run/steps' is " << steps << " and 'run/dt' " << dt << ", so 'run/time' must be "
-      << n * dt << ", but it is " << time;
-    throw CheckpointError(m.str());
-  }
-}
-
-// Deterministic parallel sum and max: static schedule, per-thread partials combined in thread
-// order, so a given thread count always adds in the same order.
-struct Partials {
-  std::vector<double> sum, sum2, sum3, max;
-  explicit Partials(int threads)
-      : sum(threads, 0.0), sum2(threads, 0.0), sum3(threads, 0.0), max(threads, 0.0) {}
-  static double add(const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v)
-      s += x;
-    return s;
-  }
-  double total() const { return add(sum); }
-  double total2() const { return add(sum2); }
-  double total3() const { return add(sum3); }
-  double maximum() const { return *std::max_element(max.begin(), max.end()); }
-};
-
-} // namespace
 
 ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p)
-    : model_(model), params_(p), walls_(model.walls), n_(model.particles.size()),
-      m_(model.bonds.size()), kn_(model.law.kn), ks_(model.law.ks) {
+    : model_(model), params_(p), layout_(model.layout), n_(model.particles.size()),
+      nc_(layout_.components), bonds_(model_bond_dynamics(model)),
+      walls_(model.walls, model.wall_contacts, n_, layout_) {
   if (!(p.damping >= 0 && p.damping < 1))
     throw std::invalid_argument("explicit.damping must lie in [0, 1)");
   if (!(p.safety > 0 && p.safety <= 1))
     throw std::invalid_argument("explicit.safety must lie in (0, 1]");
+  if (!free.layout().same_as(layout_))
+    throw std::invalid_argument("explicit solver: the unknowns are of another layout than the "
+                                "model's");
+  // Contacts and segment walls push and rub disks: they need the disks' rotations.
+  if ((p.contacts || !model.segments.empty()) && !layout_.same_as(DofLayout::disk2d()))
+    throw std::invalid_argument(
+        "contacts and segment walls act on disks (ux, uy, theta); bonds.law = \"" + model.law.name +
+        "\" has particles without rotations");
   const Particles& P = model.particles;
-  x0_ = P.x;
-  y0_ = P.y;
-  for (auto* v : {&ux_, &uy_, &th_, &vx_, &vy_, &w_})
-    v->assign(n_, 0.0);
-  inv_m_.resize(n_);
-  inv_i_.resize(n_);
+  x0_[0] = P.x;
+  x0_[1] = P.y;
+  for (int c = 0; c < nc_; ++c) {
+    u_[c].assign(n_, 0.0);
+    v_[c].assign(n_, 0.0);
+  }
+  radius_ = P.radius;
+  inv_mass_.resize(n_);
+  if (layout_.count(DofKind::rotation) > 0) inv_inertia_.resize(n_);
   free_.resize(n_);
   for (std::size_t k = 0; k < n_; ++k) {
-    inv_m_[k] = 1 / P.mass[k];
-    inv_i_[k] = 1 / P.inertia[k];
-    free_[k] = static_cast<std::uint8_t>(free.active(k, 0) | free.active(k, 1) << 1 |
-                                         free.active(k, 2) << 2);
+    inv_mass_[k] = 1 / P.mass[k];
+    if (!inv_inertia_.empty()) inv_inertia_[k] = 1 / P.inertia[k];
+    std::uint8_t bits = 0;
+    for (int c = 0; c < nc_; ++c)
+      bits = static_cast<std::uint8_t>(bits | free.active(k, c) << c);
+    free_[k] = bits;
   }
-  const Bonds& B = model.bonds;
-  const BondedDiskLaw law(model.law);
-  bi_ = B.i;
-  bj_ = B.j;
-  li_.resize(m_);
-  lj_.resize(m_);
-  db_.resize(m_);
-  for (std::size_t b = 0; b < m_; ++b) {
-    const BondFrame f = law.frame(model, b);
-    li_[b] = f.li;
-    lj_[b] = f.lj;
-    db_[b] = f.db; // sub-spring spacing; the law turns it into the bending stiffness
+  for (int c = 0; c < nc_; ++c) {
+    inv_of_[c] = layout_.is_rotation(c) ? inv_inertia_.data() : inv_mass_.data();
+    if (!layout_.is_rotation(c)) translations_ = static_cast<std::uint8_t>(translations_ | 1u << c);
+    if (!layout_.is_rotation(c) && layout_.axis[c] == 1) cy_ = c;
   }
-  for (auto* v : {&fn_, &fs_, &mo_})
-    v->assign(m_, 0.0);
-  nodal_.assign(m_, Nodal{0, 0, 0, 0});
-  broken_.assign(m_, BondBreak::none);
-  width_.resize(m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    width_[b] = 2 * std::min(P.radius[bi_[b]], P.radius[bj_[b]]);
-  radius_ = P.radius;
-  if (2 * m_ + 1 > UINT32_MAX) throw std::length_error("explicit solver: too many bonds");
-  inc_ptr_.assign(n_ + 1, 0);
-  for (std::size_t b = 0; b < m_; ++b)
-    ++inc_ptr_[bi_[b] + 1], ++inc_ptr_[bj_[b] + 1];
-  for (std::size_t k = 0; k < n_; ++k)
-    inc_ptr_[k + 1] += inc_ptr_[k];
-  inc_.resize(inc_ptr_[n_]);
-  {
-    std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
-    for (std::size_t b = 0; b < m_; ++b) {
-      inc_[fill[bi_[b]]++] = static_cast<std::uint32_t>(2 * b);
-      inc_[fill[bj_[b]]++] = static_cast<std::uint32_t>(2 * b + 1);
-    }
-  }
-  for (const auto& c : model.wall_contacts) {
-    wall_particle_.push_back(c.particle);
-    wall_id_.push_back(c.wall);
-  }
-  if (!wall_particle_.empty()) {
-    ext_x_.assign(n_, 0.0);
-    ext_y_.assign(n_, 0.0);
-  }
-  for (const Wall& w : walls_)
-    wall_prev_.emplace_back(w.ux, w.uy);
-  wall_comp_prev_.assign(wall_particle_.size(), 0.0);
-  // Stability limit from the assembled stiffness of the same unknowns.
-  StiffnessAssembler a(model, free);
-  a.assemble();
-  std::vector<double> mass(free.size());
-  for (std::size_t k = 0; k < n_; ++k)
-    for (int c = 0; c < 3; ++c)
-      if (free.active(k, c)) mass[free.index(k, c)] = c < 2 ? P.mass[k] : P.inertia[k];
-  // Contacts add stiffness where disks touch: the pairs within reach now, each with the contact
-  // springs (a lever of its radius on each disk), enter the bound as well.
-  std::vector<double> extra(free.size(), 0.0);
   double rmean = 0;
   for (double r : P.radius)
     rmean += r / static_cast<double>(std::max<std::size_t>(1, n_));
   const double skin = p.skin > 0 ? p.skin : 0.5 * rmean;
   if (!model.segments.empty()) {
-    segments_.emplace(model.segments, skin);
-    segments_->rebuild(disk_state(), 0.0);
-    // Any disk may come to touch every wall: each wall's contact stiffness on each disk.
-    for (std::size_t k = 0; k < n_; ++k)
-      for (const SegmentWall& w : model.segments) {
-        const double R = P.radius[k];
-        const double rows[3] = {std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
-                                std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
-                                w.ks * R * (std::sqrt(2.0) + R)};
-        for (int comp = 0; comp < 3; ++comp)
-          if (free.active(k, comp)) extra[free.index(k, comp)] += rows[comp];
-      }
+    segments_.emplace(model.segments, skin, n_);
+    segments_->rebuild(motion_state(0.0), 0.0);
   }
   if (p.contacts) {
-    contacts_.emplace(*p.contacts, skin);
-    const DiskState st = disk_state();
-    contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
-    BondLawParams cp;
-    cp.kn = p.contacts->kn;
-    cp.ks = p.contacts->ks;
-    const BondedDiskLaw contact_law(cp);
-    for (const auto& c : contacts_->all_pairs()) {
-      const double dx = P.x[c.second] - P.x[c.first], dy = P.y[c.second] - P.y[c.first];
-      const double l = std::sqrt(dx * dx + dy * dy);
-      if (!(l > 0)) continue;
-      const BondFrame f{dx / l, dy / l, P.radius[c.first], P.radius[c.second], 0.0};
-      const Matrix6 Kc = contact_law.stiffness(f);
-      const int end[2] = {c.first, c.second};
-      for (int r = 0; r < 6; ++r) {
-        const int k = end[r / 3], comp = r % 3;
-        if (!free.active(k, comp)) continue;
-        double sum = 0;
-        for (int q = 0; q < 6; ++q)
-          sum += std::abs(Kc(r, q));
-        extra[free.index(k, comp)] += sum;
-      }
-    }
-    // A disk alone now may meet another later: each is bounded as touching at least one of its
-    // own size, along the diagonal (where |nx| + |ny| is largest).
-    for (std::size_t k = 0; k < n_; ++k) {
-      const double h = std::sqrt(0.5);
-      const Matrix6 Kc = contact_law.stiffness(BondFrame{h, h, P.radius[k], P.radius[k], 0.0});
-      for (int comp = 0; comp < 3; ++comp) {
-        if (!free.active(k, comp)) continue;
-        double sum = 0;
-        for (int q = 0; q < 6; ++q)
-          sum += std::abs(Kc(comp, q));
-        extra[free.index(k, comp)] = std::max(extra[free.index(k, comp)], sum);
-      }
-    }
+    contacts_.emplace(*p.contacts, skin, n_, *bonds_);
+    contacts_->rebuild(motion_state(0.0));
   }
-  const double lam = gershgorin_bound(a.matrix(), mass, extra);
-  dt_crit_ = lam > 0 ? 2 / std::sqrt(lam) : INFINITY;
-  if (p.dt) {
-    if (!(*p.dt > 0) || !std::isfinite(*p.dt))
-      throw UnstableTimeStep("explicit.dt must be a positive finite number");
-    if (*p.dt > dt_crit_) {
-      std::ostringstream s;
-      s << "explicit.dt = " << *p.dt << " s is above the stability limit " << dt_crit_
-        << " s of this model (2/sqrt(lambda_max(M^-1 K)), Gershgorin bound); use at most that, "
-           "or leave explicit.dt out to take explicit.safety times it";
-      throw UnstableTimeStep(s.str());
-    }
-    dt_ = *p.dt;
-  } else {
-    if (!std::isfinite(dt_crit_))
-      throw UnstableTimeStep("the model has no stiffness: no time step");
-    dt_ = p.safety * dt_crit_;
-  }
+  choose_time_step(free);
+  // The particle pass gathers the forces in this order (the walls' first).
+  if (!walls_.empty()) gathered_.push_back(&walls_);
+  gathered_.push_back(bonds_.get());
+  if (contacts_) gathered_.push_back(&*contacts_);
+  if (segments_) gathered_.push_back(&*segments_);
 }
 
 void ExplicitSolver::start_from(const std::vector<double>& u, const std::vector<BondForce>& F) {
   if (steps_ != 0) throw std::logic_error("start_from: the run has begun");
-  if (u.size() != 3 * n_ || F.size() != m_)
-    throw std::invalid_argument("start_from: expected 3n displacements and a force per bond");
-  for (std::size_t k = 0; k < n_; ++k) {
-    ux_[k] = u[3 * k], uy_[k] = u[3 * k + 1], th_[k] = u[3 * k + 2];
-    vx_[k] = vy_[k] = w_[k] = 0;
-  }
-  // The bonds carry the static forces along their normals at u, as a bond pass would leave them.
-  for (std::size_t b = 0; b < m_; ++b) {
-    const int i = bi_[b], j = bj_[b];
-    const double dx = (x0_[j] + ux_[j]) - (x0_[i] + ux_[i]);
-    const double dy = (y0_[j] + uy_[j]) - (y0_[i] + uy_[i]);
-    const double l = std::sqrt(dx * dx + dy * dy);
-    const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
-    fn_[b] = F[b].normal, fs_[b] = F[b].shear, mo_[b] = F[b].moment;
-    double gi[3], gj[3];
-    BondedDiskLaw::internal_forces(now, F[b], gi, gj);
-    nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]};
-  }
+  const auto nc = static_cast<std::size_t>(nc_);
+  if (u.size() != nc * n_)
+    throw std::invalid_argument("start_from: expected a full vector of displacements");
+  for (std::size_t k = 0; k < n_; ++k)
+    for (std::size_t c = 0; c < nc; ++c) {
+      u_[c][k] = u[nc * k + c];
+      v_[c][k] = 0;
+    }
+  bonds_->start_from(motion_state(0.0), F);
   // The segment walls press as the overlaps at u say, without shear (the static walls had
-  // none): a pass of no duration, which does no work and leaves no shear.
-  if (segments_) {
-    segments_->rebuild(disk_state(), 0.0);
-    segments_->pass(disk_state(), 0.0, 0.0);
-  }
+  // none).
+  if (segments_) segments_->start_from(motion_state(0.0));
   if (contacts_) contacts_->invalidate();
 }
 
 void ExplicitSolver::set_wall_displacement(std::size_t wall, double ux, double uy) {
-  walls_.at(wall).ux = ux;
-  walls_.at(wall).uy = uy;
   // Before the first step this places the wall (the start state), it does not move it.
-  if (steps_ == 0) wall_prev_.at(wall) = {ux, uy};
+  walls_.set_displacement(wall, ux, uy, steps_ == 0);
 }
 
-void ExplicitSolver::step() {
-  const double dt = dt_, alpha = params_.damping, gravity = model_.gravity;
-  // Wall springs act on few particles: add them up first, serially.
-  for (int p : wall_particle_)
-    ext_x_[p] = ext_y_[p] = 0.0;
-  double wall_energy_n = 0;
-  for (std::size_t c = 0; c < wall_particle_.size(); ++c) {
-    const Wall& w = walls_[wall_id_[c]];
-    const int p = wall_particle_[c];
-    const double comp = w.nx * (w.ux - ux_[p]) + w.ny * (w.uy - uy_[p]);
-    ext_x_[p] += w.kn * comp * w.nx;
-    ext_y_[p] += w.kn * comp * w.ny;
-    wall_energy_n += 0.5 * w.kn * comp * comp;
-    // The wall's work as the leapfrog's books have it: a wall moved by `move` since the last
-    // step does kn move (comp(n) + comp(n-1)) / 2 on a spring, with the compressions this step
-    // and the last one used (then work = change of kinetic + elastic energy exactly, for these
-    // linear springs, undamped).
-    const double move = w.nx * (w.ux - wall_prev_[wall_id_[c]].first) +
-                        w.ny * (w.uy - wall_prev_[wall_id_[c]].second);
-    if (steps_ == 0) wall_comp_prev_[c] = comp - move; // the start: placed, not yet moved
-    wall_work_ += w.kn * move * 0.5 * (comp + wall_comp_prev_[c]);
-    wall_comp_prev_[c] = comp;
+MotionState ExplicitSolver::motion_state(double time) const {
+  MotionState s;
+  s.n = n_;
+  s.components = nc_;
+  for (int a = 0; a < layout_.dim; ++a)
+    s.x0[a] = x0_[a].data();
+  for (int c = 0; c < nc_; ++c) {
+    s.u[c] = u_[c].data();
+    s.v[c] = v_[c].data();
   }
-  for (std::size_t k = 0; k < walls_.size(); ++k)
-    wall_prev_[k] = {walls_[k].ux, walls_[k].uy};
-  const bool has_ext = !ext_x_.empty();
-  const int threads = omp_get_max_threads();
-  Partials part(threads);
-  const auto t0 = std::chrono::steady_clock::now();
-  // Waking threads costs more than small models' whole step.
-#pragma omp parallel if (n_ > 4096)
-  {
-    const int t = omp_get_thread_num();
-    double ke = 0, fmax = 0, damped = 0, weight_height = 0;
-#pragma omp for schedule(static)
-    for (long p = 0; p < static_cast<long>(n_); ++p) {
-      double f[3] = {has_ext ? ext_x_[p] : 0.0, has_ext ? ext_y_[p] : 0.0, 0.0};
-      for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
-        const Nodal& g = nodal_[inc_[e] >> 1];
-        if ((inc_[e] & 1) == 0) {
-          f[0] += g.fx;
-          f[1] += g.fy;
-          f[2] += g.mi;
-        } else {
-          f[0] -= g.fx;
-          f[1] -= g.fy;
-          f[2] += g.mj;
-        }
-      }
-      if (contacts_) contacts_->gather(static_cast<std::size_t>(p), f);
-      if (segments_) segments_->gather(static_cast<std::size_t>(p), f);
-      if (gravity) {
-        f[1] -= gravity / inv_m_[p];
-        weight_height += uy_[p] / inv_m_[p]; // sum m uy(n): gravity's work so far
-      }
-      double* v[3] = {&vx_[p], &vy_[p], &w_[p]};
-      double* u[3] = {&ux_[p], &uy_[p], &th_[p]};
-      const double inv[3] = {inv_m_[p], inv_m_[p], inv_i_[p]};
-      for (int c = 0; c < 3; ++c) {
-        if (!((free_[p] >> c) & 1)) continue;
-        if (c < 2) fmax = std::max(fmax, std::abs(f[c]));
-        const double vold = *v[c];
-        // Cundall's local damping: a force share alpha*|f| always against the motion.
-        const double drag = alpha * std::abs(f[c]) * (vold > 0 ? 1.0 : vold < 0 ? -1.0 : 0.0);
-        const double vnew = vold + dt * (f[c] - drag) * inv[c];
-        ke += 0.5 * vold * vnew / inv[c];
-        damped += drag * 0.5 * (vold + vnew) * dt; // the damping force's work, at mid-step speed
-        *v[c] = vnew;
-        *u[c] += dt * vnew;
-      }
-    }
-    part.sum[t] = ke;
-    part.sum2[t] = damped;
-    part.sum3[t] = weight_height;
-    part.max[t] = fmax;
-  }
-  kinetic_ = part.total();
-  damping_work_ += part.total2();
-  if (gravity) {
-    if (steps_ == 0) mass_uy_start_ = part.total3();
-    gravity_work_ = gravity * (mass_uy_start_ - part.total3()); // exact: the weight is constant
-  }
-  const double fmax = part.maximum();
-  const auto t1 = std::chrono::steady_clock::now();
-  const double bonds = bond_pass();
-  const auto t2 = std::chrono::steady_clock::now();
-  potential_ = wall_energy_n + bonds + contact_pass() + segment_pass();
-  timings_.particles += std::chrono::duration<double>(t1 - t0).count();
-  timings_.bonds += std::chrono::duration<double>(t2 - t1).count();
-  if (steps_ == 0) initial_elastic_ = potential_;
-  unbalanced_ = mean_bond_force_ > 0 ? fmax / mean_bond_force_ : (fmax > 0 ? INFINITY : 0.0);
-  time_ += dt;
-  ++steps_;
+  s.radius = radius_.data();
+  s.step = steps_;
+  s.time = time;
+  return s;
 }
 
-// Bond forces from u(n+1), v(n+1/2): increments along the mid-step normal (exact for a rigid
-// rotation: the chord of each particle's arc is normal to the bisector), directions at n+1.
-// Returns the bonds' elastic energy before the update (at step n): kn, ks and the bending
-// stiffness kn d_b^2 / 4 of Eq. 4.
-void ExplicitSolver::advance_kinematically(const std::vector<double>& u_next,
-                                           const std::vector<double>& v_half) {
-  if (u_next.size() != 3 * n_ || v_half.size() != 3 * n_)
-    throw std::invalid_argument("advance_kinematically: expected 3n values");
-  for (std::size_t k = 0; k < n_; ++k) {
-    ux_[k] = u_next[3 * k];
-    uy_[k] = u_next[3 * k + 1];
-    th_[k] = u_next[3 * k + 2];
-    vx_[k] = v_half[3 * k];
-    vy_[k] = v_half[3 * k + 1];
-    w_[k] = v_half[3 * k + 2];
-  }
-  potential_ = bond_pass() + contact_pass() + segment_pass();
-  time_ += dt_;
-  ++steps_;
+namespace {
+// Particle after particle, the layout's components of each.
+std::vector<double> full_vector(const std::array<std::vector<double>, 6>& by_component, int nc,
+                                std::size_t n) {
+  std::vector<double> out(static_cast<std::size_t>(nc) * n);
+  for (std::size_t k = 0; k < n; ++k)
+    for (int c = 0; c < nc; ++c)
+      out[static_cast<std::size_t>(nc) * k + c] = by_component[c][k];
+  return out;
+}
+} // namespace
+
+std::vector<double> ExplicitSolver::displacement() const {
+  return full_vector(u_, nc_, n_);
+}
+std::vector<double> ExplicitSolver::velocity() const {
+  return full_vector(v_, nc_, n_);
 }
 
-double ExplicitSolver::bond_pass() {
-  const double dt = dt_;
-  const BondedDiskLaw law(model_.law);
-  const bool breakable = model_.law.breakable();
-  const int threads = omp_get_max_threads();
-  Partials part(threads);
-  std::vector<double> released(threads, 0.0);
-  std::vector<std::size_t> breaks(threads, 0);
-#pragma omp parallel if (m_ > 8192)
-  {
-    const int t = omp_get_thread_num();
-    double sum = 0, energy = 0, lost = 0;
-    std::size_t now_broken = 0;
-#pragma omp for schedule(static)
-    for (long b = 0; b < static_cast<long>(m_); ++b) {
-      if (broken_[b] != BondBreak::none) continue; // its pair is a contact now
-      const int i = bi_[b], j = bj_[b];
-      energy += (kn_ > 0 ? 0.5 * fn_[b] * fn_[b] / kn_ : 0.0) +
-                (ks_ > 0 ? 0.5 * fs_[b] * fs_[b] / ks_ : 0.0) +
-                (db_[b] > 0 ? 2 * mo_[b] * mo_[b] / (kn_ * db_[b] * db_[b]) : 0.0);
-      const double dx = (x0_[j] + ux_[j]) - (x0_[i] + ux_[i]);
-      const double dy = (y0_[j] + uy_[j]) - (y0_[i] + uy_[i]);
-      const double qi[3] = {vx_[i], vy_[i], w_[i]}, qj[3] = {vx_[j], vy_[j], w_[j]};
-      const double mx = dx - 0.5 * dt * (qj[0] - qi[0]), my = dy - 0.5 * dt * (qj[1] - qi[1]);
-      const double lm = std::sqrt(mx * mx + my * my), l = std::sqrt(dx * dx + dy * dy);
-      const BondFrame mid{mx / lm, my / lm, li_[b], lj_[b], db_[b]};
-      const BondStrain rate = BondedDiskLaw::strain(mid, qi, qj);
-      const BondForce inc =
-          law.force(mid, BondStrain{rate.normal * dt, rate.shear * dt, rate.rotation * dt});
-      const BondForce F{fn_[b] + inc.normal, fs_[b] + inc.shear, mo_[b] + inc.moment};
-      const BondFrame now{dx / l, dy / l, li_[b], lj_[b], db_[b]};
-      if (breakable) {
-        if (const BondBreak how = law.breaks(now, F, width_[b]); how != BondBreak::none) {
-          broken_[b] = how;
-          ++now_broken;
-          // What the books held for it at the step's start (the increment to F never acts on
-          // the disks), less a compressed bond's normal part: the contact its pair becomes
-          // takes that compression over (exactly for bonds formed touching).
-          lost += (kn_ > 0 && fn_[b] > 0 ? 0.5 * fn_[b] * fn_[b] / kn_ : 0.0) +
-                  (ks_ > 0 ? 0.5 * fs_[b] * fs_[b] / ks_ : 0.0) +
-                  (db_[b] > 0 ? 2 * mo_[b] * mo_[b] / (kn_ * db_[b] * db_[b]) : 0.0);
-          fn_[b] = fs_[b] = mo_[b] = 0;
-          nodal_[b] = Nodal{0, 0, 0, 0};
-          continue;
-        }
-      }
-      fn_[b] = F.normal;
-      fs_[b] = F.shear;
-      mo_[b] = F.moment;
-      double gi[3], gj[3];
-      BondedDiskLaw::internal_forces(now, F, gi, gj);
-      nodal_[b] = Nodal{-gi[0], -gi[1], -gi[2], -gj[2]}; // on i; j gets -fx, -fy and its moment
-      sum += std::sqrt(F.normal * F.normal + F.shear * F.shear);
-    }
-    part.sum[t] = sum;
-    part.sum2[t] = energy;
-    released[t] = lost;
-    breaks[t] = now_broken;
-  }
-  std::size_t newly = 0;
-  for (int t = 0; t < threads; ++t) {
-    breakage_energy_ += released[t];
-    newly += breaks[t];
-  }
-  broken_count_ += newly;
-  if (newly && contacts_) contacts_->invalidate(); // the broken bonds' pairs are candidates now
-  const std::size_t intact = m_ - broken_count_;
-  mean_bond_force_ = intact ? part.total() / static_cast<double>(intact) : 0.0;
-  return part.total2();
+std::vector<BondForce> ExplicitSolver::bond_forces() const {
+  return bonds_->forces();
 }
 
-double ExplicitSolver::contact_pass() {
-  if (!contacts_) return 0;
-  const DiskState st = disk_state();
-  const auto t0 = std::chrono::steady_clock::now();
-  if (contacts_->stale(st)) contacts_->rebuild(st, [this](int i, int j) { return bonded(i, j); });
-  const auto t1 = std::chrono::steady_clock::now();
-  const double e = contacts_->pass(st, dt_);
-  timings_.detection += std::chrono::duration<double>(t1 - t0).count();
-  timings_.contacts += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  return e;
-}
-
-void ExplicitSolver::save(SavedState& out) const {
-  out.put("disks/ux", ux_), out.put("disks/uy", uy_), out.put("disks/theta", th_);
-  out.put("disks/vx", vx_), out.put("disks/vy", vy_), out.put("disks/omega", w_);
-  out.put("bonds/normal", fn_), out.put("bonds/shear", fs_), out.put("bonds/moment", mo_);
-  std::vector<double> nodal, walls, prev;
-  for (const Nodal& g : nodal_)
-    nodal.insert(nodal.end(), {g.fx, g.fy, g.mi, g.mj});
-  out.put("bonds/nodal", nodal);
-  std::vector<std::int64_t> broken(m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    broken[b] = static_cast<std::int64_t>(broken_[b]);
-  out.put("bonds/broken", broken);
-  for (std::size_t w = 0; w < walls_.size(); ++w)
-    walls.insert(walls.end(),
-                 {walls_[w].ux, walls_[w].uy, wall_prev_[w].first, wall_prev_[w].second});
-  out.put("walls/displacement", walls);
-  out.put("walls/spring_compression", wall_comp_prev_);
-  out.put("run/dt", dt_);
-  out.put("run/time", time_);
-  out.put_count("run/steps", steps_);
-  // A checkpoint holds finite numbers only (io/Checkpoint refuses any other): the unbalanced
-  // ratio is infinite while no bond carries force, so that travels as a flag.
-  const bool unbounded = std::isinf(unbalanced_);
-  out.put("run/energies",
-          std::vector<double>{kinetic_, potential_, unbounded ? 0.0 : unbalanced_, mean_bond_force_,
-                              breakage_energy_, wall_work_, damping_work_, initial_elastic_,
-                              gravity_work_, mass_uy_start_});
-  out.put_count("run/unbalanced_infinite", unbounded);
-  out.put_count("bonds/broken_count", static_cast<std::int64_t>(broken_count_));
-  if (contacts_) contacts_->save(out);
-  if (segments_) segments_->save(out);
-}
-
-void ExplicitSolver::restore(const SavedState& in) {
-  in.take("disks/ux", ux_, n_), in.take("disks/uy", uy_, n_), in.take("disks/theta", th_, n_);
-  in.take("disks/vx", vx_, n_), in.take("disks/vy", vy_, n_), in.take("disks/omega", w_, n_);
-  in.take("bonds/normal", fn_, m_), in.take("bonds/shear", fs_, m_);
-  in.take("bonds/moment", mo_, m_);
-  // After the arrays, whose lengths tell another model apart first.
-  if (in.scalar("run/dt") != dt_)
-    throw CheckpointError("'run/dt' differs from this run's time step (another model or other "
-                          "explicit parameters)");
-  std::vector<double> nodal, walls;
-  in.take("bonds/nodal", nodal, 4 * m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    nodal_[b] = {nodal[4 * b], nodal[4 * b + 1], nodal[4 * b + 2], nodal[4 * b + 3]};
-  std::vector<std::int64_t> broken;
-  in.take("bonds/broken", broken, m_);
-  for (std::size_t b = 0; b < m_; ++b) {
-    if (broken[b] < 0 || broken[b] > 2)
-      throw CheckpointError("'bonds/broken' of bond " + std::to_string(b) + " is " +
-                            std::to_string(broken[b]) + ", not a break kind (0, 1 or 2)");
-    broken_[b] = static_cast<BondBreak>(broken[b]);
-  }
-  in.take("walls/displacement", walls, 4 * walls_.size());
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    walls_[w].ux = walls[4 * w], walls_[w].uy = walls[4 * w + 1];
-    wall_prev_[w] = {walls[4 * w + 2], walls[4 * w + 3]};
-  }
-  in.take("walls/spring_compression", wall_comp_prev_, wall_particle_.size());
-  steps_ = static_cast<long>(in.count_in("run/steps", 0, std::numeric_limits<long>::max()));
-  time_ = in.scalar("run/time");
-  check_time(time_, steps_, dt_);
-  std::vector<double> e;
-  in.take("run/energies", e, 10);
-  kinetic_ = e[0], potential_ = e[1], unbalanced_ = e[2], mean_bond_force_ = e[3];
-  breakage_energy_ = e[4], wall_work_ = e[5], damping_work_ = e[6], initial_elastic_ = e[7];
-  gravity_work_ = e[8], mass_uy_start_ = e[9];
-  if (in.count_in("run/unbalanced_infinite", 0, 1) != 0) unbalanced_ = INFINITY;
-  const auto broken_now = static_cast<std::int64_t>(std::count_if(
-      broken_.begin(), broken_.end(), [](BondBreak k) { return k != BondBreak::none; }));
-  if (in.count("bonds/broken_count") != broken_now)
-    throw CheckpointError("'bonds/broken_count' is " +
-                          std::to_string(in.count("bonds/broken_count")) +
-                          ", but 'bonds/broken' "
-                          "flags " +
-                          std::to_string(broken_now) + " bonds broken");
-  broken_count_ = static_cast<std::size_t>(broken_now);
-  if (contacts_) contacts_->restore(in, n_);
-  if (segments_) segments_->restore(in, n_);
+std::vector<WallReaction> ExplicitSolver::wall_reactions() const {
+  return bdem::wall_reactions(walls_.walls(), model_.wall_contacts, displacement(), layout_);
 }
 
 EnergyBalance ExplicitSolver::energy() const {
@@ -540,71 +141,13 @@ EnergyBalance ExplicitSolver::energy() const {
   e.kinetic = kinetic_;
   e.elastic = potential_;
   e.initial = initial_elastic_;
-  e.work = wall_work_ + (segments_ ? segments_->work() : 0.0);
+  e.work = walls_.work() + (segments_ ? segments_->work() : 0.0);
   e.gravity = gravity_work_;
   e.damping = damping_work_;
   e.friction =
       (contacts_ ? contacts_->dissipated() : 0.0) + (segments_ ? segments_->dissipated() : 0.0);
-  e.breakage = breakage_energy_;
+  e.breakage = bonds_->breakage_energy();
   return e;
-}
-
-double ExplicitSolver::segment_pass() {
-  if (!segments_) return 0;
-  const DiskState st = disk_state();
-  const double t = time_ + dt_; // the positions are those at the step's end
-  const auto t0 = std::chrono::steady_clock::now();
-  if (segments_->stale(st, t)) segments_->rebuild(st, t);
-  const auto t1 = std::chrono::steady_clock::now();
-  const double e = segments_->pass(st, dt_, t);
-  timings_.detection += std::chrono::duration<double>(t1 - t0).count();
-  timings_.contacts += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  return e;
-}
-
-DiskState ExplicitSolver::disk_state() const {
-  return {x0_.data(), y0_.data(), ux_.data(), uy_.data(), radius_.data(),
-          vx_.data(), vy_.data(), w_.data(),  n_};
-}
-
-bool ExplicitSolver::bonded(int a, int b) const {
-  for (long e = inc_ptr_[a]; e < inc_ptr_[a + 1]; ++e) {
-    const std::size_t bond = inc_[e] >> 1;
-    if (broken_[bond] != BondBreak::none) continue;
-    if (bi_[bond] == b || bj_[bond] == b) return true;
-  }
-  return false;
-}
-
-namespace {
-std::vector<double> interleave(const std::vector<double>& a, const std::vector<double>& b,
-                               const std::vector<double>& c) {
-  std::vector<double> out(3 * a.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    out[3 * k] = a[k];
-    out[3 * k + 1] = b[k];
-    out[3 * k + 2] = c[k];
-  }
-  return out;
-}
-} // namespace
-
-std::vector<double> ExplicitSolver::displacement() const {
-  return interleave(ux_, uy_, th_);
-}
-std::vector<double> ExplicitSolver::velocity() const {
-  return interleave(vx_, vy_, w_);
-}
-
-std::vector<BondForce> ExplicitSolver::bond_forces() const {
-  std::vector<BondForce> f(m_);
-  for (std::size_t b = 0; b < m_; ++b)
-    f[b] = {fn_[b], fs_[b], mo_[b]};
-  return f;
-}
-
-std::vector<WallReaction> ExplicitSolver::wall_reactions() const {
-  return bdem::wall_reactions(walls_, model_.wall_contacts, displacement());
 }
 
 } // namespace bdem

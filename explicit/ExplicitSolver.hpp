@@ -1,22 +1,31 @@
 #pragma once
-// Damped explicit dynamics of the same bonded model the static solver takes: central-difference
-// (leapfrog) time integration of ux, uy, theta with the paper's incremental bond law (Eq. 3-11):
-// every step, the bond forces grow by D B v dt, B being model/BondLaw's kinematics evaluated with
-// the bond's normal at mid-step, and act along the bond's current normal. Cundall's local
-// non-viscous damping brings quasi-static loading to rest.
+// Damped explicit dynamics of the same model the static solver takes: central-difference
+// (leapfrog) time integration of every DOF of the model's layout (model/DofLayout: ux, uy, theta
+// of a disk; the translations of a point), the inertia of each by its kind (a translation: the
+// particle's mass; a rotation: its moment of inertia). The forces come from dynamic interactions
+// (interactions/Interaction.hpp): the law's bonds (the bonded-disk law's incremental update,
+// Eq. 3-11, in the co-rotational frame at mid-step), the wall springs, the contacts and the
+// segment walls; the solver contains no kinematics. Cundall's local non-viscous damping brings
+// quasi-static loading to rest.
 //
-// Data layout for speed: particle state as structure of arrays, bonds as contiguous arrays, a
-// bond pass (forces, parallel over bonds) and a particle pass (gather and integrate, parallel over
-// particles, through a CSR of each particle's bonds): no atomics, and the same thread count gives
-// bit-identical runs.
+// Data layout for speed: the particle state as structure of arrays (one per component), each
+// interaction updated once per step over its whole list (parallel inside), and a particle pass
+// (parallel over particles, static schedule) that gathers every interaction's forces on a block
+// of particles into a small buffer and integrates them: no atomics, no virtual call per bond or
+// per particle, and the same thread count gives bit-identical runs.
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "assembly/DofMap.hpp"
-#include "explicit/Contacts.hpp"
-#include "explicit/SegmentContacts.hpp"
+#include "interactions/Interaction.hpp"
+#include "interactions/disk_contact.hpp"
+#include "interactions/segment_wall.hpp"
+#include "interactions/wall_spring_dynamics.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -64,6 +73,9 @@ public:
   /// solve, so the two answer the same problem). The model's walls move as set_wall_displacement
   /// says; the model must outlive the solver.
   ExplicitSolver(const Model& model, const DofMap& free, const ExplicitParams& p);
+  // The particle pass holds pointers to the interactions' members.
+  ExplicitSolver(const ExplicitSolver&) = delete;
+  ExplicitSolver& operator=(const ExplicitSolver&) = delete;
 
   /// 2 / sqrt(lambda_max(M^-1 K)), lambda_max bounded by Gershgorin's theorem on the assembled
   /// stiffness (walls included): a safe lower bound of the true stability limit.
@@ -75,20 +87,24 @@ public:
   /// Before the first step: where the wall starts; after: where it has moved to by this step's
   /// end (the work it does on the disks counts).
   void set_wall_displacement(std::size_t wall, double ux, double uy);
-  /// Before the first step: begin at displacements u (3n, at rest) with bond forces F (one per
-  /// bond, as the static solve's bond_forces gives them), e.g. a static equilibrium, instead of
-  /// the unloaded reference. Segment walls press on the disks as their overlaps at u say.
+  /// Before the first step: begin at displacements u (a full vector of the layout, at rest) with
+  /// bond forces F (one per bond, as the static solve's bond_forces gives them), e.g. a static
+  /// equilibrium, instead of the unloaded reference. Segment walls press on the disks as their
+  /// overlaps at u say.
   void start_from(const std::vector<double>& u, const std::vector<BondForce>& F);
-  const std::vector<Wall>& walls() const { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_.walls(); }
+  /// What each particle carries: the model's layout.
+  const DofLayout& layout() const { return layout_; }
 
-  /// Advance one step: u(n) -> u(n+1), v(n-1/2) -> v(n+1/2), bond forces to n+1.
+  /// Advance one step: u(n) -> u(n+1), v(n-1/2) -> v(n+1/2), the interactions' forces to n+1.
   void step();
   /// Advance one step along a prescribed motion instead of the equations of motion: the state
-  /// becomes u(n+1) (3n) and v(n+1/2) (3n), and the bonds respond as in step().
+  /// becomes u(n+1) and v(n+1/2) (full vectors), and the bonds, contacts and segment walls
+  /// respond as in step().
   void advance_kinematically(const std::vector<double>& u_next, const std::vector<double>& v_half);
 
-  std::vector<double> displacement() const; ///< 3n at the current step
-  std::vector<double> velocity() const;     ///< 3n, at the last half step
+  std::vector<double> displacement() const; ///< full vector at the current step
+  std::vector<double> velocity() const;     ///< full vector, at the last half step
   std::vector<BondForce> bond_forces() const;
   std::vector<WallReaction> wall_reactions() const;
 
@@ -99,14 +115,14 @@ public:
   double total_energy() const { return kinetic_ + potential_; }
   /// The elastic part of that (bonds and walls), summed during the step at no extra pass.
   double elastic_energy() const { return potential_; }
-  /// max |net force| on a free translational DOF / mean |bond force|, at the last step.
+  /// max |net force| on a free translation / mean |bond force|, at the last step.
   double unbalanced_ratio() const { return unbalanced_; }
 
   /// Per bond: BondBreak::none while intact, else how it broke.
-  const std::vector<BondBreak>& broken() const { return broken_; }
-  std::size_t broken_count() const { return broken_count_; }
+  const std::vector<BondBreak>& broken() const { return bonds_->broken(); }
+  std::size_t broken_count() const { return bonds_->broken_count(); }
   /// Elastic energy the bonds held when they broke (lost with them), since the start.
-  double breakage_energy() const { return breakage_energy_; }
+  double breakage_energy() const { return bonds_->breakage_energy(); }
   EnergyBalance energy() const;
   const ExplicitTimings& timings() const { return timings_; }
 
@@ -121,50 +137,47 @@ public:
   const SegmentContacts* segment_walls() const { return segments_ ? &*segments_ : nullptr; }
 
 private:
-  double bond_pass();
-  double contact_pass();
-  double segment_pass();
-  DiskState disk_state() const;
-  bool bonded(int a, int b) const;
+  /// The particles' state now, at `time`.
+  MotionState motion_state(double time) const;
+  /// The integration of the forces on particles [p0, p1) of one thread's share.
+  struct PassSums {
+    double kinetic = 0, fmax = 0, damped = 0, weight_height = 0;
+  };
+  template <int NC>
+  void integrate(std::size_t p0, std::size_t p1, double* force, PassSums& sums);
+  template <class I>
+  double timed_update(I& interaction);
+  /// Contacts and segment walls from the state at the step's end: their energies at its start.
+  std::pair<double, double> contact_updates();
+  /// The stability limit of the unknowns `free` (Gershgorin, with the contacts' and segment
+  /// walls' bounds), then the time step the parameters ask for.
+  void choose_time_step(const DofMap& free);
+
   const Model& model_;
   ExplicitParams params_;
-  std::vector<Wall> walls_;
-  std::size_t n_ = 0, m_ = 0;
-  // particles
-  std::vector<double> x0_, y0_, ux_, uy_, th_, vx_, vy_, w_;
-  std::vector<double> inv_m_, inv_i_;
-  std::vector<std::uint8_t> free_; // bit c: DOF c integrates
-  std::vector<long> inc_ptr_;      // particle -> its bonds: entries 2*b + (0 for i, 1 for j)
-  std::vector<std::uint32_t> inc_;
-  // bonds
-  std::vector<std::int32_t> bi_, bj_;
-  std::vector<double> li_, lj_, db_; // lever arms and sub-spring spacing d_b (Eq. 1)
-  std::vector<double> fn_, fs_, mo_; // bond forces
-  /// What a bond applies to i (fx, fy, mi); j gets (-fx, -fy, mj). One 32-byte record per bond,
-  /// so the particle pass's gather touches one cache line per bond.
-  struct Nodal {
-    double fx, fy, mi, mj;
-  };
-  std::vector<Nodal> nodal_;
-  std::vector<double> width_; // 2 min(Ri, Rj): the breakage criterion's bond width
-  std::vector<BondBreak> broken_;
-  std::size_t broken_count_ = 0;
-  double breakage_energy_ = 0;
+  DofLayout layout_;
+  std::size_t n_ = 0;
+  int nc_ = 0; // components per particle
+  // particles: reference coordinates by axis; displacements and velocities by component
+  std::array<std::vector<double>, 3> x0_;
+  std::array<std::vector<double>, 6> u_, v_;
+  std::vector<double> inv_mass_, inv_inertia_, radius_;
+  std::array<const double*, 6> inv_of_{}; // of component c: inv_mass_ or inv_inertia_
+  std::vector<std::uint8_t> free_;        // bit c: component c integrates
+  std::uint8_t translations_ = 0;         // bit c: component c is a translation
+  int cy_ = 1;                            // the y translation (gravity acts along -y)
+  // the interactions, and those the particle pass gathers, in order
+  std::unique_ptr<DynamicBonds> bonds_;
+  WallSpringDynamics walls_;
   std::optional<Contacts> contacts_;
   std::optional<SegmentContacts> segments_;
-  std::vector<double> radius_;
-  std::vector<std::pair<double, double>> wall_prev_; // each wall's displacement at the last step
-  std::vector<double> wall_comp_prev_;               // each wall spring's last compression
-  double wall_work_ = 0, damping_work_ = 0, initial_elastic_ = 0;
+  std::vector<const DynamicInteraction*> gathered_;
+  double damping_work_ = 0, initial_elastic_ = 0;
   double gravity_work_ = 0, mass_uy_start_ = 0; // the weights' work, and sum m uy at step 0
   ExplicitTimings timings_;
-  // walls
-  std::vector<int> wall_particle_, wall_id_;
-  std::vector<double> ext_x_, ext_y_; // wall forces per particle (empty without walls)
-  double kn_, ks_;
   double dt_crit_ = 0, dt_ = 0, time_ = 0;
   long steps_ = 0;
-  double kinetic_ = 0, potential_ = 0, unbalanced_ = 0, mean_bond_force_ = 0;
+  double kinetic_ = 0, potential_ = 0, unbalanced_ = 0;
 };
 
 } // namespace bdem

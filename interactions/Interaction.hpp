@@ -65,17 +65,20 @@ struct MotionState {
   std::size_t n = 0;
   int components = 0;
   const double* x0[3] = {nullptr, nullptr, nullptr}; ///< reference coordinates, by axis
-  const double* u[6] = {};                           ///< displacements at n+1, by component
-  const double* v[6] = {};                           ///< velocities at n+1/2, by component
+  const double* u[6] = {}; ///< displacements by component, at `time` (n+1 in a step's update)
+  const double* v[6] = {}; ///< velocities by component, at the half step before (n+1/2)
   const double* radius = nullptr;
+  long step = 0;   ///< n: the steps taken before the one being taken (0: the first)
+  double time = 0; ///< of u
 };
 
 class DynamicInteraction {
 public:
   virtual ~DynamicInteraction() = default;
   virtual std::string style() const = 0;
-  /// Forces at n+1 from u(n+1) and v(n+1/2) over the step dt. Returns the elastic energy the
-  /// interaction held at the step's start n (the energy books' share).
+  /// Forces at n+1 from u(n+1) and v(n+1/2) over the step dt (the wall springs': at n, from
+  /// the state at the step's start; interactions/wall_spring_dynamics.hpp). Returns the elastic
+  /// energy the interaction held at the step's start n (the energy books' share).
   virtual double update(const MotionState& s, double dt) = 0;
   /// Adds the forces acting on particles [p0, p1) into f: (p1 - p0) * components values,
   /// particle-major. Called from every thread on disjoint ranges.
@@ -89,9 +92,9 @@ public:
 /// A bond law's dynamic part: the bonds' forces, and their failure.
 class DynamicBonds : public DynamicInteraction {
 public:
-  /// Before the first step: begin with bond forces F (one per bond, as the static solve's bond
-  /// forces give them) instead of zero.
-  virtual void start_from(const std::vector<BondForce>& F) = 0;
+  /// Before the first step: begin at state s (at rest) with bond forces F (one per bond, as the
+  /// static solve's bond forces give them) instead of zero, acting along the bonds' frames at s.
+  virtual void start_from(const MotionState& s, const std::vector<BondForce>& F) = 0;
   /// Per bond: normal (tension positive), shear and moment (the parts a law does not have are 0).
   virtual std::vector<BondForce> forces() const = 0;
   /// Per bond: BondBreak::none while intact, else how it broke.
@@ -103,6 +106,8 @@ public:
   virtual double breakage_energy() const = 0;
   /// Mean |force| of the intact bonds at the last update (the unbalanced ratio's scale).
   virtual double mean_force() const = 0;
+  /// Whether an intact bond joins particles a and b (then their pair is no contact).
+  virtual bool joins(std::int32_t a, std::int32_t b) const = 0;
 };
 
 } // namespace bdem

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <memory>
 
+#include "interactions/bonded_disk_dynamics.hpp"
 #include "interactions/law_registry.hpp"
 
 namespace bdem {
@@ -67,6 +68,9 @@ void check(const BondLawParams&) {} // every parameter is the bonded disk's
 std::unique_ptr<BondInteraction> bonds(const Model& m) {
   return std::make_unique<BondedDiskBonds>(m);
 }
+std::unique_ptr<DynamicBonds> dynamics(const Model& m) {
+  return std::make_unique<BondedDiskDynamics>(m);
+}
 } // namespace
 
 const BondLawStyle& bonded_disk_style() {
@@ -76,7 +80,8 @@ const BondLawStyle& bonded_disk_style() {
                                   stiff_components,
                                   floating_components,
                                   check,
-                                  bonds};
+                                  bonds,
+                                  dynamics};
   return style;
 }
 

@@ -3,14 +3,29 @@
 // bonded-disk law with ks = 0 and dWR = 0 on the same bonds, whose rotations carry no stiffness
 // and are eliminated, is the same model. Its affine (hyper-elastic) theory is the paper's at
 // ks = 0: nu = 1/3 on the triangle lattice.
+//
+// In an explicit run (CentralDynamics) each bond's normal force grows every step by kn (vj -
+// vi) . m dt, m the bond's unit normal at mid-step (exact for a rigid rotation, as the
+// bonded-disk law's increments), and acts along the normal at the step's end; bonds do not
+// break.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
 #include "interactions/law_registry.hpp"
+#include "parallel/ThreadPartials.hpp"
 
 namespace bdem {
 namespace {
+
+// The energy kn e^2 / 2 = f^2 / (2 kn) a spring carrying f holds.
+double spring_energy(double kn, double f) {
+  return kn > 0 ? 0.5 * f * f / kn : 0.0;
+}
 
 class CentralBonds : public BondInteraction {
 public:
@@ -42,8 +57,7 @@ public:
     r[j] += fx, r[j + 1] += fy;
   }
   double energy(std::size_t k, const double* u) const override {
-    const double f = force(k, u).normal;
-    return kn_ > 0 ? 0.5 * f * f / kn_ : 0.0;
+    return spring_energy(kn_, force(k, u).normal);
   }
   // Tension positive: kn times the extension (uj - ui) . n.
   BondForce force(std::size_t k, const double* u) const override {
@@ -58,6 +72,149 @@ private:
   const Model& m_;
   double kn_;
   DofLayout layout_ = DofLayout::point2d();
+};
+
+class CentralDynamics final : public DynamicBonds {
+public:
+  explicit CentralDynamics(const Model& m)
+      : n_(m.particles.size()), m_(m.bonds.size()), kn_(m.law.kn), bi_(m.bonds.i), bj_(m.bonds.j),
+        fn_(m_, 0.0), nodal_(m_, Nodal{0, 0}), broken_(m_, BondBreak::none) {
+    if (m.law.breakable())
+      throw std::invalid_argument("bonds.law = \"central\" has no strength: its bonds do not "
+                                  "break (leave out bonds.tensile_strength and bonds.cohesion)");
+    if (2 * m_ + 1 > UINT32_MAX) throw std::length_error("explicit solver: too many bonds");
+    inc_ptr_.assign(n_ + 1, 0);
+    for (std::size_t b = 0; b < m_; ++b)
+      ++inc_ptr_[bi_[b] + 1], ++inc_ptr_[bj_[b] + 1];
+    for (std::size_t k = 0; k < n_; ++k)
+      inc_ptr_[k + 1] += inc_ptr_[k];
+    inc_.resize(inc_ptr_[n_]);
+    std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
+    for (std::size_t b = 0; b < m_; ++b) {
+      inc_[fill[bi_[b]]++] = static_cast<std::uint32_t>(2 * b);
+      inc_[fill[bj_[b]]++] = static_cast<std::uint32_t>(2 * b + 1);
+    }
+  }
+
+  std::string style() const override { return "central"; }
+
+  double update(const MotionState& s, double dt) override {
+    const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
+    const double *vx = s.v[0], *vy = s.v[1];
+    const int threads = omp_get_max_threads();
+    ThreadPartials part(threads);
+#pragma omp parallel if (m_ > 8192)
+    {
+      const int t = omp_get_thread_num();
+      double sum = 0, energy = 0;
+#pragma omp for schedule(static)
+      for (long b = 0; b < static_cast<long>(m_); ++b) {
+        const int i = bi_[b], j = bj_[b];
+        energy += spring_energy(kn_, fn_[b]);
+        const double dx = (x0[j] + ux[j]) - (x0[i] + ux[i]);
+        const double dy = (y0[j] + uy[j]) - (y0[i] + uy[i]);
+        const double qx = vx[j] - vx[i], qy = vy[j] - vy[i];
+        const double mx = dx - 0.5 * dt * qx, my = dy - 0.5 * dt * qy;
+        const double lm = std::sqrt(mx * mx + my * my), l = std::sqrt(dx * dx + dy * dy);
+        // The extension rate along the mid-step normal, and the force along the normal at n+1
+        // on i (tension pulls it towards j): the bonded-disk law's normal spring, operation for
+        // operation.
+        const double rate = qx * (mx / lm) + qy * (my / lm);
+        fn_[b] += kn_ * (rate * dt);
+        nodal_[b] = Nodal{fn_[b] * (dx / l), fn_[b] * (dy / l)};
+        sum += std::abs(fn_[b]);
+      }
+      part.sum[t] = sum;
+      part.sum2[t] = energy;
+    }
+    mean_force_ = m_ ? part.total() / static_cast<double>(m_) : 0.0;
+    return part.total2();
+  }
+
+  /// (fx, fy) per particle.
+  void gather(std::size_t p0, std::size_t p1, double* f) const override {
+    for (std::size_t p = p0; p < p1; ++p, f += 2)
+      for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
+        const Nodal& g = nodal_[inc_[e] >> 1];
+        const double sign = (inc_[e] & 1) ? -1.0 : 1.0;
+        f[0] += sign * g.fx;
+        f[1] += sign * g.fy;
+      }
+  }
+
+  void save(SavedState& out) const override {
+    out.put("bonds/normal", fn_);
+    std::vector<double> nodal;
+    for (const Nodal& g : nodal_)
+      nodal.insert(nodal.end(), {g.fx, g.fy});
+    out.put("bonds/nodal", nodal);
+  }
+  void restore(const SavedState& in) override {
+    in.take("bonds/normal", fn_, m_);
+    std::vector<double> nodal;
+    in.take("bonds/nodal", nodal, 2 * m_);
+    for (std::size_t b = 0; b < m_; ++b)
+      nodal_[b] = {nodal[2 * b], nodal[2 * b + 1]};
+    // The mean force travels with the run's energy books ('run/energies', slot 3: see
+    // ExplicitSolver::save); the solver checks the array's length.
+    const std::vector<double>& books = in.reals("run/energies");
+    if (books.size() > 3) mean_force_ = books[3];
+  }
+
+  void start_from(const MotionState& s, const std::vector<BondForce>& F) override {
+    if (F.size() != m_) throw std::invalid_argument("start_from: expected a force per bond");
+    const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
+    for (std::size_t b = 0; b < m_; ++b) {
+      const int i = bi_[b], j = bj_[b];
+      const double dx = (x0[j] + ux[j]) - (x0[i] + ux[i]);
+      const double dy = (y0[j] + uy[j]) - (y0[i] + uy[i]);
+      const double l = std::sqrt(dx * dx + dy * dy);
+      fn_[b] = F[b].normal;
+      nodal_[b] = Nodal{fn_[b] * (dx / l), fn_[b] * (dy / l)};
+    }
+  }
+  std::vector<BondForce> forces() const override {
+    std::vector<BondForce> f(m_);
+    for (std::size_t b = 0; b < m_; ++b)
+      f[b] = {fn_[b], 0.0, 0.0};
+    return f;
+  }
+  const std::vector<BondBreak>& broken() const override {
+    return broken_;
+  }
+  std::size_t broken_count() const override {
+    return 0;
+  }
+  std::size_t newly_broken() const override {
+    return 0;
+  }
+  double breakage_energy() const override {
+    return 0;
+  }
+  double mean_force() const override {
+    return mean_force_;
+  }
+  bool joins(std::int32_t a, std::int32_t b) const override {
+    for (long e = inc_ptr_[a]; e < inc_ptr_[a + 1]; ++e) {
+      const std::size_t bond = inc_[e] >> 1;
+      if (bi_[bond] == b || bj_[bond] == b) return true;
+    }
+    return false;
+  }
+
+private:
+  struct Nodal {
+    double fx, fy; // on i; j gets -fx, -fy
+  };
+  std::size_t n_, m_;
+  double kn_;
+  std::vector<std::int32_t> bi_, bj_;
+  std::vector<double> fn_; // normal force, tension positive
+  std::vector<Nodal> nodal_;
+  std::vector<BondBreak> broken_; // none, always
+  std::vector<long> inc_ptr_;     // particle -> its bonds: entries 2*b + (0 for i, 1 for j)
+  std::vector<std::uint32_t> inc_;
+  double mean_force_ = 0;
 };
 
 std::uint8_t stiff_components(const BondLawParams&) {
@@ -89,6 +246,9 @@ void check(const BondLawParams& p) {
 std::unique_ptr<BondInteraction> bonds(const Model& m) {
   return std::make_unique<CentralBonds>(m);
 }
+std::unique_ptr<DynamicBonds> dynamics(const Model& m) {
+  return std::make_unique<CentralDynamics>(m);
+}
 
 } // namespace
 
@@ -99,7 +259,8 @@ const BondLawStyle& central_style() {
                                   stiff_components,
                                   floating_components,
                                   check,
-                                  bonds};
+                                  bonds,
+                                  dynamics};
   return style;
 }
 

@@ -46,4 +46,8 @@ std::unique_ptr<BondInteraction> model_bonds(const Model& m) {
   return bond_law_style(m.law.name).bonds(m);
 }
 
+std::unique_ptr<DynamicBonds> model_bond_dynamics(const Model& m) {
+  return bond_law_style(m.law.name).dynamics(m);
+}
+
 } // namespace bdem

@@ -29,7 +29,9 @@ struct BondLawStyle {
   /// The model's bonds (Model::bonds, law Model::law) under the law; reads the model, which must
   /// outlive it.
   std::unique_ptr<BondInteraction> (*bonds)(const Model& m);
-  // The explicit solver's part of a law (its DynamicBonds) joins here.
+  /// The explicit solver's part of the law: the model's bonds as they evolve with the motion
+  /// (incremental, co-rotational, with their failure); reads the model, which must outlive it.
+  std::unique_ptr<DynamicBonds> (*dynamics)(const Model& m);
 };
 
 /// The law registered as `name`; std::invalid_argument naming the registered ones otherwise.
@@ -39,5 +41,7 @@ std::vector<std::string> bond_law_names();
 
 /// The model's bonds under its own law (Model::law.name).
 std::unique_ptr<BondInteraction> model_bonds(const Model& m);
+/// Their dynamic part, for the explicit solver.
+std::unique_ptr<DynamicBonds> model_bond_dynamics(const Model& m);
 
 } // namespace bdem

@@ -49,8 +49,8 @@ struct BondsConfig {
   bool operator==(const BondsConfig&) const = default;
 };
 
-/// Contacts of explicit runs (explicit/Contacts.hpp): broken bonds' pairs and any disks that
-/// meet without a bond.
+/// Contacts of explicit runs (interactions/disk_contact.hpp): broken bonds' pairs and any disks
+/// that meet without a bond.
 struct ContactsConfig {
   std::string enabled = "auto";   ///< "auto" (when bonds can break), "yes" or "no"
   std::optional<double> kn;       ///< default bonds.kn

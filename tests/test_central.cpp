@@ -10,6 +10,7 @@
 
 #include "drivers/UcsTest.hpp"
 #include "drivers/run_case.hpp"
+#include "drivers/run_explicit.hpp"
 #include "interactions/law_registry.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "tests/builders.hpp"
@@ -117,4 +118,44 @@ TEST(CentralLaw, ACaseFileWithBondsLawCentralRunsThePointLattice) {
         }
       },
       CaseError);
+}
+
+// The explicit run of the point lattice against the bonded disks' with ks = 0 and dWR = 0 on the
+// same bonds, whose rotations the UCS leaves out of the unknowns: the same model, so the same
+// run (the central law's increment is the bonded disk's normal spring, operation for operation).
+TEST(CentralLaw, ExplicitRunIsTheBondedDisksWithoutShearOrBending) {
+  const auto run = [](const std::string& law) {
+    return run_explicit_case(parse_case(test::lattice_case(20), "central.toml",
+                                        {"bonds.law=" + law, "test.displacement=0.01"}),
+                             {});
+  };
+  const ExplicitRun c = run("central"), d = run("bonded_disk");
+  ASSERT_TRUE(c.converged);
+  EXPECT_EQ(c.steps, d.steps);
+  EXPECT_EQ(c.dt, d.dt);
+  ASSERT_EQ(c.u.size(), 2 * c.model.particles.size());
+  ASSERT_EQ(d.u.size(), 3 * d.model.particles.size());
+  double most = 0, diff = 0;
+  for (std::size_t p = 0; p < c.model.particles.size(); ++p) {
+    EXPECT_EQ(d.u[3 * p + 2], 0.0) << "a rotation moved";
+    for (int a = 0; a < 2; ++a) {
+      most = std::max(most, std::abs(d.u[3 * p + a]));
+      diff = std::max(diff, std::abs(c.u[2 * p + a] - d.u[3 * p + a]));
+    }
+  }
+  EXPECT_GT(most, 0);
+  EXPECT_LE(diff, 1e-12 * most);
+  EXPECT_EQ(c.summary["energy"], d.summary["energy"]);
+}
+
+// Contacts push and rub disks, turning them: particles without rotations have none.
+TEST(CentralLaw, ExplicitRunRefusesContacts) {
+  const CaseConfig c = parse_case(test::lattice_case(10), "central.toml",
+                                  {"bonds.law=central", "contacts.enabled=yes"});
+  try {
+    run_explicit_case(c, {});
+    ADD_FAILURE() << "an explicit run of points took contacts";
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("contacts"), std::string::npos) << e.what();
+  }
 }

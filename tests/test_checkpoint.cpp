@@ -67,6 +67,34 @@ TEST_F(CheckpointTest, ResumedRunIsTheUninterruptedRunBitForBit) {
   EXPECT_EQ(slurp(base_ / "split" / "history.csv"), slurp(base_ / "whole" / "history.csv"));
 }
 
+// A law of other particles (bonds.law = "central": points, two DOFs each) checkpoints its own
+// state: resumed, its run is the uninterrupted one too.
+TEST_F(CheckpointTest, CentralLawRunResumesBitForBit) {
+  const CaseConfig c = parse_case("[packing]\nN = 10\n[bonds]\nlaw = \"central\"\n[test]\n"
+                                  "displacement = 0.5\nvelocity = 0.02\n",
+                                  "central.toml");
+  ExplicitRunOptions whole;
+  whole.out_dir = (base_ / "whole").string();
+  const ExplicitRun a = run_explicit_case(c, whole);
+  ASSERT_GT(a.steps, 1200);
+  ExplicitRunOptions first;
+  first.out_dir = (base_ / "split").string();
+  first.checkpoint_every = 500;
+  first.stop_after = 1200;
+  run_explicit_case(c, first);
+  const Checkpoint cp = read_checkpoint(base_ / "split" / "checkpoint.h5");
+  EXPECT_EQ(cp.state.count("run/steps"), 1000);
+  EXPECT_EQ(cp.state.real.count("disks/theta"), 0u) << "points have no rotation";
+  ExplicitRunOptions rest;
+  rest.out_dir = first.out_dir;
+  rest.resume = &cp;
+  const ExplicitRun b = run_explicit_case(parse_case(cp.case_toml, "checkpoint.h5"), rest);
+  EXPECT_EQ(b.steps, a.steps);
+  EXPECT_EQ(b.u, a.u) << "the resumed run drifted from the uninterrupted one";
+  EXPECT_EQ(b.summary.at("energy"), a.summary.at("energy"));
+  EXPECT_EQ(slurp(base_ / "split" / "history.csv"), slurp(base_ / "whole" / "history.csv"));
+}
+
 // The cutting and strength drivers keep state of their own (the peak and mean cutting force; the
 // peak, the curve to it, the first break): it travels in the checkpoint too.
 template <class Run, class Runner>

@@ -45,6 +45,26 @@ TEST(Crosscheck, T20LongRangeBonds) {
   expect_agreement(crosscheck(0.2, 0.0, 20.2), "dGap 1.01 d");
 }
 
+// The central-force lattice (bonds.law = "central": points with ux, uy, normal springs only), its
+// static answer against its own explicit run: nearest neighbours and long-range bonds.
+class CentralLaw : public testing::TestWithParam<double> {};
+
+TEST_P(CentralLaw, StaticAndExplicitAgree) {
+  const double gap = GetParam();
+  const CaseConfig c = parse_case(test::lattice_case(20), "central.toml",
+                                  {"bonds.law=central", "bonds.ks_ratio=0", "bonds.dwr=0",
+                                   "bonds.gap=" + std::to_string(gap), "test.displacement=0.01"});
+  const Crosscheck x = run_crosscheck(c, {});
+  // Points: two DOFs each, in both answers.
+  ASSERT_EQ(x.explicit_run.u.size(), 2 * x.explicit_run.model.particles.size());
+  ASSERT_EQ(x.static_run.result.u.size(), x.explicit_run.u.size());
+  expect_agreement(x, "central, dGap " + std::to_string(gap));
+}
+
+INSTANTIATE_TEST_SUITE_P(Crosscheck, CentralLaw, testing::Values(0.2, 20.2), [](const auto& i) {
+  return test::param_name({{"gap", i.param}});
+});
+
 TEST(Crosscheck, StepCapIsReportedNotHidden) {
   const CaseConfig c = parse_case("[packing]\nN = 10\n", "cap.toml", {"explicit.max_steps=50"});
   const Crosscheck x = run_crosscheck(c, {});

@@ -182,3 +182,28 @@ TEST(LawRegistry, BondedDiskEliminatesRotationsOnlyWithoutShearAndBending) {
   EXPECT_EQ(bonds->style(), "bonded_disk");
   EXPECT_EQ(bonds->size(), m.bonds.size());
 }
+
+// Every law gives the explicit solver its dynamic bonds, on its own layout: one per bond, unloaded
+// and intact, each joining its two particles; the bonded disk's refuse particles without
+// rotations.
+TEST(LawRegistry, EveryLawGivesItsDynamicBonds) {
+  for (const std::string& name : bond_law_names()) {
+    const BondLawStyle& s = bond_law_style(name);
+    Model m = test::triangle_model(4, 0.01, 0.0, 0.0);
+    m.law.name = name;
+    m.layout = s.layout;
+    const auto d = s.dynamics(m);
+    EXPECT_EQ(d->style(), name);
+    ASSERT_EQ(d->forces().size(), m.bonds.size()) << name;
+    EXPECT_EQ(d->broken_count(), 0u) << name;
+    for (std::size_t b = 0; b < m.bonds.size(); ++b) {
+      EXPECT_EQ(d->forces()[b].normal, 0.0) << name;
+      EXPECT_TRUE(d->joins(m.bonds.i[b], m.bonds.j[b])) << name << " bond " << b;
+      EXPECT_TRUE(d->joins(m.bonds.j[b], m.bonds.i[b])) << name << " bond " << b;
+    }
+    EXPECT_FALSE(d->joins(0, static_cast<std::int32_t>(m.particles.size() - 1))) << name;
+  }
+  Model points = test::triangle_model(4, 0.01, 0.0, 0.0);
+  points.layout = DofLayout::point2d();
+  EXPECT_THROW(bond_law_style("bonded_disk").dynamics(points), std::invalid_argument);
+}

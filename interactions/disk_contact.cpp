@@ -1,8 +1,9 @@
-#include "explicit/Contacts.hpp"
+#include "interactions/disk_contact.hpp"
 
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -13,15 +14,34 @@
 namespace bdem {
 namespace {
 constexpr long parallel_min = 8192; // pairs; below, one thread's pass beats waking the others
+
+// A contact's springs are the bonded-disk law's normal and shear springs, without bending.
+BondedDiskLaw contact_law(const ContactParams& p) {
+  BondLawParams law;
+  law.kn = p.kn;
+  law.ks = p.ks;
+  return BondedDiskLaw(law);
+}
+const BondFrame no_bending{0, 0, 0, 0, 0.0}; // d_b = 0: what the energy reads of a frame
+} // namespace
+
+double Contacts::update(const MotionState& s, double dt) {
+  if (bonds_.newly_broken() > 0) invalidate(); // the broken bonds' pairs are candidates now
+  const auto t0 = std::chrono::steady_clock::now();
+  if (stale(s)) rebuild(s);
+  detection_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return pass(s, dt);
 }
 
-void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& bonded) {
+void Contacts::rebuild(const MotionState& s) {
   const std::size_t n = s.n;
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
   Particles now; // where the disks are: find_bonds lists every pair within the skin
-  now.x.resize(n), now.y.resize(n), now.radius.assign(s.r, s.r + n);
+  now.x.resize(n), now.y.resize(n), now.radius.assign(s.radius, s.radius + n);
   for (std::size_t k = 0; k < n; ++k) {
-    now.x[k] = s.x0[k] + s.ux[k];
-    now.y[k] = s.y0[k] + s.uy[k];
+    now.x[k] = x0[k] + ux[k];
+    now.y[k] = y0[k] + uy[k];
     if (!std::isfinite(now.x[k]) || !std::isfinite(now.y[k]))
       throw std::runtime_error("explicit run: disk " + std::to_string(k) +
                                " has a non-finite position (the run blew up)");
@@ -29,7 +49,7 @@ void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& 
   const Bonds near = find_bonds(now, skin_); // sorted by (i, j)
   std::vector<std::int32_t> ni, nj;
   for (std::size_t c = 0; c < near.size(); ++c)
-    if (!bonded(near.i[c], near.j[c])) {
+    if (!bonds_.joins(near.i[c], near.j[c])) {
       ni.push_back(near.i[c]);
       nj.push_back(near.j[c]);
     }
@@ -50,8 +70,8 @@ void Contacts::rebuild(const DiskState& s, const std::function<bool(int, int)>& 
   ref_.resize(pi_.size());
   for (std::size_t c = 0; c < pi_.size(); ++c) {
     const int i = pi_[c], j = pj_[c];
-    const double d0 = std::hypot(s.x0[j] - s.x0[i], s.y0[j] - s.y0[i]);
-    ref_[c] = std::max(0.0, s.r[i] + s.r[j] - d0);
+    const double d0 = std::hypot(x0[j] - x0[i], y0[j] - y0[i]);
+    ref_[c] = std::max(0.0, s.radius[i] + s.radius[j] - d0);
   }
   nodal_.assign(pi_.size(), Nodal{0, 0, 0, 0});
   index_pairs(n);
@@ -94,7 +114,8 @@ void Contacts::save(SavedState& out) const {
   out.put("contacts/dissipated", std::vector<double>{dissipated_, pending_});
 }
 
-void Contacts::restore(const SavedState& in, std::size_t disks) {
+void Contacts::restore(const SavedState& in) {
+  const std::size_t disks = disks_;
   const std::size_t m = in.ints("contacts/i").size();
   in.take("contacts/i", pi_, m);
   in.take("contacts/j", pj_, m);
@@ -124,21 +145,25 @@ void Contacts::restore(const SavedState& in, std::size_t disks) {
   index_pairs(disks);
 }
 
-bool Contacts::stale(const DiskState& s) const {
+bool Contacts::stale(const MotionState& s) const {
   if (!valid_ || xb_.size() != s.n) return true;
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
   double d2 = 0;
   const long n = static_cast<long>(s.n);
 #pragma omp parallel for reduction(max : d2) schedule(static) if (n > 4 * parallel_min)
   for (long k = 0; k < n; ++k) {
-    const double ex = s.x0[k] + s.ux[k] - xb_[k], ey = s.y0[k] + s.uy[k] - yb_[k];
+    const double ex = x0[k] + ux[k] - xb_[k], ey = y0[k] + uy[k] - yb_[k];
     d2 = std::max(d2, ex * ex + ey * ey);
   }
   // Two disks each moving half the skin towards each other close the whole skin.
   return std::sqrt(d2) >= 0.5 * skin_;
 }
 
-double Contacts::pass(const DiskState& s, double dt) {
+double Contacts::pass(const MotionState& s, double dt) {
+  const BondedDiskLaw law = contact_law(p_);
   const long m = static_cast<long>(pi_.size());
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1], *r = s.radius;
+  const double *vx = s.v[0], *vy = s.v[1], *w = s.v[2];
   const int threads = omp_get_max_threads();
   std::vector<double> energy(threads, 0.0), slip(threads, 0.0);
   std::vector<std::size_t> touch(threads, 0);
@@ -150,24 +175,23 @@ double Contacts::pass(const DiskState& s, double dt) {
     std::size_t on = 0;
 #pragma omp for schedule(static)
     for (long c = 0; c < m; ++c) {
-      e +=
-          (kn > 0 ? 0.5 * fn_[c] * fn_[c] / kn : 0.0) + (ks > 0 ? 0.5 * fs_[c] * fs_[c] / ks : 0.0);
+      e += law.energy(no_bending, BondForce{fn_[c], fs_[c], 0.0});
       const int i = pi_[c], j = pj_[c];
-      const double dx = (s.x0[j] + s.ux[j]) - (s.x0[i] + s.ux[i]);
-      const double dy = (s.y0[j] + s.uy[j]) - (s.y0[i] + s.uy[i]);
+      const double dx = (x0[j] + ux[j]) - (x0[i] + ux[i]);
+      const double dy = (y0[j] + uy[j]) - (y0[i] + uy[i]);
       // Overlap beyond the reference packing's: a packing's overlapping neighbours (a random
       // packing keeps up to 1% of the mean radius) start unloaded, as their bonds do.
       const double d = std::sqrt(dx * dx + dy * dy);
-      const double overlap = s.r[i] + s.r[j] - d - ref_[c];
+      const double overlap = r[i] + r[j] - d - ref_[c];
       if (overlap <= 0 || !(d > 0)) { // apart: no force, and the shear history ends
         fn_[c] = fs_[c] = 0;
         nodal_[c] = Nodal{0, 0, 0, 0};
         continue;
       }
       ++on;
-      const double depth = s.r[i] + s.r[j] - d; // the contact point is mid-overlap
-      const BondFrame f{dx / d, dy / d, s.r[i] - 0.5 * depth, s.r[j] - 0.5 * depth, 0.0};
-      const double qi[3] = {s.vx[i], s.vy[i], s.w[i]}, qj[3] = {s.vx[j], s.vy[j], s.w[j]};
+      const double depth = r[i] + r[j] - d; // the contact point is mid-overlap
+      const BondFrame f{dx / d, dy / d, r[i] - 0.5 * depth, r[j] - 0.5 * depth, 0.0};
+      const double qi[3] = {vx[i], vy[i], w[i]}, qj[3] = {vx[j], vy[j], w[j]};
       const double normal = kn * overlap;
       double shear = fs_[c] + ks * BondedDiskLaw::strain(f, qi, qj).shear * dt;
       const double cap = mu * normal;
@@ -199,6 +223,35 @@ double Contacts::pass(const DiskState& s, double dt) {
     touching_ += touch[t];
   }
   return total;
+}
+
+void Contacts::add_stiffness_bound(const MotionState& s, double* rows) const {
+  const BondedDiskLaw law = contact_law(p_);
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1], *r = s.radius;
+  for (std::size_t c = 0; c < pi_.size(); ++c) {
+    const int i = pi_[c], j = pj_[c];
+    const double dx = (x0[j] + ux[j]) - (x0[i] + ux[i]), dy = (y0[j] + uy[j]) - (y0[i] + uy[i]);
+    const double l = std::sqrt(dx * dx + dy * dy);
+    if (!(l > 0)) continue;
+    const Matrix6 K = law.stiffness(BondFrame{dx / l, dy / l, r[i], r[j], 0.0});
+    const int end[2] = {i, j};
+    for (int row = 0; row < 6; ++row) {
+      double sum = 0;
+      for (int q = 0; q < 6; ++q)
+        sum += std::abs(K(row, q));
+      rows[3 * end[row / 3] + row % 3] += sum;
+    }
+  }
+  const double h = std::sqrt(0.5);
+  for (std::size_t k = 0; k < s.n; ++k) {
+    const Matrix6 K = law.stiffness(BondFrame{h, h, r[k], r[k], 0.0});
+    for (int comp = 0; comp < 3; ++comp) {
+      double sum = 0;
+      for (int q = 0; q < 6; ++q)
+        sum += std::abs(K(comp, q));
+      rows[3 * k + comp] = std::max(rows[3 * k + comp], sum);
+    }
+  }
 }
 
 std::vector<Contacts::PairForce> Contacts::forces() const {

@@ -1,6 +1,7 @@
-#include "explicit/SegmentContacts.hpp"
+#include "interactions/segment_wall.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -10,8 +11,9 @@ namespace {
 const auto nearest = nearest_on_segment;
 } // namespace
 
-SegmentContacts::SegmentContacts(std::vector<SegmentWall> walls, double skin)
-    : walls_(std::move(walls)), skin_(skin), force_(walls_.size()), force_before_(walls_.size()) {
+SegmentContacts::SegmentContacts(std::vector<SegmentWall> walls, double skin, std::size_t disks)
+    : walls_(std::move(walls)), skin_(skin), disks_(disks), force_(walls_.size()),
+      force_before_(walls_.size()) {
   for (const SegmentWall& w : walls_) {
     const double v[] = {w.ax, w.ay, w.bx, w.by, w.vx, w.vy, w.kn, w.ks, w.friction};
     for (double x : v)
@@ -29,16 +31,43 @@ void SegmentContacts::ends(std::size_t w, double t, double& ax, double& ay, doub
   bx = s.bx + s.vx * t, by = s.by + s.vy * t;
 }
 
-void SegmentContacts::rebuild(const DiskState& s, double t) {
+double SegmentContacts::update(const MotionState& s, double dt) {
+  const double t = s.time;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (stale(s, t)) rebuild(s, t);
+  detection_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return pass(s, dt, t);
+}
+
+void SegmentContacts::start_from(const MotionState& s) {
+  rebuild(s, 0.0);
+  pass(s, 0.0, 0.0);
+}
+
+void SegmentContacts::add_stiffness_bound(const MotionState& s, double* rows) const {
+  for (std::size_t k = 0; k < s.n; ++k)
+    for (const SegmentWall& w : walls_) {
+      const double R = s.radius[k];
+      const double bound[3] = {std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
+                               std::sqrt(2.0) * (w.kn + w.ks) + w.ks * R,
+                               w.ks * R * (std::sqrt(2.0) + R)};
+      for (int comp = 0; comp < 3; ++comp)
+        rows[3 * k + comp] += bound[comp];
+    }
+}
+
+void SegmentContacts::rebuild(const MotionState& s, double t) {
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
   std::vector<std::int32_t> nw, nd;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     double ax, ay, bx, by;
     ends(w, t, ax, ay, bx, by);
     for (std::size_t k = 0; k < s.n; ++k) {
-      const double x = s.x0[k] + s.ux[k], y = s.y0[k] + s.uy[k];
+      const double x = x0[k] + ux[k], y = y0[k] + uy[k];
       double qx, qy;
       nearest(ax, ay, bx, by, x, y, qx, qy);
-      const double reach = s.r[k] + skin_;
+      const double reach = s.radius[k] + skin_;
       if ((x - qx) * (x - qx) + (y - qy) * (y - qy) < reach * reach) {
         nw.push_back(static_cast<std::int32_t>(w));
         nd.push_back(static_cast<std::int32_t>(k));
@@ -63,8 +92,8 @@ void SegmentContacts::rebuild(const DiskState& s, double t) {
   xb_.resize(s.n);
   yb_.resize(s.n);
   for (std::size_t k = 0; k < s.n; ++k) {
-    xb_[k] = s.x0[k] + s.ux[k];
-    yb_[k] = s.y0[k] + s.uy[k];
+    xb_[k] = x0[k] + ux[k];
+    yb_[k] = y0[k] + uy[k];
   }
   t_built_ = t;
   valid_ = true;
@@ -104,7 +133,8 @@ void SegmentContacts::save(SavedState& out) const {
   out.put("segments/dissipated", std::vector<double>{dissipated_, slip_pending_});
 }
 
-void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
+void SegmentContacts::restore(const SavedState& in) {
+  const std::size_t disks = disks_;
   const std::size_t m = in.ints("segments/wall").size();
   in.take("segments/wall", wall_, m);
   in.take("segments/disk", disk_, m);
@@ -141,15 +171,16 @@ void SegmentContacts::restore(const SavedState& in, std::size_t disks) {
   index_pairs(disks);
 }
 
-bool SegmentContacts::stale(const DiskState& s, double t) const {
+bool SegmentContacts::stale(const MotionState& s, double t) const {
   if (!valid_ || xb_.size() != s.n) return true;
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
   // Every step, over every disk: in parallel as the contacts' check is (a max: the same on any
   // thread count).
   double d2 = 0, wall = 0;
   const long n = static_cast<long>(s.n);
 #pragma omp parallel for reduction(max : d2) schedule(static) if (n > 32768)
   for (long k = 0; k < n; ++k) {
-    const double ex = s.x0[k] + s.ux[k] - xb_[k], ey = s.y0[k] + s.uy[k] - yb_[k];
+    const double ex = x0[k] + ux[k] - xb_[k], ey = y0[k] + uy[k] - yb_[k];
     d2 = std::max(d2, ex * ex + ey * ey);
   }
   for (const SegmentWall& w : walls_)
@@ -157,7 +188,9 @@ bool SegmentContacts::stale(const DiskState& s, double t) const {
   return std::sqrt(d2) + wall >= 0.5 * skin_;
 }
 
-double SegmentContacts::pass(const DiskState& s, double dt, double t) {
+double SegmentContacts::pass(const MotionState& s, double dt, double t) {
+  const double *x0 = s.x0[0], *y0 = s.x0[1], *ux = s.u[0], *uy = s.u[1];
+  const double *vx = s.v[0], *vy = s.v[1], *om = s.v[2];
   double energy = 0, slip = 0;
   touching_ = 0;
   force_before_.swap(force_);
@@ -168,7 +201,7 @@ double SegmentContacts::pass(const DiskState& s, double dt, double t) {
     energy += 0.5 * fn_[c] * fn_[c] / w.kn + (w.ks > 0 ? 0.5 * fs_[c] * fs_[c] / w.ks : 0.0);
     double ax, ay, bx, by, qx, qy;
     ends(static_cast<std::size_t>(wall_[c]), t, ax, ay, bx, by);
-    const double x = s.x0[k] + s.ux[k], y = s.y0[k] + s.uy[k], R = s.r[k];
+    const double x = x0[k] + ux[k], y = y0[k] + uy[k], R = s.radius[k];
     nearest(ax, ay, bx, by, x, y, qx, qy);
     const double d = std::hypot(x - qx, y - qy), overlap = R - d;
     if (overlap <= 0 || !(d > 0)) { // apart: no force, the shear history ends
@@ -179,7 +212,7 @@ double SegmentContacts::pass(const DiskState& s, double dt, double t) {
     ++touching_;
     const double nx = (x - qx) / d, ny = (y - qy) / d, tx = -ny, ty = nx;
     // The disk's surface point at the contact, -R n from its centre, against the wall.
-    const double px = s.vx[k] + s.w[k] * R * ny - w.vx, py = s.vy[k] - s.w[k] * R * nx - w.vy;
+    const double px = vx[k] + om[k] * R * ny - w.vx, py = vy[k] - om[k] * R * nx - w.vy;
     const double normal = w.kn * overlap;
     double shear = fs_[c] - w.ks * (px * tx + py * ty) * dt;
     const double cap = w.friction * normal;

@@ -2,8 +2,8 @@
 // Contacts between disks not joined by an intact bond, as in classical DEM (paper Sec. 2.1: a
 // broken bond "turns into a contact pair"): a linear normal spring that only pushes, and a shear
 // spring whose force grows incrementally and is capped by Coulomb friction; no cohesion. The
-// kinematics are the bond law's (BondLaw::strain and internal_forces) with the contact point in
-// the middle of the overlap, so a contact and a bond see the same relative motion.
+// kinematics are the bond law's (BondedDiskLaw::strain and internal_forces) with the contact point
+// in the middle of the overlap, so a contact and a bond see the same relative motion.
 //
 // Pairs come from a Verlet list: every pair closer than Ri + Rj + skin when the list was built,
 // found with a cell grid (O(n)); it stays complete until some disk has moved by half the skin,
@@ -12,11 +12,10 @@
 // and each disk gathers its pairs' records through a CSR built with the list: no atomics, and
 // the same thread count gives bit-identical runs.
 #include <cstdint>
-#include <functional>
 #include <utility>
 #include <vector>
 
-#include "model/SavedState.hpp"
+#include "interactions/Interaction.hpp"
 
 namespace bdem {
 
@@ -26,38 +25,46 @@ struct ContactParams {
   double friction = 0.5; ///< Coulomb coefficient: |shear| <= friction * normal force
 };
 
-/// The disks' current state, as the explicit solver keeps it (structure of arrays).
-struct DiskState {
-  const double *x0, *y0, *ux, *uy, *r; ///< reference centre, displacement, radius
-  const double *vx, *vy, *w;           ///< velocities at the half step
-  std::size_t n;
-};
-
-class Contacts {
+/// Contacts among 2D disks (the state's components ux, uy, theta; radius set).
+class Contacts final : public DynamicInteraction {
 public:
-  Contacts(const ContactParams& p, double skin) : p_(p), skin_(skin) {}
+  /// Among `disks` disks; two joined by an intact bond of `bonds` are no contact (the bonds
+  /// must outlive this).
+  Contacts(const ContactParams& p, double skin, std::size_t disks, const DynamicBonds& bonds)
+      : p_(p), skin_(skin), bonds_(bonds), disks_(disks) {}
 
-  /// Lists the candidate pairs of the current positions; `bonded(i, j)` (i < j) says whether an
-  /// intact bond joins them (then they are not a contact).
-  void rebuild(const DiskState& s, const std::function<bool(int, int)>& bonded);
+  std::string style() const override { return "disk_contact"; }
+  /// Forces from positions at n+1 and velocities at n+1/2 (shear increments over dt), the list
+  /// first rebuilt if it may miss a touching pair (or bonds broke in their update of this step:
+  /// update the bonds first). Returns the contacts' elastic energy before the update;
+  /// friction's work adds to dissipated().
+  double update(const MotionState& s, double dt) override;
+  /// (fx, fy, moment) per disk.
+  void gather(std::size_t p0, std::size_t p1, double* f) const override {
+    for (std::size_t p = p0; p < p1; ++p, f += 3)
+      for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
+        const Nodal& g = nodal_[inc_[e] >> 1];
+        const double sign = (inc_[e] & 1) ? -1.0 : 1.0;
+        f[0] += sign * g.fx;
+        f[1] += sign * g.fy;
+        f[2] += (inc_[e] & 1) ? g.mj : g.mi;
+      }
+  }
+  /// The list and its history, for a checkpoint; restore() needs the same disks.
+  void save(SavedState& out) const override;
+  void restore(const SavedState& in) override;
+
+  /// Adds to rows (3 per disk: ux, uy, theta) a bound of the row sums |K| of the contacts'
+  /// stiffness for the stability limit (Gershgorin): the listed pairs at the state's positions,
+  /// each with its springs (a lever of its radius on each disk), and any disk as touching one of
+  /// its own size at least, along the diagonal (where |nx| + |ny| is largest).
+  void add_stiffness_bound(const MotionState& s, double* rows) const;
+  /// Lists the candidate pairs of the current positions.
+  void rebuild(const MotionState& s);
   /// Whether the list may miss a touching pair now (or was never built, or must take a broken
   /// bond's pair in).
-  bool stale(const DiskState& s) const;
+  bool stale(const MotionState& s) const;
   void invalidate() { valid_ = false; }
-
-  /// Forces from positions at n+1 and velocities at n+1/2 (shear increments over dt). Returns
-  /// the contacts' elastic energy before the update; friction's work adds to dissipated().
-  double pass(const DiskState& s, double dt);
-  /// Adds the contact forces on disk p to f (fx, fy, moment).
-  void gather(std::size_t p, double f[3]) const {
-    for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
-      const Nodal& g = nodal_[inc_[e] >> 1];
-      const double sign = (inc_[e] & 1) ? -1.0 : 1.0;
-      f[0] += sign * g.fx;
-      f[1] += sign * g.fy;
-      f[2] += (inc_[e] & 1) ? g.mj : g.mi;
-    }
-  }
 
   std::size_t candidates() const { return pi_.size(); }
   /// The listed pairs (i < j).
@@ -69,6 +76,8 @@ public:
   }
   std::size_t touching() const { return touching_; }
   long rebuilds() const { return rebuilds_; }
+  /// Spent in the list's checks and rebuilds (seconds, since the start).
+  double detection_seconds() const { return detection_seconds_; }
   /// By friction, from the start to the step before the last pass's positions (as the
   /// energies the pass returns).
   double dissipated() const { return dissipated_; }
@@ -80,17 +89,16 @@ public:
   };
   std::vector<PairForce> forces() const;
 
-  /// The list and its history, for a checkpoint; restore() needs the same disks.
-  void save(SavedState& out) const;
-  void restore(const SavedState& in, std::size_t disks);
-
 private:
+  double pass(const MotionState& s, double dt);
   void index_pairs(std::size_t disks);
   struct Nodal {
     double fx, fy, mi, mj; // on i; j gets -fx, -fy and mj
   };
   ContactParams p_;
   double skin_;
+  const DynamicBonds& bonds_;
+  std::size_t disks_;
   bool valid_ = false;
   std::vector<std::int32_t> pi_, pj_;
   std::vector<double> fs_, fn_; // shear (history) and normal force of each pair
@@ -102,6 +110,7 @@ private:
   std::size_t touching_ = 0;
   long rebuilds_ = 0;
   double dissipated_ = 0, pending_ = 0;
+  double detection_seconds_ = 0;
 };
 
 } // namespace bdem
