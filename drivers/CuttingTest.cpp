@@ -26,7 +26,7 @@ CuttingGeometry cutting_geometry(const CaseConfig& c, const Particles& p) {
   return g;
 }
 
-CutSurface cut_surface(const Particles& p, const std::vector<double>& u,
+CutSurface cut_surface(const Particles& p, const std::vector<double>& u, const DofLayout& L,
                        const std::vector<int>& fragment_of_disk, const CuttingGeometry& g,
                        double tip_x) {
   CutSurface s;
@@ -39,9 +39,12 @@ CutSurface cut_surface(const Particles& p, const std::vector<double>& u,
   if (!(s.to_x > s.from_x)) return s;
   const std::size_t bins = static_cast<std::size_t>(std::ceil((s.to_x - s.from_x) / dmean));
   std::vector<double> top(bins, -INFINITY);
+  const auto nc = static_cast<std::size_t>(L.components);
+  const auto ax = static_cast<std::size_t>(L.translation(0)),
+             ay = static_cast<std::size_t>(L.translation(1));
   for (std::size_t k = 0; k < p.size(); ++k) {
     if (fragment_of_disk[k] != 0) continue;
-    const double x = p.x[k] + u[3 * k], y = p.y[k] + u[3 * k + 1] + p.radius[k];
+    const double x = p.x[k] + u[nc * k + ax], y = p.y[k] + u[nc * k + ay] + p.radius[k];
     if (x < s.from_x || x >= s.to_x) continue;
     const auto b = std::min(bins - 1, static_cast<std::size_t>((x - s.from_x) / dmean));
     top[b] = std::max(top[b], y);

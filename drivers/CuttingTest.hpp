@@ -31,7 +31,8 @@ struct CutSurface {
   double rms_roughness = 0;      ///< Rq: root mean square of the height about its mean (m)
   double peak_to_valley = 0;     ///< highest minus lowest bin (m)
 };
-CutSurface cut_surface(const Particles& p, const std::vector<double>& u,
+/// u: a full vector of layout L.
+CutSurface cut_surface(const Particles& p, const std::vector<double>& u, const DofLayout& L,
                        const std::vector<int>& fragment_of_disk, const CuttingGeometry& g,
                        double tip_x);
 

@@ -148,7 +148,7 @@ void ExplicitOutputs::finish(const std::string& name, const std::string& end, nl
   if (m_.law.breakable()) {
     // Every fragment, largest first: the whole size distribution (summary.json has the 20
     // largest).
-    const FragmentStats f = find_fragments(m_.particles, m_.bonds, s_.broken(), s_.displacement());
+    const FragmentStats f = find_fragments(m_.particles, m_.bonds, s_.broken(), s_.displacement(), m_.layout);
     HistoryCsv csv(*set_, prefix_ + "fragments.csv", {"disks", "area", "cx", "cy", "aspect_ratio"});
     for (const Fragment& g : f.fragments)
       csv.row({static_cast<double>(g.disks), g.area, g.cx, g.cy, g.aspect_ratio});

@@ -77,8 +77,8 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
   const FragmentStats f = add_breakage_summary(m, s, j);
   std::unique_ptr<HistoryCsv> profile;
   if (m.law.breakable()) {
-    const CutSurface cs =
-        cut_surface(m.particles, s.displacement(), f.of_disk, g, g.tip_x + g.speed * s.time());
+    const CutSurface cs = cut_surface(m.particles, s.displacement(), m.layout, f.of_disk, g,
+                                      g.tip_x + g.speed * s.time());
     j["cut_surface"] = {{"bins", cs.height.size()},
                         {"bin_width", cs.bin_width},
                         {"from_x", cs.from_x},

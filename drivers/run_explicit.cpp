@@ -71,7 +71,7 @@ FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nloh
   if (!m.law.breakable()) return {};
   // What breakage left: fragments (largest first; a chip is any but the largest) and the
   // fracture length.
-  const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), s.displacement());
+  const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), s.displacement(), m.layout);
   nlohmann::json sizes = nlohmann::json::array();
   for (std::size_t k = 0; k < std::min<std::size_t>(20, f.fragments.size()); ++k)
     sizes.push_back(f.fragments[k].disks);

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 namespace bdem {
 namespace {
@@ -26,12 +27,21 @@ struct DisjointSets {
 } // namespace
 
 FragmentStats find_fragments(const Particles& p, const Bonds& b,
-                             const std::vector<BondBreak>& broken, const std::vector<double>& u) {
+                             const std::vector<BondBreak>& broken) {
+  return find_fragments(p, b, broken, {}, DofLayout::disk2d());
+}
+
+FragmentStats find_fragments(const Particles& p, const Bonds& b,
+                             const std::vector<BondBreak>& broken, const std::vector<double>& u,
+                             const DofLayout& L) {
   const std::size_t n = p.size();
+  const auto nc = static_cast<std::size_t>(L.components);
+  const int ax = L.translation(0), ay = L.translation(1);
   if (broken.size() != b.size())
     throw std::invalid_argument("find_fragments: one broken flag per bond");
-  if (!u.empty() && u.size() != 3 * n)
-    throw std::invalid_argument("find_fragments: 3 displacements per disk");
+  if (!u.empty() && (u.size() != nc * n || ax < 0 || ay < 0))
+    throw std::invalid_argument("find_fragments: u is not a full vector of the layout (" +
+                                std::to_string(L.components) + " components per disk)");
   FragmentStats s;
   DisjointSets sets(n);
   for (std::size_t k = 0; k < b.size(); ++k) {
@@ -56,8 +66,8 @@ FragmentStats find_fragments(const Particles& p, const Bonds& b,
     if (index[r] < 0) index[r] = static_cast<int>(sums.size()), sums.emplace_back();
     root_of[k] = index[r];
     Sums& q = sums[index[r]];
-    const double x = p.x[k] + (u.empty() ? 0.0 : u[3 * k]);
-    const double y = p.y[k] + (u.empty() ? 0.0 : u[3 * k + 1]);
+    const double x = p.x[k] + (u.empty() ? 0.0 : u[nc * k + static_cast<std::size_t>(ax)]);
+    const double y = p.y[k] + (u.empty() ? 0.0 : u[nc * k + static_cast<std::size_t>(ay)]);
     const double R = p.radius[k], a = std::numbers::pi * R * R, self = 0.25 * a * R * R;
     q.area += a, q.ax += a * x, q.ay += a * y;
     q.axx += a * x * x + self, q.ayy += a * y * y + self, q.axy += a * x * y;

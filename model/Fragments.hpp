@@ -7,6 +7,7 @@
 
 #include "model/BondLaw.hpp"
 #include "model/Bonds.hpp"
+#include "model/DofLayout.hpp"
 #include "model/Particles.hpp"
 
 namespace bdem {
@@ -25,9 +26,12 @@ struct FragmentStats {
   std::size_t broken = 0;
 };
 
-/// Disks at x + ux, y + uy (u: 3 per disk, or empty for the reference positions).
+/// Disks at their reference positions.
 FragmentStats find_fragments(const Particles& p, const Bonds& b,
-                             const std::vector<BondBreak>& broken,
-                             const std::vector<double>& u = {});
+                             const std::vector<BondBreak>& broken);
+/// Disks at x + ux, y + uy: u is a full vector of layout L (L.components values per disk).
+FragmentStats find_fragments(const Particles& p, const Bonds& b,
+                             const std::vector<BondBreak>& broken, const std::vector<double>& u,
+                             const DofLayout& L);
 
 } // namespace bdem

@@ -330,7 +330,7 @@ TEST(Fragments, ComponentsAreasAspectAndFractureLength) {
   std::vector<double> u(3 * P.size(), 0.0);
   for (std::size_t k = 0; k < P.size(); ++k)
     if (P.x[k] >= cut) u[3 * k] = 100;
-  s = find_fragments(P, B, broken, u);
+  s = find_fragments(P, B, broken, u, DofLayout::disk2d());
   ASSERT_EQ(s.fragments.size(), 2u);
   EXPECT_EQ(s.fragments[0].disks + s.fragments[1].disks, P.size());
   EXPECT_TRUE(s.fragments[0].disks == left || s.fragments[1].disks == left);
@@ -342,6 +342,14 @@ TEST(Fragments, ComponentsAreasAspectAndFractureLength) {
     EXPECT_EQ(s.of_disk[k], P.x[k] < cut ? left_fragment : right_fragment) << k;
   const Fragment& right = s.fragments[s.of_disk[P.size() - 1]];
   EXPECT_GT(right.cx, cut + 100);
+  // The same motion in a layout without rotations (ux, uy a particle) gives the same fragments.
+  std::vector<double> u2(2 * P.size(), 0.0);
+  for (std::size_t k = 0; k < P.size(); ++k)
+    u2[2 * k] = u[3 * k];
+  const FragmentStats s2 = find_fragments(P, B, broken, u2, DofLayout::point2d());
+  ASSERT_EQ(s2.fragments.size(), 2u);
+  EXPECT_EQ(s2.fragments[s2.of_disk[P.size() - 1]].cx, right.cx);
+  EXPECT_THROW(find_fragments(P, B, broken, u2, DofLayout::disk2d()), std::invalid_argument);
 
   std::vector<BondBreak> all(B.size(), BondBreak::shear);
   s = find_fragments(P, B, all);

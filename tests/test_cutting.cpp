@@ -121,7 +121,8 @@ TEST(Cutting, CutSurfaceIsTheTopOfTheIntactBlock) {
   CuttingGeometry g;
   g.block = {0, 18, 0, 13};
   // The tip at the block's right face: read to two diameters short of it, x < 14.
-  const CutSurface s = cut_surface(p, std::vector<double>(3 * p.size(), 0.0), of, g, 18);
+  const CutSurface s =
+      cut_surface(p, std::vector<double>(3 * p.size(), 0.0), DofLayout::disk2d(), of, g, 18);
   // Bins 2 m wide from 0 to 14: one disk each, the chip's bin (4-6 m) skipped.
   ASSERT_EQ(s.height.size(), 6u);
   const std::vector<double> want = {10, 9, 8, 10, 7, 10};
