@@ -12,6 +12,7 @@
 #include <cstddef>
 
 #include "interactions/Interaction.hpp"
+#include "interactions/pair_bonds.hpp"
 #include "model/BondLaw.hpp"
 #include "model/Model.hpp"
 
@@ -133,29 +134,19 @@ private:
 
 /// A model's bonds under the bonded-disk law, as an interaction: tuple k is bond k, (i, j), on
 /// the disks' (ux, uy, theta). The model is read, not copied: build it after the model's bonds.
-class BondedDiskBonds : public BondInteraction {
+class BondedDiskBonds : public PairBonds {
 public:
-  explicit BondedDiskBonds(const Model& m) : m_(m), law_(m.law) {}
+  explicit BondedDiskBonds(const Model& m) : PairBonds(m, DofLayout::disk2d()), law_(m.law) {}
   const BondedDiskLaw& law() const { return law_; }
 
   std::string style() const override { return "bonded_disk"; }
-  const DofLayout& layout() const override { return layout_; }
-  std::size_t size() const override { return m_.bonds.size(); }
-  int max_arity() const override { return 2; }
-  int particles(std::size_t k, std::int32_t* ids) const override {
-    ids[0] = m_.bonds.i[k];
-    ids[1] = m_.bonds.j[k];
-    return 2;
-  }
   void tangent(std::size_t k, double* K) const override;
   void add_internal_force(std::size_t k, const double* u, double* r) const override;
   double energy(std::size_t k, const double* u) const override;
   BondForce force(std::size_t k, const double* u) const override;
 
 private:
-  const Model& m_;
   BondedDiskLaw law_;
-  DofLayout layout_ = DofLayout::disk2d();
 };
 
 } // namespace bdem

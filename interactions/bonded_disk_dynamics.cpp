@@ -35,18 +35,7 @@ BondedDiskDynamics::BondedDiskDynamics(const Model& m)
   const std::vector<double>& R = m.particles.radius;
   for (std::size_t b = 0; b < m_; ++b)
     width_[b] = 2 * std::min(R[bi_[b]], R[bj_[b]]);
-  if (2 * m_ + 1 > UINT32_MAX) throw std::length_error("explicit solver: too many bonds");
-  inc_ptr_.assign(n_ + 1, 0);
-  for (std::size_t b = 0; b < m_; ++b)
-    ++inc_ptr_[bi_[b] + 1], ++inc_ptr_[bj_[b] + 1];
-  for (std::size_t k = 0; k < n_; ++k)
-    inc_ptr_[k + 1] += inc_ptr_[k];
-  inc_.resize(inc_ptr_[n_]);
-  std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
-  for (std::size_t b = 0; b < m_; ++b) {
-    inc_[fill[bi_[b]]++] = static_cast<std::uint32_t>(2 * b);
-    inc_[fill[bj_[b]]++] = static_cast<std::uint32_t>(2 * b + 1);
-  }
+  inc_ = BondIncidence(bi_, bj_, n_);
 }
 
 void BondedDiskDynamics::start_from(const MotionState& s, const std::vector<BondForce>& F) {
@@ -135,9 +124,10 @@ double BondedDiskDynamics::update(const MotionState& s, double dt) {
 
 void BondedDiskDynamics::gather(std::size_t p0, std::size_t p1, double* f) const {
   for (std::size_t p = p0; p < p1; ++p, f += 3)
-    for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
-      const Nodal& g = nodal_[inc_[e] >> 1];
-      if ((inc_[e] & 1) == 0) {
+    for (long e = inc_.ptr[p]; e < inc_.ptr[p + 1]; ++e) {
+      const std::uint32_t entry = inc_.entry[e];
+      const Nodal& g = nodal_[BondIncidence::bond(entry)];
+      if (!BondIncidence::is_j(entry)) {
         f[0] += g.fx;
         f[1] += g.fy;
         f[2] += g.mi;
@@ -150,12 +140,7 @@ void BondedDiskDynamics::gather(std::size_t p0, std::size_t p1, double* f) const
 }
 
 bool BondedDiskDynamics::joins(std::int32_t a, std::int32_t b) const {
-  for (long e = inc_ptr_[a]; e < inc_ptr_[a + 1]; ++e) {
-    const std::size_t bond = inc_[e] >> 1;
-    if (broken_[bond] != BondBreak::none) continue;
-    if (bi_[bond] == b || bj_[bond] == b) return true;
-  }
-  return false;
+  return inc_.joins(a, b, bi_, bj_, broken_);
 }
 
 std::vector<BondForce> BondedDiskDynamics::forces() const {

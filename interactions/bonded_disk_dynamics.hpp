@@ -15,6 +15,7 @@
 
 #include "interactions/Interaction.hpp"
 #include "interactions/bonded_disk.hpp"
+#include "interactions/pair_bonds.hpp"
 #include "model/Model.hpp"
 
 namespace bdem {
@@ -58,8 +59,7 @@ private:
   std::vector<Nodal> nodal_;
   std::vector<double> width_; // 2 min(Ri, Rj): the breakage criterion's bond width
   std::vector<BondBreak> broken_;
-  std::vector<long> inc_ptr_; // particle -> its bonds: entries 2*b + (0 for i, 1 for j)
-  std::vector<std::uint32_t> inc_;
+  BondIncidence inc_; // each particle's bonds
   std::size_t broken_count_ = 0, newly_broken_ = 0;
   double breakage_energy_ = 0, mean_force_ = 0;
 };

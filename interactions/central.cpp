@@ -17,6 +17,7 @@
 #include <string>
 
 #include "interactions/law_registry.hpp"
+#include "interactions/pair_bonds.hpp"
 #include "parallel/ThreadPartials.hpp"
 
 namespace bdem {
@@ -27,19 +28,11 @@ double spring_energy(double kn, double f) {
   return kn > 0 ? 0.5 * f * f / kn : 0.0;
 }
 
-class CentralBonds : public BondInteraction {
+class CentralBonds : public PairBonds {
 public:
-  explicit CentralBonds(const Model& m) : m_(m), kn_(m.law.kn) {}
+  explicit CentralBonds(const Model& m) : PairBonds(m, DofLayout::point2d()), kn_(m.law.kn) {}
 
   std::string style() const override { return "central"; }
-  const DofLayout& layout() const override { return layout_; }
-  std::size_t size() const override { return m_.bonds.size(); }
-  int max_arity() const override { return 2; }
-  int particles(std::size_t k, std::int32_t* ids) const override {
-    ids[0] = m_.bonds.i[k];
-    ids[1] = m_.bonds.j[k];
-    return 2;
-  }
   // [A -A; -A A] with A = kn n n^T, on (ux_i, uy_i, ux_j, uy_j).
   void tangent(std::size_t k, double* K) const override {
     const double nx = m_.bonds.nx[k], ny = m_.bonds.ny[k];
@@ -69,31 +62,17 @@ public:
   }
 
 private:
-  const Model& m_;
   double kn_;
-  DofLayout layout_ = DofLayout::point2d();
 };
 
 class CentralDynamics final : public DynamicBonds {
 public:
   explicit CentralDynamics(const Model& m)
       : n_(m.particles.size()), m_(m.bonds.size()), kn_(m.law.kn), bi_(m.bonds.i), bj_(m.bonds.j),
-        fn_(m_, 0.0), nodal_(m_, Nodal{0, 0}), broken_(m_, BondBreak::none) {
+        fn_(m_, 0.0), nodal_(m_, Nodal{0, 0}), broken_(m_, BondBreak::none), inc_(bi_, bj_, n_) {
     if (m.law.breakable())
       throw std::invalid_argument("bonds.law = \"central\" has no strength: its bonds do not "
                                   "break (leave out bonds.tensile_strength and bonds.cohesion)");
-    if (2 * m_ + 1 > UINT32_MAX) throw std::length_error("explicit solver: too many bonds");
-    inc_ptr_.assign(n_ + 1, 0);
-    for (std::size_t b = 0; b < m_; ++b)
-      ++inc_ptr_[bi_[b] + 1], ++inc_ptr_[bj_[b] + 1];
-    for (std::size_t k = 0; k < n_; ++k)
-      inc_ptr_[k + 1] += inc_ptr_[k];
-    inc_.resize(inc_ptr_[n_]);
-    std::vector<long> fill(inc_ptr_.begin(), inc_ptr_.end() - 1);
-    for (std::size_t b = 0; b < m_; ++b) {
-      inc_[fill[bi_[b]]++] = static_cast<std::uint32_t>(2 * b);
-      inc_[fill[bj_[b]]++] = static_cast<std::uint32_t>(2 * b + 1);
-    }
   }
 
   std::string style() const override { return "central"; }
@@ -134,9 +113,10 @@ public:
   /// (fx, fy) per particle.
   void gather(std::size_t p0, std::size_t p1, double* f) const override {
     for (std::size_t p = p0; p < p1; ++p, f += 2)
-      for (long e = inc_ptr_[p]; e < inc_ptr_[p + 1]; ++e) {
-        const Nodal& g = nodal_[inc_[e] >> 1];
-        const double sign = (inc_[e] & 1) ? -1.0 : 1.0;
+      for (long e = inc_.ptr[p]; e < inc_.ptr[p + 1]; ++e) {
+        const std::uint32_t entry = inc_.entry[e];
+        const Nodal& g = nodal_[BondIncidence::bond(entry)];
+        const double sign = BondIncidence::is_j(entry) ? -1.0 : 1.0;
         f[0] += sign * g.fx;
         f[1] += sign * g.fy;
       }
@@ -195,11 +175,7 @@ public:
     return mean_force_;
   }
   bool joins(std::int32_t a, std::int32_t b) const override {
-    for (long e = inc_ptr_[a]; e < inc_ptr_[a + 1]; ++e) {
-      const std::size_t bond = inc_[e] >> 1;
-      if (bi_[bond] == b || bj_[bond] == b) return true;
-    }
-    return false;
+    return inc_.joins(a, b, bi_, bj_, broken_);
   }
 
 private:
@@ -212,8 +188,7 @@ private:
   std::vector<double> fn_; // normal force, tension positive
   std::vector<Nodal> nodal_;
   std::vector<BondBreak> broken_; // none, always
-  std::vector<long> inc_ptr_;     // particle -> its bonds: entries 2*b + (0 for i, 1 for j)
-  std::vector<std::uint32_t> inc_;
+  BondIncidence inc_;             // each particle's bonds
   double mean_force_ = 0;
 };
 
