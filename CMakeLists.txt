@@ -137,7 +137,7 @@ bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
   explicit/checkpoint_state.cpp)
 bdem_folder(reference USES solvers model linalg SOURCES
-  reference/HyperElastic.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
+  reference/HyperElastic.cpp reference/HyperElastic3d.cpp reference/fem/Element.cpp reference/fem/Mesh.cpp
   reference/fem/Elasticity.cpp reference/fem/FemProblem.cpp reference/fem/Field.cpp)
 bdem_folder(io USES explicit interactions partition model parallel SOURCES
   io/CaseKeys.cpp io/CaseKeyText.cpp io/CaseReader.cpp io/case_checks.cpp io/case_paths.cpp
