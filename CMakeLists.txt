@@ -49,6 +49,7 @@ find_package(GTest REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
 # PETSc (Debian: petsc-dev, 3.18 with OpenMPI) through pkg-config; its headers need mpi.h.
 find_package(PkgConfig REQUIRED)
 # The .pc is also in the default path through Debian's alternatives; the petscdir prefixes are a
@@ -65,6 +66,9 @@ target_link_libraries(petsc::petsc INTERFACE ${PETSC_LINK_LIBRARIES} MPI::MPI_C)
 add_library(cholmod::cholmod INTERFACE IMPORTED)
 target_include_directories(cholmod::cholmod INTERFACE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(cholmod::cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
+add_library(umfpack::umfpack INTERFACE IMPORTED)
+target_include_directories(umfpack::umfpack INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(umfpack::umfpack INTERFACE ${UMFPACK_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
 
 # --- the library: one folder per concept, one static library per folder ---------------------------
 # Each folder names the folders it may use (its arrows in docs/architecture.md). It is compiled
@@ -111,7 +115,7 @@ function(bdem_folder folder)
 endfunction()
 
 bdem_folder(parallel SOURCES parallel/petsc_runtime.cpp LINKS petsc::petsc)
-bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp)
+bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp linalg/SparseMatrix.cpp)
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
   model/Bonds.cpp model/Walls.cpp model/spatial_order.cpp
@@ -130,7 +134,8 @@ bdem_folder(solvers USES linalg parallel SOURCES
   solvers/petsc_options.cpp solvers/petsc_block_matrix.cpp solvers/petsc_assembled_matrix.cpp
   solvers/petsc_mechanism_probe.cpp solvers/particle_multigrid.cpp solvers/pc_particle_mg.cpp
   solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
-  LINKS petsc::petsc cholmod::cholmod)
+  solvers/UmfpackSolver.cpp
+  LINKS petsc::petsc cholmod::cholmod umfpack::umfpack)
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
