@@ -115,7 +115,7 @@ bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp)
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
   model/Bonds.cpp model/Walls.cpp model/spatial_order.cpp
-  model/Fragments.cpp model/DofLayout.cpp)
+  model/Fragments.cpp model/DofLayout.cpp model/CubicPacking.cpp)
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
 bdem_folder(interactions USES model SOURCES
   interactions/bonded_disk.cpp interactions/wall_spring.cpp interactions/model_forces.cpp

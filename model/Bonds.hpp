@@ -8,17 +8,20 @@
 
 namespace bdem {
 
+/// 2D and 3D as Particles: nz is empty in a 2D model (find_bonds leaves it so) and holds one value
+/// per bond in a 3D one (model/CubicPacking), (nx, ny, nz) then the unit normal.
 struct Bonds {
   std::vector<std::int32_t> i, j; ///< particle ids, i < j
   std::vector<double> nx, ny;     ///< unit normal from i to j in the reference configuration
+  std::vector<double> nz;         ///< 3D only: its z component (empty in 2D)
   std::vector<double> length;     ///< centre distance |xj - xi|
   std::vector<double> gap;        ///< length - Ri - Rj (may be slightly negative for overlaps)
 
   std::size_t size() const { return i.size(); }
 };
 
-/// Eq. 12: a bond wherever |xj - xi| - Ri - Rj < dgap. A uniform cell grid of side 2*Rmax + dgap
-/// makes this O(n) for any packing whose radii are of similar size.
+/// Eq. 12 (2D: x and y only, nz left empty): a bond wherever |xj - xi| - Ri - Rj < dgap. A uniform
+/// cell grid of side 2*Rmax + dgap makes this O(n) for any packing whose radii are of similar size.
 Bonds find_bonds(const Particles& p, double dgap);
 
 /// Average contact number as the paper defines it: 2 * bonds / particles (no boundary weighting).

@@ -24,6 +24,16 @@ DofLayout DofLayout::point2d() {
   return L;
 }
 
+DofLayout DofLayout::point3d() {
+  DofLayout L;
+  L.dim = 3;
+  L.components = 3;
+  L.kind = {DofKind::translation, DofKind::translation, DofKind::translation};
+  L.axis = {0, 1, 2};
+  L.name = {"ux", "uy", "uz"};
+  return L;
+}
+
 int DofLayout::count(DofKind k) const {
   int n = 0;
   for (int c = 0; c < components; ++c)

@@ -24,6 +24,8 @@ struct DofLayout {
   static DofLayout disk2d();
   /// 2D points: ux, uy (a central-force lattice).
   static DofLayout point2d();
+  /// 3D points: ux, uy, uz (the 3D distinct lattice spring model, Sec. 2.3): no rotations.
+  static DofLayout point3d();
 
   int count(DofKind k) const;
   /// The component of the translation along `axis` (0 x, 1 y, 2 z), or -1 when it has none.
@@ -38,7 +40,7 @@ struct DofLayout {
 /// as full vectors (L.components values per particle): the dim translations, then the rotations
 /// about the centroid (one in 2D, about z; three in 3D). A rotation about axis a moves particle p
 /// by e_a x (x_p - c) and turns each of its rotational DOFs about a by 1. 2D: 3 modes with or
-/// without rotational DOFs; 3D: 6.
+/// without rotational DOFs (xyz[2] is not read and may be null); 3D: 6 (xyz[2] is the z array).
 std::vector<std::vector<double>>
 rigid_body_modes(const DofLayout& L, const std::array<const double*, 3>& xyz, std::size_t n);
 

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "assembly/BlockRows.hpp"
 #include "model/DofLayout.hpp"
@@ -23,8 +24,11 @@ std::vector<std::vector<double>> rigid_modes(const Model& model, const DofMap& d
   const DofLayout& L = dofs.layout();
   const Particles& P = model.particles;
   const std::size_t n = P.size();
-  auto full = rigid_body_modes(L, {P.x.data(), P.y.data(), nullptr}, n);
+  // A 2D model's z is empty (and rigid_body_modes reads no z in 2D); a 3D one gets 6 modes.
+  auto full = rigid_body_modes(L, {P.x.data(), P.y.data(), P.is_3d() ? P.z.data() : nullptr}, n);
   if (model.part.active()) {
+    if (L.dim != 2)
+      throw std::invalid_argument("rigid_modes: a rank's part of a 3D model is not supported yet");
     double here[2] = {0, 0}, whole[3] = {0, 0, 0};
     for (std::size_t p = 0; p < n; ++p)
       here[0] += P.x[p], here[1] += P.y[p];
@@ -72,6 +76,7 @@ std::uint64_t structure_key(const Model& m, const DofMap& dofs) {
   mix(m.particles.size());
   for (std::size_t p = 0; p < m.particles.size(); ++p) {
     mixd(m.particles.x[p]), mixd(m.particles.y[p]);
+    if (m.particles.is_3d()) mixd(m.particles.z[p]); // a 2D model's key is what it was
     mix((dofs.active(p, 0) ? 1 : 0) | (dofs.active(p, 1) ? 2 : 0) | (dofs.active(p, 2) ? 4 : 0));
   }
   mix(m.bonds.size());

@@ -12,6 +12,7 @@
 
 #include "assembly/DofMap.hpp"
 #include "drivers/UcsTest.hpp"
+#include "model/CubicPacking.hpp"
 #include "model/Model.hpp"
 #include "model/RandomPacking.hpp"
 #include "model/TrianglePacking.hpp"
@@ -55,6 +56,21 @@ inline Model triangle_model(int N, double gap_over_d, double r, double dwr,
                             ShearLever lever = ShearLever::MidGap) {
   Model m = bonded_lattice(triangle(N), gap_over_d);
   m.law = lattice_law(r, dwr, lever);
+  return m;
+}
+
+/// A bonded cubic block (model/CubicPacking: nx x ny x nz spheres of diameter 20 m, face and
+/// edge-diagonal bonds) under the 3D DLSM (bonds.law = "dlsm", points with ux, uy, uz), kn = 1e9,
+/// ks = r kn.
+inline Model cubic_dlsm_model(int nx, int ny, int nz, double r) {
+  CubicPacking c;
+  c.nx = nx, c.ny = ny, c.nz = nz;
+  Model m;
+  m.particles = c.build();
+  m.bonds = c.bonds();
+  m.law = lattice_law(r, 0);
+  m.law.name = "dlsm";
+  m.layout = DofLayout::point3d();
   return m;
 }
 

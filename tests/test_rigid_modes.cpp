@@ -129,3 +129,36 @@ TEST(RigidBodyModes, APointLatticeRotatesWithoutAnyRotationalDof) {
     EXPECT_NEAR(modes[2][2 * p + 1], m.particles.x[p] - cx, 1e-12);
   }
 }
+
+// 3D points (DofLayout::point3d, the DLSM's): three translations and three rotations about the
+// centroid, u = e_a x (x - c), independent (the DLSM's stiffness annihilates them: test_dlsm.cpp).
+TEST(RigidBodyModes, ThreeDPointsHaveSixIndependentModes) {
+  const Model m = test::cubic_dlsm_model(3, 4, 2, 0.2);
+  const std::size_t n = m.particles.size();
+  const auto modes = rigid_body_modes(
+      m.layout, {m.particles.x.data(), m.particles.y.data(), m.particles.z.data()}, n);
+  ASSERT_EQ(modes.size(), 6u);
+  double c[3] = {0, 0, 0};
+  for (std::size_t p = 0; p < n; ++p) {
+    c[0] += m.particles.x[p] / n;
+    c[1] += m.particles.y[p] / n;
+    c[2] += m.particles.z[p] / n;
+  }
+  Eigen::MatrixXd M(3 * n, 6);
+  for (std::size_t p = 0; p < n; ++p) {
+    const double r[3] = {m.particles.x[p] - c[0], m.particles.y[p] - c[1], m.particles.z[p] - c[2]};
+    for (int a = 0; a < 3; ++a) {
+      const double e[3] = {a == 0 ? 1.0 : 0.0, a == 1 ? 1.0 : 0.0, a == 2 ? 1.0 : 0.0};
+      const double w[3] = {e[1] * r[2] - e[2] * r[1], e[2] * r[0] - e[0] * r[2],
+                           e[0] * r[1] - e[1] * r[0]}; // e_a x r
+      for (int b = 0; b < 3; ++b) {
+        EXPECT_EQ(modes[a][3 * p + b], e[b]) << "translation " << a;
+        EXPECT_NEAR(modes[3 + a][3 * p + b], w[b], 1e-12) << "rotation " << a;
+      }
+    }
+  }
+  for (int k = 0; k < 6; ++k)
+    M.col(k) = Eigen::Map<const Eigen::VectorXd>(modes[k].data(), 3 * n);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(M.transpose() * M);
+  EXPECT_GT(gram.eigenvalues()[0], 1e-6 * gram.eigenvalues()[5]);
+}
