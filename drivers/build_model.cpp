@@ -136,6 +136,11 @@ BondLawParams bond_law_params(const BondsConfig& b) {
   } catch (const std::invalid_argument& e) {
     throw CaseError(e.what());
   }
+  // Every packing a case file names is 2D; a law of 3D particles (the DLSM) runs from the library
+  // only until the 3D packings, tests and outputs reach the case files.
+  if (bond_law_style(law.name).layout.dim != 2)
+    throw CaseError("bonds.law = \"" + law.name +
+                    "\" is a law of 3D particles, and case files have no 3D packing yet");
   return law;
 }
 

@@ -9,7 +9,8 @@ namespace bdem {
 // clang-format off
 #define BDEM_BOND_LAWS(X) \
   X(bonded_disk)          \
-  X(central)
+  X(central)              \
+  X(dlsm)
 // clang-format on
 
 #define BDEM_DECLARE_STYLE(law) const BondLawStyle& law##_style();

@@ -1,0 +1,83 @@
+#pragma once
+// The 3D distinct lattice spring model (DLSM; Sec. 2.3, Eq. 24-28; Zhao, Fang & Zhao 2011),
+// bonds.law = "dlsm": points with ux, uy, uz (DofLayout::point3d), each bond a normal spring kn
+// along its reference normal n and a multi-body shear spring ks driven by the local strain.
+//
+// Local strain of particle p (the "least square method over the displacements of a cloud of
+// particles linked to the particle"): the displacement gradient G_p that minimises
+//   sum over p's bonded neighbours q of |(u_q - u_p) - G_p (x_q - x_p)|^2,
+// i.e. G_p = [sum_q (u_q - u_p) (x_q - x_p)^T] A_p^-1 with A_p = sum_q (x_q - x_p)(x_q - x_p)^T,
+// and [eps]_p = sym(G_p). The full gradient is fitted and then symmetrised, rather than a
+// symmetric eps fitted directly, because only the former is objective everywhere: for u = H x
+// (any H) the fit returns G_p = H exactly at every particle whose neighbours span 3D, so a
+// uniform strain is reproduced and a (small-strain) rigid rotation gives zero strain, at faces,
+// edges and corners too. A direct symmetric fit mixes the rotation into the strain wherever A_p
+// is not isotropic (every surface particle).
+//
+// Bond (i, j), length l: [eps]_bond = ([eps]_i + [eps]_j) / 2 (Eq. 26), shear displacement
+// u_s = l (I - n n^T) [eps]_bond n (Eq. 27), normal displacement u_n = (u_j - u_i) . n (Eq. 25).
+// This is the energy-consistent reading of Eq. 28: the bond holds
+//   1/2 kn u_n^2 + 1/2 ks |u_s|^2,
+// u_s is linear in the displacements of the union of i's and j's clouds, so the bond's forces are
+// the gradient of that energy (spread over both clouds, B^T D B) and the stiffness is symmetric.
+// The literal reading (ks u_s on i and j only, a non-symmetric K) is a later increment.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "interactions/Interaction.hpp"
+#include "model/Model.hpp"
+
+namespace bdem {
+
+/// The model's bonds under the DLSM, energy-consistent reading. Tuple k is bond k with the
+/// particles of both its ends' clouds: every particle bonded to i or to j, and i and j, in
+/// increasing id. The model is read, not copied: build it after the model's bonds.
+class DlsmBonds final : public BondInteraction {
+public:
+  /// std::invalid_argument unless the model is 3D (layout point3d, particles with z, bonds with
+  /// nz) and every particle's bonded neighbours span 3D (the least squares need it).
+  explicit DlsmBonds(const Model& m);
+
+  std::string style() const override { return "dlsm"; }
+  const DofLayout& layout() const override { return layout_; }
+  std::size_t size() const override { return m_.bonds.size(); }
+  int max_arity() const override { return max_arity_; }
+  int particles(std::size_t k, std::int32_t* ids) const override;
+  void tangent(std::size_t k, double* K) const override;
+  void add_internal_force(std::size_t k, const double* u, double* r) const override;
+  double energy(std::size_t k, const double* u) const override;
+  /// kn u_n (tension positive), ks |u_s| (a magnitude: the shear force is a vector normal to the
+  /// bond) and no moment.
+  BondForce force(std::size_t k, const double* u) const override;
+
+  /// Particle p's local strain [eps]_p at displacements u (a full vector), row-major 3 x 3.
+  void local_strain(std::size_t p, const double* u, double eps[9]) const;
+  /// Bond k's shear displacement u_s (Eq. 27) at u.
+  void shear_displacement(std::size_t k, const double* u, double us[3]) const;
+  /// Bond k's normal displacement u_n = (u_j - u_i) . n (Eq. 25) at u.
+  double normal_displacement(std::size_t k, const double* u) const;
+
+private:
+  /// Bond k as a linear map of its tuple's displacements: for each particle of the tuple its id,
+  /// the 3 x 3 block of u_s (row-major) and the 3 coefficients of u_n.
+  struct BondMap {
+    std::vector<std::int32_t> ids;
+    std::vector<double> shear;  ///< 9 per particle
+    std::vector<double> normal; ///< 3 per particle
+  };
+  void bond_map(std::size_t k, BondMap& b) const;
+
+  const Model& m_;
+  DofLayout layout_;
+  double kn_, ks_;
+  /// Each particle's cloud, itself included, in increasing id: G_p = sum_q u_q w_pq^T over the
+  /// entries cloud_ptr_[p] .. cloud_ptr_[p + 1] - 1 (w_pq = A_p^-1 (x_q - x_p), and minus their
+  /// sum for q = p).
+  std::vector<long> cloud_ptr_;
+  std::vector<std::int32_t> cloud_id_;
+  std::vector<double> cloud_w_; ///< 3 per entry
+  int max_arity_ = 0;
+};
+
+} // namespace bdem
