@@ -10,6 +10,7 @@
 #include "interactions/wall_spring.hpp"
 #include "parallel/petsc_runtime.hpp"
 #include "solvers/diagnose_mechanism.hpp"
+#include "statics/instability.hpp"
 #include "statics/solver_input.hpp"
 
 namespace bdem {
@@ -180,14 +181,17 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
     if (!mech.found) solver.factor(K);
   } catch (const SingularSystem& e) {
     mech = diagnose_mechanism(K, solver);
+    if (mech.indefinite) throw ModelError(describe_instability(model, dofs, K, mech, solver));
     if (!mech.found)
       throw ModelError(std::string("the stiffness matrix cannot be factored: ") + e.what());
   }
-  if (!mech.found && solver.suspect_singular()) {
+  if (!mech.found && !mech.indefinite && solver.suspect_singular()) {
     mech = diagnose_mechanism(K, solver);
     // Ill-conditioned but not singular: the shifted factor the diagnosis left is not the answer.
-    if (!mech.found) solver.factor(K);
+    if (!mech.found && !mech.indefinite) solver.factor(K);
   }
+  // Not even semi-definite (a flagged iterative solve's diagnosis, or a suspect factor's).
+  if (mech.indefinite) throw ModelError(describe_instability(model, dofs, K, mech, solver));
   // The matrix's nodes are the particles.
   if (mech.found && !options.zero_mechanisms)
     throw ModelError("the model has a mechanism: " + describe_mechanism(mech.nodes));

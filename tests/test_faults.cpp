@@ -20,6 +20,8 @@
 #include <thread>
 #include <vector>
 
+#include "io/OutputSet.hpp"
+
 extern char** environ;
 
 namespace fs = std::filesystem;
@@ -338,8 +340,19 @@ TEST_F(Faults, KilledRunsKeepTheEarlierResultsAndTheNextRunCleansUp) {
       ++results;
       changed += !(now.at(name) == bytes);
     }
-    if (changed > 0) {
-      EXPECT_EQ(sig, SIGTERM) << "a kill -9 cannot be held: the commit must not have begun";
+    if (changed > 0 && sig == SIGKILL) {
+      // A kill -9 cannot be held: it came during the commit's renames (a loaded machine widens
+      // that window), so the commit's journal is there, and the next run into the folder rolls
+      // the renames back: the earlier files, byte for byte.
+      EXPECT_TRUE(fs::exists(out / (".bdem-commit.tmp-" + std::to_string(pid))))
+          << "a kill -9 changed results without a commit under way";
+      bdem::remove_stale_temporaries(out);
+      const auto back = snapshot(out);
+      for (const auto& [name, bytes] : before) {
+        if (name.front() == '.') continue;
+        EXPECT_TRUE(back.count(name) && back.at(name) == bytes) << name << " not rolled back";
+      }
+    } else if (changed > 0) {
       EXPECT_EQ(changed, results) << "some files are the new run's, some the earlier's";
     }
     left_temporaries += leftovers(out).size() > 1;
