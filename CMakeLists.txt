@@ -125,7 +125,7 @@ bdem_folder(interactions USES model SOURCES
   interactions/bonded_disk.cpp interactions/wall_spring.cpp interactions/model_forces.cpp
   interactions/law_registry.cpp interactions/central.cpp interactions/bonded_disk_dynamics.cpp
   interactions/disk_contact.cpp interactions/segment_wall.cpp interactions/wall_spring_dynamics.cpp
-  interactions/pair_bonds.cpp interactions/dlsm.cpp)
+  interactions/pair_bonds.cpp interactions/dlsm_dynamics.cpp interactions/dlsm.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)

@@ -30,6 +30,7 @@ ExplicitSolver::ExplicitSolver(const Model& model, const DofMap& free, const Exp
   const Particles& P = model.particles;
   x0_[0] = P.x;
   x0_[1] = P.y;
+  if (P.is_3d()) x0_[2] = P.z;
   for (int c = 0; c < nc_; ++c) {
     u_[c].assign(n_, 0.0);
     v_[c].assign(n_, 0.0);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "interactions/dlsm_dynamics.hpp"
 #include "interactions/law_registry.hpp"
 
 namespace bdem {
@@ -280,9 +281,8 @@ void check(const BondLawParams& p) {
 std::unique_ptr<BondInteraction> bonds(const Model& m) {
   return std::make_unique<DlsmBonds>(m);
 }
-std::unique_ptr<DynamicBonds> dynamics(const Model&) {
-  throw std::invalid_argument("bonds.law = \"dlsm\": the explicit DLSM is not there yet (static "
-                              "solves only)");
+std::unique_ptr<DynamicBonds> dynamics(const Model& m) {
+  return std::make_unique<DlsmDynamics>(m);
 }
 } // namespace
 
@@ -290,7 +290,7 @@ const BondLawStyle& dlsm_style() {
   static const BondLawStyle style{
       "dlsm",
       "3D points (ux, uy, uz): normal springs and the DLSM's shear springs on the local strain, "
-      "energy-consistent (symmetric K); static only, the explicit DLSM is not there yet",
+      "energy-consistent (symmetric K); static and explicit (small strain)",
       DofLayout::point3d(),
       stiff_components,
       floating_components,

@@ -58,6 +58,16 @@ public:
   /// Bond k's normal displacement u_n = (u_j - u_i) . n (Eq. 25) at u.
   double normal_displacement(std::size_t k, const double* u) const;
 
+  /// Particle p's cloud, itself included: entries cloud_begin(p) .. cloud_end(p) - 1, each a
+  /// particle id and its weight w (3 values), G_p = sum over the entries of u_id w^T (for the
+  /// explicit DLSM's particle passes, interactions/dlsm_dynamics).
+  long cloud_begin(std::size_t p) const { return cloud_ptr_[p]; }
+  long cloud_end(std::size_t p) const { return cloud_ptr_[p + 1]; }
+  std::int32_t cloud_id(long e) const { return cloud_id_[static_cast<std::size_t>(e)]; }
+  const double* cloud_weight(long e) const { return &cloud_w_[3 * static_cast<std::size_t>(e)]; }
+  double kn() const { return kn_; }
+  double ks() const { return ks_; }
+
 private:
   /// Bond k as a linear map of its tuple's displacements: for each particle of the tuple its id,
   /// the 3 x 3 block of u_s (row-major) and the 3 coefficients of u_n.

@@ -330,30 +330,34 @@ TEST_F(Faults, KilledRunsKeepTheEarlierResultsAndTheNextRunCleansUp) {
     SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay) + " s");
     if (r.signal == 0) continue; // it had ended: its results are the earlier ones from now on
     ++killed;
-    // All or nothing: the earlier files byte for byte, or, when the signal came during the
-    // commit (a TERM is held until the renames are done), every one of them the new run's.
     const auto now = snapshot(out);
-    std::size_t changed = 0, results = 0;
+    std::size_t changed = 0;
     for (const auto& [name, bytes] : before) {
       ASSERT_TRUE(now.count(name)) << name << " is gone";
       if (name.front() == '.') continue; // the live temporary, below
-      ++results;
       changed += !(now.at(name) == bytes);
     }
-    if (changed > 0 && sig == SIGKILL) {
-      // A kill -9 cannot be held: it came during the commit's renames (a loaded machine widens
-      // that window), so the commit's journal is there, and the next run into the folder rolls
-      // the renames back: the earlier files, byte for byte.
-      EXPECT_TRUE(fs::exists(out / (".bdem-commit.tmp-" + std::to_string(pid))))
-          << "a kill -9 changed results without a commit under way";
+    // All or nothing. Results that changed mean the commit had begun. Without its journal it had
+    // passed its commit point (the journal's removal; a TERM is held until then): every staged
+    // file is in place, none is left staged (files whose bytes the two runs share read as
+    // unchanged, so they are not counted). With the journal, only a kill -9 can have stopped it
+    // in its renames (a loaded machine widens that window), and the next run into the folder
+    // rolls them back, to the earlier files byte for byte.
+    const fs::path journal = out / (".bdem-commit.tmp-" + std::to_string(pid));
+    if (changed > 0 && !fs::exists(journal)) {
+      for (const auto& [name, bytes] : before) {
+        if (name.front() == '.') continue;
+        EXPECT_FALSE(fs::exists(out / ("." + name + ".tmp-" + std::to_string(pid))))
+            << name << " still staged, yet results changed without a commit under way";
+      }
+    } else if (changed > 0) {
+      EXPECT_EQ(sig, SIGKILL) << "a TERM stopped a commit in its renames";
       bdem::remove_stale_temporaries(out);
       const auto back = snapshot(out);
       for (const auto& [name, bytes] : before) {
         if (name.front() == '.') continue;
         EXPECT_TRUE(back.count(name) && back.at(name) == bytes) << name << " not rolled back";
       }
-    } else if (changed > 0) {
-      EXPECT_EQ(changed, results) << "some files are the new run's, some the earlier's";
     }
     left_temporaries += leftovers(out).size() > 1;
     // The next run into the folder removes what the killed one left.

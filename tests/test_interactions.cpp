@@ -183,23 +183,14 @@ TEST(LawRegistry, BondedDiskEliminatesRotationsOnlyWithoutShearAndBending) {
   EXPECT_EQ(bonds->size(), m.bonds.size());
 }
 
-// Every 2D law gives the explicit solver its dynamic bonds, on its own layout: one per bond,
+// Every law gives the explicit solver its dynamic bonds, on its own layout: one per bond,
 // unloaded and intact, each joining its two particles; the bonded disk's refuse particles without
-// rotations. The 3D DLSM has no explicit part yet and says so.
+// rotations. The 3D laws on a cubic block, the 2D ones on a triangle lattice.
 TEST(LawRegistry, EveryLawGivesItsDynamicBonds) {
   for (const std::string& name : bond_law_names()) {
     const BondLawStyle& s = bond_law_style(name);
-    if (s.layout.dim == 3) {
-      ASSERT_EQ(name, "dlsm");
-      try {
-        s.dynamics(test::cubic_dlsm_model(2, 2, 2, 0.2));
-        ADD_FAILURE() << "the DLSM gave dynamic bonds";
-      } catch (const std::invalid_argument& e) {
-        EXPECT_NE(std::string(e.what()).find("not there yet"), std::string::npos) << e.what();
-      }
-      continue;
-    }
-    Model m = test::triangle_model(4, 0.01, 0.0, 0.0);
+    Model m = s.layout.dim == 3 ? test::cubic_dlsm_model(3, 3, 3, 0.2)
+                                : test::triangle_model(4, 0.01, 0.0, 0.0);
     m.law.name = name;
     m.layout = s.layout;
     const auto d = s.dynamics(m);
