@@ -128,7 +128,8 @@ bdem_folder(interactions USES model SOURCES
   interactions/pair_bonds.cpp interactions/dlsm.cpp)
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
-  assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp)
+  assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
+  assembly/assemble_general.cpp)
 bdem_folder(solvers USES linalg parallel SOURCES
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_system.cpp
   solvers/petsc_options.cpp solvers/petsc_block_matrix.cpp solvers/petsc_assembled_matrix.cpp
@@ -137,7 +138,7 @@ bdem_folder(solvers USES linalg parallel SOURCES
   solvers/UmfpackSolver.cpp
   LINKS petsc::petsc cholmod::cholmod umfpack::umfpack)
 bdem_folder(statics USES solvers assembly model parallel SOURCES
-  statics/StaticSolve.cpp statics/solver_input.cpp)
+  statics/StaticSolve.cpp statics/solver_input.cpp statics/nonsymmetric_solve.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
   explicit/checkpoint_state.cpp)

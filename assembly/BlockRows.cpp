@@ -15,6 +15,8 @@ BlockRowAssembler::BlockRowAssembler(const Model& model, const DofMap& dofs)
     if (dofs.unknown_components() >> c & 1u) comp_.push_back(c);
   interactions_ = model_interactions(model);
   const auto& interactions = interactions_;
+  for (const auto& in : interactions) // its consumers take K as symmetric
+    require_symmetric(*in, "BlockRowAssembler");
   // Each particle's incident tuples, interaction by interaction (the rows are summed in this
   // order), and its distinct neighbours.
   std::vector<std::int32_t> ids;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "interactions/law_registry.hpp"
 #include "interactions/wall_spring.hpp"
@@ -14,6 +15,14 @@ std::vector<std::unique_ptr<Interaction>> model_interactions(const Model& m) {
   all.push_back(model_bonds(m));
   all.push_back(std::make_unique<WallSprings>(m.walls, m.wall_contacts, m.layout));
   return all;
+}
+
+void require_symmetric(const Interaction& in, const char* who) {
+  if (!in.symmetric())
+    throw std::invalid_argument(std::string(who) + ": the " + in.style() +
+                                " interaction's tangent is not symmetric (bonds.dlsm_shear = "
+                                "\"pair\"?); this assembly keeps one triangle: use "
+                                "assemble_general and a non-symmetric solver");
 }
 
 namespace {
@@ -40,6 +49,7 @@ StiffnessAssembler::StiffnessAssembler(const Model& model, const DofMap& dofs)
   std::vector<std::int32_t> ids;
   long pairs = 0;
   for (const auto& in : interactions) {
+    require_symmetric(*in, "StiffnessAssembler");
     if (in->layout().components != dofs.components())
       throw std::invalid_argument("StiffnessAssembler: the " + in->style() +
                                   " interaction's layout is not the unknowns'");

@@ -18,6 +18,11 @@ namespace bdem {
 /// the wall springs. They read the model, which must outlive them.
 std::vector<std::unique_ptr<Interaction>> model_interactions(const Model& m);
 
+/// std::invalid_argument naming the interaction and `who` unless its tangent is symmetric: the
+/// assemblies that keep one triangle (or hand a symmetric solver the matrix) must not silently
+/// use half of a non-symmetric one (assembly/assemble_general.hpp takes it whole).
+void require_symmetric(const Interaction& in, const char* who);
+
 class StiffnessAssembler {
 public:
   StiffnessAssembler(const Model& model, const DofMap& dofs);

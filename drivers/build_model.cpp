@@ -128,6 +128,10 @@ BondLawParams bond_law_params(const BondsConfig& b) {
   law.ks = b.ks_ratio * b.kn;
   law.dwr = b.dwr;
   law.lever = b.shear_lever == "radius" ? ShearLever::Radius : ShearLever::MidGap;
+  law.dlsm_shear = b.dlsm_shear == "pair" ? DlsmShear::Pair : DlsmShear::Energy;
+  if (law.dlsm_shear != DlsmShear::Energy && b.law != "dlsm")
+    throw CaseError("bonds.dlsm_shear = \"" + b.dlsm_shear +
+                    "\" is a key of bonds.law = \"dlsm\" only (bonds.law is \"" + b.law + "\")");
   if (b.tensile_strength) law.tensile_strength = *b.tensile_strength;
   if (b.cohesion) law.cohesion = *b.cohesion;
   law.friction_angle = b.friction_angle * std::numbers::pi / 180;

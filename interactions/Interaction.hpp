@@ -43,6 +43,10 @@ public:
   /// (arity * components) rows, column-major, the particles in the order particles() gives and
   /// each particle's components in layout order.
   virtual void tangent(std::size_t k, double* K) const = 0;
+  /// Whether every tangent() block is symmetric. The symmetric assemblies (StiffnessAssembler,
+  /// which keeps the lower triangle, and BlockRowAssembler's CHOLMOD/PETSc consumers) refuse an
+  /// interaction that is not; assembly/assemble_general takes any.
+  virtual bool symmetric() const { return true; }
   /// The action: adds the internal forces of tuple k at displacements u (a full vector) into r (a
   /// full vector). The force acting on the particles is its negative.
   virtual void add_internal_force(std::size_t k, const double* u, double* r) const = 0;

@@ -1,7 +1,8 @@
-// The 3D DLSM's bonds (bonds.law = "dlsm"), energy-consistent reading: see dlsm.hpp for the
+// The 3D DLSM's bonds (bonds.law = "dlsm"), both readings of Eq. 28: see dlsm.hpp for the
 // kinematics. Everything here is linear in the displacements about the reference state (small
 // strain), so a bond is one linear map B from its tuple's displacements to (u_n, u_s) and its
-// stiffness is B^T diag(kn, ks, ks, ks) B.
+// stiffness is B^T diag(kn, ks, ks, ks) B (energy) or N^T diag(kn, ks, ks, ks) B (pair: the
+// forces on i and j only, N = [-I at i, +I at j] for the shear, the normal part as before).
 #include "interactions/dlsm.hpp"
 
 #include <algorithm>
@@ -36,7 +37,8 @@ bool invert_symmetric(const double a[9], double inv[9]) {
 } // namespace
 
 DlsmBonds::DlsmBonds(const Model& m)
-    : m_(m), layout_(DofLayout::point3d()), kn_(m.law.kn), ks_(m.law.ks) {
+    : m_(m), layout_(DofLayout::point3d()), kn_(m.law.kn), ks_(m.law.ks),
+      pair_(m.law.dlsm_shear == DlsmShear::Pair) {
   const std::size_t n = m.particles.size(), nb = m.bonds.size();
   if (!m.layout.same_as(layout_) || m.particles.z.size() != n || m.bonds.nz.size() != nb)
     throw std::invalid_argument("bonds.law = \"dlsm\" acts on 3D points (ux, uy, uz): the model "
@@ -165,13 +167,19 @@ void DlsmBonds::tangent(std::size_t k, double* K) const {
   BondMap b;
   bond_map(k, b);
   const std::size_t m = b.ids.size(), ld = 3 * m;
+  const std::int32_t i = m_.bonds.i[k], j = m_.bonds.j[k];
   for (std::size_t q = 0; q < m; ++q)
     for (int s = 0; s < 3; ++s)
       for (std::size_t p = 0; p < m; ++p)
         for (int r = 0; r < 3; ++r) {
           double v = kn_ * b.normal[3 * p + r] * b.normal[3 * q + s];
-          for (int t = 0; t < 3; ++t)
-            v += ks_ * b.shear[9 * p + 3 * t + r] * b.shear[9 * q + 3 * t + s];
+          if (!pair_) {
+            for (int t = 0; t < 3; ++t)
+              v += ks_ * b.shear[9 * p + 3 * t + r] * b.shear[9 * q + 3 * t + s];
+          } else if (b.ids[p] == i || b.ids[p] == j) {
+            // Row r of particle p: +-ks (u_s)_r, whose row of B is r.
+            v += (b.ids[p] == j ? ks_ : -ks_) * b.shear[9 * q + 3 * r + s];
+          }
           K[(3 * q + s) * ld + 3 * p + r] = v;
         }
 }
@@ -187,6 +195,18 @@ void DlsmBonds::add_internal_force(std::size_t k, const double* u, double* r) co
       for (int t = 0; t < 3; ++t)
         us[t] += b.shear[9 * q + 3 * t + s] * uq[s];
     }
+  }
+  if (pair_) {
+    // Eq. 28 literally: kn un n and ks us on j, their negatives on i.
+    const std::int32_t i = m_.bonds.i[k], j = m_.bonds.j[k];
+    const double n[3] = {m_.bonds.nx[k], m_.bonds.ny[k], m_.bonds.nz[k]};
+    double* ri = r + 3 * static_cast<std::size_t>(i);
+    double* rj = r + 3 * static_cast<std::size_t>(j);
+    for (int s = 0; s < 3; ++s) {
+      const double f = kn_ * un * n[s] + ks_ * us[s];
+      rj[s] += f, ri[s] -= f;
+    }
+    return;
   }
   // The gradient of 1/2 kn un^2 + 1/2 ks |us|^2: kn un dun/du + ks B^T us.
   for (std::size_t q = 0; q < b.ids.size(); ++q) {
@@ -290,7 +310,8 @@ const BondLawStyle& dlsm_style() {
   static const BondLawStyle style{
       "dlsm",
       "3D points (ux, uy, uz): normal springs and the DLSM's shear springs on the local strain, "
-      "energy-consistent (symmetric K); static only, the explicit DLSM is not there yet",
+      "energy-consistent (symmetric K) or Eq. 28 literally (bonds.dlsm_shear = \"pair\": "
+      "non-symmetric K); static only, the explicit DLSM is not there yet",
       DofLayout::point3d(),
       stiff_components,
       floating_components,

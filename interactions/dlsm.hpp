@@ -16,11 +16,16 @@
 //
 // Bond (i, j), length l: [eps]_bond = ([eps]_i + [eps]_j) / 2 (Eq. 26), shear displacement
 // u_s = l (I - n n^T) [eps]_bond n (Eq. 27), normal displacement u_n = (u_j - u_i) . n (Eq. 25).
-// This is the energy-consistent reading of Eq. 28: the bond holds
-//   1/2 kn u_n^2 + 1/2 ks |u_s|^2,
-// u_s is linear in the displacements of the union of i's and j's clouds, so the bond's forces are
-// the gradient of that energy (spread over both clouds, B^T D B) and the stiffness is symmetric.
-// The literal reading (ks u_s on i and j only, a non-symmetric K) is a later increment.
+// Eq. 28 has two readings (BondLawParams::dlsm_shear, docs/dlsm.md):
+// - energy (the default): the bond holds 1/2 kn u_n^2 + 1/2 ks |u_s|^2; u_s is linear in the
+//   displacements of the union of i's and j's clouds, so the bond's forces are the gradient of
+//   that energy (spread over both clouds, B^T D B) and the stiffness is symmetric;
+// - pair (Eq. 28 literally): the shear force F_s = ks u_s acts on the bond's two particles only,
+//   +F_s on j and -F_s on i (and kn u_n n as before). Its tangent has non-zero rows at i and j
+//   only but columns over the whole tuple (u_s reads both clouds): N^T D B, N = [-I at i, +I at
+//   j], not symmetric, and the action is the gradient of no energy. The pair carries no moment,
+//   so the couple l n x F_s of each bond is unbalanced: rigid motions still move no force (B
+//   annihilates them), but the forces' moment about a point is not zero.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -30,9 +35,9 @@
 
 namespace bdem {
 
-/// The model's bonds under the DLSM, energy-consistent reading. Tuple k is bond k with the
-/// particles of both its ends' clouds: every particle bonded to i or to j, and i and j, in
-/// increasing id. The model is read, not copied: build it after the model's bonds.
+/// The model's bonds under the DLSM, the reading of Eq. 28 the law's dlsm_shear names. Tuple k is
+/// bond k with the particles of both its ends' clouds: every particle bonded to i or to j, and i
+/// and j, in increasing id. The model is read, not copied: build it after the model's bonds.
 class DlsmBonds final : public BondInteraction {
 public:
   /// std::invalid_argument unless the model is 3D (layout point3d, particles with z, bonds with
@@ -44,8 +49,14 @@ public:
   std::size_t size() const override { return m_.bonds.size(); }
   int max_arity() const override { return max_arity_; }
   int particles(std::size_t k, std::int32_t* ids) const override;
+  /// The gradient of add_internal_force: B^T D B (energy), N^T D B (pair; rows of particles other
+  /// than i and j are zero).
   void tangent(std::size_t k, double* K) const override;
+  /// False for the pair reading with ks != 0.
+  bool symmetric() const override { return !pair_ || ks_ == 0; }
   void add_internal_force(std::size_t k, const double* u, double* r) const override;
+  /// 1/2 kn u_n^2 + 1/2 ks |u_s|^2, what the springs hold, in both readings (in the pair reading
+  /// the action is not its gradient).
   double energy(std::size_t k, const double* u) const override;
   /// kn u_n (tension positive), ks |u_s| (a magnitude: the shear force is a vector normal to the
   /// bond) and no moment.
@@ -71,6 +82,7 @@ private:
   const Model& m_;
   DofLayout layout_;
   double kn_, ks_;
+  bool pair_; ///< DlsmShear::Pair
   /// Each particle's cloud, itself included, in increasing id: G_p = sum_q u_q w_pq^T over the
   /// entries cloud_ptr_[p] .. cloud_ptr_[p + 1] - 1 (w_pq = A_p^-1 (x_q - x_p), and minus their
   /// sum for q = p).

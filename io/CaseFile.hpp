@@ -39,6 +39,7 @@ struct BondsConfig {
   double ks_ratio = 0;
   double dwr = 0;
   std::string shear_lever = "mid_gap"; ///< or "radius" (Eq. 11's literal lever arms)
+  std::string dlsm_shear = "energy";   ///< law "dlsm": Eq. 28's reading, "energy" or "pair"
   std::string rattlers = "remove";     ///< particles held by fewer than 2 bonds: remove or error
   std::string floppy = "error";        ///< mechanisms after that: "error", "remove" or "zero"
   // Strength, for explicit runs (model/BondLaw.hpp, docs/breakage.md); unset: unbreakable.

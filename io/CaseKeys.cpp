@@ -185,6 +185,11 @@ std::vector<CaseKey> build_table() {
              "sub-spring spacing factor dWR, Eq. 1"),
       text("bonds.shear_lever", case_field<&C::bonds, &B::shear_lever>(), {"mid_gap", "radius"},
            "lever arms of Eq. 11"),
+      text("bonds.dlsm_shear", case_field<&C::bonds, &B::dlsm_shear>(), {"energy", "pair"},
+           "dlsm: the reading of Eq. 28 (docs/dlsm.md), energy (forces the gradient of the "
+           "bond's energy, symmetric K) or pair (ks u_s on the bond's two particles only, "
+           "non-symmetric K)")
+          .written_when([](const CaseConfig& c) { return c.bonds.law == "dlsm"; }),
       text("bonds.rattlers", case_field<&C::bonds, &B::rattlers>(), {"remove", "error"},
            "particles with fewer than 2 bonds: removed (repeatedly) or an error"),
       text("bonds.floppy", case_field<&C::bonds, &B::floppy>(), {"error", "remove", "zero"},

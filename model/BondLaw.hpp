@@ -16,12 +16,21 @@ enum class ShearLever {
   Radius, ///< Ri, Rj: Eq. 11 literally; a rigid rotation gives shear = gap * rotation
 };
 
+/// Which reading of the DLSM's Eq. 28 (bonds.law = "dlsm", docs/dlsm.md) the shear spring takes.
+enum class DlsmShear {
+  Energy, ///< the bond holds 1/2 ks |u_s|^2 and its forces are that energy's gradient (spread
+          ///< over both clouds): a symmetric K
+  Pair,   ///< Eq. 28 literally: ks u_s acts on the bond's two particles only (+ on j, - on i):
+          ///< a non-symmetric K
+};
+
 struct BondLawParams {
   std::string name = "bonded_disk"; ///< the registered law (bonds.law)
   double kn = 1e9; ///< normal stiffness (N/m per unit thickness), split into two kn/2 sub-springs
   double ks = 0;   ///< shear stiffness, ks = r * kn
   double dwr = 0;  ///< Eq. 1: sub-spring spacing d_b = dwr * min(Ri, Rj)
   ShearLever lever = ShearLever::MidGap;
+  DlsmShear dlsm_shear = DlsmShear::Energy; ///< the DLSM's reading of Eq. 28 (no other law's)
   // Strength (explicit runs; the static solve is linear elastic). Stresses on a sub-spring's
   // share of the bond's width (BondedDiskLaw::breaks); infinite: the bond never breaks.
   double tensile_strength = INFINITY; ///< sigma_t (Pa)

@@ -12,7 +12,8 @@ add_executable(bdem_tests
   test_segment_walls.cpp test_checkpoint.cpp test_cutting.cpp test_strength.cpp test_static_start.cpp
   test_output_set.cpp test_registry.cpp test_interactions.cpp test_rigid_modes.cpp
   test_central.cpp test_thread_partials.cpp test_affine_3d.cpp test_umfpack.cpp
-  test_cubic_packing.cpp test_dlsm.cpp test_dlsm_static.cpp test_dlsm_stability.cpp)
+  test_cubic_packing.cpp test_dlsm.cpp test_dlsm_static.cpp test_dlsm_stability.cpp
+  test_dlsm_pair.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)

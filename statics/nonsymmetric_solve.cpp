@@ -1,0 +1,65 @@
+#include "statics/nonsymmetric_solve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "assembly/assemble_general.hpp"
+#include "assembly/assemble_stiffness.hpp"
+#include "interactions/model_forces.hpp"
+#include "interactions/wall_spring.hpp"
+
+namespace bdem {
+
+namespace {
+double norm(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v)
+    s += x * x;
+  return std::sqrt(s);
+}
+} // namespace
+
+StaticResult solve_static_nonsymmetric(const Model& model, const DofMap& dofs,
+                                       UmfpackSolver& solver) {
+  if (model.part.active())
+    throw ModelError("the non-symmetric static solve takes the whole model: run on one process");
+  StaticResult r;
+  r.unknowns = dofs.size();
+  const auto t0 = std::chrono::steady_clock::now();
+  const SparseMatrix K = assemble_general(model, dofs);
+  r.assemble_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::vector<double> f = wall_load(model, dofs);
+  if (norm(f) == 0)
+    throw ModelError("nothing loads the model: every prescribed wall displacement is zero and "
+                     "there is no gravity");
+  solver.factor(K);
+  const std::vector<double> x = solver.solve(f);
+  r.stats = solver.stats();
+  const std::vector<double> Kx = K.multiply(x);
+  double e2 = 0;
+  for (long k = 0; k < K.n; ++k)
+    e2 += (Kx[k] - f[k]) * (Kx[k] - f[k]);
+  r.residual = std::sqrt(e2) / norm(f);
+  r.u = dofs.expand(x);
+  // The independent check: the net force from each interaction's action at u.
+  const auto net = residual_forces(model, r.u);
+  double most_f = 0, most_net = 0;
+  for (double v : f)
+    most_f = std::max(most_f, std::abs(v));
+  const int nc = dofs.components();
+  for (std::size_t p = 0; p < model.particles.size(); ++p)
+    for (int c = 0; c < nc; ++c)
+      if (dofs.active(p, c)) most_net = std::max(most_net, std::abs(net[nc * p + c]));
+  r.force_residual = most_net / most_f;
+  if (!(r.force_residual <= 1e-8))
+    throw ModelError("the non-symmetric solve's answer leaves a net force of " +
+                     std::to_string(r.force_residual) +
+                     " of the largest load on a free DOF (the interactions' action disagrees "
+                     "with the assembled K)");
+  r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u, model.layout);
+  return r;
+}
+
+} // namespace bdem
