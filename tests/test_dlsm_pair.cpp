@@ -13,12 +13,15 @@
 #include <cstdio>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "assembly/BlockRows.hpp"
 #include "assembly/assemble_general.hpp"
 #include "assembly/assemble_stiffness.hpp"
+#include "drivers/build_model.hpp"
 #include "interactions/dlsm.hpp"
+#include "io/CaseFile.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "statics/StaticSolve.hpp"
 #include "statics/nonsymmetric_solve.hpp"
@@ -397,18 +400,29 @@ double smallest_real_part(int n, double r, DlsmShear reading) {
 }
 } // namespace
 
-// Stability for negative ks: the pair reading's free blocks keep every deforming eigenvalue's
-// real part positive down to ks/kn = -0.5?? (measured by bisection below, docs/dlsm.md); checked
-// on 4^3 either side, with the energy reading's bound (-0.563 at 4^3) beside it.
-TEST(DlsmPair, AFreeBlocksSpectrumStaysInTheRightHalfPlaneForModerateNegativeShear) {
-  for (const double r : {0.3, -0.2}) {
-    EXPECT_GT(smallest_real_part(4, r, DlsmShear::Pair), 1e-6) << "r " << r;
+// Stability for negative ks: a free block's deforming eigenvalues keep positive real parts down
+// to ks/kn = -0.559 (n = 3, 4), -0.546 (5), -0.543 (6) in the pair reading (bisection below; the
+// energy reading's -0.551 to -0.568 measured the same way beside it): checked on 4^3 either
+// side, the eigenvalue that crosses is real.
+TEST(DlsmPair, AFreeBlocksSpectrumLeavesTheRightHalfPlaneNearTheEnergyReadingsBound) {
+  for (const double r : {0.3, -0.2, -0.55}) {
+    EXPECT_GT(smallest_real_part(4, r, DlsmShear::Pair), 1e-5) << "r " << r;
   }
+  const Eigen::VectorXcd ev = deforming_spectrum(4, -0.57, DlsmShear::Pair);
+  Eigen::Index at;
+  EXPECT_LT(ev.real().minCoeff(&at), -1e-4);
+  EXPECT_EQ(ev[at].imag(), 0.0);
 }
 
 // Measured once (--gtest_also_run_disabled_tests): for n = 3..6 the ks/kn at which a deforming
 // eigenvalue's real part first becomes negative, by bisection, in both readings.
 TEST(DlsmPair, DISABLED_MeasureTheStabilityBound) {
+  // Bisection assumes one crossing: a scan of 4^3 (pair) from 0 to -0.6 says where it changes.
+  for (double r = 0, was = 1; r > -0.6; r -= 0.005) {
+    const double now = smallest_real_part(4, r, DlsmShear::Pair);
+    if ((now > 0) != (was > 0)) std::printf("4^3 pair: the sign changes at ks/kn = %.3f\n", r);
+    was = now;
+  }
   for (const DlsmShear reading : {DlsmShear::Pair, DlsmShear::Energy})
     for (int n = 3; n <= 6; ++n) {
       double lo = -0.99, hi = 0.0; // stable at hi
@@ -428,4 +442,26 @@ TEST(DlsmPair, DISABLED_MeasureTheStabilityBound) {
                   reading == DlsmShear::Pair ? "pair" : "energy", n, 0.5 * (lo + hi), ev[at].real(),
                   ev[at].imag());
     }
+}
+
+// The case key: bonds.dlsm_shear is read, written back by to_toml for the dlsm only, and refused
+// for another law by bond_law_params, naming the key (which maps it to the law's dlsm_shear once
+// case files have a 3D packing); a choice it does not have is refused by the reader.
+TEST(DlsmPair, TheCaseKeyNamesTheReading) {
+  const CaseConfig pair =
+      parse_case("[bonds]\nlaw = \"dlsm\"\ndlsm_shear = \"pair\"\n", "pair.toml");
+  EXPECT_EQ(pair.bonds.dlsm_shear, "pair");
+  EXPECT_EQ(parse_case(to_toml(pair), "again").bonds.dlsm_shear, "pair");
+  EXPECT_NE(to_toml(pair).find("dlsm_shear = \"pair\""), std::string::npos);
+  EXPECT_EQ(to_toml(parse_case("", "default.toml")).find("dlsm_shear"), std::string::npos);
+  try {
+    bond_law_params(parse_case("[bonds]\ndlsm_shear = \"pair\"\n", "disk.toml").bonds);
+    ADD_FAILURE() << "the bonded disk took bonds.dlsm_shear";
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("bonds.dlsm_shear"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_case("[bonds]\nlaw = \"dlsm\"\ndlsm_shear = \"literal\"\n", "bad.toml"),
+               CaseError);
+  // The 3D law itself is still refused by case files (no 3D packing), whichever reading.
+  EXPECT_THROW(bond_law_params(pair.bonds), CaseError);
 }
