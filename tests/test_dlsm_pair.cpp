@@ -135,8 +135,9 @@ TEST(DlsmPair, TheTangentIsTheGradientOfTheAction) {
   EXPECT_LT(err, 1e-12 * top);
 }
 
-// The assembled K of a free block: its asymmetry ||K - K^T||_F / ||K||_F (printed: 0.2-0.3 of K
-// for |ks/kn| = 0.2, growing with |ks|), zero at ks = 0, where it equals the energy reading's;
+// The assembled K of a free 4^3 block: its asymmetry ||K - K^T||_F / ||K||_F (printed: 0.029,
+// 0.032 and 0.068 at ks/kn = 0.2, -0.2, 0.5; the symmetric normal springs carry most of K's
+// norm), zero at ks = 0, where it equals the energy reading's;
 // the energy reading's general K is its symmetric assembly's, both triangles.
 TEST(DlsmPair, ItsStiffnessIsNotSymmetricAndAtZeroShearIsTheEnergyReadings) {
   for (const double r : {0.2, -0.2, 0.5}) {
