@@ -189,7 +189,9 @@ std::vector<CaseKey> build_table() {
            "dlsm: the reading of Eq. 28 (docs/dlsm.md), energy (forces the gradient of the "
            "bond's energy, symmetric K) or pair (ks u_s on the bond's two particles only, "
            "non-symmetric K)")
-          .written_when([](const CaseConfig& c) { return c.bonds.law == "dlsm"; }),
+          .written_when([](const CaseConfig& c) { // the dlsm's, or not the default (refused)
+            return c.bonds.law == "dlsm" || c.bonds.dlsm_shear != BondsConfig{}.dlsm_shear;
+          }),
       text("bonds.rattlers", case_field<&C::bonds, &B::rattlers>(), {"remove", "error"},
            "particles with fewer than 2 bonds: removed (repeatedly) or an error"),
       text("bonds.floppy", case_field<&C::bonds, &B::floppy>(), {"error", "remove", "zero"},

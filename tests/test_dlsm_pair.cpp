@@ -445,9 +445,9 @@ TEST(DlsmPair, DISABLED_MeasureTheStabilityBound) {
     }
 }
 
-// The case key: bonds.dlsm_shear is read, written back by to_toml for the dlsm only, and refused
-// for another law by bond_law_params, naming the key (which maps it to the law's dlsm_shear once
-// case files have a 3D packing); a choice it does not have is refused by the reader.
+// The case key: bonds.dlsm_shear is read, written back by to_toml (for the dlsm, or when not the
+// default), refused for another law by bond_law_params, naming the key (which maps it to the
+// law's dlsm_shear once case files have a 3D packing); a choice it lacks is refused by the reader.
 TEST(DlsmPair, TheCaseKeyNamesTheReading) {
   const CaseConfig pair =
       parse_case("[bonds]\nlaw = \"dlsm\"\ndlsm_shear = \"pair\"\n", "pair.toml");
