@@ -21,6 +21,10 @@ void sym_times(const double* s, const double* v, double* out) {
 DlsmDynamics::DlsmDynamics(const Model& m)
     : n_(m.particles.size()), m_(m.bonds.size()), kn_(m.law.kn), ks_(m.law.ks), bi_(m.bonds.i),
       bj_(m.bonds.j), inc_(bi_, bj_, n_) {
+  if (m.law.dlsm_shear != DlsmShear::Energy)
+    throw std::invalid_argument("the explicit DLSM takes the energy-consistent reading only "
+                                "(bonds.dlsm_shear = \"energy\"): the pair reading's forces "
+                                "conserve no angular momentum and have no energy to check");
   const DlsmBonds law(m); // checks the model, and fits each particle's least squares once
   normal_.resize(3 * m_);
   length_ = m.bonds.length;

@@ -63,6 +63,17 @@ TEST(DlsmExplicit, ForcesAreMinusTheStaticActionAndEnergiesAgree) {
   EXPECT_NEAR(d.update(s, 1.0), energy, 1e-12 * energy);
 }
 
+TEST(DlsmExplicit, RefusesThePairReading) {
+  Model m = test::cubic_dlsm_model(3, 3, 3, 0.2);
+  m.law.dlsm_shear = DlsmShear::Pair;
+  try {
+    DlsmDynamics d(m);
+    ADD_FAILURE() << "the explicit DLSM took the pair reading";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bonds.dlsm_shear"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DlsmExplicit, ADampedRunComesToRestAtTheStaticAnswer) {
   for (const double r : {0.2, -0.2}) {
     Model m = test::cubic_dlsm_model(4, 6, 4, r);
