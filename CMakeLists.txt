@@ -160,7 +160,9 @@ bdem_folder(drivers USES io statics explicit reference partition SOURCES
   drivers/loading/LoadingTest.cpp drivers/loading/report.cpp drivers/loading/ucs.cpp
   drivers/loading/punch.cpp drivers/loading/cutting.cpp drivers/loading/strength.cpp
   drivers/packings/PackingStyle.cpp drivers/packings/triangle.cpp drivers/packings/random.cpp
-  drivers/packings/file.cpp)
+  drivers/packings/file.cpp
+  drivers/packings/cubic.cpp
+  drivers/Ucs3dTest.cpp drivers/run_ucs3d.cpp)
 bdem_folder(app USES drivers SOURCES app/process.cpp)
 
 # Everything, for the command line, the tests and the benchmarks (which may include any folder).

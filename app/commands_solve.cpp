@@ -198,6 +198,11 @@ int run_analyze(const StaticArgs& a) {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
     const auto j = run_analyze_case(c, out);
+    if (j.value("dimension", 2) == 3) {
+      std::fputs(analyze_3d_report(c, j).c_str(), stdout);
+      std::printf("  written: %s/analysis.json\n", out.c_str());
+      return 0;
+    }
     const auto& C = j["C"];
     std::printf("case %s: %zu particles, %zu bonds (CN %.4f), alpha = sum l^2 / area = %.6g\n",
                 c.name.c_str(), j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),

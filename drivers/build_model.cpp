@@ -136,11 +136,6 @@ BondLawParams bond_law_params(const BondsConfig& b) {
   } catch (const std::invalid_argument& e) {
     throw CaseError(e.what());
   }
-  // Every packing a case file names is 2D; a law of 3D particles (the DLSM) runs from the library
-  // only until the 3D packings, tests and outputs reach the case files.
-  if (bond_law_style(law.name).layout.dim != 2)
-    throw CaseError("bonds.law = \"" + law.name +
-                    "\" is a law of 3D particles, and case files have no 3D packing yet");
   return law;
 }
 
@@ -149,7 +144,35 @@ void set_bond_law(const BondsConfig& b, Model& m) {
   m.layout = bond_law_style(m.law.name).layout;
 }
 
+int case_dimension(const CaseConfig& c) {
+  const int packing = find_packing(c.packing.type).dim();
+  const int law = bond_law_style(c.bonds.law).layout.dim;
+  if (packing != law)
+    throw CaseError(c.file + ": bonds.law = \"" + c.bonds.law + "\" is a law of " +
+                    std::to_string(law) + "D particles, and packing.type = \"" + c.packing.type +
+                    "\" makes " + (packing == 3 ? "3D spheres" : "2D disks") +
+                    (law == 3 ? " (the 3D law runs on packing.type = \"cubic\")"
+                              : " (a 3D packing takes bonds.law = \"dlsm\")"));
+  return packing;
+}
+
+void refuse_3d(const CaseConfig& c, const std::string& what) {
+  if (find_packing(c.packing.type).dim() != 3) return;
+  throw CaseError(c.file + ": packing.type = \"" + c.packing.type + "\" is a 3D model, and " +
+                  what +
+                  " does not run on one yet (a 3D case runs with bdem static and bdem analyze, "
+                  "test.type = \"ucs\")");
+}
+
 void form_bonds(const CaseConfig& c, Model& m) {
+  case_dimension(c);
+  if (auto own = find_packing(c.packing.type).own_bonds(c.packing)) {
+    // A lattice's own bonds: no gap, no rattlers (every sphere has its neighbours).
+    m.bond_gap = 0;
+    refuse_beyond_memory(c.file, estimate_memory(c, static_cast<double>(m.particles.size()), 0));
+    m.bonds = std::move(*own);
+    return;
+  }
   m.bond_gap = c.dgap();
   if (c.bonds.target_cn) {
     try {

@@ -15,7 +15,14 @@ PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex);
 BondLawParams bond_law_params(const BondsConfig& b);
 /// Sets m.law from the case's bonds and m.layout from the law's style.
 void set_bond_law(const BondsConfig& b, Model& m);
+/// 2 or 3: the packing's dimension, which the law's must be (CaseError naming bonds.law and
+/// packing.type where they differ).
+int case_dimension(const CaseConfig& c);
+/// A 3D case (packing.type = "cubic") refused by what does not run on one yet: CaseError
+/// `FILE: packing.type = "cubic" is a 3D model, and WHAT does not run on one yet (...)`.
+void refuse_3d(const CaseConfig& c, const std::string& what);
 /// Bonds by Eq. 12 with bonds.gap, or with the gap that gives bonds.target_cn; sets m.bond_gap.
+/// A packing with bonds of its own (the cubic lattice) takes those (m.bond_gap 0).
 void form_bonds(const CaseConfig& c, Model& m);
 /// Bonds by Eq. 12 at m.bond_gap, then rattler removal as bonds.rattlers says.
 void connect(const CaseConfig& c, Model& m);

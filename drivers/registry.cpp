@@ -26,12 +26,14 @@ const std::vector<const LoadingTest*>& loading_tests() {
 const PackingStyle& triangle_packing_style();
 const PackingStyle& random_packing_style();
 const PackingStyle& file_packing_style();
+const PackingStyle& cubic_packing_style();
 
 const std::vector<const PackingStyle*>& packing_styles() {
   static const std::vector<const PackingStyle*> all = {
       &triangle_packing_style(),
       &random_packing_style(),
       &file_packing_style(),
+      &cubic_packing_style(),
   };
   return all;
 }

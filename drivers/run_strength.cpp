@@ -221,6 +221,7 @@ std::string unfailed_reason(const nlohmann::json& summary, long max_steps) {
 } // namespace
 
 nlohmann::json run_strength_pair(const CaseConfig& c, const ExplicitRunOptions& o) {
+  refuse_3d(c, "bdem strength");
   const std::filesystem::path dir(o.out_dir);
   // Both tests and the pair's summary are one set: committed together, or beside the earlier
   // results (partial/) when a specimen did not fail.

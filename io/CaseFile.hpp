@@ -16,7 +16,7 @@ struct CaseError : std::runtime_error {
 };
 
 struct PackingConfig {
-  std::string type = "triangle"; ///< "triangle", "random" or "file"
+  std::string type = "triangle"; ///< "triangle", "random", "file" or "cubic" (3D)
   int N = 20;
   int rows = 0; ///< 0: same as N
   double diameter = 20;
@@ -26,6 +26,8 @@ struct PackingConfig {
   double rmin = 5.2767, rmax = 10.5533; ///< mean diameter 15.83 m, Rmax/Rmin = 2
   long seed = 1;
   double fraction = 0.825;
+  // cubic (3D): spheres along x, y and z on a simple cubic lattice of spacing `diameter`
+  int nx = 10, ny = 10, nz = 10;
   // file
   std::string file; ///< CSV (x, y, r) or a result.h5; relative to the case file's folder
   bool operator==(const PackingConfig&) const = default;
@@ -74,6 +76,8 @@ struct TestConfig {
   std::string type = "ucs";
   double displacement = 0.01; ///< top-wall displacement, downwards (m)
   double velocity = 0.001;    ///< explicit runs: top-wall speed until displacement (m/s)
+  /// UCS of a 3D model: "stress" (the x and z faces free) or "strain" (uz fixed everywhere)
+  std::string plane = "stress";
   // punch
   std::optional<double> punch_width;              ///< default: a fifth of the specimen's width
   std::optional<double> punch_center;             ///< default: the specimen's middle

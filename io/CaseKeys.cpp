@@ -62,6 +62,11 @@ struct Entry : CaseKey {
     written_if = when;
     return std::move(*this);
   }
+  Entry&& accepted_when(bool (*when)(const CaseConfig&), std::string where) && {
+    accepted_if = when;
+    accepted_text = std::move(where);
+    return std::move(*this);
+  }
 };
 
 Entry make(std::string path, AnyCaseField field, std::string help) {
@@ -122,6 +127,25 @@ bool random_packing(const CaseConfig& c) {
 bool file_packing(const CaseConfig& c) {
   return c.packing.type == "file";
 }
+bool cubic_packing(const CaseConfig& c) {
+  return c.packing.type == "cubic";
+}
+// The keys of the 2D packings and of Eq. 12's bonds mean nothing to the cubic lattice, whose
+// bonds are its face and edge neighbours: a case giving them with it is refused.
+bool not_cubic_packing(const CaseConfig& c) {
+  return !cubic_packing(c);
+}
+bool diameter_packing(const CaseConfig& c) {
+  return triangle_packing(c) || cubic_packing(c);
+}
+// test.plane is written where it means something (3D) or was changed.
+bool plane_written(const CaseConfig& c) {
+  return cubic_packing(c) || c.test.plane != "stress";
+}
+constexpr const char* kNotCubic = "packing.type other than \"cubic\"";
+// The cubic lattice's counts: two layers at least (a one-layer block's particles have no
+// neighbours out of its plane, and the DLSM's local strain needs them).
+constexpr std::int64_t kCubicMax = 10000;
 // No lines means the default lines, which an empty array would not say.
 bool has_lines(const CaseConfig& c) {
   return !c.compare.lines.empty();
@@ -135,49 +159,74 @@ std::vector<CaseKey> build_table() {
   using T = TestConfig;
   using X = ExplicitConfig;
   const std::vector<Entry> entries = {
-      text("packing.type", case_field<&C::packing, &P::type>(), {"triangle", "random", "file"},
-           "particle arrangement"),
+      text("packing.type", case_field<&C::packing, &P::type>(),
+           {"triangle", "random", "file", "cubic"}, "particle arrangement"),
       integer("packing.N", case_field<&C::packing, &P::N>(), 2, kRowsMax,
               "triangle: disks in the bottom row")
-          .written_when(triangle_packing),
+          .written_when(triangle_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       integer("packing.rows", case_field<&C::packing, &P::rows>(), 2, kRowsMax,
               "triangle: number of rows")
           .by_default("N")
-          .written_when(triangle_packing),
+          .written_when(triangle_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("packing.diameter", case_field<&C::packing, &P::diameter>(), kDiskLength,
-             "triangle: disk diameter d (m)")
-          .written_when(triangle_packing),
+             "triangle: disk diameter d (m); cubic: sphere diameter and lattice spacing d (m)")
+          .written_when(diameter_packing),
+      integer("packing.nx", case_field<&C::packing, &P::nx>(), 2, kCubicMax,
+              "cubic: spheres along x")
+          .written_when(cubic_packing)
+          .accepted_when(cubic_packing, "packing.type = \"cubic\""),
+      integer("packing.ny", case_field<&C::packing, &P::ny>(), 2, kCubicMax,
+              "cubic: spheres along y (the UCS loads along y)")
+          .written_when(cubic_packing)
+          .accepted_when(cubic_packing, "packing.type = \"cubic\""),
+      integer("packing.nz", case_field<&C::packing, &P::nz>(), 2, kCubicMax,
+              "cubic: spheres along z")
+          .written_when(cubic_packing)
+          .accepted_when(cubic_packing, "packing.type = \"cubic\""),
       number("packing.width", case_field<&C::packing, &P::width>(), kDiskLength,
              "random: box width (m)")
-          .written_when(random_packing),
+          .written_when(random_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("packing.height", case_field<&C::packing, &P::height>(), kDiskLength,
              "random: box height (m)")
-          .written_when(random_packing),
+          .written_when(random_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("packing.rmin", case_field<&C::packing, &P::rmin>(), kDiskLength,
              "random: smallest radius (m)")
-          .written_when(random_packing),
+          .written_when(random_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("packing.rmax", case_field<&C::packing, &P::rmax>(), kDiskLength,
              "random: largest radius (m)")
-          .written_when(random_packing),
+          .written_when(random_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       integer("packing.seed", case_field<&C::packing, &P::seed>(), 0, kSeedMax,
               "random: seed of std::mt19937_64 (same seed, same packing)")
-          .written_when(random_packing),
+          .written_when(random_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("packing.fraction", case_field<&C::packing, &P::fraction>(), {0, 0.86, true},
              "random: solid fraction")
-          .written_when(random_packing),
+          .written_when(random_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       text("packing.file", case_field<&C::packing, &P::file>(), {},
            "file: CSV (x, y, r per line) or a result.h5, relative to the case file")
           .by_default("none")
-          .written_when(file_packing),
+          .written_when(file_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("packing.density", case_field<&C::packing, &P::density>(), {1e-3, 1e6},
              "density (kg/m^3)"),
 
       text("bonds.law", case_field<&C::bonds, &B::law>(), bond_law_names(), law_help()),
       number("bonds.gap", case_field<&C::bonds, &B::gap>(), {0, kLengthMax}, "dGap (m), Eq. 12")
-          .by_default("0.01 d"),
+          .by_default("0.01 d")
+          .written_when(not_cubic_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("bonds.target_cn", case_field<&C::bonds, &B::target_cn>(), {0, 100, true},
              "instead of bonds.gap: the contact number CN wanted")
-          .by_default("none"),
+          .by_default("none")
+          .written_when(not_cubic_packing)
+          .accepted_when(not_cubic_packing, kNotCubic),
       number("bonds.kn", case_field<&C::bonds, &B::kn>(), kStiffness, "normal stiffness kn (N/m)"),
       number("bonds.ks_ratio", case_field<&C::bonds, &B::ks_ratio>(), kStiffnessRatio,
              "shear stiffness ratio ks/kn"),
@@ -227,6 +276,10 @@ std::vector<CaseKey> build_table() {
              "top-wall displacement, downwards (m)"),
       number("test.velocity", case_field<&C::test, &T::velocity>(), {1e-9, kSpeedMax},
              "explicit runs: top-wall speed (m/s)"),
+      text("test.plane", case_field<&C::test, &T::plane>(), {"stress", "strain"},
+           "ucs of a 3D model: the x and z faces free (stress) or uz fixed on every particle "
+           "(strain)")
+          .written_when(plane_written),
       number("test.punch_width", case_field<&C::test, &T::punch_width>(), kLength,
              "punch: width of the rigid punch (m)")
           .by_default("W/5"),

@@ -75,6 +75,10 @@ struct CaseKey {
   std::string default_text;
   /// to_toml writes the key only where this holds (null: always; an unset optional: never).
   bool (*written_if)(const CaseConfig&) = nullptr;
+  /// A case may give the key only where this holds (null: always), e.g. packing.nx only with
+  /// packing.type = "cubic"; `accepted_text` says where ("packing.type = \"cubic\"").
+  bool (*accepted_if)(const CaseConfig&) = nullptr;
+  std::string accepted_text;
 
   bool is_number() const {
     return std::holds_alternative<CaseField<double>>(field) ||

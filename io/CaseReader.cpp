@@ -196,6 +196,14 @@ CaseConfig from_table(toml::table& root, const std::string& origin,
     const ValueReader read(key, *n, where(origin, *n) + ": " + key.path);
     std::visit([&](const auto& f) { read(f.of(c)); }, key.field);
   }
+  // Keys that mean nothing with the others given (packing.nx without a cubic packing): refused,
+  // since a key silently ignored is a case that does not say what runs.
+  for (const CaseKey& key : case_key_table()) {
+    const toml::node* n = root.at_path(key.path).node();
+    if (n && key.accepted_if && !key.accepted_if(c))
+      throw CaseError(where(origin, *n) + ": " + key.path + " is only for " + key.accepted_text +
+                      " (packing.type = \"" + c.packing.type + "\")");
+  }
   check_case(c, origin);
   return c;
 }

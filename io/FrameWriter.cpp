@@ -58,7 +58,7 @@ std::string xdmf_text(std::size_t n, const DofLayout& layout, const std::vector<
     } else {
       xdmf::write_polyvertex_topology(x, indent, n);
     }
-    xdmf::write_particle_geometry(x, indent, n);
+    xdmf::write_particle_geometry(x, indent, n, layout.dim);
     xdmf::write_node_attribute(x, indent, "displacement", "Vector", n, frame + "/displacement_xyz");
     xdmf::write_node_attribute(x, indent, "velocity", "Matrix", n, frame + "/velocity",
                                layout.components);

@@ -127,12 +127,15 @@ void write_model(hid_t file, const Model& model) {
   const hsize_t n = p.size();
   const hsize_t m = b.size();
 
-  std::vector<double> position(2 * n);
+  // x, y per particle in 2D; x, y, z in 3D (the spheres of a 3D model).
+  const hsize_t dim = p.is_3d() ? 3 : 2;
+  std::vector<double> position(dim * n);
   for (std::size_t k = 0; k < n; ++k) {
-    position[2 * k] = p.x[k];
-    position[2 * k + 1] = p.y[k];
+    position[dim * k] = p.x[k];
+    position[dim * k + 1] = p.y[k];
+    if (dim == 3) position[dim * k + 2] = p.z[k];
   }
-  write_dataset(file, "/particles/position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 2},
+  write_dataset(file, "/particles/position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, dim},
                 position.data());
   write_dataset(file, "/particles/radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n}, p.radius.data());
 
@@ -199,9 +202,10 @@ void write_polyvertex_topology(std::ostream& x, const std::string& indent, std::
   x << "\n" << indent << "  </DataItem>\n" << indent << "</Topology>\n";
 }
 
-void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n) {
-  x << indent << "<Geometry GeometryType=\"XY\">\n" << indent << "  ";
-  write_hdf_item(x, n, " 2", "/particles/position");
+void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n, int dim) {
+  x << indent << "<Geometry GeometryType=\"" << (dim == 3 ? "XYZ" : "XY") << "\">\n"
+    << indent << "  ";
+  write_hdf_item(x, n, dim == 3 ? " 3" : " 2", "/particles/position");
   x << "\n"
     << indent << "</Geometry>\n"
     << indent << "<Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"

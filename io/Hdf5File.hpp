@@ -87,8 +87,10 @@ namespace xdmf {
 /// A Polyvertex topology of n cells, its connectivity 0..n-1 spelled out.
 void write_polyvertex_topology(std::ostream& x, const std::string& indent, std::size_t n);
 
-/// XY geometry from /particles/position, then the scalar attribute radius from /particles/radius.
-void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n);
+/// XY (dim 2) or XYZ (dim 3) geometry from /particles/position, then the scalar attribute radius
+/// from /particles/radius.
+void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n,
+                             int dim = 2);
 
 /// A node attribute read from `dataset` of result.h5, an n x columns array of doubles. `type` is
 /// the XDMF AttributeType ("Vector", "Matrix").

@@ -78,7 +78,7 @@ std::string xdmf_text(std::size_t n, const DofLayout& layout) {
     << "    <Grid Name=\"particles\" GridType=\"Uniform\">\n";
   const std::string indent = "      ";
   xdmf::write_polyvertex_topology(x, indent, n);
-  xdmf::write_particle_geometry(x, indent, n);
+  xdmf::write_particle_geometry(x, indent, n, layout.dim);
   xdmf::write_node_attribute(x, indent, "displacement", "Vector", n, "/solution/displacement_xyz");
   // Matrix, not Vector: theta is no z displacement, so this must not become the active vector.
   xdmf::write_node_attribute(x, indent, xdmf::component_names(layout), "Matrix", n,

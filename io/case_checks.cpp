@@ -44,6 +44,11 @@ void check_case(CaseConfig& c, const std::string& origin) {
   if (c.bonds.gap && c.bonds.target_cn)
     throw CaseError(origin + ": bonds.gap and bonds.target_cn both given: the one sets the other");
   check_wall_stiffness(c, origin);
+  // Plane strain of a 2D model is Eq. 31-32 applied to its readings; the key is the 3D UCS's.
+  if (c.test.plane != "stress" && !(c.packing.type == "cubic" && c.test.type == "ucs"))
+    throw CaseError(origin + ": test.plane = \"" + c.test.plane +
+                    "\" is for the UCS of a 3D model (test.type = \"ucs\", packing.type = "
+                    "\"cubic\"); a 2D UCS reports its plane-strain constants by Eq. 31-32");
   const auto& supports = c.test.supports;
   if (std::find(supports.begin(), supports.end(), "bottom") == supports.end())
     throw CaseError(origin + ": test.supports must include \"bottom\" (the punch pushes down)");

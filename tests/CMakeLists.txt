@@ -108,3 +108,12 @@ target_compile_definitions(bdem_extreme_keys_tests PRIVATE BDEM_EXE="$<TARGET_FI
 add_dependencies(bdem_extreme_keys_tests bdem)
 gtest_discover_tests(bdem_extreme_keys_tests DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS faults)
+
+# The 3D model (cubic packing, DLSM) through case files and the command line, against the
+# library's own solve and the affine theory.
+add_executable(bdem_cli3d_tests test_cli_3d.cpp)
+target_link_libraries(bdem_cli3d_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_cli3d_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bdem_cli3d_tests bdem)
+gtest_discover_tests(bdem_cli3d_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -70,6 +70,9 @@ Sample sample(const CaseKey& k) {
 std::vector<std::string> context(const CaseKey& k) {
   if (k.path == "packing.file") return {"packing.type=file"};
   if (k.path == "packing.rmax") return {"packing.type=random", "packing.rmin=1e-6"};
+  // The cubic lattice's counts are its own; plane strain is the 3D UCS's.
+  for (const char* p : {"packing.nx", "packing.ny", "packing.nz", "test.plane"})
+    if (k.path == p) return {"packing.type=cubic"};
   for (const char* p :
        {"packing.width", "packing.height", "packing.rmin", "packing.seed", "packing.fraction"})
     if (k.path == p) return {"packing.type=random"};
@@ -166,7 +169,7 @@ TEST(CaseKeys, DefaultsLieWithinTheirBounds) {
         k.field);
   }
   // And the case of all defaults, written out, is one the reader accepts, for every packing.
-  for (const char* type : {"triangle", "random", "file"}) {
+  for (const char* type : {"triangle", "random", "file", "cubic"}) {
     CaseConfig c;
     c.packing.type = type;
     c.packing.file = "/data/packing.csv";

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "drivers/build_model.hpp"
+
 namespace bdem {
 
 const std::vector<Command>& test_commands() {
@@ -67,6 +69,9 @@ const LoadingTest& find_loading_test(const std::string& name) {
 
 const LoadingTest& test_for(const CaseConfig& c, Command command) {
   const LoadingTest& t = find_loading_test(c.test.type);
+  // In 3D only the UCS's static solve is there (drivers/run_ucs3d).
+  if (command != Command::static_solve) refuse_3d(c, "bdem " + command_name(command));
+  if (t.name() != "ucs") refuse_3d(c, "test.type = \"" + t.name() + "\"");
   if (!t.runs(command)) t.refuse(c);
   return t;
 }

@@ -1,10 +1,12 @@
 // test.type = "ucs": the uniaxial compression test of Sec. 3.1.1 (drivers/UcsTest), statically
 // (drivers/run_case), explicitly loaded to rest and cross-checked (drivers/run_explicit), swept
 // and calibrated.
+#include "drivers/build_model.hpp"
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/loading/report.hpp"
 #include "drivers/run_case.hpp"
 #include "drivers/run_explicit.hpp"
+#include "drivers/run_ucs3d.hpp"
 
 namespace bdem {
 namespace {
@@ -27,10 +29,12 @@ public:
 
   nlohmann::json solve_static(const CaseConfig& c, const std::string& out_dir,
                               StaticSession* session) const override {
+    if (case_dimension(c) == 3) return run_ucs3d_static(c, out_dir);
     return run_static_case(c, out_dir, session).summary;
   }
 
   std::string static_report(const CaseConfig& c, const nlohmann::json& j) const override {
+    if (j.value("dimension", 2) == 3) return ucs3d_report(c, j);
     std::string t =
         printf_string("case %s: %zu particles, %zu bonds (CN %.4f), %ld unknowns\n", c.name.c_str(),
                       j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(),

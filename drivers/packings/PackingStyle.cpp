@@ -13,6 +13,10 @@ std::optional<Model> PackingStyle::part_with_bonds(const PackingConfig&, int, do
   return std::nullopt;
 }
 
+std::optional<Bonds> PackingStyle::own_bonds(const PackingConfig&) const {
+  return std::nullopt;
+}
+
 void PackingStyle::describe(const PackingConfig&, nlohmann::json&) const {}
 
 const PackingStyle& find_packing(const std::string& name) {

@@ -41,6 +41,11 @@ public:
   /// packing (a lattice); none when the style has no such construction (its pieces are bonded).
   virtual std::optional<Model> part_with_bonds(const PackingConfig& p, int rows, double gap,
                                                int rank, int ranks) const;
+  /// 2 for disks in the plane, 3 for spheres (the cubic lattice): a law's layout must agree.
+  virtual int dim() const { return 2; }
+  /// A lattice whose bonds are its own (the cubic one's face and edge neighbours), not Eq. 12's
+  /// at a gap: those bonds; none for a packing bonded by Eq. 12 (every 2D one).
+  virtual std::optional<Bonds> own_bonds(const PackingConfig& p) const;
   /// Adds to a summary's `parameters` what makes the packing again beyond its size and
   /// diameters (a random packing's seed); nothing by default.
   virtual void describe(const PackingConfig& p, nlohmann::json& parameters) const;

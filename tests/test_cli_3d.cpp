@@ -1,0 +1,260 @@
+// The 3D model through case files and the command line: packing.type = "cubic" with
+// bonds.law = "dlsm". `bdem static` against the library's own solve of the same block (the pins
+// only select the rigid motion, so the interior's strain is the same) and against the affine
+// theory (Eq. 21-23); result.h5 in 3D; `bdem analyze` against Eq. 17 summed by hand over the
+// block's bond counts; and every command that does not run in 3D refusing it (exit 2).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "reference/HyperElastic.hpp"
+#include "reference/HyperElastic3d.hpp"
+#include "solvers/CholmodSolver.hpp"
+#include "statics/StaticSolve.hpp"
+#include "tests/builders.hpp"
+#include "tests/hdf5_read.hpp"
+#include "tests/run_bdem.hpp"
+
+using namespace bdem;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kKn = 1e9, kD = 20, kU = 0.01;
+
+std::string block_case(int nx, int ny, int nz, double r, const std::string& extra = "") {
+  return "[packing]\ntype = \"cubic\"\nnx = " + std::to_string(nx) +
+         "\nny = " + std::to_string(ny) + "\nnz = " + std::to_string(nz) +
+         "\ndiameter = 20\n[bonds]\nlaw = \"dlsm\"\nkn = 1e9\nks_ratio = " + std::to_string(r) +
+         "\n[test]\ntype = \"ucs\"\ndisplacement = 0.01\n" + extra;
+}
+
+class Cli3d : public h5read::ScratchFolderTest {
+protected:
+  Cli3d() : ScratchFolderTest("bdem_cli3d_") {}
+  fs::path write_case(const std::string& name, const std::string& text) {
+    const fs::path p = base_ / (name + ".toml");
+    std::ofstream(p) << text;
+    return p;
+  }
+  nlohmann::json run_static(const fs::path& c, const std::string& sets = "") {
+    const fs::path out = base_ / ("out_" + c.stem().string() + std::to_string(runs_++));
+    const bdem_test::CliRun r =
+        bdem_test::run_bdem("static " + c.string() + " --out " + out.string() + " " + sets);
+    EXPECT_EQ(r.status, 0) << r.output;
+    last_out_ = out;
+    std::ifstream in(out / "summary.json");
+    if (!in) return {};
+    return nlohmann::json::parse(in);
+  }
+  fs::path last_out_;
+  int runs_ = 0;
+};
+
+// The library's solve of the block: the same lattice, law and platens, the rigid motions pinned
+// as tests/test_dlsm_static.cpp does (two bottom corners), and the same interior fit.
+struct LibraryReading {
+  double nu_x, nu_z, E_fit;
+};
+LibraryReading library_ucs(int nx, int ny, int nz, double r) {
+  Model m = test::cubic_dlsm_model(nx, ny, nz, r);
+  test::add_ucs_walls(m, kKn, -kU, 1e-6);
+  DofMap dofs = model_unknowns(m);
+  const CubicPacking c{nx, ny, nz};
+  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
+  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
+  dofs.pin(static_cast<int>(c.id(nx - 1, 0, 0)), 2);
+  CholmodSolver solver("amd");
+  const StaticResult s = solve_static(m, dofs, solver);
+  const Particles& P = m.particles;
+  const double L[3] = {nx * kD, ny * kD, nz * kD};
+  std::vector<Eigen::Vector4d> rows;
+  std::vector<Eigen::Vector3d> us;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    const double x[3] = {P.x[p], P.y[p], P.z[p]};
+    bool inside = true;
+    for (int a = 0; a < 3; ++a)
+      inside = inside && x[a] >= L[a] / 4 && x[a] <= 3 * L[a] / 4;
+    if (!inside) continue;
+    rows.emplace_back(1, x[0] - L[0] / 2, x[1] - L[1] / 2, x[2] - L[2] / 2);
+    us.emplace_back(s.u[3 * p], s.u[3 * p + 1], s.u[3 * p + 2]);
+  }
+  Eigen::MatrixXd A(rows.size(), 4), U(rows.size(), 3);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    A.row(k) = rows[k].transpose(), U.row(k) = us[k].transpose();
+  const Eigen::MatrixXd G = A.colPivHouseholderQr().solve(U);
+  const double F = s.reactions[1].normal;
+  return {-G(1, 0) / G(2, 1), -G(3, 2) / G(2, 1), F / (L[0] * L[2]) / std::abs(G(2, 1))};
+}
+
+} // namespace
+
+// bdem static on a 6 x 8 x 6 block: the interior's nu and E_fit are the library solve's (to
+// rounding: the pins differ, the strain does not), x and z alike, and Eq. 23's to 0.02.
+TEST_F(Cli3d, StaticUcsMatchesTheLibrarySolve) {
+  for (const double r : {0.2, 0.0}) {
+    const nlohmann::json j = run_static(write_case("block", block_case(6, 8, 6, r)));
+    ASSERT_FALSE(j.is_null());
+    const LibraryReading lib = library_ucs(6, 8, 6, r);
+    EXPECT_EQ(j["dimension"], 3);
+    EXPECT_EQ(j["particles"], 6 * 8 * 6);
+    EXPECT_EQ(j["bonds"], CubicPacking({6, 8, 6}).bond_count());
+    EXPECT_NEAR(j["nu_fit"].get<double>(), lib.nu_x, 1e-9) << "r " << r;
+    EXPECT_NEAR(j["nu_fit_z"].get<double>(), lib.nu_z, 1e-9) << "r " << r;
+    EXPECT_NEAR(j["E_fit"].get<double>() / lib.E_fit, 1, 1e-9) << "r " << r;
+    EXPECT_NEAR(j["affine_theory"]["nu"].get<double>(), affine_nu_3d(r), 1e-15);
+    EXPECT_NEAR(j["nu_fit"].get<double>(), affine_nu_3d(r), 0.02) << "r " << r;
+    // Eq. 29's points see the same field near the middle; Eq. 30's E includes the platens'
+    // springs and the soft surface layers, so it reads below the interior's.
+    EXPECT_NEAR(j["nu"].get<double>(), j["nu_fit"].get<double>(), 0.05) << "r " << r;
+    EXPECT_LT(j["E"].get<double>(), j["E_fit"].get<double>());
+    EXPECT_LT(j["residual"].get<double>(), 1e-10);
+  }
+}
+
+// nu_fit against Eq. 23 as the block grows (ks = 0: nu = 1/4): the error shrinks.
+TEST_F(Cli3d, StaticUcsTendsToEq23AsTheBlockGrows) {
+  const fs::path c = write_case("grow", block_case(4, 6, 4, 0.5));
+  double previous = INFINITY;
+  for (const int n : {4, 6, 10}) {
+    const std::string sets = "--set packing.nx=" + std::to_string(n) +
+                             " --set packing.ny=" + std::to_string(n + 2) +
+                             " --set packing.nz=" + std::to_string(n);
+    const nlohmann::json j = run_static(c, sets);
+    ASSERT_FALSE(j.is_null());
+    const double error = std::abs(j["nu_fit"].get<double>() - affine_nu_3d(0.5));
+    std::printf("n %d: nu_fit %.5f, Eq. 23 %.5f\n", n, j["nu_fit"].get<double>(),
+                affine_nu_3d(0.5));
+    EXPECT_LT(error, previous) << "n " << n;
+    previous = error;
+  }
+}
+
+// result.h5 and result.xdmf of a 3D run: positions x, y, z (the lattice's centres), the
+// displacement with 3 components (the free z faces move out), XYZ geometry for ParaView.
+TEST_F(Cli3d, ResultHoldsThreeDimensionalCoordinatesAndDisplacements) {
+  const nlohmann::json j = run_static(write_case("h5", block_case(4, 5, 6, 0.2)));
+  ASSERT_FALSE(j.is_null());
+  const fs::path h5 = last_out_ / "result.h5";
+  const h5read::H5 f(H5Fopen(h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(f.ok()) << h5;
+  const std::size_t n = 4 * 5 * 6;
+  EXPECT_EQ(h5read::dims_of(f.get(), "/particles/position"), (std::vector<hsize_t>{n, 3}));
+  EXPECT_EQ(h5read::dims_of(f.get(), "/solution/displacement"), (std::vector<hsize_t>{n, 3}));
+  const auto pos = h5read::read_all<double>(f.get(), "/particles/position", H5T_NATIVE_DOUBLE);
+  const auto u = h5read::read_all<double>(f.get(), "/solution/displacement_xyz", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(pos.size(), 3 * n);
+  ASSERT_EQ(u.size(), 3 * n);
+  const CubicPacking lattice{4, 5, 6};
+  double uz_low = 0, uz_high = 0;
+  for (int iz = 0; iz < 6; ++iz)
+    for (int iy = 0; iy < 5; ++iy)
+      for (int ix = 0; ix < 4; ++ix) {
+        const std::size_t k = lattice.id(ix, iy, iz);
+        EXPECT_EQ(pos[3 * k], (ix + 0.5) * kD);
+        EXPECT_EQ(pos[3 * k + 1], (iy + 0.5) * kD);
+        EXPECT_EQ(pos[3 * k + 2], (iz + 0.5) * kD);
+        if (iz == 0) uz_low += u[3 * k + 2];
+        if (iz == 5) uz_high += u[3 * k + 2];
+      }
+  EXPECT_GT(uz_high - uz_low, 0) << "the pressed block widens along z";
+  const std::string xdmf = h5read::slurp(last_out_ / "result.xdmf");
+  EXPECT_HAS(xdmf, "GeometryType=\"XYZ\"");
+  EXPECT_HAS(xdmf, "Dimensions=\"" + std::to_string(n) + " 3\"");
+}
+
+// test.plane = "strain": uz = 0 on every particle; the in-plane reading is that of
+// nu / (1 - nu), and Eq. 31 gives back a 3D nu near Eq. 23 (and near the free block's).
+TEST_F(Cli3d, PlaneStrainHoldsUzAndEq31GivesBackTheMaterialsNu) {
+  const fs::path c = write_case("strain", block_case(6, 8, 6, 0.2, "plane = \"strain\"\n"));
+  const nlohmann::json j = run_static(c);
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["plane"], "strain");
+  EXPECT_EQ(j["dofs"], 6 * 8 * 6 * 2 - 1);
+  const h5read::H5 f(H5Fopen((last_out_ / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
+                     H5Fclose);
+  ASSERT_TRUE(f.ok());
+  const auto u = h5read::read_all<double>(f.get(), "/solution/displacement", H5T_NATIVE_DOUBLE);
+  for (std::size_t k = 2; k < u.size(); k += 3)
+    ASSERT_EQ(u[k], 0.0) << "particle " << k / 3;
+  EXPECT_EQ(j["fit_strain"][2].get<double>(), 0.0);
+  const double nu = j["nu_fit"].get<double>(), nu3 = j["material"]["nu_fit"].get<double>();
+  EXPECT_NEAR(nu3, nu / (1 + nu), 1e-15);
+  EXPECT_GT(nu, nu3) << "the held z faces raise the in-plane reading";
+  EXPECT_NEAR(nu3, affine_nu_3d(0.2), 0.02);
+  const nlohmann::json free = run_static(c, "--set test.plane=stress");
+  EXPECT_NEAR(nu3, free["nu_fit"].get<double>(), 0.02);
+}
+
+// bdem analyze: Eq. 17 over the block's bonds, C_1111 by hand from the bond counts (face bonds
+// along x carry kn d^2, each diagonal with an x component d^2 (kn + ks) / 2), alpha likewise,
+// the isotropic part's nu Eq. 23's; alpha tends to 15 / d.
+TEST_F(Cli3d, AnalyzeGivesTheLatticesAffineTensor) {
+  const int nx = 5, ny = 6, nz = 7;
+  const double r = 0.3, ks = r * kKn;
+  const fs::path c = write_case("analyze", block_case(nx, ny, nz, r));
+  const fs::path out = base_ / "analyze_out";
+  const bdem_test::CliRun run =
+      bdem_test::run_bdem("analyze " + c.string() + " --out " + out.string());
+  ASSERT_EQ(run.status, 0) << run.output;
+  EXPECT_HAS(run.output, "Eq. 23");
+  std::ifstream in(out / "analysis.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const double V = nx * ny * nz * kD * kD * kD;
+  const double faces = (nx - 1.0) * ny * nz + nx * (ny - 1.0) * nz + nx * ny * (nz - 1.0);
+  const double diagonals =
+      2 * ((nx - 1.0) * (ny - 1) * nz + nx * (ny - 1.0) * (nz - 1) + (nx - 1.0) * ny * (nz - 1));
+  EXPECT_NEAR(j["alpha"].get<double>() * V / (kD * kD), faces + 2 * diagonals, 1e-6);
+  const double x_diagonals = 2 * ((nx - 1.0) * (ny - 1) * nz + (nx - 1.0) * ny * (nz - 1));
+  const double c1111 =
+      ((nx - 1.0) * ny * nz * kKn * kD * kD + x_diagonals * kD * kD * (kKn + ks) / 2) / V;
+  EXPECT_NEAR(j["C"][0][0].get<double>() / c1111, 1, 1e-12);
+  EXPECT_NEAR(j["isotropic"]["nu"].get<double>(), affine_nu_3d(r), 1e-12);
+  EXPECT_NEAR(j["closed_form"]["lattice_alpha"].get<double>(), 15 / kD, 1e-15);
+  EXPECT_LT(j["alpha"].get<double>(), 15 / kD);
+  EXPECT_GT(j["alpha"].get<double>(), 0.6 * 15 / kD);
+}
+
+// What does not run in 3D yet says so and exits 2; so do the mismatched laws and packings and
+// the keys that mean nothing for the cubic lattice. A block too thin for the interior's fit is
+// no reading (exit 3, as the 2D UCS's).
+TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
+  const fs::path c = write_case("refuse", block_case(3, 4, 3, 0.2));
+  const fs::path tri = write_case("tri", "[packing]\nN = 4\n[bonds]\nlaw = \"dlsm\"\n");
+  const std::string out = " --out " + (base_ / "refused").string();
+  struct Refusal {
+    std::string args, says;
+  };
+  const std::vector<Refusal> cases = {
+      {"explicit " + c.string(), "bdem explicit does not run on one yet"},
+      {"crosscheck " + c.string(), "bdem crosscheck does not run on one yet"},
+      {"sweep " + c.string() + " --vary bonds.kn=1e9,2e9 --no-plot", "bdem sweep does not run"},
+      {"calibrate " + c.string() + " --E 1e9 --nu 0.2", "bdem calibrate does not run"},
+      {"compare " + c.string() + " --set test.type=punch --no-plot", "bdem compare does not run"},
+      {"strength " + c.string() + " --set bonds.tensile_strength=1e6", "bdem strength does not"},
+      {"static " + c.string() + " --set test.type=punch", "test.type = \"punch\" does not run"},
+      {"explicit " + c.string() + " --set test.type=cutting", "bdem explicit does not run"},
+      {"static " + c.string() + " --set bonds.law=bonded_disk",
+       "bonds.law = \"bonded_disk\" is a law of 2D particles, and packing.type = \"cubic\""},
+      {"static " + tri.string(),
+       "bonds.law = \"dlsm\" is a law of 3D particles, and packing.type = \"triangle\""},
+      {"static " + c.string() + " --set packing.N=5", "packing.N is only for packing.type other"},
+      {"static " + c.string() + " --set bonds.gap=1", "bonds.gap is only for packing.type other"},
+      {"static " + tri.string() + " --set packing.nx=5", "packing.nx is only for packing.type = "},
+      {"static " + tri.string() + " --set bonds.law=bonded_disk --set test.plane=strain",
+       "test.plane = \"strain\" is for the UCS of a 3D model"},
+      {"static " + c.string() + " --set bonds.floppy=zero", "bonds.floppy = \"zero\" is for 2D"},
+  };
+  for (const Refusal& x : cases) {
+    const bdem_test::CliRun r = bdem_test::run_bdem(x.args + out);
+    EXPECT_EQ(r.status, 2) << x.args << "\n" << r.output;
+    EXPECT_HAS(r.output, x.says);
+  }
+  const bdem_test::CliRun thin = bdem_test::run_bdem("static " + c.string() + out);
+  EXPECT_EQ(thin.status, 3) << thin.output;
+  EXPECT_HAS(thin.output, "too few particles to fit a 3D strain");
+}
