@@ -121,6 +121,10 @@ std::string ucs3d_report(const CaseConfig& c, const nlohmann::json& j) {
                      "= %.6g)\n",
                      a["nu"].get<double>(), a["E"].get<double>(), a["alpha"].get<double>());
   t += printf_string("  top-platen force    %.6e N\n", num("top_wall_force"));
+  if (c.loads.gravity > 0)
+    t += printf_string("  (loads.gravity = %g m/s^2: these readings include the spheres' weight; "
+                       "Eq. 29-30 assume the platen's load alone)\n",
+                       c.loads.gravity);
   t += printf_string("  solver %s (%s), residual %.2e\n", j["solver"].get<std::string>().c_str(),
                      j["ordering"].get<std::string>().c_str(), num("residual"));
   if (j.contains("iterations"))

@@ -258,3 +258,18 @@ TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
   EXPECT_EQ(thin.status, 3) << thin.output;
   EXPECT_HAS(thin.output, "too few particles to fit a 3D strain");
 }
+
+// The shipped 3D case runs with the commands its header names, and its interior reads Eq. 23's
+// nu to 0.005 (8 x 10 x 8, ks/kn = 0.2).
+TEST_F(Cli3d, ShippedCaseRunsWithItsCommands) {
+  const std::string shipped = std::string(BDEM_SOURCE_DIR) + "/cases/dlsm_ucs.toml";
+  const nlohmann::json j = run_static(shipped);
+  ASSERT_FALSE(j.is_null());
+  EXPECT_NEAR(j["nu_fit"].get<double>(), affine_nu_3d(0.2), 0.005);
+  EXPECT_EQ(j["case"], "dlsm_ucs");
+  const nlohmann::json strain = run_static(shipped, "--set test.plane=strain");
+  EXPECT_NEAR(strain["material"]["nu"].get<double>(), affine_nu_3d(0.2), 0.005);
+  const bdem_test::CliRun a =
+      bdem_test::run_bdem("analyze " + shipped + " --out " + (base_ / "analyze").string());
+  EXPECT_EQ(a.status, 0) << a.output;
+}
