@@ -52,6 +52,8 @@ const std::map<std::string, Base>& bases() {
   static const std::map<std::string, Base> b = {
       {"static", {"static", "cases/ucs_t20.toml", {"packing.N=6"}}},
       {"random", {"static", "cases/random_2000.toml", {"packing.width=150", "packing.height=150"}}},
+      {"cubic",
+       {"static", "cases/dlsm_ucs.toml", {"packing.nx=4", "packing.ny=4", "packing.nz=4"}}},
       {"punch", {"static", "cases/punch_t100.toml", {"packing.N=8", "test.punch_width=40"}}},
       {"compare", {"compare", "cases/punch_t100.toml", {"packing.N=8", "test.punch_width=40"}}},
       {"explicit",
@@ -80,6 +82,9 @@ const std::map<std::string, std::string>& reader_of() {
       {"packing.rows", "static"},
       {"packing.diameter", "static"},
       {"packing.density", "static"},
+      {"packing.nx", "cubic"},
+      {"packing.ny", "cubic"},
+      {"packing.nz", "cubic"},
       {"packing.width", "random"},
       {"packing.height", "random"},
       {"packing.rmin", "random"},
