@@ -43,6 +43,10 @@ constexpr NumberRange kLength{1e-3 * kLengthMin, kLengthMax};
 constexpr NumberRange kStiffness{kStiffMin, kStiffMax};
 constexpr NumberRange kStrength{0, kStrengthMax, true};
 constexpr NumberRange kStiffnessRatio{0, kRatioMax};
+// The DLSM takes ks < 0 (the paper's Fig. 14) down to its infinite lattice's stability bound,
+// ks/kn = -2/3, where the affine shear modulus (kn + 1.5 ks) / d vanishes (docs/dlsm.md); the 2D
+// laws refuse any negative value (drivers/build_model).
+constexpr NumberRange kBondStiffnessRatio{-2.0 / 3.0, kRatioMax, true};
 constexpr NumberRange kFriction{0, kFrictionMax};
 
 // The seed goes to std::mt19937_64 as a uint64, which distinguishes every value; TOML integers
@@ -228,8 +232,8 @@ std::vector<CaseKey> build_table() {
           .written_when(not_cubic_packing)
           .accepted_when(not_cubic_packing, kNotCubic),
       number("bonds.kn", case_field<&C::bonds, &B::kn>(), kStiffness, "normal stiffness kn (N/m)"),
-      number("bonds.ks_ratio", case_field<&C::bonds, &B::ks_ratio>(), kStiffnessRatio,
-             "shear stiffness ratio ks/kn"),
+      number("bonds.ks_ratio", case_field<&C::bonds, &B::ks_ratio>(), kBondStiffnessRatio,
+             "shear stiffness ratio ks/kn (negative: dlsm only)"),
       number("bonds.dwr", case_field<&C::bonds, &B::dwr>(), {0, 1},
              "sub-spring spacing factor dWR, Eq. 1"),
       text("bonds.shear_lever", case_field<&C::bonds, &B::shear_lever>(), {"mid_gap", "radius"},

@@ -94,9 +94,10 @@ LibraryReading library_ucs(int nx, int ny, int nz, double r) {
 } // namespace
 
 // bdem static on a 6 x 8 x 6 block: the interior's nu and E_fit are the library solve's (to
-// rounding: the pins differ, the strain does not), x and z alike, and Eq. 23's to 0.02.
+// rounding: the pins differ, the strain does not), x and z alike, and Eq. 23's to 0.02; ks < 0
+// included (the DLSM's range of bonds.ks_ratio).
 TEST_F(Cli3d, StaticUcsMatchesTheLibrarySolve) {
-  for (const double r : {0.2, 0.0}) {
+  for (const double r : {0.2, 0.0, -0.2}) {
     const nlohmann::json j = run_static(write_case("block", block_case(6, 8, 6, r)));
     ASSERT_FALSE(j.is_null());
     const LibraryReading lib = library_ucs(6, 8, 6, r);
@@ -248,6 +249,9 @@ TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
       {"static " + tri.string() + " --set bonds.law=bonded_disk --set test.plane=strain",
        "test.plane = \"strain\" is for the UCS of a 3D model"},
       {"static " + c.string() + " --set bonds.floppy=zero", "bonds.floppy = \"zero\" is for 2D"},
+      {"static " + tri.string() + " --set bonds.law=bonded_disk --set bonds.ks_ratio=-0.1",
+       "a negative shear stiffness is for bonds.law = \"dlsm\""},
+      {"static " + c.string() + " --set bonds.ks_ratio=-0.7", "bonds.ks_ratio: must be >"},
   };
   for (const Refusal& x : cases) {
     const bdem_test::CliRun r = bdem_test::run_bdem(x.args + out);
@@ -257,6 +261,15 @@ TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
   const bdem_test::CliRun thin = bdem_test::run_bdem("static " + c.string() + out);
   EXPECT_EQ(thin.status, 3) << thin.output;
   EXPECT_HAS(thin.output, "too few particles to fit a 3D strain");
+  // Below about ks/kn = -0.55 a free block is not positive definite (docs/dlsm.md): no answer.
+  // (Its diagnosis, and so its exit status, is the non-definite detection's, issue 18.)
+  const bdem_test::CliRun unstable =
+      bdem_test::run_bdem("static " + c.string() +
+                          " --set bonds.ks_ratio=-0.6 --set packing.nx=4 --set packing.ny=6 "
+                          "--set packing.nz=4" +
+                          out);
+  EXPECT_NE(unstable.status, 0) << unstable.output;
+  EXPECT_HAS(unstable.output, "not positive definite");
 }
 
 // The shipped 3D case runs with the commands its header names, and its interior reads Eq. 23's
