@@ -122,14 +122,6 @@ PackingPiece build_piece(const PackingConfig& p, int rows, Exchange& ex) {
 }
 
 BondLawParams bond_law_params(const BondsConfig& b) {
-  // The key's range reaches below 0 for the 3D DLSM (stable to ks/kn = -2/3); the 2D laws'
-  // models and theory (Eq. 1-12) are for ks >= 0.
-  if (b.ks_ratio < 0 && bond_law_style(b.law).layout.dim != 3) {
-    std::ostringstream s;
-    s << "bonds.ks_ratio = " << b.ks_ratio << ": a negative shear stiffness is for bonds.law = "
-      << "\"dlsm\" (3D); bonds.law = \"" << b.law << "\" takes ks/kn >= 0";
-    throw CaseError(s.str());
-  }
   BondLawParams law;
   law.name = b.law;
   law.kn = b.kn;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "interactions/law_registry.hpp"
 #include "io/CaseKeys.hpp"
 
 namespace bdem {
@@ -44,6 +45,15 @@ void check_case(CaseConfig& c, const std::string& origin) {
   if (c.bonds.gap && c.bonds.target_cn)
     throw CaseError(origin + ": bonds.gap and bonds.target_cn both given: the one sets the other");
   check_wall_stiffness(c, origin);
+  // bonds.ks_ratio's range reaches below 0 for the 3D DLSM (stable to ks/kn = -2/3); the 2D
+  // laws' models and theory (Eq. 1-12) are for ks >= 0.
+  if (c.bonds.ks_ratio < 0 && bond_law_style(c.bonds.law).layout.dim != 3) {
+    std::ostringstream s;
+    s << origin << ": bonds.ks_ratio: must be >= 0 for bonds.law = \"" << c.bonds.law
+      << "\" (a negative shear stiffness is for the 3D bonds.law = \"dlsm\"), got "
+      << c.bonds.ks_ratio;
+    throw CaseError(s.str());
+  }
   // Plane strain of a 2D model is Eq. 31-32 applied to its readings; the key is the 3D UCS's.
   if (c.test.plane != "stress" && !(c.packing.type == "cubic" && c.test.type == "ucs"))
     throw CaseError(origin + ": test.plane = \"" + c.test.plane +

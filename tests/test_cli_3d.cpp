@@ -250,7 +250,7 @@ TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
        "test.plane = \"strain\" is for the UCS of a 3D model"},
       {"static " + c.string() + " --set bonds.floppy=zero", "bonds.floppy = \"zero\" is for 2D"},
       {"static " + tri.string() + " --set bonds.law=bonded_disk --set bonds.ks_ratio=-0.1",
-       "a negative shear stiffness is for bonds.law = \"dlsm\""},
+       "bonds.ks_ratio: must be >= 0 for bonds.law = \"bonded_disk\""},
       {"static " + c.string() + " --set bonds.ks_ratio=-0.7", "bonds.ks_ratio: must be >"},
   };
   for (const Refusal& x : cases) {
