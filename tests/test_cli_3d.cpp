@@ -286,3 +286,17 @@ TEST_F(Cli3d, ShippedCaseRunsWithItsCommands) {
       bdem_test::run_bdem("analyze " + shipped + " --out " + (base_ / "analyze").string());
   EXPECT_EQ(a.status, 0) << a.output;
 }
+
+// solver.type = "petsc" (CG + GAMG with the 6 rigid modes of 3D) on the shipped block: the
+// readings of the direct solve, to the Krylov tolerance.
+TEST_F(Cli3d, PetscGivesTheCholmodReadings) {
+  const std::string shipped = std::string(BDEM_SOURCE_DIR) + "/cases/dlsm_ucs.toml";
+  const nlohmann::json direct = run_static(shipped);
+  const nlohmann::json krylov = run_static(shipped, "--set solver.type=petsc");
+  ASSERT_FALSE(direct.is_null());
+  ASSERT_FALSE(krylov.is_null());
+  EXPECT_EQ(krylov["solver"], "petsc");
+  EXPECT_GT(krylov["iterations"].get<int>(), 0);
+  for (const char* k : {"nu", "nu_fit", "E_fit", "top_wall_force"})
+    EXPECT_NEAR(krylov[k].get<double>() / direct[k].get<double>(), 1, 1e-6) << k;
+}
