@@ -1,11 +1,13 @@
 #include "drivers/static_session.hpp"
 
 #include "drivers/packings/PackingStyle.hpp"
+#include "interactions/law_registry.hpp"
 #include "interactions/model_forces.hpp"
 #include "io/OutputSet.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "parallel/petsc_runtime.hpp"
+#include "statics/nonsymmetric_solve.hpp"
 
 namespace bdem {
 
@@ -36,6 +38,25 @@ LinearSolver& session_solver(const CaseConfig& c, StaticSession& session) {
 
 StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
                         LinearSolver& solver) {
+  // A law whose tangent is not symmetric (the DLSM's pair reading) is solved by UMFPACK's LU:
+  // CHOLMOD and CG take symmetric systems only.
+  if (!bond_law_style(m.law.name).bonds(m)->symmetric()) {
+    if (c.solver.type != "cholmod")
+      throw CaseError(c.file + ": bonds.dlsm_shear = \"" + c.bonds.dlsm_shear +
+                      "\" gives a non-symmetric stiffness, which solver.type = \"" + c.solver.type +
+                      "\" cannot take: leave solver.type out (UMFPACK's LU "
+                      "solves it)");
+    if (c.bonds.floppy != "error")
+      throw CaseError(c.file + ": bonds.floppy = \"" + c.bonds.floppy +
+                      "\" needs a symmetric stiffness; bonds.dlsm_shear = \"" + c.bonds.dlsm_shear +
+                      "\" has none");
+    UmfpackSolver lu;
+    try {
+      return solve_static_nonsymmetric(m, dofs, lu);
+    } catch (const SingularSystem& e) {
+      throw ModelError(std::string("the non-symmetric stiffness cannot be factored: ") + e.what());
+    }
+  }
   StaticOptions options;
   options.zero_mechanisms = c.bonds.floppy == "zero";
   return solve_static(m, dofs, solver, options);
@@ -50,7 +71,7 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
                           {"fx", r.reactions[w].fx},
                           {"fy", r.reactions[w].fy},
                           {"normal_force", r.reactions[w].normal}});
-  j["solver"] = solver.name();
+  j["solver"] = r.solver.empty() ? solver.name() : r.solver;
   j["ordering"] = r.stats.ordering;
   j["residual"] = r.residual;
   j["force_residual"] = r.force_residual;

@@ -1,6 +1,7 @@
 #pragma once
 // One linear static solve of a bonded model: assemble K and the wall load, factor, solve, check.
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "assembly/DofMap.hpp"
@@ -23,6 +24,9 @@ struct StaticResult {
   double assemble_seconds = 0;
   bool analysis_reused = false; ///< the solver's symbolic analysis fitted K's pattern already
   std::size_t mechanism_particles = 0; ///< particles in the mechanisms given zero amplitude
+  /// The backend that solved it when it is not the one the caller handed in (a non-symmetric
+  /// law's solve: "umfpack"); empty otherwise.
+  std::string solver;
   SolverStats stats;
 };
 

@@ -26,6 +26,7 @@ StaticResult solve_static_nonsymmetric(const Model& model, const DofMap& dofs,
   if (model.part.active())
     throw ModelError("the non-symmetric static solve takes the whole model: run on one process");
   StaticResult r;
+  r.solver = "umfpack";
   r.unknowns = dofs.size();
   const auto t0 = std::chrono::steady_clock::now();
   const SparseMatrix K = assemble_general(model, dofs);

@@ -15,6 +15,7 @@ namespace bdem {
 /// force on a free DOF from the interactions' action (residual_forces) exceeds 1e-8 of the
 /// largest load; SingularSystem (from the solver) when the pins leave a null space. No mechanism
 /// diagnosis here: a singular K is refused as such.
+/// r.solver = "umfpack".
 StaticResult solve_static_nonsymmetric(const Model& model, const DofMap& dofs,
                                        UmfpackSolver& solver);
 

@@ -300,3 +300,27 @@ TEST_F(Cli3d, PetscGivesTheCholmodReadings) {
   for (const char* k : {"nu", "nu_fit", "E_fit", "top_wall_force"})
     EXPECT_NEAR(krylov[k].get<double>() / direct[k].get<double>(), 1, 1e-6) << k;
 }
+
+namespace {
+// The pair reading of Eq. 28 (bonds.dlsm_shear = "pair", a non-symmetric K) through bdem static:
+// UMFPACK's LU solves it, and its reading is the library's pair solve (statics/nonsymmetric_solve)
+// on the same block; a backend of symmetric systems is refused by key.
+TEST_F(Cli3d, PairReadingIsSolvedByUmfpack) {
+  const fs::path c = write_case("pair", block_case(6, 8, 6, 0.2, "") + "");
+  const nlohmann::json j = run_static(c, "--set bonds.dlsm_shear=pair");
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["solver"], "umfpack");
+  EXPECT_LT(j["residual"].get<double>(), 1e-10);
+  const nlohmann::json e = run_static(c);
+  // The readings differ a little from the energy reading's (docs/dlsm.md: 0.19247 and 0.19074 at
+  // n = 6, ks/kn = 0.2) and are both near Eq. 23.
+  EXPECT_NE(j["nu_fit"].get<double>(), e["nu_fit"].get<double>());
+  EXPECT_NEAR(j["nu_fit"].get<double>(), affine_nu_3d(0.2), 0.01);
+  EXPECT_NEAR(j["nu_fit"].get<double>(), 0.19247, 1e-4);
+  const bdem_test::CliRun petsc = bdem_test::run_bdem(
+      "static " + c.string() + " --set bonds.dlsm_shear=pair --set solver.type=petsc --out " +
+      (base_ / "pair_petsc").string());
+  EXPECT_EQ(petsc.status, 2) << petsc.output;
+  EXPECT_NE(petsc.output.find("bonds.dlsm_shear"), std::string::npos) << petsc.output;
+}
+} // namespace

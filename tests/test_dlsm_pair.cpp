@@ -463,6 +463,5 @@ TEST(DlsmPair, TheCaseKeyNamesTheReading) {
   }
   EXPECT_THROW(parse_case("[bonds]\nlaw = \"dlsm\"\ndlsm_shear = \"literal\"\n", "bad.toml"),
                CaseError);
-  // The 3D law itself is still refused by case files (no 3D packing), whichever reading.
-  EXPECT_THROW(bond_law_params(pair.bonds), CaseError);
+  EXPECT_EQ(bond_law_params(pair.bonds).dlsm_shear, DlsmShear::Pair);
 }
