@@ -120,4 +120,7 @@ target_link_libraries(bdem_cli3d_tests PRIVATE bdem_core GTest::gtest GTest::gte
 target_compile_definitions(bdem_cli3d_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
   BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bdem_cli3d_tests bdem)
-gtest_discover_tests(bdem_cli3d_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Some of its runs take the PETSc path, whose Open MPI start-up leaves allocations LeakSanitizer
+# reports at exit (as for bdem_petsc_tests): leaks are not checked in these runs.
+gtest_discover_tests(bdem_cli3d_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
