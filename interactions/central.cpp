@@ -201,17 +201,9 @@ std::uint8_t floating_components(const BondLawParams&) {
 
 // The bonded disk's keys have no meaning here: refused, not ignored.
 void check(const BondLawParams& p) {
-  std::string keys;
-  const auto add = [&keys](const char* key) {
-    if (!keys.empty()) keys += ", ";
-    keys += key;
-  };
-  if (p.ks != 0) add("bonds.ks_ratio");
-  if (p.dwr != 0) add("bonds.dwr");
-  if (p.lever != ShearLever::MidGap) add("bonds.shear_lever");
-  if (p.tensile_strength < INFINITY) add("bonds.tensile_strength");
-  if (p.cohesion < INFINITY) add("bonds.cohesion");
-  if (p.friction_angle != 0) add("bonds.friction_angle");
+  std::string keys = p.ks != 0 ? "bonds.ks_ratio" : "";
+  if (const std::string more = bonded_disk_keys_set(p); !more.empty())
+    keys += (keys.empty() ? "" : ", ") + more;
   if (!keys.empty())
     throw std::invalid_argument("bonds.law = \"central\" has normal springs only, no shear, "
                                 "bending or strength: leave out " +

@@ -282,17 +282,7 @@ std::uint8_t floating_components(const BondLawParams&) {
 
 // The bonded disk's sub-springs, lever arms and strengths have no meaning here: refused by key.
 void check(const BondLawParams& p) {
-  std::string keys;
-  const auto add = [&keys](const char* key) {
-    if (!keys.empty()) keys += ", ";
-    keys += key;
-  };
-  if (p.dwr != 0) add("bonds.dwr");
-  if (p.lever != ShearLever::MidGap) add("bonds.shear_lever");
-  if (p.tensile_strength < INFINITY) add("bonds.tensile_strength");
-  if (p.cohesion < INFINITY) add("bonds.cohesion");
-  if (p.friction_angle != 0) add("bonds.friction_angle");
-  if (!keys.empty())
+  if (const std::string keys = bonded_disk_keys_set(p); !keys.empty())
     throw std::invalid_argument("bonds.law = \"dlsm\" has normal and multi-body shear springs, "
                                 "no sub-springs or strength: leave out " +
                                 keys);

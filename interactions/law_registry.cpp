@@ -1,6 +1,8 @@
 #include "interactions/law_registry.hpp"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace bdem {
 
@@ -49,6 +51,20 @@ std::unique_ptr<BondInteraction> model_bonds(const Model& m) {
 
 std::unique_ptr<DynamicBonds> model_bond_dynamics(const Model& m) {
   return bond_law_style(m.law.name).dynamics(m);
+}
+
+std::string bonded_disk_keys_set(const BondLawParams& p) {
+  std::string keys;
+  const auto add = [&keys](const char* key) {
+    if (!keys.empty()) keys += ", ";
+    keys += key;
+  };
+  if (p.dwr != 0) add("bonds.dwr");
+  if (p.lever != ShearLever::MidGap) add("bonds.shear_lever");
+  if (p.tensile_strength < INFINITY) add("bonds.tensile_strength");
+  if (p.cohesion < INFINITY) add("bonds.cohesion");
+  if (p.friction_angle != 0) add("bonds.friction_angle");
+  return keys;
 }
 
 } // namespace bdem

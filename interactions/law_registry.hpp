@@ -39,6 +39,11 @@ const BondLawStyle& bond_law_style(const std::string& name);
 /// Every registered law's name, in registration order.
 std::vector<std::string> bond_law_names();
 
+/// The keys of the bonded disk's sub-springs, lever arms and strength that `p` sets away from
+/// their defaults ("bonds.dwr, bonds.cohesion"; empty when none): what a law without them
+/// refuses by key, in its style's check.
+std::string bonded_disk_keys_set(const BondLawParams& p);
+
 /// The model's bonds under its own law (Model::law.name).
 std::unique_ptr<BondInteraction> model_bonds(const Model& m);
 /// Their dynamic part, for the explicit solver.
