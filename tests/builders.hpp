@@ -16,6 +16,7 @@
 #include "model/Model.hpp"
 #include "model/RandomPacking.hpp"
 #include "model/TrianglePacking.hpp"
+#include "statics/StaticSolve.hpp"
 
 namespace bdem::test {
 
@@ -102,6 +103,18 @@ inline void add_ucs_walls(Model& m, double kn, double top_uy, double tolerance) 
   const Bounds b = disk_bounds(m.particles);
   m.walls = {Wall{"bottom", 0, 1, b.ymin, kn, 0, 0}, Wall{"top", 0, -1, -b.ymax, kn, 0, top_uy}};
   m.wall_contacts = find_wall_contacts(m.particles, m.walls, tolerance);
+}
+
+/// The unknowns of an nx x ny x nz cubic block between UCS platens (add_ucs_walls): the model's,
+/// less the rigid motions the platens leave (ux, uz of the bottom corner (0, 0, 0), uz of
+/// (nx - 1, 0, 0)), which strain nothing.
+inline DofMap pressed_cubic_dofs(const Model& m, int nx, int ny, int nz) {
+  DofMap dofs = model_unknowns(m);
+  const CubicPacking c{nx, ny, nz};
+  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
+  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
+  dofs.pin(static_cast<int>(c.id(nx - 1, 0, 0)), 2);
+  return dofs;
 }
 
 // --- the T10 UCS and its mechanisms --------------------------------------------------------------

@@ -63,11 +63,7 @@ struct LibraryReading {
 LibraryReading library_ucs(int nx, int ny, int nz, double r) {
   Model m = test::cubic_dlsm_model(nx, ny, nz, r);
   test::add_ucs_walls(m, kKn, -kU, 1e-6);
-  DofMap dofs = model_unknowns(m);
-  const CubicPacking c{nx, ny, nz};
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
-  dofs.pin(static_cast<int>(c.id(nx - 1, 0, 0)), 2);
+  const DofMap dofs = test::pressed_cubic_dofs(m, nx, ny, nz);
   CholmodSolver solver("amd");
   const StaticResult s = solve_static(m, dofs, solver);
   const Particles& P = m.particles;

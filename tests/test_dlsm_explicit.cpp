@@ -78,11 +78,7 @@ TEST(DlsmExplicit, ADampedRunComesToRestAtTheStaticAnswer) {
   for (const double r : {0.2, -0.2}) {
     Model m = test::cubic_dlsm_model(4, 6, 4, r);
     test::add_ucs_walls(m, m.law.kn, -0.02, 1e-6);
-    DofMap dofs = model_unknowns(m);
-    const CubicPacking c{4, 6, 4};
-    dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
-    dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
-    dofs.pin(static_cast<int>(c.id(3, 0, 0)), 2);
+    const DofMap dofs = test::pressed_cubic_dofs(m, 4, 6, 4);
     CholmodSolver solver("amd");
     const StaticResult st = solve_static(m, dofs, solver);
 

@@ -301,11 +301,7 @@ Reading ucs(int n, double r, DlsmShear reading, bool umfpack) {
   const int nx = n, ny = n + 2, nz = n;
   Model m = block(nx, ny, nz, r, reading);
   test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
-  DofMap dofs = model_unknowns(m);
-  const CubicPacking c{nx, ny, nz};
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
-  dofs.pin(static_cast<int>(c.id(nx - 1, 0, 0)), 2);
+  const DofMap dofs = test::pressed_cubic_dofs(m, nx, ny, nz);
   StaticResult s;
   if (umfpack) {
     UmfpackSolver solver;
@@ -315,7 +311,7 @@ Reading ucs(int n, double r, DlsmShear reading, bool umfpack) {
     s = solve_static(m, dofs, solver);
   }
   const Particles& P = m.particles;
-  const double d = c.diameter, L[3] = {nx * d, ny * d, nz * d};
+  const double d = CubicPacking{nx, ny, nz}.diameter, L[3] = {nx * d, ny * d, nz * d};
   Eigen::MatrixXd A(0, 4), U(0, 3);
   for (std::size_t p = 0; p < P.size(); ++p) {
     const double x[3] = {P.x[p], P.y[p], P.z[p]};

@@ -135,11 +135,7 @@ TEST(DlsmStability, AFreeBlockLosesDefinitenessFirstAtItsSurface) {
 
   Model m = test::cubic_dlsm_model(4, 6, 4, -0.6);
   test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
-  DofMap dofs = model_unknowns(m);
-  const CubicPacking c{4, 6, 4};
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
-  dofs.pin(static_cast<int>(c.id(3, 0, 0)), 2);
+  const DofMap dofs = test::pressed_cubic_dofs(m, 4, 6, 4);
   CholmodSolver solver("amd");
   EXPECT_THROW(solve_static(m, dofs, solver), std::runtime_error);
 }

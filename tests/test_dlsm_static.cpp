@@ -27,16 +27,12 @@ struct Reading {
 Reading ucs(int nx, int ny, int nz, double r) {
   Model m = test::cubic_dlsm_model(nx, ny, nz, r);
   test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
-  DofMap dofs = model_unknowns(m);
-  const CubicPacking c{nx, ny, nz};
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
-  dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
-  dofs.pin(static_cast<int>(c.id(nx - 1, 0, 0)), 2);
+  const DofMap dofs = test::pressed_cubic_dofs(m, nx, ny, nz);
   CholmodSolver solver("amd");
   const StaticResult s = solve_static(m, dofs, solver);
   // u = u0 + G (x - xc) fitted to the particles in the middle half of the block along each axis.
   const Particles& P = m.particles;
-  const double d = c.diameter, L[3] = {nx * d, ny * d, nz * d};
+  const double d = CubicPacking{nx, ny, nz}.diameter, L[3] = {nx * d, ny * d, nz * d};
   Eigen::MatrixXd A(0, 4);
   Eigen::MatrixXd U(0, 3);
   for (std::size_t p = 0; p < P.size(); ++p) {

@@ -25,11 +25,7 @@ struct PressedBlock {
   DofMap dofs;
   explicit PressedBlock(double r) : m(test::cubic_dlsm_model(4, 6, 4, r)), dofs(0, m.layout, 0) {
     test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
-    dofs = model_unknowns(m);
-    const CubicPacking c{4, 6, 4};
-    dofs.pin(static_cast<int>(c.id(0, 0, 0)), 0);
-    dofs.pin(static_cast<int>(c.id(0, 0, 0)), 2);
-    dofs.pin(static_cast<int>(c.id(3, 0, 0)), 2);
+    dofs = test::pressed_cubic_dofs(m, 4, 6, 4);
   }
   // Its K and that K's eigenvalues and vectors (dense).
   SymmetricMatrix K() const {
