@@ -5,7 +5,6 @@
 // block's bond counts; and every command that does not run in 3D refusing it (exit 2).
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +16,7 @@
 #include "statics/StaticSolve.hpp"
 #include "tests/builders.hpp"
 #include "tests/hdf5_read.hpp"
+#include "tests/interior_fit.hpp"
 #include "tests/run_bdem.hpp"
 
 using namespace bdem;
@@ -66,25 +66,9 @@ LibraryReading library_ucs(int nx, int ny, int nz, double r) {
   const DofMap dofs = test::pressed_cubic_dofs(m, nx, ny, nz);
   CholmodSolver solver("amd");
   const StaticResult s = solve_static(m, dofs, solver);
-  const Particles& P = m.particles;
   const double L[3] = {nx * kD, ny * kD, nz * kD};
-  std::vector<Eigen::Vector4d> rows;
-  std::vector<Eigen::Vector3d> us;
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    const double x[3] = {P.x[p], P.y[p], P.z[p]};
-    bool inside = true;
-    for (int a = 0; a < 3; ++a)
-      inside = inside && x[a] >= L[a] / 4 && x[a] <= 3 * L[a] / 4;
-    if (!inside) continue;
-    rows.emplace_back(1, x[0] - L[0] / 2, x[1] - L[1] / 2, x[2] - L[2] / 2);
-    us.emplace_back(s.u[3 * p], s.u[3 * p + 1], s.u[3 * p + 2]);
-  }
-  Eigen::MatrixXd A(rows.size(), 4), U(rows.size(), 3);
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    A.row(k) = rows[k].transpose(), U.row(k) = us[k].transpose();
-  const Eigen::MatrixXd G = A.colPivHouseholderQr().solve(U);
-  const double F = s.reactions[1].normal;
-  return {-G(1, 0) / G(2, 1), -G(3, 2) / G(2, 1), F / (L[0] * L[2]) / std::abs(G(2, 1))};
+  const test::InteriorFit f = test::interior_fit(m.particles, s.u, L, s.reactions[1].normal);
+  return {f.nu_x, f.nu_z, f.E_fit};
 }
 
 } // namespace

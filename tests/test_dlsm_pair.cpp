@@ -26,6 +26,7 @@
 #include "statics/StaticSolve.hpp"
 #include "statics/nonsymmetric_solve.hpp"
 #include "tests/builders.hpp"
+#include "tests/interior_fit.hpp"
 
 using namespace bdem;
 
@@ -310,25 +311,9 @@ Reading ucs(int n, double r, DlsmShear reading, bool umfpack) {
     CholmodSolver solver("amd");
     s = solve_static(m, dofs, solver);
   }
-  const Particles& P = m.particles;
   const double d = CubicPacking{nx, ny, nz}.diameter, L[3] = {nx * d, ny * d, nz * d};
-  Eigen::MatrixXd A(0, 4), U(0, 3);
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    const double x[3] = {P.x[p], P.y[p], P.z[p]};
-    bool inside = true;
-    for (int a = 0; a < 3; ++a)
-      inside = inside && x[a] >= L[a] / 4 && x[a] <= 3 * L[a] / 4;
-    if (!inside) continue;
-    A.conservativeResize(A.rows() + 1, 4);
-    U.conservativeResize(U.rows() + 1, 3);
-    A.row(A.rows() - 1) << 1, x[0] - L[0] / 2, x[1] - L[1] / 2, x[2] - L[2] / 2;
-    U.row(U.rows() - 1) << s.u[3 * p], s.u[3 * p + 1], s.u[3 * p + 2];
-  }
-  const Eigen::MatrixXd G = A.colPivHouseholderQr().solve(U);
-  const double exx = G(1, 0), eyy = G(2, 1), ezz = G(3, 2);
-  const double F = s.reactions[1].normal;
-  return {-exx / eyy, -ezz / eyy,       F / (L[0] * L[2]) / std::abs(eyy),
-          s.residual, s.force_residual, s.u};
+  const test::InteriorFit f = test::interior_fit(m.particles, s.u, L, s.reactions[1].normal);
+  return {f.nu_x, f.nu_z, f.E_fit, s.residual, s.force_residual, s.u};
 }
 } // namespace
 

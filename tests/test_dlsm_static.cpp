@@ -4,7 +4,6 @@
 // the surface layers have fewer bonds, so a finite block is close to it, not exactly on it.
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +11,7 @@
 #include "solvers/CholmodSolver.hpp"
 #include "statics/StaticSolve.hpp"
 #include "tests/builders.hpp"
+#include "tests/interior_fit.hpp"
 
 using namespace bdem;
 
@@ -30,26 +30,9 @@ Reading ucs(int nx, int ny, int nz, double r) {
   const DofMap dofs = test::pressed_cubic_dofs(m, nx, ny, nz);
   CholmodSolver solver("amd");
   const StaticResult s = solve_static(m, dofs, solver);
-  // u = u0 + G (x - xc) fitted to the particles in the middle half of the block along each axis.
-  const Particles& P = m.particles;
   const double d = CubicPacking{nx, ny, nz}.diameter, L[3] = {nx * d, ny * d, nz * d};
-  Eigen::MatrixXd A(0, 4);
-  Eigen::MatrixXd U(0, 3);
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    const double x[3] = {P.x[p], P.y[p], P.z[p]};
-    bool inside = true;
-    for (int a = 0; a < 3; ++a)
-      inside = inside && x[a] >= L[a] / 4 && x[a] <= 3 * L[a] / 4;
-    if (!inside) continue;
-    A.conservativeResize(A.rows() + 1, 4);
-    U.conservativeResize(U.rows() + 1, 3);
-    A.row(A.rows() - 1) << 1, x[0] - L[0] / 2, x[1] - L[1] / 2, x[2] - L[2] / 2;
-    U.row(U.rows() - 1) << s.u[3 * p], s.u[3 * p + 1], s.u[3 * p + 2];
-  }
-  const Eigen::MatrixXd G = A.colPivHouseholderQr().solve(U); // row 1 + b: d/dx_b
-  const double exx = G(1, 0), eyy = G(2, 1), ezz = G(3, 2);
-  const double F = s.reactions[1].normal;
-  return {-exx / eyy, -ezz / eyy, F / (L[0] * L[2]) / std::abs(eyy), s.residual, s.force_residual};
+  const test::InteriorFit f = test::interior_fit(m.particles, s.u, L, s.reactions[1].normal);
+  return {f.nu_x, f.nu_z, f.E_fit, s.residual, s.force_residual};
 }
 } // namespace
 
