@@ -139,7 +139,7 @@ bdem_folder(solvers USES linalg parallel SOURCES
   LINKS petsc::petsc cholmod::cholmod umfpack::umfpack)
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp statics/instability.cpp
-  statics/nonsymmetric_solve.cpp)
+  statics/nonsymmetric_solve.cpp statics/nonsymmetric_stability.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
   explicit/checkpoint_state.cpp)

@@ -72,6 +72,7 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
                           {"fy", r.reactions[w].fy},
                           {"normal_force", r.reactions[w].normal}});
   j["solver"] = r.solver.empty() ? solver.name() : r.solver;
+  if (!r.stability.empty()) j["stability"] = r.stability;
   j["ordering"] = r.stats.ordering;
   j["residual"] = r.residual;
   j["force_residual"] = r.force_residual;

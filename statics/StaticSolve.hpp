@@ -27,6 +27,9 @@ struct StaticResult {
   /// The backend that solved it when it is not the one the caller handed in (a non-symmetric
   /// law's solve: "umfpack"); empty otherwise.
   std::string solver;
+  /// How a non-symmetric K's stability was established (statics/nonsymmetric_stability); empty
+  /// for a symmetric one, whose factorisation is the test.
+  std::string stability;
   SolverStats stats;
 };
 

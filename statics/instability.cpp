@@ -9,6 +9,11 @@
 namespace bdem {
 
 ModePlaces mode_places(const Model& m, const SymmetricMatrix& K, const std::vector<double>& mode) {
+  return mode_places(m, K.node_ptr, mode);
+}
+
+ModePlaces mode_places(const Model& m, const std::vector<long>& node_ptr,
+                       const std::vector<double>& mode) {
   const Particles& P = m.particles;
   const bool three = P.is_3d();
   const std::vector<double>* axes[3] = {&P.x, &P.y, three ? &P.z : nullptr};
@@ -21,9 +26,10 @@ ModePlaces mode_places(const Model& m, const SymmetricMatrix& K, const std::vect
   }
   ModePlaces w;
   double total = 0, most = -1;
-  for (long p = 0; p < K.nodes() && p < static_cast<long>(P.size()); ++p) {
+  const long nodes = static_cast<long>(node_ptr.size()) - 1;
+  for (long p = 0; p < nodes && p < static_cast<long>(P.size()); ++p) {
     double a2 = 0;
-    for (long k = K.node_ptr[p]; k < K.node_ptr[p + 1]; ++k)
+    for (long k = node_ptr[p]; k < node_ptr[p + 1]; ++k)
       a2 += mode[k] * mode[k];
     int sides = 0;
     for (int a = 0; a < (three ? 3 : 2); ++a) {

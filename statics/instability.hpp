@@ -24,6 +24,9 @@ struct ModePlaces {
   long largest = -1; ///< the particle the mode moves most
 };
 ModePlaces mode_places(const Model& m, const SymmetricMatrix& K, const std::vector<double>& mode);
+/// The same with the nodes given as each particle's first unknown (DofMap::node_ptr).
+ModePlaces mode_places(const Model& m, const std::vector<long>& node_ptr,
+                       const std::vector<double>& mode);
 
 /// The lowest ks/kn for which this model's stiffness (its law with ks = r kn, the same DOFs) is
 /// positive definite, by bisection between the law's own (not definite) and 0, to 1e-4 of kn;

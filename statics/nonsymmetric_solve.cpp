@@ -9,6 +9,10 @@
 #include "assembly/assemble_stiffness.hpp"
 #include "interactions/model_forces.hpp"
 #include "interactions/wall_spring.hpp"
+#include "solvers/CholmodSolver.hpp"
+#include "solvers/diagnose_mechanism.hpp"
+#include "statics/nonsymmetric_stability.hpp"
+#include "statics/solver_input.hpp"
 
 namespace bdem {
 
@@ -18,6 +22,23 @@ double norm(const std::vector<double>& v) {
   for (double x : v)
     s += x * x;
   return std::sqrt(s);
+}
+
+// A singular non-symmetric K, located: the DLSM's two readings of Eq. 28 have the same
+// zero-energy motions (those that leave every bond's u_n and u_s zero: unpinned rigid motions,
+// loose particles), and the energy reading's symmetric K is what the mechanism diagnosis takes.
+std::string locate_singularity(const Model& model, const DofMap& dofs, const char* what) {
+  Model energy = model;
+  energy.law.dlsm_shear = DlsmShear::Energy;
+  StiffnessAssembler a(energy, dofs);
+  a.assemble();
+  CholmodSolver cholesky("amd");
+  cholesky.analyse(a.matrix());
+  const Mechanism mech = diagnose_mechanism(a.matrix(), cholesky);
+  if (mech.found)
+    return "the model has a mechanism: " + describe_mechanism(mech.nodes) +
+           " (found on the energy reading's K, whose zero-energy motions are the pair reading's)";
+  return std::string("the non-symmetric stiffness cannot be factored: ") + what;
 }
 } // namespace
 
@@ -35,7 +56,16 @@ StaticResult solve_static_nonsymmetric(const Model& model, const DofMap& dofs,
   if (norm(f) == 0)
     throw ModelError("nothing loads the model: every prescribed wall displacement is zero and "
                      "there is no gravity");
-  solver.factor(K);
+  try {
+    solver.factor(K);
+  } catch (const SingularSystem& e) {
+    throw ModelError(locate_singularity(model, dofs, e.what()));
+  }
+  // An equilibrium that grows without load is no answer (the pair reading with ks < 0).
+  const NonsymmetricStability stability = nonsymmetric_stability(K, dofs, solver);
+  if (stability.unstable())
+    throw ModelError(describe_nonsymmetric_instability(model, dofs, stability));
+  r.stability = stability.describe();
   const std::vector<double> x = solver.solve(f);
   r.stats = solver.stats();
   const std::vector<double> Kx = K.multiply(x);
