@@ -159,6 +159,7 @@ bdem_folder(drivers USES io statics explicit reference partition SOURCES
   drivers/run_compare.cpp drivers/CuttingTest.cpp drivers/run_cutting.cpp drivers/StrengthTest.cpp
   drivers/run_strength.cpp drivers/ExplicitOutputs.cpp drivers/static_start.cpp
   drivers/registry.cpp
+  drivers/calibrate_dlsm.cpp
   drivers/loading/LoadingTest.cpp drivers/loading/report.cpp drivers/loading/ucs.cpp
   drivers/loading/punch.cpp drivers/loading/cutting.cpp drivers/loading/strength.cpp
   drivers/packings/PackingStyle.cpp drivers/packings/triangle.cpp drivers/packings/random.cpp

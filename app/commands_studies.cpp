@@ -46,6 +46,55 @@ int run_compare(const CompareArgs& a) {
   });
 }
 
+namespace {
+// A 3D DLSM case: the closed form and its check solve (drivers/calibrate_dlsm).
+int report_dlsm_calibration(const CalibrateArgs& a, const CaseConfig& c, const CalibrationTarget& t,
+                            const CalibrationResult& r, const std::string& out) {
+  const auto& k = r.check;
+  const double ks = r.calibrated.bonds.ks_ratio * r.calibrated.bonds.kn;
+  std::printf("calibrate %s to E = %.6e Pa, nu = %.6f (3D DLSM: the closed form, Eq. 21-23 with "
+              "the infinite lattice's alpha = 15/d = %.6g 1/m)\n",
+              c.name.c_str(), t.E, t.nu, r.alpha);
+  std::printf("  ks/kn = %.6f (Eq. 23 inverted), kn = %.6e N/m (Eq. 21), ks = %.6e N/m\n",
+              r.calibrated.bonds.ks_ratio, r.calibrated.bonds.kn, ks);
+  std::printf("  check solve (UCS, plane %s, %ld particles), the 3D constants it reads%s:\n",
+              k["plane"].get<std::string>().c_str(), k["particles"].get<long>(),
+              k["plane"] == "strain" ? " (Eq. 31-32 applied)" : "");
+  std::printf("    nu_fit %.6f (target %.6f, %+.4f)   E_fit %.6e Pa (%.4f of the target)\n", r.nu,
+              t.nu, r.nu - t.nu, r.E, r.E / t.E);
+  std::printf("    nu (Eq. 29) %.6f   E (Eq. 30) %.6e Pa (the platens' springs in series)\n",
+              k["nu"].get<double>(), k["E"].get<double>());
+  nlohmann::json j = {{"case", c.name},
+                      {"file", a.case_file},
+                      {"target", {{"E", t.E}, {"nu", t.nu}}},
+                      {"method", "closed form (Eq. 21-23, alpha = 15/d), one check solve"},
+                      {"alpha", r.alpha},
+                      {"reached", true},
+                      {"nu", r.nu},
+                      {"E", r.E},
+                      {"ks_ratio", r.calibrated.bonds.ks_ratio},
+                      {"kn", r.calibrated.bonds.kn},
+                      {"check", k},
+                      {"solves", r.solves},
+                      {"seconds", r.seconds}};
+  require_finite(j);
+  const std::string toml_path = out + "/" + c.name + "_calibrated.toml";
+  char head[512];
+  std::snprintf(head, sizeof head,
+                "Calibrated by `bdem calibrate %s --E %.9g --nu %.9g` (3D DLSM, closed form Eq. "
+                "21-23, alpha = 15/d):\nits UCS check reads nu_fit = %.6f, E_fit = %.6e Pa.",
+                a.case_file.c_str(), t.E, t.nu, r.nu, r.E);
+  j["calibrated_case"] = toml_path;
+  OutputSet set(out);
+  set.write_text(c.name + "_calibrated.toml", to_toml(r.calibrated, head));
+  set.write_json("calibration.json", j);
+  set.commit();
+  std::printf("  %.3f s; written: %s, %s/calibration.json\n", r.seconds, toml_path.c_str(),
+              out.c_str());
+  return 0;
+}
+} // namespace
+
 int run_calibrate(const CalibrateArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
@@ -58,6 +107,7 @@ int run_calibrate(const CalibrateArgs& a) {
     t.modulus = a.modulus;
     t.poisson = a.poisson;
     const CalibrationResult r = calibrate(c, t);
+    if (r.closed_form) return report_dlsm_calibration(a, c, t, r, out);
     const char* primes = t.plane_strain ? "'" : "";
     std::printf("calibrate %s to E%s = %.6e Pa, nu%s = %.6f (%s; E by %s, nu by %s)\n",
                 c.name.c_str(), primes, t.E, primes, t.nu,

@@ -165,7 +165,8 @@ void refuse_3d(const CaseConfig& c, const std::string& what) {
   throw CaseError(c.file + ": packing.type = \"" + c.packing.type + "\" is a 3D model, and " +
                   what +
                   " does not run on one yet (a 3D case runs with bdem static and bdem analyze, "
-                  "test.type = \"ucs\")");
+                  "test.type = \"ucs\" also with bdem calibrate, test.type = \"punch\" "
+                  "also with bdem compare)");
 }
 
 void form_bonds(const CaseConfig& c, Model& m) {

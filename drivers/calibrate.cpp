@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "drivers/build_model.hpp"
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/run_case.hpp"
 #include "parallel/petsc_runtime.hpp"
@@ -64,6 +65,7 @@ private:
 CalibrationResult calibrate(const CaseConfig& c0, const CalibrationTarget& t) {
   const auto t0 = Clock::now();
   test_for(c0, Command::calibrate);
+  if (case_dimension(c0) == 3) return calibrate_dlsm(c0, t);
   if (!(t.E > 0) || !std::isfinite(t.E))
     throw CaseError("calibrate: --E must be a positive modulus (Pa)");
   if (!(t.nu > -1 && t.nu < (t.plane_strain ? 0.5 : 1.0)))

@@ -31,7 +31,19 @@ struct CalibrationResult {
   double seconds = 0;          ///< all of it
   double geometry_seconds = 0; ///< of which building the packing and its bonds (once)
   nlohmann::json log = nlohmann::json::array(); ///< one entry per solve
+  /// A 3D DLSM case: ks/kn and kn by the closed form (Eq. 21-23, alpha = 15 / d), then one check
+  /// solve of its UCS, whose readings (the 3D constants) `check` holds; nu, E are its nu_fit,
+  /// E_fit.
+  bool closed_form = false;
+  double alpha = 0;
+  nlohmann::json check;
 };
+
+/// Eq. 23 inverted: the ks/kn of the cubic lattice's affine theory for nu, (1 - 4 nu)/(1 + nu).
+double dlsm_ks_ratio_for(double nu);
+/// `calibrate` for a 3D DLSM case (drivers/calibrate_dlsm.cpp). CaseError for nu outside the
+/// lattice's reach (ks/kn in (-2/3, 1000]: nu in [-0.995, 0.5)), E <= 0, or a 2D-only option.
+CalibrationResult calibrate_dlsm(const CaseConfig& c, const CalibrationTarget& t);
 
 /// Throws CaseError for a target no material has (nu outside (-1, 0.5] plane stress / (-1, 0.5)
 /// plane strain; E <= 0); an unreachable target for this packing is a result with reached = false.

@@ -6,10 +6,13 @@
 #include <memory>
 #include <sstream>
 
+#include "drivers/Ucs3dTest.hpp"
+#include "drivers/build_model.hpp"
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/result_checks.hpp"
 #include "drivers/run_case.hpp"
 #include "drivers/run_punch.hpp"
+#include "drivers/run_ucs3d.hpp"
 #include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
 #include "reference/fem/FemProblem.hpp"
@@ -78,14 +81,33 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   const auto t0 = Clock::now();
   Comparison cmp;
   StaticSession session; // the UCS and the punch share the packing and the bonds
-  // 1. The constants, from the UCS of the same packing and bonds.
+  const bool three_d = case_dimension(c) == 3;
+  if (three_d) {
+    refuse_punch_3d(c);
+    // The DLSM block with uz = 0 is a plane-strain body: its in-plane readings are those of
+    // nu / (1 - nu) and E / (1 - nu^2) (Eq. 31-32 inverted), so only the plane-strain FEM, given
+    // the 3D constants, describes it.
+    if (c.fem.plane != "strain")
+      throw CaseError(c.file + ": fem.plane = \"" + c.fem.plane +
+                      "\": a 3D model's punch is in plane strain (test.plane = \"strain\") and "
+                      "compares with the plane-strain FEM only; set fem.plane = \"strain\"");
+  }
+  // 1. The constants, from the UCS of the same packing and bonds (a 3D block's in plane strain
+  // too, like its punch: Eq. 31-32 below then give the 3D material's nu and E).
   CaseConfig ucs_case = c;
   ucs_case.test.type = "ucs";
-  // The measure lines below read the whole specimen: every rank keeps it.
-  const StaticRun ucs = run_static_case(ucs_case, "", &session, false);
   const bool fit = c.compare.constants == "fit";
-  cmp.nu = fit ? ucs.measures.nu_fit : ucs.measures.nu;
-  cmp.E = fit ? ucs.measures.E_fit : ucs.measures.E;
+  StaticRun ucs;
+  if (three_d) {
+    const nlohmann::json u = run_ucs3d_static(ucs_case, "");
+    cmp.nu = u[fit ? "nu_fit" : "nu"].get<double>();
+    cmp.E = u[fit ? "E_fit" : "E"].get<double>();
+  } else {
+    // The measure lines below read the whole specimen: every rank keeps it.
+    ucs = run_static_case(ucs_case, "", &session, false);
+    cmp.nu = fit ? ucs.measures.nu_fit : ucs.measures.nu;
+    cmp.E = fit ? ucs.measures.E_fit : ucs.measures.E;
+  }
   fem::Material mat;
   if (c.fem.plane == "strain") {
     mat.plane = fem::PlaneCondition::Strain;
@@ -98,16 +120,17 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   cmp.fem_nu = mat.nu;
   cmp.fem_E = mat.E;
   // The measure lines, checked on the packing before the longer solves.
+  // (A 3D block's are made and checked on the punch's model, below: its UCS keeps none.)
   const Particles& up = ucs.model.particles;
-  const Bounds ub = disk_bounds(up);
+  const Bounds ub = three_d ? Bounds{} : disk_bounds(up);
   double ur = 0;
   for (double r : up.radius)
     ur += r / static_cast<double>(up.size());
   std::vector<std::string> specs = c.compare.lines;
-  if (specs.empty())
+  if (specs.empty() && !three_d)
     specs = {"y=" + number(ub.ymin + 0.5 * ub.height()),
              "x=" + number(ub.xmin + 0.25 * ub.width())};
-  for (const auto& spec : specs) {
+  for (const auto& spec : three_d ? std::vector<std::string>{} : specs) {
     char axis = 0;
     double value = 0;
     parse_measure_line(spec, axis, value);
@@ -129,7 +152,9 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   // 2. The particle model's boundary value problem.
   // Its files are staged with the comparison's own at the end: all are committed together.
   PunchRun dem = run_punch_case(c, "", &session, false); // lines read it whole
-  cmp.dem_punch_force = dem.measures.force;
+  // Per unit thickness, as the FEM's: a 3D block's reaction over its depth.
+  cmp.dem_punch_force =
+      three_d ? dem.summary["punch_force_per_depth"].get<double>() : dem.measures.force;
   const Particles& p = dem.model.particles;
   const auto nc = static_cast<std::size_t>(dem.model.layout.components);
   const Bounds b = disk_bounds(p);
@@ -137,6 +162,25 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   for (double r : p.radius)
     rmean += r / static_cast<double>(p.size());
   const double d = 2 * rmean;
+  // A lattice's rows: the coordinate of the row nearest `target` along p.*axis, ties to the lower.
+  const auto nearest_row = [&](const std::vector<double>& axis, double target) {
+    double best = axis[0];
+    for (const double v : axis)
+      if (std::abs(v - target) < std::abs(best - target) - 1e-9 * d ||
+          (std::abs(std::abs(v - target) - std::abs(best - target)) <= 1e-9 * d && v < best))
+        best = v;
+    return best;
+  };
+  // A 3D block's default lines run along its rows of centres nearest H/2 and W/4 (the middle of
+  // an even count of rows lies d/2 from two), and are read on its layer nearest mid-depth (the z
+  // faces' layers, with fewer bonds, move a little differently).
+  double layer_z = 0;
+  if (three_d) {
+    if (specs.empty())
+      specs = {"y=" + number(nearest_row(p.y, b.ymin + 0.5 * b.height())),
+               "x=" + number(nearest_row(p.x, b.xmin + 0.25 * b.width()))};
+    layer_z = nearest_row(p.z, sphere_bounds(p).mid(2));
+  }
 
   // 3. The FEM, on the chosen mesh and on one of half its element size (to say how converged
   // the reference is on the measure lines).
@@ -177,6 +221,7 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
     parse_measure_line(spec, line.axis, line.value);
     for (std::size_t k = 0; k < p.size(); ++k) {
       if (std::abs(line_offset(p, k, line.axis, line.value)) > 0.5 * d) continue;
+      if (three_d && std::abs(p.z[k] - layer_z) > 0.25 * d) continue;
       LineSample s;
       s.x = p.x[k];
       s.y = p.y[k];
@@ -216,7 +261,9 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
                     {"fem_nu", mat.nu},
                     {"fem_E", mat.E},
                     {"from", std::string(fit ? "UCS, nu_fit and E_fit" : "UCS, Eq. 29-30") +
+                                 std::string(three_d ? " of the 3D block in plane strain" : "") +
                                  std::string(c.fem.plane == "strain" ? " then Eq. 31-32" : "")}};
+  if (three_d) j["dimension"] = 3;
   j["dem"] = dem.summary;
   j["fem"] = {{"element", c.fem.element},
               {"element_size", h},

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "drivers/Ucs3dTest.hpp"
+#include "drivers/build_model.hpp"
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/remove_floppy.hpp"
 #include "drivers/result_checks.hpp"
@@ -19,12 +21,32 @@ PunchTest make_punch_test(const CaseConfig& c, const Model& m) {
                    c.test.punch_center.value_or(std::nan("")), c.test.supports);
 }
 
+void refuse_punch_3d(const CaseConfig& c) {
+  if (mpi_world_size() > 1)
+    throw CaseError(c.file + ": packing.type = \"cubic\" is a 3D model, and a 3D model runs on "
+                             "one process (not under mpirun yet)");
+  if (c.bonds.floppy != "error")
+    throw CaseError(c.file + ": bonds.floppy = \"" + c.bonds.floppy +
+                    "\" is for 2D bond networks; the 3D lattice's DLSM bonds leave no floppy "
+                    "particles (leave bonds.floppy = \"error\")");
+  // Free z faces would make it a 3D problem of a block nz spheres deep: no 2D reference (neither
+  // the plane-stress FEM, which holds for a plate much thinner than the punch, whose few layers
+  // would all be the softer surface layer, nor the plane-strain one) describes it.
+  if (c.test.plane != "strain")
+    throw CaseError(c.file + ": test.plane = \"" + c.test.plane +
+                    "\": the punch of a 3D model runs in plane strain only (test.plane = "
+                    "\"strain\", uz = 0 on every particle, Sec. 3.3.2); with free z faces it is a "
+                    "3D problem that no 2D reference describes");
+}
+
 PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticSession* session,
                         bool distribute) {
   // The punch's own driver: a case of another test is refused as a command that does not run
   // it refuses it.
   if (c.test.type != "punch") find_loading_test(c.test.type).refuse(c);
   const auto t_start = Clock::now();
+  const bool three_d = case_dimension(c) == 3;
+  if (three_d) refuse_punch_3d(c);
   StaticSession own;
   StaticSession& s = session ? *session : own;
   double t_packing = 0, t_bonds = 0;
@@ -34,6 +56,10 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
   const PunchTest punch = make_punch_test(c, m);
   punch.apply(m);
   DofMap dofs = punch.dofs(m);
+  // Plane strain (Sec. 3.3.2): the out-of-plane displacement held at zero on every particle.
+  if (three_d)
+    for (std::size_t k = 0; k < m.particles.size(); ++k)
+      dofs.pin(static_cast<int>(k), m.layout.translation(2));
   if (c.bonds.floppy == "remove") remove_floppy(c, m, punch, dofs);
   run.xa = punch.xa(m);
   run.xb = punch.xb(m);
@@ -64,6 +90,14 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
   j["pinned_particle"] = run.pinned_particle;
   j["width"] = b.width();
   j["height"] = b.height();
+  if (three_d) {
+    // The reaction of the whole depth (N) and per unit depth (N/m), which the 2D FEM gives.
+    const double depth = sphere_bounds(m.particles).extent(2);
+    j["dimension"] = 3;
+    j["depth"] = depth;
+    j["plane"] = c.test.plane;
+    j["punch_force_per_depth"] = run.measures.force / depth;
+  }
   j["parameters"] = run_parameters(c, m);
   j["rattlers_removed"] = m.rattlers_removed;
   j["floppy_removed"] = m.floppy_removed;

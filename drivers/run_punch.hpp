@@ -12,6 +12,10 @@ namespace bdem {
 /// The punch the case describes on this model (width default: a fifth of the specimen's).
 PunchTest make_punch_test(const CaseConfig& c, const Model& m);
 
+/// A 3D case's punch (the DLSM block, Sec. 3.3.2) runs in plane strain on one process: a
+/// CaseError naming test.plane, bonds.floppy or mpirun otherwise.
+void refuse_punch_3d(const CaseConfig& c);
+
 struct PunchRun {
   Model model;
   StaticResult result;

@@ -55,10 +55,12 @@ void check_case(CaseConfig& c, const std::string& origin) {
     throw CaseError(s.str());
   }
   // Plane strain of a 2D model is Eq. 31-32 applied to its readings; the key is the 3D UCS's.
-  if (c.test.plane != "stress" && !(c.packing.type == "cubic" && c.test.type == "ucs"))
+  if (c.test.plane != "stress" &&
+      !(c.packing.type == "cubic" && (c.test.type == "ucs" || c.test.type == "punch")))
     throw CaseError(origin + ": test.plane = \"" + c.test.plane +
-                    "\" is for the UCS of a 3D model (test.type = \"ucs\", packing.type = "
-                    "\"cubic\"); a 2D UCS reports its plane-strain constants by Eq. 31-32");
+                    "\" is for the UCS or the punch of a 3D model (test.type = \"ucs\" or "
+                    "\"punch\", packing.type = \"cubic\"); a 2D model reports its plane-strain "
+                    "constants by Eq. 31-32");
   const auto& supports = c.test.supports;
   if (std::find(supports.begin(), supports.end(), "bottom") == supports.end())
     throw CaseError(origin + ": test.supports must include \"bottom\" (the punch pushes down)");

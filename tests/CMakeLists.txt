@@ -124,3 +124,13 @@ add_dependencies(bdem_cli3d_tests bdem)
 # reports at exit (as for bdem_petsc_tests): leaks are not checked in these runs.
 gtest_discover_tests(bdem_cli3d_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+
+# The 3D DLSM's studies through the command line: calibrate (closed form and check solve), the
+# plane-strain punch and its comparison with the plane-strain FEM.
+add_executable(bdem_cli3d_studies_tests test_cli_3d_studies.cpp)
+target_link_libraries(bdem_cli3d_studies_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_cli3d_studies_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bdem_cli3d_studies_tests bdem)
+gtest_discover_tests(bdem_cli3d_studies_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")

@@ -69,9 +69,12 @@ const LoadingTest& find_loading_test(const std::string& name) {
 
 const LoadingTest& test_for(const CaseConfig& c, Command command) {
   const LoadingTest& t = find_loading_test(c.test.type);
-  // In 3D only the UCS's static solve is there (drivers/run_ucs3d).
-  if (command != Command::static_solve) refuse_3d(c, "bdem " + command_name(command));
-  if (t.name() != "ucs") refuse_3d(c, "test.type = \"" + t.name() + "\"");
+  // In 3D: the static solve of the UCS (drivers/run_ucs3d) and of the punch (drivers/run_punch),
+  // the UCS's calibration (drivers/calibrate_dlsm) and the punch's comparison (run_compare).
+  if (command != Command::static_solve && command != Command::calibrate &&
+      command != Command::compare)
+    refuse_3d(c, "bdem " + command_name(command));
+  if (t.name() != "ucs" && t.name() != "punch") refuse_3d(c, "test.type = \"" + t.name() + "\"");
   if (!t.runs(command)) t.refuse(c);
   return t;
 }

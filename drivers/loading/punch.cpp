@@ -32,12 +32,21 @@ public:
         printf_string("case %s: punch test, %zu particles, %zu bonds (CN %.4f), %ld unknowns\n",
                       c.name.c_str(), j["particles"].get<std::size_t>(),
                       j["bonds"].get<std::size_t>(), j["CN"].get<double>(), j["dofs"].get<long>());
-    t += printf_string("  punch x in [%.4g, %.4g] m on %d disks, pressed %.4g m; supports:",
+    const bool three_d = j.value("dimension", 2) == 3;
+    if (three_d)
+      t += printf_string("  3D, plane strain (uz = 0 on every particle), depth %.4g m\n",
+                         j["depth"].get<double>());
+    t += printf_string("  punch x in [%.4g, %.4g] m on %d %s, pressed %.4g m; supports:",
                        j["punch"]["xa"].get<double>(), j["punch"]["xb"].get<double>(),
-                       j["punch_contacts"].get<int>(), c.test.displacement);
+                       j["punch_contacts"].get<int>(), three_d ? "spheres" : "disks",
+                       c.test.displacement);
     for (const auto& w : c.test.supports)
       t += " " + w;
-    t += printf_string("\n  punch force         %.6e N/m\n", j["punch_force"].get<double>());
+    if (three_d)
+      t += printf_string("\n  punch force         %.6e N (%.6e N/m of depth)\n",
+                         j["punch_force"].get<double>(), j["punch_force_per_depth"].get<double>());
+    else
+      t += printf_string("\n  punch force         %.6e N/m\n", j["punch_force"].get<double>());
     t += printf_string("  mean settlement     %.6e m under the punch\n",
                        j["punch_mean_settlement"].get<double>());
     t += printf_string("  solver %s (%s), residual %.2e, total %.3f s\n",
