@@ -289,7 +289,7 @@ std::vector<CaseKey> build_table() {
              "explicit runs: top-wall speed (m/s)"),
       text("test.plane", case_field<&C::test, &T::plane>(), {"stress", "strain"},
            "ucs of a 3D model: the x and z faces free (stress) or uz fixed on every particle "
-           "(strain)")
+           "(strain); punch of a 3D model: strain only")
           .written_when(plane_written),
       number("test.punch_width", case_field<&C::test, &T::punch_width>(), kLength,
              "punch: width of the rigid punch (m)")
