@@ -27,8 +27,13 @@ int run_compare(const CompareArgs& a) {
                 j["dem"]["CN"].get<double>(),
                 c.fem.plane == "strain" ? "plane-strain" : "plane-stress", c.fem.element.c_str(),
                 j["fem"]["element_size"].get<double>(), j["fem"]["nodes"].get<long>());
-    std::printf("  constants from the UCS: nu = %.6f, E = %.6e Pa (Eq. 29-30)", r.nu, r.E);
-    if (c.fem.plane == "strain")
+    if (j.value("dimension", 2) == 3)
+      std::printf("  constants from the block's UCS in plane strain (uz = 0): in-plane nu = %.6f, "
+                  "E = %.6e Pa; the FEM's 3D nu = %.6f, E = %.6e Pa (Eq. 31-32)",
+                  r.nu, r.E, r.fem_nu, r.fem_E);
+    else
+      std::printf("  constants from the UCS: nu = %.6f, E = %.6e Pa (Eq. 29-30)", r.nu, r.E);
+    if (c.fem.plane == "strain" && j.value("dimension", 2) != 3)
       std::printf("; FEM nu' = %.6f, E' = %.6e Pa (Eq. 31-32)", r.fem_nu, r.fem_E);
     std::printf("\n  punch force: DEM %.6e N/m, FEM %.6e N/m (ratio %.4f)\n", r.dem_punch_force,
                 r.fem_punch_force, r.dem_punch_force / r.fem_punch_force);

@@ -173,7 +173,9 @@ int main(int argc, char** argv) {
   cb->add_option("--out", ca.out_dir,
                  "Output folder for <case>_calibrated.toml and calibration.json (default "
                  "out/<case name>_calibrated)");
-  cb->footer("Stops at |nu - target| <= 1e-3 and |E/target - 1| <= 1e-3.\nExit status: 0 "
+  cb->footer("Stops at |nu - target| <= 1e-3 and |E/target - 1| <= 1e-3. A 3D DLSM case "
+             "(packing.type = \"cubic\"): ks/kn and kn by the closed form (Eq. 21-23, alpha = "
+             "15/d), then one check solve of its UCS.\nExit status: 0 "
              "calibrated; 6 target unreachable for this packing (the message gives the reachable "
              "limit); 2 bad case file or option; 3 model cannot be solved; 1 other failure.");
 
