@@ -133,6 +133,25 @@ TEST_F(Cli3dStudies, CalibrateRefusesWhatTheLatticeCannotReach) {
   EXPECT_HAS(unstable.output, "not positive definite");
 }
 
+// Fig. 14's size series (docs/validation.md): the plane-stress UCS of an n x n x n/5 slab reads
+// an in-plane nu above Eq. 23 by c / n (the free z faces, a share 2 / nz of its layers, have fewer
+// bonds), c = 0.87 and 0.85 at n = 10 and 20 for ks = 0, 1.40 for ks/kn = -0.2: so the slab
+// converges to the lattice's affine theory at that rate, and its error doubles as n halves.
+TEST_F(Cli3dStudies, SlabReadsEq23PlusConstantOverN) {
+  for (const double r : {0.0, -0.2}) {
+    double scaled[2] = {0, 0};
+    for (int s = 0; s < 2; ++s) {
+      const int n = 10 * (s + 1);
+      const fs::path out = run_ok("static", write_case("slab", ucs_block(n, n, n / 5, r)));
+      const nlohmann::json j = read_json(out / "summary.json");
+      ASSERT_FALSE(j.is_null()) << output_;
+      scaled[s] = n * (j["nu_fit"].get<double>() - affine_nu_3d(r));
+    }
+    EXPECT_GT(scaled[0], 0.5) << r;
+    EXPECT_NEAR(scaled[1] / scaled[0], 1, 0.05) << r << ": " << scaled[0] << ", " << scaled[1];
+  }
+}
+
 // The punch on a 20 x 20 x 2 block in plane strain: uz = 0 on every particle, and the block is
 // symmetric about its mid-depth plane, so its two layers move alike (to round-off); the punch
 // pushes back and sinks in.
