@@ -164,7 +164,8 @@ bdem_folder(drivers USES io statics explicit reference partition SOURCES
   drivers/packings/PackingStyle.cpp drivers/packings/triangle.cpp drivers/packings/random.cpp
   drivers/packings/file.cpp
   drivers/packings/cubic.cpp
-  drivers/Ucs3dTest.cpp drivers/run_ucs3d.cpp)
+  drivers/Ucs3dTest.cpp drivers/run_ucs3d.cpp
+  drivers/run_ucs3d_explicit.cpp)
 bdem_folder(app USES drivers SOURCES app/process.cpp)
 
 # Everything, for the command line, the tests and the benchmarks (which may include any folder).

@@ -9,11 +9,13 @@
 #include "app/Progress.hpp"
 #include "app/command_support.hpp"
 #include "app/commands.hpp"
+#include "drivers/build_model.hpp"
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/loading/report.hpp"
 #include "drivers/run_analyze.hpp"
 #include "drivers/run_explicit.hpp"
 #include "drivers/run_strength.hpp"
+#include "drivers/run_ucs3d_explicit.hpp"
 #include "solvers/PetscSolver.hpp"
 
 namespace bdem::app {
@@ -162,34 +164,50 @@ int run_resume(const ExplicitArgs& a) {
   });
 }
 
+namespace {
+// What `bdem crosscheck` prints of its summary (the model's size given: under mpirun the 2D
+// static run's model is the rank's part) and its exit status.
+int crosscheck_report(const CaseConfig& c, std::size_t particles, std::size_t bonds,
+                      const nlohmann::json& summary, bool agrees, const std::string& out) {
+  const auto& j = summary["crosscheck"];
+  const bool converged = j["converged"].get<bool>();
+  std::printf("case %s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(), particles, bonds,
+              summary["CN"].get<double>());
+  std::printf("                 static          explicit\n");
+  std::printf("  nu (Eq. 29)    %-15.6f %-15.6f\n", j["nu_static"].get<double>(),
+              j["nu_explicit"].get<double>());
+  std::printf("  E (Eq. 30)     %-15.6e %-15.6e\n", j["E_static"].get<double>(),
+              j["E_explicit"].get<double>());
+  std::printf("  seconds        %-15.4f %-15.4f (explicit / static = %.0f)\n",
+              j["seconds_static"].get<double>(), j["seconds_explicit"].get<double>(),
+              j["speedup"].get<double>());
+  std::printf("  ||u_explicit - u_static|| / ||u_static|| = %.3e, %ld explicit steps%s\n",
+              j["u_rel_l2"].get<double>(), j["steps"].get<long>(),
+              converged ? "" : " (STOPPED BY explicit.max_steps)");
+  std::printf("  %s (tolerances: nu %.3g, E %.3g relative, u %.3g)\n",
+              agrees ? "AGREE" : "DISAGREE", j["tolerance"]["nu"].get<double>(),
+              j["tolerance"]["E_relative"].get<double>(), j["tolerance"]["u_rel_l2"].get<double>());
+  std::printf("  written: %s/%ssummary.json\n", out.c_str(), agrees ? "" : "partial/");
+  return agrees ? 0 : 5;
+}
+} // namespace
+
 int run_crosscheck(const ExplicitArgs& a) {
   return guarded(a.case_file, [&] {
     const CaseConfig c = load_case(a.case_file, a.overrides);
     const std::string out = a.out_dir.empty() ? "out/" + c.name : a.out_dir;
     Progress progress(a.quiet);
+    if (case_dimension(c) == 3) {
+      test_for(c, Command::crosscheck);
+      const Crosscheck3d x = run_ucs3d_crosscheck(c, explicit_options(a, out, progress));
+      progress.done();
+      return crosscheck_report(c, x.summary["particles"].get<std::size_t>(),
+                               x.summary["bonds"].get<std::size_t>(), x.summary, x.agrees, out);
+    }
     const Crosscheck x = run_crosscheck(c, explicit_options(a, out, progress));
     progress.done();
-    const auto& j = x.summary["crosscheck"];
-    std::printf("case %s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
-                x.static_run.model.particles.size(), x.static_run.model.bonds.size(),
-                x.summary["CN"].get<double>());
-    std::printf("                 static          explicit\n");
-    std::printf("  nu (Eq. 29)    %-15.6f %-15.6f\n", j["nu_static"].get<double>(),
-                j["nu_explicit"].get<double>());
-    std::printf("  E (Eq. 30)     %-15.6e %-15.6e\n", j["E_static"].get<double>(),
-                j["E_explicit"].get<double>());
-    std::printf("  seconds        %-15.4f %-15.4f (explicit / static = %.0f)\n",
-                j["seconds_static"].get<double>(), j["seconds_explicit"].get<double>(),
-                j["speedup"].get<double>());
-    std::printf("  ||u_explicit - u_static|| / ||u_static|| = %.3e, %ld explicit steps%s\n",
-                x.u_rel_l2, x.explicit_run.steps,
-                x.explicit_run.converged ? "" : " (STOPPED BY explicit.max_steps)");
-    std::printf("  %s (tolerances: nu %.3g, E %.3g relative, u %.3g)\n",
-                x.agrees ? "AGREE" : "DISAGREE", j["tolerance"]["nu"].get<double>(),
-                j["tolerance"]["E_relative"].get<double>(),
-                j["tolerance"]["u_rel_l2"].get<double>());
-    std::printf("  written: %s/%ssummary.json\n", out.c_str(), x.agrees ? "" : "partial/");
-    return x.agrees ? 0 : 5;
+    return crosscheck_report(c, x.static_run.model.particles.size(),
+                             x.static_run.model.bonds.size(), x.summary, x.agrees, out);
   });
 }
 

@@ -164,8 +164,8 @@ void refuse_3d(const CaseConfig& c, const std::string& what) {
   if (find_packing(c.packing.type).dim() != 3) return;
   throw CaseError(c.file + ": packing.type = \"" + c.packing.type + "\" is a 3D model, and " +
                   what +
-                  " does not run on one yet (a 3D case runs with bdem static and bdem analyze, "
-                  "test.type = \"ucs\")");
+                  " does not run on one yet (a 3D case runs with bdem static, explicit, resume, "
+                  "crosscheck and analyze, test.type = \"ucs\")");
 }
 
 void form_bonds(const CaseConfig& c, Model& m) {

@@ -71,7 +71,8 @@ FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nloh
   if (!m.law.breakable()) return {};
   // What breakage left: fragments (largest first; a chip is any but the largest) and the
   // fracture length.
-  const FragmentStats f = find_fragments(m.particles, m.bonds, s.broken(), s.displacement(), m.layout);
+  const FragmentStats f =
+      find_fragments(m.particles, m.bonds, s.broken(), s.displacement(), m.layout);
   nlohmann::json sizes = nlohmann::json::array();
   for (std::size_t k = 0; k < std::min<std::size_t>(20, f.fragments.size()); ++k)
     sizes.push_back(f.fragments[k].disks);
@@ -196,18 +197,8 @@ Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
   eo.out_dir.clear(); // the cross-check writes its own summary
   x.static_run = run_static_case(c, "");
   x.explicit_run = run_explicit_case(c, eo);
-  const auto& us = x.static_run.result.u;
-  const auto& ue = x.explicit_run.u;
-  // Both full vectors of the model's layout: the translations compared.
-  const auto nc = static_cast<std::size_t>(x.static_run.model.layout.components);
-  double num = 0, den = 0;
-  for (std::size_t k = 0; k < us.size() / nc; ++k)
-    for (std::size_t a = 0; a < 2; ++a) {
-      const double d = ue[nc * k + a] - us[nc * k + a];
-      num += d * d;
-      den += us[nc * k + a] * us[nc * k + a];
-    }
-  x.u_rel_l2 = den > 0 ? std::sqrt(num / den) : 0.0;
+  x.u_rel_l2 =
+      translation_rel_l2(x.static_run.result.u, x.explicit_run.u, x.static_run.model.layout);
   const auto& ms = x.static_run.measures;
   const auto& me = x.explicit_run.measures;
   x.agrees = x.explicit_run.converged && std::abs(me.nu - ms.nu) <= tol.nu &&
@@ -228,22 +219,41 @@ Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
       {"tolerance", {{"nu", tol.nu}, {"E_relative", tol.E_relative}, {"u_rel_l2", tol.u_rel_l2}}},
       {"agrees", x.agrees}};
   require_finite(j["crosscheck"]);
-  if (!o.out_dir.empty()) {
-    // A disagreement is no checked answer: its summary goes beside the earlier results.
-    if (!x.agrees) j["complete"] = false;
-    if (!x.agrees)
-      j["incomplete"] = x.explicit_run.converged
-                            ? "the static and explicit solves disagree beyond the tolerances"
-                            : "the explicit run stopped by explicit.max_steps before the tolerance";
-    OutputSet set(o.out_dir);
-    set.write_json("summary.json", j);
-    if (x.agrees)
-      set.commit();
-    else
-      set.commit_partial();
-  }
+  write_crosscheck(o.out_dir, x.agrees, x.explicit_run.converged, j);
   x.summary = std::move(j);
   return x;
+}
+
+double translation_rel_l2(const std::vector<double>& us, const std::vector<double>& ue,
+                          const DofLayout& layout) {
+  // Both full vectors of the model's layout: the translations compared (the first dim
+  // components: ux, uy of a disk; ux, uy, uz of a point).
+  const auto nc = static_cast<std::size_t>(layout.components);
+  const auto dim = static_cast<std::size_t>(layout.dim);
+  double num = 0, den = 0;
+  for (std::size_t k = 0; k < us.size() / nc; ++k)
+    for (std::size_t a = 0; a < dim; ++a) {
+      const double d = ue[nc * k + a] - us[nc * k + a];
+      num += d * d;
+      den += us[nc * k + a] * us[nc * k + a];
+    }
+  return den > 0 ? std::sqrt(num / den) : 0.0;
+}
+
+void write_crosscheck(const std::string& out_dir, bool agrees, bool converged, nlohmann::json& j) {
+  if (out_dir.empty()) return;
+  // A disagreement is no checked answer: its summary goes beside the earlier results.
+  if (!agrees) j["complete"] = false;
+  if (!agrees)
+    j["incomplete"] = converged
+                          ? "the static and explicit solves disagree beyond the tolerances"
+                          : "the explicit run stopped by explicit.max_steps before the tolerance";
+  OutputSet set(out_dir);
+  set.write_json("summary.json", j);
+  if (agrees)
+    set.commit();
+  else
+    set.commit_partial();
 }
 
 } // namespace bdem

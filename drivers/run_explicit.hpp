@@ -95,4 +95,12 @@ struct Crosscheck {
 Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
                           const CrosscheckTolerance& tol = {});
 
+/// ||ue - us|| / ||us|| over the translations of two full vectors of `layout` (0 when us is 0).
+double translation_rel_l2(const std::vector<double>& us, const std::vector<double>& ue,
+                          const DofLayout& layout);
+/// The cross-check's summary j into out_dir (nothing when empty): committed when the solves
+/// agree, else into its partial/ with `complete` false and why (`converged`: the explicit run
+/// reached its tolerance).
+void write_crosscheck(const std::string& out_dir, bool agrees, bool converged, nlohmann::json& j);
+
 } // namespace bdem

@@ -14,8 +14,7 @@
 
 namespace bdem {
 
-nlohmann::json run_ucs3d_static(const CaseConfig& c, const std::string& out_dir) {
-  const auto t_start = Clock::now();
+PreparedUcs3d prepare_ucs3d(const CaseConfig& c) {
   if (mpi_world_size() > 1)
     throw CaseError(c.file + ": packing.type = \"cubic\" is a 3D model, and a 3D model runs on "
                              "one process (not under mpirun yet)");
@@ -25,14 +24,17 @@ nlohmann::json run_ucs3d_static(const CaseConfig& c, const std::string& out_dir)
                     "particles (leave bonds.floppy = \"error\")");
   double t_packing = 0, t_bonds = 0;
   Model m = build_network(c, nullptr, t_packing, t_bonds);
-  const bool plane_strain = c.test.plane == "strain";
-  const Ucs3dTest test(c.test.displacement, c.wall_kn(), plane_strain);
+  const Ucs3dTest test(c.test.displacement, c.wall_kn(), c.test.plane == "strain");
   test.apply(m);
-  const DofMap dofs = test.dofs(m);
-  StaticSession session;
-  LinearSolver& solver = session_solver(c, session);
-  const StaticResult r = solve_case(c, m, dofs, solver);
-  const Ucs3dMeasures u = test.measure(m, r.u, r.reactions);
+  DofMap dofs = test.dofs(m);
+  return PreparedUcs3d{std::move(m), test, std::move(dofs), t_packing, t_bonds};
+}
+
+nlohmann::json describe_ucs3d(const CaseConfig& c, const PreparedUcs3d& prep,
+                              const Ucs3dMeasures& u) {
+  const Model& m = prep.model;
+  const Ucs3dTest& test = prep.test;
+  const bool plane_strain = test.plane_strain();
   const Ucs3dPoints pt = test.points(m);
   const Box3 box = sphere_bounds(m.particles);
 
@@ -81,30 +83,43 @@ nlohmann::json run_ucs3d_static(const CaseConfig& c, const std::string& out_dir)
   const double ratio = c.bonds.ks_ratio, alpha = CubicPacking{1, 1, 1, c.packing.diameter}.alpha();
   j["affine_theory"] = {
       {"alpha", alpha}, {"nu", affine_nu_3d(ratio)}, {"E", affine_E_3d(alpha, c.bonds.kn, ratio)}};
-  describe_solve(m, r, solver, j);
-  j["seconds"] = {{"packing", t_packing},
-                  {"bonds", t_bonds},
-                  {"assemble", r.assemble_seconds},
-                  {"analyse", r.stats.analyse_seconds},
-                  {"factor", r.stats.factor_seconds},
-                  {"solve", r.stats.solve_seconds},
-                  {"total", since(t_start)}};
-  check_static_solve(r, residual_bound(solver));
-  if (c.loads.gravity == 0 && !(u.force > 0 && u.E > 0))
-    throw ResultError(c.file + ": the pressed block does not push back (top-platen force " +
-                      std::to_string(u.force) + " N): no elastic reading");
-  require_finite(j);
-  if (!out_dir.empty()) write_static_outputs(c, m, r, out_dir, j);
   return j;
 }
 
-std::string ucs3d_report(const CaseConfig& c, const nlohmann::json& j) {
+void check_ucs3d_reading(const CaseConfig& c, const Ucs3dMeasures& u) {
+  if (c.loads.gravity == 0 && !(u.force > 0 && u.E > 0))
+    throw ResultError(c.file + ": the pressed block does not push back (top-platen force " +
+                      std::to_string(u.force) + " N): no elastic reading");
+}
+
+nlohmann::json run_ucs3d_static(const CaseConfig& c, const std::string& out_dir) {
+  return run_ucs3d_static_solve(c, out_dir).summary;
+}
+
+Ucs3dStaticRun run_ucs3d_static_solve(const CaseConfig& c, const std::string& out_dir) {
+  const auto t_start = Clock::now();
+  const PreparedUcs3d prep = prepare_ucs3d(c);
+  const Model& m = prep.model;
+  StaticSession session;
+  LinearSolver& solver = session_solver(c, session);
+  StaticResult r = solve_case(c, m, prep.dofs, solver);
+  const Ucs3dMeasures u = prep.test.measure(m, r.u, r.reactions);
+  nlohmann::json j = describe_ucs3d(c, prep, u);
+  describe_solve(m, r, solver, j);
+  j["seconds"] = {{"packing", prep.packing_seconds},  {"bonds", prep.bonds_seconds},
+                  {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
+                  {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},
+                  {"total", since(t_start)}};
+  check_static_solve(r, residual_bound(solver));
+  check_ucs3d_reading(c, u);
+  require_finite(j);
+  if (!out_dir.empty()) write_static_outputs(c, m, r, out_dir, j);
+  return Ucs3dStaticRun{std::move(r.u), u, std::move(j)};
+}
+
+std::string ucs3d_readings_report(const CaseConfig& c, const nlohmann::json& j) {
   const auto num = [&](const char* k) { return j[k].get<double>(); };
-  std::string t = printf_string(
-      "case %s: 3D, %zu particles, %zu bonds (CN %.4f), %ld unknowns, plane %s\n", c.name.c_str(),
-      j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(), num("CN"),
-      j["dofs"].get<long>(), c.test.plane.c_str());
-  t += printf_string("  nu (Eq. 29)         %.6f\n", num("nu"));
+  std::string t = printf_string("  nu (Eq. 29)         %.6f\n", num("nu"));
   t += printf_string("  E (Eq. 30)          %.6e Pa\n", num("E"));
   t += printf_string("  E_internal (C-D)    %.6e Pa\n", num("E_internal"));
   t += printf_string("  nu_fit, E_fit       %.6f   %.6e Pa (strain fit, %d interior particles; "
@@ -125,6 +140,16 @@ std::string ucs3d_report(const CaseConfig& c, const nlohmann::json& j) {
     t += printf_string("  (loads.gravity = %g m/s^2: these readings include the spheres' weight; "
                        "Eq. 29-30 assume the platen's load alone)\n",
                        c.loads.gravity);
+  return t;
+}
+
+std::string ucs3d_report(const CaseConfig& c, const nlohmann::json& j) {
+  const auto num = [&](const char* k) { return j[k].get<double>(); };
+  std::string t = printf_string(
+      "case %s: 3D, %zu particles, %zu bonds (CN %.4f), %ld unknowns, plane %s\n", c.name.c_str(),
+      j["particles"].get<std::size_t>(), j["bonds"].get<std::size_t>(), num("CN"),
+      j["dofs"].get<long>(), c.test.plane.c_str());
+  t += ucs3d_readings_report(c, j);
   t += printf_string("  solver %s (%s), residual %.2e\n", j["solver"].get<std::string>().c_str(),
                      j["ordering"].get<std::string>().c_str(), num("residual"));
   if (j.contains("iterations"))

@@ -38,6 +38,9 @@ struct ExplicitParams {
   /// not set. The bonds break when the law has a strength (BondLawParams::breakable).
   std::optional<ContactParams> contacts;
   double skin = 0; ///< the contacts' (and segment walls') Verlet skin (m); 0: half the mean radius
+  /// Bound the assembled K (Gershgorin) even where the law bounds its rows without it
+  /// (DynamicBonds::add_stiffness_bound, the DLSM): for comparing the two bounds.
+  bool assembled_bound = false;
 };
 
 /// A time step the model cannot take stably.
@@ -78,7 +81,9 @@ public:
   ExplicitSolver& operator=(const ExplicitSolver&) = delete;
 
   /// 2 / sqrt(lambda_max(M^-1 K)), lambda_max bounded by Gershgorin's theorem on the assembled
-  /// stiffness (walls included): a safe lower bound of the true stability limit.
+  /// stiffness (walls included), or, for a law that bounds its bonds' rows of |K| without
+  /// assembling K (the DLSM), by those rows plus the walls': a safe lower bound of the true
+  /// stability limit either way.
   double critical_dt() const { return dt_crit_; }
   double dt() const { return dt_; }
   double time() const { return time_; }
@@ -152,6 +157,9 @@ private:
   /// The stability limit of the unknowns `free` (Gershgorin, with the contacts' and segment
   /// walls' bounds), then the time step the parameters ask for.
   void choose_time_step(const DofMap& free);
+  /// The bound of lambda_max(M^-1 K) over the unknowns `free`, with `extra` (the layout's
+  /// components per particle) added to the rows of |K|.
+  double stiffness_bound(const DofMap& free, std::vector<double> extra) const;
 
   const Model& model_;
   ExplicitParams params_;

@@ -112,6 +112,13 @@ public:
   virtual double mean_force() const = 0;
   /// Whether an intact bond joins particles a and b (then their pair is no contact).
   virtual bool joins(std::int32_t a, std::int32_t b) const = 0;
+  /// For the stability limit without an assembled stiffness: adds to rows (the layout's
+  /// components per particle) a bound of each free row's sum of |K| over the free columns of
+  /// the bonds' stiffness K, `free` giving per particle bit c for a free component c. False: the
+  /// law gives none, and the solver bounds the assembled K (Gershgorin).
+  virtual bool add_stiffness_bound(const std::uint8_t* /*free*/, double* /*rows*/) const {
+    return false;
+  }
 };
 
 } // namespace bdem

@@ -173,6 +173,90 @@ std::vector<BondForce> DlsmDynamics::forces() const {
   return f;
 }
 
+bool DlsmDynamics::add_stiffness_bound(const std::uint8_t* free, double* rows) const {
+  const auto is_free = [&](std::int32_t q, int d) { return (free[q] >> d & 1u) != 0; };
+  // Each particle's own 3 x 3 block of K, summed with its signs (its bonds' contributions cancel
+  // in part: the diagonals' xy entries, for one); the blocks coupling two particles bounded bond
+  // by bond, |K_b| <= |B_b|^T |D_b| |B_b|, and only their free columns counted.
+  std::vector<double> self(9 * n_, 0.0);
+  // The bond's tuple: every particle of the two clouds, with a_q = (w_iq + w_jq) / 2, the
+  // weight of u_q in [eps]_bond = sym(sum_q u_q a_q^T).
+  std::vector<std::int32_t> ids;
+  std::vector<double> a, B; // 3 per tuple entry; 9 per entry: B_s,q (row-major, 3 x 3)
+  const double ks = std::abs(ks_);
+  for (std::size_t b = 0; b < m_; ++b) {
+    const std::int32_t ends[2] = {bi_[b], bj_[b]};
+    const double* nv = &normal_[3 * b];
+    // Normal spring: B_n = -n^T at i, +n^T at j; kn n n^T on each end's own block, -kn n n^T
+    // between them.
+    for (int e = 0; e < 2; ++e) {
+      const std::int32_t p = ends[e], q = ends[1 - e];
+      double other = 0;
+      for (int d = 0; d < 3; ++d)
+        if (is_free(q, d)) other += std::abs(nv[d]);
+      for (int r = 0; r < 3; ++r) {
+        for (int d = 0; d < 3; ++d)
+          self[9 * static_cast<std::size_t>(p) + 3 * r + d] += kn_ * nv[r] * nv[d];
+        rows[3 * static_cast<std::size_t>(p) + r] += kn_ * std::abs(nv[r]) * other;
+      }
+    }
+    ids.clear(), a.clear();
+    for (const std::int32_t p : ends)
+      for (long e = cloud_ptr_[p]; e < cloud_ptr_[p + 1]; ++e) {
+        const std::int32_t q = cloud_id_[e];
+        std::size_t k = 0;
+        while (k < ids.size() && ids[k] != q)
+          ++k;
+        if (k == ids.size()) ids.push_back(q), a.insert(a.end(), {0.0, 0.0, 0.0});
+        for (int r = 0; r < 3; ++r)
+          a[3 * k + r] += 0.5 * cloud_w_[3 * e + r];
+      }
+    // u_s = l (I - n n^T) [eps]_bond n = sum_q B_s,q u_q, B_s,q = l/2 P ((a_q . n) I + a_q n^T).
+    const double l = length_[b];
+    B.assign(9 * ids.size(), 0.0);
+    double s[3] = {0, 0, 0}; // each u_s row's sum of |B| over the free columns
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const double* aq = &a[3 * k];
+      const double an = aq[0] * nv[0] + aq[1] * nv[1] + aq[2] * nv[2];
+      double M[9];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          M[3 * r + c] = (r == c ? an : 0.0) + aq[r] * nv[c];
+      for (int c = 0; c < 3; ++c) {
+        const double nM = nv[0] * M[c] + nv[1] * M[3 + c] + nv[2] * M[6 + c];
+        for (int r = 0; r < 3; ++r) {
+          const double v = 0.5 * l * (M[3 * r + c] - nv[r] * nM);
+          B[9 * k + 3 * r + c] = v;
+          if (is_free(ids[k], c)) s[r] += std::abs(v);
+        }
+      }
+    }
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const auto q = static_cast<std::size_t>(ids[k]);
+      const double* Bq = &B[9 * k];
+      double own[3] = {0, 0, 0}; // each row's |B| over q's own free columns
+      for (int r = 0; r < 3; ++r)
+        for (int d = 0; d < 3; ++d)
+          if (is_free(ids[k], d)) own[r] += std::abs(Bq[3 * r + d]);
+      for (int c = 0; c < 3; ++c) {
+        double off = 0;
+        for (int r = 0; r < 3; ++r) {
+          off += std::abs(Bq[3 * r + c]) * (s[r] - own[r]);
+          for (int d = 0; d < 3; ++d)
+            self[9 * q + 3 * c + d] += ks_ * Bq[3 * r + c] * Bq[3 * r + d];
+        }
+        rows[3 * q + c] += ks * off;
+      }
+    }
+  }
+  for (std::size_t p = 0; p < n_; ++p)
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < 3; ++d)
+        if (is_free(static_cast<std::int32_t>(p), d))
+          rows[3 * p + c] += std::abs(self[9 * p + 3 * c + d]);
+  return true;
+}
+
 void DlsmDynamics::save(SavedState& out) const {
   // Everything a step reads back follows from the displacements but the forces gathered next
   // and the energy at the step's start: those two.

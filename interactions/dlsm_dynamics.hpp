@@ -51,6 +51,14 @@ public:
     return inc_.joins(a, b, bi_, bj_, broken_);
   }
 
+  /// K = sum over bonds of B_b^T D_b B_b (D_b = diag(kn, ks, ks, ks) on u_n and the three
+  /// components of u_s), B_b built from the two clouds' weights one bond at a time: each
+  /// particle's own 3 x 3 block summed with its signs, the blocks between particles bounded by
+  /// |K_b| <= |B_b|^T |D_b| |B_b| entry by entry (bond b adds |D_ii| |B_ir| times the sum over
+  /// the other particles' free columns c of |B_ic| to row r). Memory O(particles); never below
+  /// Gershgorin's bound on the assembled K (the triangle inequality), so as safe.
+  bool add_stiffness_bound(const std::uint8_t* free, double* rows) const override;
+
 private:
   double compute(const MotionState& s); // passes 1-4 at s.u; returns the bonds' energy there
 

@@ -15,7 +15,8 @@ add_executable(bdem_tests
   test_cubic_packing.cpp test_dlsm.cpp test_dlsm_static.cpp test_dlsm_stability.cpp
   test_instability.cpp
   test_dlsm_explicit.cpp
-  test_dlsm_pair.cpp)
+  test_dlsm_pair.cpp
+  test_dlsm_time_step.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
@@ -115,7 +116,8 @@ gtest_discover_tests(bdem_extreme_keys_tests DISCOVERY_TIMEOUT 60
 
 # The 3D model (cubic packing, DLSM) through case files and the command line, against the
 # library's own solve and the affine theory.
-add_executable(bdem_cli3d_tests test_cli_3d.cpp)
+add_executable(bdem_cli3d_tests test_cli_3d.cpp
+  test_cli_3d_explicit.cpp)
 target_link_libraries(bdem_cli3d_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_cli3d_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
   BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

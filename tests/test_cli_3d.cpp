@@ -227,14 +227,13 @@ TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
     std::string args, says;
   };
   const std::vector<Refusal> cases = {
-      {"explicit " + c.string(), "bdem explicit does not run on one yet"},
-      {"crosscheck " + c.string(), "bdem crosscheck does not run on one yet"},
       {"sweep " + c.string() + " --vary bonds.kn=1e9,2e9 --no-plot", "bdem sweep does not run"},
       {"calibrate " + c.string() + " --E 1e9 --nu 0.2", "bdem calibrate does not run"},
       {"compare " + c.string() + " --set test.type=punch --no-plot", "bdem compare does not run"},
       {"strength " + c.string() + " --set bonds.tensile_strength=1e6", "bdem strength does not"},
       {"static " + c.string() + " --set test.type=punch", "test.type = \"punch\" does not run"},
-      {"explicit " + c.string() + " --set test.type=cutting", "bdem explicit does not run"},
+      {"explicit " + c.string() + " --set test.type=cutting", "test.type = \"cutting\" does not"},
+      {"crosscheck " + c.string() + " --set test.type=punch", "test.type = \"punch\" does not"},
       {"static " + c.string() + " --set bonds.law=bonded_disk",
        "bonds.law = \"bonded_disk\" is a law of 2D particles, and packing.type = \"cubic\""},
       {"static " + tri.string(),
@@ -281,6 +280,11 @@ TEST_F(Cli3d, ShippedCaseRunsWithItsCommands) {
   const bdem_test::CliRun a =
       bdem_test::run_bdem("analyze " + shipped + " --out " + (base_ / "analyze").string());
   EXPECT_EQ(a.status, 0) << a.output;
+  const bdem_test::CliRun x = bdem_test::run_bdem("crosscheck " + shipped + " --quiet --out " +
+                                                  (base_ / "crosscheck").string());
+  EXPECT_EQ(x.status, 0) << x.output;
+  EXPECT_HAS(x.output, "AGREE");
+  std::printf("%s", x.output.c_str());
 }
 
 // solver.type = "petsc" (CG + GAMG with the 6 rigid modes of 3D) on the shipped block: the

@@ -69,8 +69,11 @@ const LoadingTest& find_loading_test(const std::string& name) {
 
 const LoadingTest& test_for(const CaseConfig& c, Command command) {
   const LoadingTest& t = find_loading_test(c.test.type);
-  // In 3D only the UCS's static solve is there (drivers/run_ucs3d).
-  if (command != Command::static_solve) refuse_3d(c, "bdem " + command_name(command));
+  // In 3D the UCS's static solve, explicit run and cross-check are there (drivers/run_ucs3d,
+  // drivers/run_ucs3d_explicit).
+  if (command != Command::static_solve && command != Command::explicit_run &&
+      command != Command::crosscheck)
+    refuse_3d(c, "bdem " + command_name(command));
   if (t.name() != "ucs") refuse_3d(c, "test.type = \"" + t.name() + "\"");
   if (!t.runs(command)) t.refuse(c);
   return t;

@@ -7,6 +7,7 @@
 #include "drivers/run_case.hpp"
 #include "drivers/run_explicit.hpp"
 #include "drivers/run_ucs3d.hpp"
+#include "drivers/run_ucs3d_explicit.hpp"
 
 namespace bdem {
 namespace {
@@ -61,11 +62,13 @@ public:
   }
 
   nlohmann::json run_explicit(const CaseConfig& c, const ExplicitRunOptions& o) const override {
+    if (case_dimension(c) == 3) return run_ucs3d_explicit(c, o).summary;
     return run_explicit_case(c, o).summary;
   }
 
   std::string explicit_report(const CaseConfig& c, const nlohmann::json& j,
                               const std::string& resumed) const override {
+    if (j.value("dimension", 2) == 3) return ucs3d_explicit_report(c, j, resumed);
     std::string t = printf_string("case %s%s: %zu particles, %zu bonds (CN %.4f)\n", c.name.c_str(),
                                   resumed.c_str(), j["particles"].get<std::size_t>(),
                                   j["bonds"].get<std::size_t>(), j["CN"].get<double>());
