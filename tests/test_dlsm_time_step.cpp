@@ -62,7 +62,9 @@ TEST(DlsmTimeStep, BoundIsAboveTheTrueLambdaAndGershgorinsWithinAFactor) {
       EXPECT_LE(bound, 2.7 * truth) << r;
       // Without shear springs every block between two particles comes from one bond, so the
       // bond-by-bond bound is Gershgorin's itself.
-      if (r == 0) EXPECT_NEAR(bound / gershgorin, 1, 1e-12);
+      if (r == 0) {
+        EXPECT_NEAR(bound / gershgorin, 1, 1e-12);
+      }
     }
   }
 }
