@@ -38,10 +38,21 @@ void check_stable(const CaseConfig& c, const ExplicitSolver& s) {
   throw ModelError(m.str());
 }
 
+// The explicit DLSM takes the energy reading only (interactions/dlsm_dynamics): refused by key
+// before anything runs (the cross-check's static solve included).
+void refuse_pair_reading(const CaseConfig& c) {
+  if (c.bonds.dlsm_shear != "energy")
+    throw CaseError(c.file + ": bonds.dlsm_shear = \"" + c.bonds.dlsm_shear +
+                    "\": the explicit DLSM takes the energy-consistent reading only (its pair "
+                    "reading's forces conserve no angular momentum and have no energy to check); "
+                    "bdem static solves the pair reading");
+}
+
 } // namespace
 
 Ucs3dExplicitRun run_ucs3d_explicit(const CaseConfig& c, const ExplicitRunOptions& o) {
   const auto t_start = Clock::now();
+  refuse_pair_reading(c);
   if (c.explicit_.start != "rest")
     throw CaseError(c.file + ": explicit.start = \"" + c.explicit_.start +
                     "\" is for tests with segment walls (cutting, ucs_failure, brazilian); the "
@@ -141,6 +152,7 @@ std::string ucs3d_explicit_report(const CaseConfig& c, const nlohmann::json& j,
 
 Crosscheck3d run_ucs3d_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,
                                   const CrosscheckTolerance& tol) {
+  refuse_pair_reading(c);
   ExplicitRunOptions eo = o;
   eo.out_dir.clear(); // the cross-check writes its own summary
   const Ucs3dStaticRun st = run_ucs3d_static_solve(c, "");

@@ -157,4 +157,17 @@ TEST_F(Cli3dExplicit, AnUnstableBlockStopsWithTheCauseNamed) {
   EXPECT_NE(x.status, 0) << x.output;
 }
 
+// The explicit DLSM takes the energy reading only: the pair reading is refused by key (exit 2),
+// by the cross-check too, before its static solve.
+TEST_F(Cli3dExplicit, ThePairReadingIsRefusedByKey) {
+  const fs::path c = write_case("pair", block_case(4, 6, 4, 0.2));
+  for (const char* command : {"explicit", "crosscheck"}) {
+    const bdem_test::CliRun r =
+        bdem_test::run_bdem(std::string(command) + " " + c.string() +
+                            " --quiet --set bonds.dlsm_shear=pair --out " + (base_ / "p").string());
+    EXPECT_EQ(r.status, 2) << command << "\n" << r.output;
+    EXPECT_HAS(r.output, "bonds.dlsm_shear = \"pair\": the explicit DLSM takes the energy");
+  }
+}
+
 } // namespace
