@@ -151,6 +151,8 @@ void set_bond_law(const BondsConfig& b, Model& m) {
 int case_dimension(const CaseConfig& c) {
   const int packing = find_packing(c.packing.type).dim();
   const int law = bond_law_style(c.bonds.law).layout.dim;
+  // A packing file holds disks or spheres: the law says which it must be (form_bonds checks).
+  if (packing == 0) return law;
   if (packing != law)
     throw CaseError(c.file + ": bonds.law = \"" + c.bonds.law + "\" is a law of " +
                     std::to_string(law) + "D particles, and packing.type = \"" + c.packing.type +
@@ -161,7 +163,8 @@ int case_dimension(const CaseConfig& c) {
 }
 
 void refuse_3d(const CaseConfig& c, const std::string& what) {
-  if (find_packing(c.packing.type).dim() != 3) return;
+  const int packing = find_packing(c.packing.type).dim();
+  if (packing == 2 || (packing == 0 && bond_law_style(c.bonds.law).layout.dim != 3)) return;
   throw CaseError(c.file + ": packing.type = \"" + c.packing.type + "\" is a 3D model, and " +
                   what +
                   " does not run on one yet (a 3D case runs with bdem static, explicit, resume, "
@@ -169,7 +172,11 @@ void refuse_3d(const CaseConfig& c, const std::string& what) {
 }
 
 void form_bonds(const CaseConfig& c, Model& m) {
-  case_dimension(c);
+  if (const int dim = case_dimension(c); m.particles.is_3d() != (dim == 3))
+    throw CaseError(c.file + ": packing.file = \"" + c.packing.file + "\" holds " +
+                    (m.particles.is_3d() ? "spheres (x, y, z, r rows)" : "disks (x, y, r rows)") +
+                    ", and bonds.law = \"" + c.bonds.law + "\" is a law of " + std::to_string(dim) +
+                    "D particles" + (dim == 3 ? " (its file has x, y, z, r rows)" : ""));
   if (auto own = find_packing(c.packing.type).own_bonds(c.packing)) {
     // A lattice's own bonds: no gap, no rattlers (every sphere has its neighbours).
     m.bond_gap = 0;
@@ -178,6 +185,10 @@ void form_bonds(const CaseConfig& c, Model& m) {
     return;
   }
   m.bond_gap = c.dgap();
+  if (c.bonds.target_cn && m.particles.is_3d())
+    throw CaseError(c.file + ": bonds.target_cn finds dGap among disks; a 3D packing file's "
+                             "bonds take bonds.gap (on a cubic lattice of spacing d, between "
+                             "(sqrt 2 - 1) d and (sqrt 3 - 1) d for the DLSM's 18 neighbours)");
   if (c.bonds.target_cn) {
     try {
       m.bond_gap = gap_for_contact_number(m.particles, *c.bonds.target_cn).gap;

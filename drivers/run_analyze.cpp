@@ -79,6 +79,9 @@ std::string analyze_3d_report(const CaseConfig& c, const nlohmann::json& j) {
 
 nlohmann::json run_analyze_case(const CaseConfig& c, const std::string& out_dir) {
   if (case_dimension(c) == 3) {
+    if (c.packing.type != "cubic")
+      throw CaseError(c.file + ": bdem analyze of a 3D model compares with the cubic lattice's "
+                               "affine theory: it takes packing.type = \"cubic\"");
     nlohmann::json j = analyze_3d(c, build_model(c));
     require_finite(j);
     if (!out_dir.empty())

@@ -16,8 +16,9 @@ namespace bdem {
 
 PreparedUcs3d prepare_ucs3d(const CaseConfig& c) {
   if (mpi_world_size() > 1)
-    throw CaseError(c.file + ": packing.type = \"cubic\" is a 3D model, and a 3D model runs on "
-                             "one process (not under mpirun yet)");
+    throw CaseError(c.file + ": packing.type = \"" + c.packing.type +
+                    "\" is a 3D model, and a 3D model runs on "
+                    "one process (not under mpirun yet)");
   if (c.bonds.floppy != "error")
     throw CaseError(c.file + ": bonds.floppy = \"" + c.bonds.floppy +
                     "\" is for 2D bond networks; the 3D lattice's DLSM bonds leave no floppy "
@@ -54,10 +55,16 @@ nlohmann::json describe_ucs3d(const CaseConfig& c, const PreparedUcs3d& prep,
   j["pinned_particles"] =
       plane_strain ? nlohmann::json::array({pins[0]}) : nlohmann::json::array({pins[0], pins[1]});
   j["parameters"] = run_parameters(c, m);
-  j["parameters"]["nx"] = c.packing.nx;
-  j["parameters"]["ny"] = c.packing.ny;
-  j["parameters"]["nz"] = c.packing.nz;
-  j["parameters"]["diameter"] = c.packing.diameter;
+  const bool lattice = c.packing.type == "cubic";
+  if (lattice) {
+    j["parameters"]["nx"] = c.packing.nx;
+    j["parameters"]["ny"] = c.packing.ny;
+    j["parameters"]["nz"] = c.packing.nz;
+    j["parameters"]["diameter"] = c.packing.diameter;
+  } else {
+    j["parameters"]["file"] = c.packing.file;
+    j["parameters"]["gap"] = m.bond_gap;
+  }
   j["parameters"]["density"] = c.packing.density;
   j["parameters"]["plane"] = c.test.plane;
   j["nu"] = u.nu;
@@ -79,6 +86,7 @@ nlohmann::json describe_ucs3d(const CaseConfig& c, const PreparedUcs3d& prep,
                    {"E", E3(u.E, u.nu)},
                    {"nu_fit", nu3(u.nu_fit)},
                    {"E_fit", E3(u.E_fit, u.nu_fit)}};
+  if (!lattice) return j;
   // The lattice's affine theory (Cubic-II: alpha = 15 / d, Eq. 21-23).
   const double ratio = c.bonds.ks_ratio, alpha = CubicPacking{1, 1, 1, c.packing.diameter}.alpha();
   j["affine_theory"] = {
@@ -131,10 +139,12 @@ std::string ucs3d_readings_report(const CaseConfig& c, const nlohmann::json& j) 
                        "Pa\n",
                        mat["nu"].get<double>(), mat["E"].get<double>(), mat["nu_fit"].get<double>(),
                        mat["E_fit"].get<double>());
-  const auto& a = j["affine_theory"];
-  t += printf_string("  affine theory       nu %.6f (Eq. 23)   E %.6e Pa (Eq. 21, alpha = 15/d "
-                     "= %.6g)\n",
-                     a["nu"].get<double>(), a["E"].get<double>(), a["alpha"].get<double>());
+  if (j.contains("affine_theory")) {
+    const auto& a = j["affine_theory"];
+    t += printf_string("  affine theory       nu %.6f (Eq. 23)   E %.6e Pa (Eq. 21, alpha = 15/d "
+                       "= %.6g)\n",
+                       a["nu"].get<double>(), a["E"].get<double>(), a["alpha"].get<double>());
+  }
   t += printf_string("  top-platen force    %.6e N\n", num("top_wall_force"));
   if (c.loads.gravity > 0)
     t += printf_string("  (loads.gravity = %g m/s^2: these readings include the spheres' weight; "

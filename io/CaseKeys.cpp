@@ -214,7 +214,8 @@ std::vector<CaseKey> build_table() {
           .written_when(random_packing)
           .accepted_when(not_cubic_packing, kNotCubic),
       text("packing.file", case_field<&C::packing, &P::file>(), {},
-           "file: CSV (x, y, r per line) or a result.h5, relative to the case file")
+           "file: CSV (x, y, r per line; x, y, z, r for a 3D model) or a result.h5, relative "
+           "to the case file")
           .by_default("none")
           .written_when(file_packing)
           .accepted_when(not_cubic_packing, kNotCubic),

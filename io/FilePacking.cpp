@@ -54,22 +54,23 @@ struct Duplicates {
 Duplicates find_duplicates(const Particles& p) {
   // Sorting the centres themselves, not indices into p, keeps the comparisons in cache.
   struct Centre {
-    double x, y;
+    double x, y, z; // z: 0 for disks
     std::size_t i;
   };
   std::vector<Centre> c(p.size());
   for (std::size_t i = 0; i < c.size(); ++i)
-    c[i] = {p.x[i], p.y[i], i};
+    c[i] = {p.x[i], p.y[i], p.is_3d() ? p.z[i] : 0.0, i};
   std::sort(c.begin(), c.end(), [](const Centre& a, const Centre& b) {
     if (a.x != b.x) return a.x < b.x;
     if (a.y != b.y) return a.y < b.y;
+    if (a.z != b.z) return a.z < b.z;
     return a.i < b.i;
   });
   Duplicates d;
   std::size_t group_start = 0;
   for (std::size_t k = 1; k < c.size(); ++k) {
     const Centre& a = c[group_start];
-    if (a.x != c[k].x || a.y != c[k].y) {
+    if (a.x != c[k].x || a.y != c[k].y || a.z != c[k].z) {
       group_start = k;
       continue;
     }
@@ -171,7 +172,8 @@ std::string quote(std::string_view s) {
 }
 
 namespace {
-constexpr const char* field_name[max_fields] = {"x", "y", "r"};
+constexpr const char* disk_field[3] = {"x", "y", "r"};
+constexpr const char* sphere_field[4] = {"x", "y", "z", "r"};
 } // namespace
 
 Fields split(std::string_view line) {
@@ -201,14 +203,18 @@ bool is_header(const Fields& f) {
 }
 
 /// Empty when the row is a disk (then in v); otherwise what is wrong with it.
-std::string check_row(std::string_view line, const Fields& f, double (&v)[max_fields]) {
-  if (f.count != max_fields) {
-    std::string what = "expected 3 fields x, y, r, got " + std::to_string(f.count);
+std::string check_row(std::string_view line, const Fields& f, double (&v)[max_fields],
+                      std::size_t fields) {
+  const char* const* field_name = fields == 4 ? sphere_field : disk_field;
+  if (f.count != fields) {
+    std::string what =
+        (fields == 4 ? "expected 4 fields x, y, z, r, got " : "expected 3 fields x, y, r, got ") +
+        std::to_string(f.count);
     if (f.count == 1 && line.find_first_of(" \t;") != std::string_view::npos)
       what += " (fields are separated by commas)";
     return what;
   }
-  for (std::size_t k = 0; k < max_fields; ++k) {
+  for (std::size_t k = 0; k < fields; ++k) {
     switch (parse_number(f.text[k], v[k])) {
     case Number::ok:
       break;
@@ -220,7 +226,7 @@ std::string check_row(std::string_view line, const Fields& f, double (&v)[max_fi
     if (!std::isfinite(v[k]))
       return std::string(field_name[k]) + " is not finite: " + quote(f.text[k]);
   }
-  if (!(v[2] > 0)) return "radius must be > 0, got " + quote(f.text[2]);
+  if (!(v[fields - 1] > 0)) return "radius must be > 0, got " + quote(f.text[fields - 1]);
   return {};
 }
 
@@ -247,6 +253,8 @@ Particles read_csv(const std::string& path, double density) {
   std::vector<std::size_t> bad_lines; // the first max_listed of them
   std::size_t bad_count = 0;
   bool seen_content = false;
+  // Disks (x, y, r) unless the first row holds four fields: spheres (x, y, z, r), a 3D model.
+  std::size_t fields = 0;
 
   for (std::size_t line_no = 1; !rest.empty(); ++line_no) {
     const std::size_t eol = rest.find('\n');
@@ -259,8 +267,9 @@ Particles read_csv(const std::string& path, double density) {
     seen_content = true;
     if (first_content && is_header(f)) continue;
 
+    if (fields == 0) fields = f.count == 4 ? 4 : 3;
     double v[max_fields] = {};
-    if (std::string what = check_row(line, f, v); !what.empty()) {
+    if (std::string what = check_row(line, f, v, fields); !what.empty()) {
       if (bad_count == 0) first_error = path + ":" + std::to_string(line_no) + ": " + what;
       if (bad_lines.size() < max_listed) bad_lines.push_back(line_no);
       ++bad_count;
@@ -268,7 +277,10 @@ Particles read_csv(const std::string& path, double density) {
     }
     // Once a row is bad the result is thrown away; only the scan for more bad rows goes on.
     if (bad_count == 0) {
-      p.add(v[0], v[1], v[2], density);
+      if (fields == 4)
+        p.add_sphere(v[0], v[1], v[2], v[3], density);
+      else
+        p.add(v[0], v[1], v[2], density);
       line_of.push_back(line_no);
     }
   }
@@ -285,10 +297,12 @@ Particles read_csv(const std::string& path, double density) {
                                                 : ": no disks (empty, or only comments)"));
 
   if (const Duplicates d = find_duplicates(p); d.count > 0) {
-    std::string what = path + ":" + std::to_string(line_of[d.second]) + ": disk at " +
-                       centre_text(p.x[d.second], p.y[d.second]) +
-                       " has the same centre as the disk on line " +
-                       std::to_string(line_of[d.first]);
+    std::string what =
+        path + ":" + std::to_string(line_of[d.second]) +
+        (p.is_3d() ? ": sphere at (" + format_double(p.x[d.second]) + ", " +
+                         format_double(p.y[d.second]) + ", " + format_double(p.z[d.second]) + ")"
+                   : ": disk at " + centre_text(p.x[d.second], p.y[d.second])) +
+        " has the same centre as the disk on line " + std::to_string(line_of[d.first]);
     if (d.count > 1)
       what += "; " + std::to_string(d.count) + " disks in all repeat an earlier centre";
     throw PackingFileError(what);

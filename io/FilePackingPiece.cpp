@@ -18,10 +18,10 @@
 #include <string_view>
 #include <vector>
 
-#include "io/Hdf5File.hpp"
-#include "partition/BlockGrid.hpp"
 #include "io/FilePacking.hpp"
+#include "io/Hdf5File.hpp"
 #include "io/packing_file_rows.hpp"
+#include "partition/BlockGrid.hpp"
 #include "partition/parts.hpp"
 
 namespace bdem {
@@ -205,7 +205,10 @@ bool any_shared_centre(const PackingPiece& piece, Exchange& ex) {
 [[noreturn]] void fail_as_one_process(const std::string& path, double density) {
   {
     const std::lock_guard<std::mutex> lock(hdf5_mutex);
-    read_packing_file(path, density); // throws the message a single process gives
+    // throws the message a single process gives
+    if (read_packing_file(path, density).is_3d())
+      throw PackingFileError(path + ": holds spheres (x, y, z, r rows): a 3D packing is read by "
+                                    "one process (not under mpirun yet)");
   }
   throw PackingFileError(path + ": read differently by the ranks than by one process (did it " +
                          "change while being read?)");

@@ -16,7 +16,7 @@ int open_readable(const std::string& path);
 
 std::string_view trim(std::string_view s);
 
-constexpr std::size_t max_fields = 3;
+constexpr std::size_t max_fields = 4; ///< x, y, r of a disk; x, y, z, r of a sphere
 struct Fields {
   std::string_view text[max_fields];
   std::size_t count = 0; ///< all fields on the line, also those beyond max_fields
@@ -24,7 +24,9 @@ struct Fields {
 Fields split(std::string_view line);
 /// A header names columns: nothing in it reads as a number and nothing starts like one.
 bool is_header(const Fields& f);
-/// Empty when the row is a disk (then in v); otherwise what is wrong with it.
-std::string check_row(std::string_view line, const Fields& f, double (&v)[max_fields]);
+/// Empty when the row is a disk (fields = 3: x, y, r) or a sphere (4: x, y, z, r), then in v;
+/// otherwise what is wrong with it.
+std::string check_row(std::string_view line, const Fields& f, double (&v)[max_fields],
+                      std::size_t fields = 3);
 
 } // namespace bdem::packing_file

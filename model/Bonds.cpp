@@ -6,7 +6,90 @@
 
 namespace bdem {
 
+namespace {
+
+// Eq. 12 among spheres: the same rule over x, y and z, on a 3D cell grid (cells at least a
+// pair's reach wide, about 4 per sphere at most), bonds sorted by (i, j), nz filled.
+Bonds find_bonds_3d(const Particles& p, double dgap) {
+  Bonds b;
+  const std::size_t n = p.size();
+  if (n < 2) return b;
+  double lo[3] = {p.x[0], p.y[0], p.z[0]}, hi[3] = {lo[0], lo[1], lo[2]};
+  const auto coord = [&](std::size_t k, int a) {
+    return a == 0 ? p.x[k] : a == 1 ? p.y[k] : p.z[k];
+  };
+  for (std::size_t k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a)
+      lo[a] = std::min(lo[a], coord(k, a)), hi[a] = std::max(hi[a], coord(k, a));
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  const double reach = 2 * rmax + std::max(dgap, 0.0);
+  if (!(reach > 0)) throw std::invalid_argument("find_bonds: radii must be positive");
+  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double cell = std::max(reach, span / std::cbrt(4.0 * static_cast<double>(n)));
+  long nc[3];
+  for (int a = 0; a < 3; ++a)
+    nc[a] = static_cast<long>(std::floor((hi[a] - lo[a]) / cell)) + 1;
+  const auto cell_of = [&](std::size_t k, long(&c)[3]) {
+    for (int a = 0; a < 3; ++a)
+      c[a] = std::min(nc[a] - 1, static_cast<long>((coord(k, a) - lo[a]) / cell));
+  };
+  std::vector<long> start(static_cast<std::size_t>(nc[0] * nc[1] * nc[2] + 1), 0);
+  std::vector<long> cell_id(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    long c[3];
+    cell_of(k, c);
+    cell_id[k] = (c[2] * nc[1] + c[1]) * nc[0] + c[0];
+    ++start[static_cast<std::size_t>(cell_id[k]) + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c)
+    start[c] += start[c - 1];
+  std::vector<std::int32_t> members(n);
+  {
+    std::vector<long> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k)
+      members[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[k])]++)] =
+          static_cast<std::int32_t>(k);
+  }
+  std::vector<std::int32_t> found;
+  for (std::size_t a = 0; a < n; ++a) {
+    long c[3];
+    cell_of(a, c);
+    found.clear();
+    for (long zz = std::max(0L, c[2] - 1); zz <= std::min(nc[2] - 1, c[2] + 1); ++zz)
+      for (long yy = std::max(0L, c[1] - 1); yy <= std::min(nc[1] - 1, c[1] + 1); ++yy)
+        for (long xx = std::max(0L, c[0] - 1); xx <= std::min(nc[0] - 1, c[0] + 1); ++xx) {
+          const auto id = static_cast<std::size_t>((zz * nc[1] + yy) * nc[0] + xx);
+          for (long m = start[id]; m < start[id + 1]; ++m) {
+            const auto q = members[static_cast<std::size_t>(m)];
+            if (static_cast<std::size_t>(q) <= a) continue;
+            const double dx = p.x[q] - p.x[a], dy = p.y[q] - p.y[a], dz = p.z[q] - p.z[a];
+            const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+            if (l - p.radius[a] - p.radius[q] < dgap) found.push_back(q);
+          }
+        }
+    std::sort(found.begin(), found.end());
+    for (auto q : found) {
+      const double dx = p.x[q] - p.x[a], dy = p.y[q] - p.y[a], dz = p.z[q] - p.z[a];
+      const double l = std::sqrt(dx * dx + dy * dy + dz * dz);
+      if (!(l > 0))
+        throw std::invalid_argument("find_bonds: particles " + std::to_string(a) + " and " +
+                                    std::to_string(q) + " have the same centre");
+      b.i.push_back(static_cast<std::int32_t>(a));
+      b.j.push_back(q);
+      b.nx.push_back(dx / l);
+      b.ny.push_back(dy / l);
+      b.nz.push_back(dz / l);
+      b.length.push_back(l);
+      b.gap.push_back(l - p.radius[a] - p.radius[q]);
+    }
+  }
+  return b;
+}
+
+} // namespace
+
 Bonds find_bonds(const Particles& p, double dgap) {
+  if (p.is_3d()) return find_bonds_3d(p, dgap);
   Bonds b;
   const std::size_t n = p.size();
   if (n < 2) return b;

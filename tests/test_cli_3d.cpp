@@ -324,3 +324,57 @@ TEST_F(Cli3d, PairReadingIsSolvedByUmfpack) {
   EXPECT_NE(petsc.output.find("bonds.dlsm_shear"), std::string::npos) << petsc.output;
 }
 } // namespace
+
+// packing.type = "file" with x, y, z, r rows: the 6 x 8 x 6 lattice written to a CSV and read
+// back, bonded by Eq. 12 at bonds.gap = d / 2 (between the edge diagonal's (sqrt 2 - 1) d and
+// the body diagonal's (sqrt 3 - 1) d), is the cubic packing's model: the same bonds and readings.
+// A file of the other dimension than the law's, and bonds.target_cn, are refused by key.
+TEST_F(Cli3d, FilePackingOfSpheresReadsTheLatticeBack) {
+  const CubicPacking lattice{6, 8, 6};
+  const Particles p = lattice.build();
+  const fs::path csv = base_ / "lattice.csv";
+  {
+    std::ofstream out(csv);
+    out.precision(17);
+    out << "x,y,z,r\n";
+    for (std::size_t k = 0; k < p.size(); ++k)
+      out << p.x[k] << "," << p.y[k] << "," << p.z[k] << "," << p.radius[k] << "\n";
+  }
+  const std::string from_file =
+      "[packing]\ntype = \"file\"\nfile = \"" + csv.string() +
+      "\"\n[bonds]\nlaw = \"dlsm\"\nkn = 1e9\nks_ratio = 0.2\ngap = 10\n[test]\ntype = "
+      "\"ucs\"\ndisplacement = 0.01\n";
+  const nlohmann::json f = run_static(write_case("from_file", from_file));
+  const nlohmann::json c = run_static(write_case("cubic", block_case(6, 8, 6, 0.2)));
+  ASSERT_FALSE(f.is_null());
+  ASSERT_FALSE(c.is_null());
+  EXPECT_EQ(f["dimension"], 3);
+  EXPECT_EQ(f["bonds"], c["bonds"]);
+  EXPECT_EQ(f["measuring_points"], c["measuring_points"]);
+  for (const char* k : {"nu", "E", "nu_fit", "nu_fit_z", "E_fit", "top_wall_force"})
+    EXPECT_NEAR(f[k].get<double>() / c[k].get<double>(), 1, 1e-9) << k;
+  EXPECT_FALSE(f.contains("affine_theory")); // the lattice's theory is the cubic packing's
+  const std::string out = " --out " + (base_ / "refused").string();
+  std::string by_cn = from_file;
+  by_cn.replace(by_cn.find("gap = 10"), 8, "target_cn = 14");
+  const fs::path disks = base_ / "disks.csv";
+  std::ofstream(disks) << "0,0,1\n2,0,1\n0,2,1\n";
+  struct Refusal {
+    std::string args, says;
+  };
+  const std::vector<Refusal> cases = {
+      {"static " + write_case("t", by_cn).string(), "bonds.target_cn finds dGap among disks"},
+      {"static " + write_case("d", from_file).string() + " --set packing.file=" + disks.string(),
+       "holds disks (x, y, r rows), and bonds.law = \"dlsm\" is a law of 3D particles"},
+      {"static " + write_case("s", from_file).string() + " --set bonds.law=bonded_disk",
+       "holds spheres (x, y, z, r rows), and bonds.law = \"bonded_disk\" is a law of 2D"},
+      {"analyze " + write_case("a", from_file).string(), "it takes packing.type = \"cubic\""},
+      {"sweep " + write_case("w", from_file).string() + " --vary bonds.kn=1e9,2e9 --no-plot",
+       "bdem sweep does not run on one yet"},
+  };
+  for (const Refusal& x : cases) {
+    const bdem_test::CliRun r = bdem_test::run_bdem(x.args + out);
+    EXPECT_EQ(r.status, 2) << x.args << "\n" << r.output;
+    EXPECT_HAS(r.output, x.says);
+  }
+}

@@ -146,3 +146,29 @@ TEST(CubicPacking, Eq17OverASiteIsEq20WithAlphaFifteenOverD) {
     EXPECT_NEAR(ks, 3 * (1 - 4 * nu) * E / (alpha * (1 + nu) * (1 - 2 * nu)), 1e-9 * kn); // Eq. 22
   }
 }
+
+// Eq. 12 among spheres (find_bonds on x, y, z): the lattice's centres with a dGap between the
+// edge diagonal's (sqrt 2 - 1) d and the body diagonal's (sqrt 3 - 1) d give the lattice's own
+// bonds, the same pairs in the same order, their normals and lengths to rounding.
+TEST(CubicPacking, FindBondsAmongSpheresGivesTheLatticesBonds) {
+  const CubicPacking c{5, 4, 3, 20};
+  const Particles p = c.build();
+  const Bonds own = c.bonds();
+  for (const double gap : {0.45 * 20, 0.7 * 20}) {
+    const Bonds found = find_bonds(p, gap);
+    ASSERT_EQ(found.size(), own.size()) << gap;
+    ASSERT_EQ(found.nz.size(), own.size());
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      ASSERT_EQ(found.i[k], own.i[k]) << k;
+      ASSERT_EQ(found.j[k], own.j[k]) << k;
+      EXPECT_NEAR(found.nx[k], own.nx[k], 1e-15) << k;
+      EXPECT_NEAR(found.ny[k], own.ny[k], 1e-15) << k;
+      EXPECT_NEAR(found.nz[k], own.nz[k], 1e-15) << k;
+      EXPECT_NEAR(found.length[k], own.length[k], 1e-13) << k;
+    }
+  }
+  // Below the edge diagonal only the face bonds; above the body diagonal more.
+  EXPECT_EQ(find_bonds(p, 0.4 * 20).size(),
+            static_cast<std::size_t>(4 * 4 * 3 + 5 * 3 * 3 + 5 * 4 * 2));
+  EXPECT_GT(find_bonds(p, 0.75 * 20).size(), own.size());
+}

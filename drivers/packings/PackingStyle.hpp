@@ -41,7 +41,8 @@ public:
   /// packing (a lattice); none when the style has no such construction (its pieces are bonded).
   virtual std::optional<Model> part_with_bonds(const PackingConfig& p, int rows, double gap,
                                                int rank, int ranks) const;
-  /// 2 for disks in the plane, 3 for spheres (the cubic lattice): a law's layout must agree.
+  /// 2 for disks in the plane, 3 for spheres (the cubic lattice): a law's layout must agree; 0
+  /// for either (a file's rows), the law's then.
   virtual int dim() const { return 2; }
   /// A lattice whose bonds are its own (the cubic one's face and edge neighbours), not Eq. 12's
   /// at a gap: those bonds; none for a packing bonded by Eq. 12 (every 2D one).

@@ -28,6 +28,8 @@ public:
   // A file's disks are counted, and their diameters known, once read.
   double particle_estimate(const PackingConfig&, int) const override { return 0; }
   std::string size_keys() const override { return "packing.file"; }
+  // Disks (x, y, r rows) or spheres (x, y, z, r): the case's law says which it must hold.
+  int dim() const override { return 0; }
   double mean_diameter(const PackingConfig&) const override { return 0; }
 };
 
