@@ -69,12 +69,16 @@ const LoadingTest& find_loading_test(const std::string& name) {
 
 const LoadingTest& test_for(const CaseConfig& c, Command command) {
   const LoadingTest& t = find_loading_test(c.test.type);
-  // In 3D: the static solve of the UCS (drivers/run_ucs3d) and of the punch (drivers/run_punch),
-  // the UCS's calibration (drivers/calibrate_dlsm) and the punch's comparison (run_compare).
-  if (command != Command::static_solve && command != Command::calibrate &&
+  // In 3D: the UCS's static solve, explicit run, cross-check and calibration (drivers/run_ucs3d,
+  // run_ucs3d_explicit, calibrate_dlsm); the punch's static solve and comparison (run_punch,
+  // run_compare).
+  if (command != Command::static_solve && command != Command::explicit_run &&
+      command != Command::crosscheck && command != Command::calibrate &&
       command != Command::compare)
     refuse_3d(c, "bdem " + command_name(command));
   if (t.name() != "ucs" && t.name() != "punch") refuse_3d(c, "test.type = \"" + t.name() + "\"");
+  if (t.name() == "punch" && (command == Command::explicit_run || command == Command::crosscheck))
+    refuse_3d(c, "bdem " + command_name(command) + " with test.type = \"punch\"");
   if (!t.runs(command)) t.refuse(c);
   return t;
 }
