@@ -11,10 +11,24 @@
 namespace bdem {
 namespace {
 // The symmetric 3 x 3 as 6 values xx yy zz xy yz xz, times a vector.
-void sym_times(const double* s, const double* v, double* out) {
+inline void sym_times(const double* s, const double* v, double* out) {
   out[0] = s[0] * v[0] + s[3] * v[1] + s[5] * v[2];
   out[1] = s[3] * v[0] + s[1] * v[1] + s[4] * v[2];
   out[2] = s[5] * v[0] + s[4] * v[1] + s[2] * v[2];
+}
+
+// The bond's shear displacement u_s = l (I - n n^T) [eps]_bond n, [eps]_bond the mean of its
+// ends' strains (Eq. 25-27). The mean's 1/2 is taken with l at the end: scaling by 2 is exact,
+// so the bits are those of l (v - (v . n) n) with v = [eps]_bond n.
+[[gnu::always_inline]] inline void shear_displacement(const double* eps_i, const double* eps_j,
+                                                      const double* nv, double l, double* us) {
+  double e2[6], v2[3]; // twice [eps]_bond, twice v
+  for (int c = 0; c < 6; ++c)
+    e2[c] = eps_i[c] + eps_j[c];
+  sym_times(e2, nv, v2);
+  const double vn2 = v2[0] * nv[0] + v2[1] * nv[1] + v2[2] * nv[2], half_l = 0.5 * l;
+  for (int r = 0; r < 3; ++r)
+    us[r] = half_l * (v2[r] - vn2 * nv[r]);
 }
 } // namespace
 
@@ -42,8 +56,8 @@ DlsmDynamics::DlsmDynamics(const Model& m)
   for (std::size_t p = 0; p < n_; ++p)
     held_ptr_[p + 1] += held_ptr_[p];
   const auto entries = static_cast<std::size_t>(cloud_ptr_[n_]);
-  cloud_id_.resize(entries), cloud_w_.resize(3 * entries);
-  held_id_.resize(entries), held_w_.resize(3 * entries);
+  cloud_id_.resize(entries), cloud_w_.resize(3 * entries), held_w_.resize(3 * entries);
+  std::vector<std::int32_t> held_id(entries);
   std::vector<long> fill(held_ptr_.begin(), held_ptr_.end() - 1);
   for (std::size_t p = 0; p < n_; ++p)
     for (long e = law.cloud_begin(p); e < law.cloud_end(p); ++e) {
@@ -52,12 +66,16 @@ DlsmDynamics::DlsmDynamics(const Model& m)
       const double* w = law.cloud_weight(e);
       cloud_id_[k] = q;
       const auto h = static_cast<std::size_t>(fill[static_cast<std::size_t>(q)]++);
-      held_id_[h] = static_cast<std::int32_t>(p);
+      held_id[h] = static_cast<std::int32_t>(p);
       for (int r = 0; r < 3; ++r)
         cloud_w_[3 * k + r] = w[r], held_w_[3 * h + r] = w[r];
     }
+  // A cloud is the particle and its bonded neighbours in id order, so the clouds holding p are
+  // p's own cloud's particles in the same order: the force pass reads the cloud's ids.
+  if (held_ptr_ != cloud_ptr_ || held_id != cloud_id_)
+    throw std::logic_error("DlsmDynamics: the clouds are not symmetric (a bond one way only?)");
   eps_.assign(6 * n_, 0.0), sigma_.assign(6 * n_, 0.0), force_.assign(3 * n_, 0.0);
-  fn_.assign(m_, 0.0), fs_.assign(3 * m_, 0.0), S_.assign(6 * m_, 0.0);
+  fn_.assign(m_, 0.0), record_.assign(kRecord * m_, 0.0);
   broken_.assign(m_, BondBreak::none);
 }
 
@@ -65,83 +83,93 @@ double DlsmDynamics::compute(const MotionState& s) {
   const double *ux = s.u[0], *uy = s.u[1], *uz = s.u[2];
   const long n = static_cast<long>(n_), m = static_cast<long>(m_);
   const bool threads = n > 4096;
-#pragma omp parallel for schedule(static) if (threads)
-  for (long p = 0; p < n; ++p) { // 1: local strains
-    double G[9] = {};
-    for (long e = cloud_ptr_[p]; e < cloud_ptr_[p + 1]; ++e) {
-      const std::int32_t q = cloud_id_[e];
-      const double u[3] = {ux[q], uy[q], uz[q]}, *w = &cloud_w_[3 * e];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-          G[3 * r + c] += u[r] * w[c];
-    }
-    double* eps = &eps_[6 * p];
-    eps[0] = G[0], eps[1] = G[4], eps[2] = G[8];
-    eps[3] = 0.5 * (G[1] + G[3]), eps[4] = 0.5 * (G[5] + G[7]), eps[5] = 0.5 * (G[2] + G[6]);
-  }
   ThreadPartials part(omp_get_max_threads());
+  // Raw pointers and constants in locals: the passes' stores through double* would otherwise
+  // make the compiler reload every vector's start and the members kn_, ks_ each iteration.
+  const long *cloud_ptr = cloud_ptr_.data(), *inc_ptr = inc_.ptr.data();
+  const std::int32_t *cloud_id = cloud_id_.data(), *bi = bi_.data(), *bj = bj_.data();
+  const std::uint32_t* inc_entry = inc_.entry.data();
+  const double *cloud_w = cloud_w_.data(), *held_w = held_w_.data();
+  const double *normal = normal_.data(), *length = length_.data();
+  double *eps = eps_.data(), *sigma = sigma_.data(), *fn_out = fn_.data();
+  double *record = record_.data(), *force = force_.data();
+  const double kn = kn_, ks = ks_, half_kn = 0.5 * kn_, half_ks = 0.5 * ks_;
+  // One parallel region (a fork a step, not four), the passes split by omp for's barriers.
 #pragma omp parallel if (threads)
   {
+#pragma omp for schedule(static)
+    for (long p = 0; p < n; ++p) { // 1: local strains
+      double G[9] = {};
+      for (long e = cloud_ptr[p]; e < cloud_ptr[p + 1]; ++e) {
+        const std::int32_t q = cloud_id[e];
+        const double u[3] = {ux[q], uy[q], uz[q]}, *w = cloud_w + 3 * e;
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+            G[3 * r + c] += u[r] * w[c];
+      }
+      double* ep = eps + 6 * p;
+      ep[0] = G[0], ep[1] = G[4], ep[2] = G[8];
+      ep[3] = 0.5 * (G[1] + G[3]), ep[4] = 0.5 * (G[5] + G[7]), ep[5] = 0.5 * (G[2] + G[6]);
+    }
     double energy = 0, sum = 0;
 #pragma omp for schedule(static)
     for (long b = 0; b < m; ++b) { // 2: bond forces and dual stresses
-      const std::int32_t i = bi_[b], j = bj_[b];
-      const double* nv = &normal_[3 * b];
-      double eb[6], v[3];
-      for (int c = 0; c < 6; ++c)
-        eb[c] = 0.5 * (eps_[6 * i + c] + eps_[6 * j + c]);
-      sym_times(eb, nv, v);
-      const double vn = v[0] * nv[0] + v[1] * nv[1] + v[2] * nv[2], l = length_[b];
+      const std::int32_t i = bi[b], j = bj[b];
+      const double* nv = normal + 3 * b;
+      const double l = length[b];
       double us[3];
-      for (int r = 0; r < 3; ++r)
-        us[r] = l * (v[r] - vn * nv[r]);
+      shear_displacement(eps + 6 * i, eps + 6 * j, nv, l, us);
       const double un = (ux[j] - ux[i]) * nv[0] + (uy[j] - uy[i]) * nv[1] + (uz[j] - uz[i]) * nv[2];
-      fn_[b] = kn_ * un;
-      double fs2 = 0;
-      for (int r = 0; r < 3; ++r)
-        fs_[3 * b + r] = ks_ * us[r], fs2 += fs_[3 * b + r] * fs_[3 * b + r];
-      const double a = ks_ * l;
-      double* S = &S_[6 * b];
-      S[0] = a * us[0] * nv[0], S[1] = a * us[1] * nv[1], S[2] = a * us[2] * nv[2];
-      S[3] = 0.5 * a * (us[0] * nv[1] + us[1] * nv[0]);
-      S[4] = 0.5 * a * (us[1] * nv[2] + us[2] * nv[1]);
-      S[5] = 0.5 * a * (us[0] * nv[2] + us[2] * nv[0]);
-      energy += 0.5 * kn_ * un * un + 0.5 * ks_ * (us[0] * us[0] + us[1] * us[1] + us[2] * us[2]);
-      sum += std::sqrt(fn_[b] * fn_[b] + fs2);
+      const double fn = kn * un;
+      fn_out[b] = fn;
+      const double fs0 = ks * us[0], fs1 = ks * us[1], fs2 = ks * us[2];
+      // The bond's record for pass 3: half its dual stress S_b = ks l sym(u_s n^T) (each end's
+      // share), and its normal force on i. The halves and quarters are exact scalings.
+      const double a = ks * l, h = 0.5 * a, q = 0.25 * a;
+      double* rec = record + kRecord * b;
+      rec[0] = h * us[0] * nv[0], rec[1] = h * us[1] * nv[1], rec[2] = h * us[2] * nv[2];
+      rec[3] = q * (us[0] * nv[1] + us[1] * nv[0]);
+      rec[4] = q * (us[1] * nv[2] + us[2] * nv[1]);
+      rec[5] = q * (us[0] * nv[2] + us[2] * nv[0]);
+      rec[6] = fn * nv[0], rec[7] = fn * nv[1], rec[8] = fn * nv[2];
+      energy += half_kn * un * un + half_ks * (us[0] * us[0] + us[1] * us[1] + us[2] * us[2]);
+      sum += std::sqrt(fn * fn + (fs0 * fs0 + fs1 * fs1 + fs2 * fs2));
     }
     part.sum[omp_get_thread_num()] = energy;
     part.sum2[omp_get_thread_num()] = sum;
-  }
-#pragma omp parallel for schedule(static) if (threads)
-  for (long p = 0; p < n; ++p) { // 3: d E / d [eps]_p, half of each of its bonds' S_b
-    double* sg = &sigma_[6 * p];
-    for (int c = 0; c < 6; ++c)
-      sg[c] = 0;
-    for (long e = inc_.ptr[p]; e < inc_.ptr[p + 1]; ++e) {
-      const double* S = &S_[6 * BondIncidence::bond(inc_.entry[e])];
+#pragma omp for schedule(static)
+    for (long p = 0; p < n; ++p) { // 3: d E / d [eps]_p and the bonds' normal forces on p
+      double sg[6] = {0, 0, 0, 0, 0, 0}, f[3] = {0, 0, 0};
+      for (long e = inc_ptr[p]; e < inc_ptr[p + 1]; ++e) {
+        const std::uint32_t entry = inc_entry[e];
+        const double* rec = record + kRecord * BondIncidence::bond(entry);
+        for (int c = 0; c < 6; ++c)
+          sg[c] += rec[c];
+        if (BondIncidence::is_j(entry)) // tension pulls i to j
+          f[0] -= rec[6], f[1] -= rec[7], f[2] -= rec[8];
+        else
+          f[0] += rec[6], f[1] += rec[7], f[2] += rec[8];
+      }
       for (int c = 0; c < 6; ++c)
-        sg[c] += 0.5 * S[c];
+        sigma[6 * p + c] = sg[c];
+      for (int r = 0; r < 3; ++r)
+        force[3 * p + r] = f[r];
+    }
+#pragma omp for schedule(static)
+    for (long p = 0; p < n; ++p) { // 4: minus the chain rule through the clouds holding p
+      double f[3] = {force[3 * p], force[3 * p + 1], force[3 * p + 2]};
+      // The clouds holding p are p's own cloud's particles (bonds join both ways, p is in its
+      // own), in the same order: w_qp is held_w_ at p's cloud entries.
+      for (long e = cloud_ptr[p]; e < cloud_ptr[p + 1]; ++e) {
+        double g[3];
+        sym_times(sigma + 6 * static_cast<std::size_t>(cloud_id[e]), held_w + 3 * e, g);
+        f[0] -= g[0], f[1] -= g[1], f[2] -= g[2];
+      }
+      for (int r = 0; r < 3; ++r)
+        force[3 * p + r] = f[r];
     }
   }
-#pragma omp parallel for schedule(static) if (threads)
-  for (long p = 0; p < n; ++p) { // 4: the forces on the particles
-    double f[3] = {0, 0, 0};
-    for (long e = inc_.ptr[p]; e < inc_.ptr[p + 1]; ++e) {
-      const std::uint32_t entry = inc_.entry[e];
-      const std::size_t b = BondIncidence::bond(entry);
-      const double sign = BondIncidence::is_j(entry) ? -1.0 : 1.0; // tension pulls i to j
-      for (int r = 0; r < 3; ++r)
-        f[r] += sign * fn_[b] * normal_[3 * b + r];
-    }
-    for (long e = held_ptr_[p]; e < held_ptr_[p + 1]; ++e) {
-      double g[3];
-      sym_times(&sigma_[6 * static_cast<std::size_t>(held_id_[e])], &held_w_[3 * e], g);
-      for (int r = 0; r < 3; ++r)
-        f[r] -= g[r];
-    }
-    for (int r = 0; r < 3; ++r)
-      force_[3 * p + r] = f[r];
-  }
+  shear_from_strains_ = true;
   mean_force_ = m_ ? part.total2() / static_cast<double>(m_) : 0.0;
   return part.total();
 }
@@ -164,10 +192,25 @@ void DlsmDynamics::start_from(const MotionState& s, const std::vector<BondForce>
   energy_ = compute(s);
 }
 
+std::vector<double> DlsmDynamics::shear_forces() const {
+  if (!shear_from_strains_) return fs_; // restored, no step since
+  std::vector<double> fs(3 * m_);
+  const long m = static_cast<long>(m_);
+#pragma omp parallel for schedule(static) if (m > 32768)
+  for (long b = 0; b < m; ++b) {
+    double us[3];
+    shear_displacement(&eps_[6 * bi_[b]], &eps_[6 * bj_[b]], &normal_[3 * b], length_[b], us);
+    for (int r = 0; r < 3; ++r)
+      fs[3 * b + r] = ks_ * us[r];
+  }
+  return fs;
+}
+
 std::vector<BondForce> DlsmDynamics::forces() const {
+  const std::vector<double> fs = shear_forces();
   std::vector<BondForce> f(m_);
   for (std::size_t b = 0; b < m_; ++b) {
-    const double* v = &fs_[3 * b];
+    const double* v = &fs[3 * b];
     f[b] = {fn_[b], std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), 0.0};
   }
   return f;
@@ -262,7 +305,7 @@ void DlsmDynamics::save(SavedState& out) const {
   // and the energy at the step's start: those two.
   out.put("bonds/dlsm_force", force_);
   out.put("bonds/normal", fn_);
-  out.put("bonds/dlsm_shear", fs_);
+  out.put("bonds/dlsm_shear", shear_forces());
   out.put("bonds/dlsm_energy", energy_);
 }
 
@@ -270,6 +313,7 @@ void DlsmDynamics::restore(const SavedState& in) {
   in.take("bonds/dlsm_force", force_, 3 * n_);
   in.take("bonds/normal", fn_, m_);
   in.take("bonds/dlsm_shear", fs_, 3 * m_);
+  shear_from_strains_ = false;
   std::vector<double> e;
   in.take("bonds/dlsm_energy", e, 1);
   energy_ = e[0];

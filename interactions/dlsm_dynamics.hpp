@@ -4,17 +4,20 @@
 // the same energy, 1/2 kn u_n^2 + 1/2 ks |u_s|^2 per bond, at the current displacements, so a
 // damped run comes to rest at the static answer and the cross-check compares the same model.
 //
-// Data layout for speed: four passes over contiguous arrays, each parallel (static schedule), no
-// atomics, no per-bond tuples (a bond's tuple has up to 30 particles, which the static assembly
-// can afford and a step cannot):
+// Data layout for speed: four passes over contiguous arrays in one parallel region (static
+// schedule, a barrier between passes), no atomics, no per-bond tuples (a bond's tuple has up to
+// 30 particles, which the static assembly can afford and a step cannot):
 //   1. particles: the local strain [eps]_p = sym(sum over p's cloud of u_q w_pq^T);
 //   2. bonds: u_n, u_s from the two ends' strains (Eq. 25-27), the normal force kn u_n and the
 //      bond's dual stress S_b = ks l sym(u_s n^T) (the gradient of its shear energy in
-//      [eps]_bond);
-//   3. particles: sigma_p = 1/2 sum of S_b over p's bonds (d E / d [eps]_p);
-//   4. particles: f_p = sum over p's bonds of +-kn u_n n  -  sum over the clouds holding p of
-//      sigma_q w_qp (the chain rule through the least squares; the transposed cloud lists are
-//      built once).
+//      [eps]_bond), into one record a bond (half S_b, kn u_n n);
+//   3. particles, over their bonds' records: sigma_p = 1/2 sum of S_b (d E / d [eps]_p) and the
+//      normal forces, sum of +-kn u_n n;
+//   4. particles: f_p = those normal forces  -  sum over the clouds holding p of sigma_q w_qp
+//      (the chain rule through the least squares; the clouds holding p are p's own cloud's
+//      particles, so it reads the cloud's ids with the transposed weights built once).
+// The shear forces ks u_s are not stored a step: forces() and save() recompute them from the
+// strains.
 // The forces act where the static interaction's action says (tested: f = -action to round-off).
 #include <cstdint>
 #include <vector>
@@ -60,7 +63,12 @@ public:
   bool add_stiffness_bound(const std::uint8_t* free, double* rows) const override;
 
 private:
-  double compute(const MotionState& s); // passes 1-4 at s.u; returns the bonds' energy there
+  double compute(const MotionState& s);     // passes 1-4 at s.u; returns the bonds' energy there
+  std::vector<double> shear_forces() const; // ks u_s, 3 per bond, at the last compute
+
+  /// A bond's record, written by pass 2 and read by pass 3 from both ends: half its S_b (each
+  /// end's share of d E / d [eps]) and its normal force on i, kn u_n n; 9 doubles.
+  static constexpr std::size_t kRecord = 9;
 
   std::size_t n_, m_;
   double kn_, ks_;
@@ -69,12 +77,13 @@ private:
   std::vector<long> cloud_ptr_;         // particle p's cloud: w_pq, q = cloud_id_
   std::vector<std::int32_t> cloud_id_;
   std::vector<double> cloud_w_;
-  std::vector<long> held_ptr_; // the clouds holding particle p: q = held_id_, w_qp = held_w_
-  std::vector<std::int32_t> held_id_;
+  std::vector<long> held_ptr_; // the clouds holding p: those of p's cloud, w_qp = held_w_
   std::vector<double> held_w_;
   BondIncidence inc_;
   std::vector<double> eps_, sigma_; // 6 per particle: xx yy zz xy yz xz
-  std::vector<double> fn_, fs_, S_; // per bond: kn u_n; ks u_s (3); S_b (6)
+  std::vector<double> fn_, record_; // per bond: kn u_n; the record above
+  std::vector<double> fs_;          // ks u_s (3 per bond) as restored, until the next step
+  bool shear_from_strains_ = true;  // forces() recomputes ks u_s from eps_ (else reads fs_)
   std::vector<double> force_;       // 3 per particle
   std::vector<BondBreak> broken_;   // none, always
   double energy_ = 0, mean_force_ = 0;
