@@ -47,18 +47,18 @@ DlsmDynamics::DlsmDynamics(const Model& m)
     normal_[3 * b + 2] = m.bonds.nz[b];
   }
   cloud_ptr_.assign(n_ + 1, 0);
-  held_ptr_.assign(n_ + 1, 0);
+  std::vector<long> held_ptr(n_ + 1, 0); // the clouds holding p, checked to be p's own
   for (std::size_t p = 0; p < n_; ++p) {
     cloud_ptr_[p + 1] = law.cloud_end(p);
     for (long e = law.cloud_begin(p); e < law.cloud_end(p); ++e)
-      ++held_ptr_[static_cast<std::size_t>(law.cloud_id(e)) + 1];
+      ++held_ptr[static_cast<std::size_t>(law.cloud_id(e)) + 1];
   }
   for (std::size_t p = 0; p < n_; ++p)
-    held_ptr_[p + 1] += held_ptr_[p];
+    held_ptr[p + 1] += held_ptr[p];
   const auto entries = static_cast<std::size_t>(cloud_ptr_[n_]);
   cloud_id_.resize(entries), cloud_w_.resize(3 * entries), held_w_.resize(3 * entries);
   std::vector<std::int32_t> held_id(entries);
-  std::vector<long> fill(held_ptr_.begin(), held_ptr_.end() - 1);
+  std::vector<long> fill(held_ptr.begin(), held_ptr.end() - 1);
   for (std::size_t p = 0; p < n_; ++p)
     for (long e = law.cloud_begin(p); e < law.cloud_end(p); ++e) {
       const auto k = static_cast<std::size_t>(e);
@@ -72,7 +72,7 @@ DlsmDynamics::DlsmDynamics(const Model& m)
     }
   // A cloud is the particle and its bonded neighbours in id order, so the clouds holding p are
   // p's own cloud's particles in the same order: the force pass reads the cloud's ids.
-  if (held_ptr_ != cloud_ptr_ || held_id != cloud_id_)
+  if (held_ptr != cloud_ptr_ || held_id != cloud_id_)
     throw std::logic_error("DlsmDynamics: the clouds are not symmetric (a bond one way only?)");
   eps_.assign(6 * n_, 0.0), sigma_.assign(6 * n_, 0.0), force_.assign(3 * n_, 0.0);
   fn_.assign(m_, 0.0), record_.assign(kRecord * m_, 0.0);

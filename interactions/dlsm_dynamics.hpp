@@ -77,8 +77,7 @@ private:
   std::vector<long> cloud_ptr_;         // particle p's cloud: w_pq, q = cloud_id_
   std::vector<std::int32_t> cloud_id_;
   std::vector<double> cloud_w_;
-  std::vector<long> held_ptr_; // the clouds holding p: those of p's cloud, w_qp = held_w_
-  std::vector<double> held_w_;
+  std::vector<double> held_w_; // the clouds holding p are p's cloud's: w_qp at p's entries
   BondIncidence inc_;
   std::vector<double> eps_, sigma_; // 6 per particle: xx yy zz xy yz xz
   std::vector<double> fn_, record_; // per bond: kn u_n; the record above

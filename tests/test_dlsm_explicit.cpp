@@ -10,6 +10,7 @@
 #include "interactions/dlsm.hpp"
 #include "interactions/dlsm_dynamics.hpp"
 #include "model/CubicPacking.hpp"
+#include "model/SavedState.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "statics/StaticSolve.hpp"
 #include "tests/builders.hpp"
@@ -101,6 +102,55 @@ TEST(DlsmExplicit, ADampedRunComesToRestAtTheStaticAnswer) {
     const EnergyBalance b = e.energy();
     EXPECT_LT(std::abs(b.unaccounted()), 1e-6 * (b.initial + std::abs(b.work))) << "r " << r;
   }
+}
+
+// The shear forces are not stored a step but recomputed from the strains: a copy restored from a
+// checkpoint has no strains, so until its next step it must report (and save again) the saved
+// ones; after a step at the same displacements it must agree with the original.
+TEST(DlsmExplicit, ARestoredCopyReportsTheSavedForcesUntilItsNextStep) {
+  const Model m = test::cubic_dlsm_model(4, 5, 3, 0.3);
+  const std::size_t n = m.particles.size(), nb = m.bonds.size();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1e-3, 1e-3);
+  std::vector<double> by[3];
+  MotionState s;
+  s.n = n, s.components = 3;
+  for (int c = 0; c < 3; ++c) {
+    by[c].resize(n);
+    for (double& v : by[c])
+      v = U(rng);
+    s.u[c] = s.v[c] = by[c].data();
+  }
+  DlsmDynamics d(m);
+  d.start_from(s, std::vector<BondForce>(nb));
+  SavedState saved;
+  d.save(saved);
+  saved.put("run/energies", std::vector<double>{0, 0, 0, d.mean_force()});
+  const std::vector<double>& shear = saved.reals("bonds/dlsm_shear");
+  ASSERT_EQ(shear.size(), 3 * nb);
+
+  DlsmDynamics e(m);
+  e.restore(saved);
+  const std::vector<BondForce> F = d.forces(), G = e.forces();
+  double most = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double* v = &shear[3 * k];
+    EXPECT_EQ(F[k].shear, std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])) << k;
+    EXPECT_EQ(G[k].normal, F[k].normal) << k;
+    EXPECT_EQ(G[k].shear, F[k].shear) << k;
+    most = std::max(most, F[k].shear);
+  }
+  ASSERT_GT(most, 0);
+  SavedState again;
+  e.save(again);
+  EXPECT_EQ(again.reals("bonds/dlsm_shear"), shear);
+  EXPECT_EQ(again.reals("bonds/dlsm_force"), saved.reals("bonds/dlsm_force"));
+  EXPECT_EQ(e.mean_force(), d.mean_force());
+
+  EXPECT_EQ(e.update(s, 1.0), d.update(s, 1.0)); // the energy at the step's start
+  const std::vector<BondForce> H = e.forces();
+  for (std::size_t k = 0; k < nb; ++k)
+    EXPECT_EQ(H[k].shear, F[k].shear) << k;
 }
 
 } // namespace
