@@ -161,20 +161,7 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   run.dt = s.dt();
   run.critical_dt = s.critical_dt();
   nlohmann::json j = describe_run(c, prep, run.measures);
-  j["solver"] = "explicit";
-  j["steps"] = run.steps;
-  j["time"] = s.time();
-  j["dt"] = run.dt;
-  j["critical_dt"] = run.critical_dt;
-  j["converged"] = run.converged;
-  j["stopped_by"] = run.converged ? "tolerance" : "max_steps";
-  j["unbalanced_ratio"] = s.unbalanced_ratio();
-  add_breakage_summary(m, s, j);
-  j["explicit"] = {{"damping", p.damping},
-                   {"safety", p.safety},
-                   {"tolerance", tol},
-                   {"max_steps", max_steps},
-                   {"velocity", v}};
+  add_rest_run_summary(m, s, p, run.converged, tol, max_steps, v, j);
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}};
   check_explicit_state(s);
@@ -187,6 +174,25 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
   run.summary = std::move(j);
   run.model = std::move(prep.model);
   return run;
+}
+
+void add_rest_run_summary(const Model& m, const ExplicitSolver& s, const ExplicitParams& p,
+                          bool converged, double tolerance, long max_steps, double velocity,
+                          nlohmann::json& j) {
+  j["solver"] = "explicit";
+  j["steps"] = s.steps();
+  j["time"] = s.time();
+  j["dt"] = s.dt();
+  j["critical_dt"] = s.critical_dt();
+  j["converged"] = converged;
+  j["stopped_by"] = converged ? "tolerance" : "max_steps";
+  j["unbalanced_ratio"] = s.unbalanced_ratio();
+  add_breakage_summary(m, s, j);
+  j["explicit"] = {{"damping", p.damping},
+                   {"safety", p.safety},
+                   {"tolerance", tolerance},
+                   {"max_steps", max_steps},
+                   {"velocity", velocity}};
 }
 
 Crosscheck run_crosscheck(const CaseConfig& c, const ExplicitRunOptions& o,

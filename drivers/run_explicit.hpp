@@ -79,6 +79,13 @@ void add_run_summary(const ExplicitSolver& s, const nlohmann::json& start, nlohm
 /// Returns the fragments it read (none when the bonds cannot break).
 FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j);
 
+/// summary.json's lines of an explicit run to rest (the UCS's, 2D and 3D): `solver`, `steps`,
+/// `time`, `dt`, `critical_dt`, `converged`, `stopped_by`, `unbalanced_ratio`, the breakage
+/// summary and the `explicit` parameters (`velocity`: the platen's speed).
+void add_rest_run_summary(const Model& m, const ExplicitSolver& s, const ExplicitParams& p,
+                          bool converged, double tolerance, long max_steps, double velocity,
+                          nlohmann::json& j);
+
 /// Agreement the cross-check demands (documented in docs/explicit.md).
 struct CrosscheckTolerance {
   double nu = 0.002, E_relative = 0.005, u_rel_l2 = 0.01;

@@ -6,6 +6,7 @@
 #include "drivers/ExplicitOutputs.hpp"
 #include "drivers/loading/report.hpp"
 #include "drivers/result_checks.hpp"
+#include "drivers/run_explicit.hpp"
 #include "drivers/run_ucs3d.hpp"
 #include "drivers/wall_clock.hpp"
 #include "explicit/ExplicitSolver.hpp"
@@ -107,20 +108,7 @@ Ucs3dExplicitRun run_ucs3d_explicit(const CaseConfig& c, const ExplicitRunOption
   run.steps = s.steps();
   nlohmann::json j = describe_ucs3d(c, prep, run.measures);
   j["dofs"] = prep.dofs.size();
-  j["solver"] = "explicit";
-  j["steps"] = run.steps;
-  j["time"] = s.time();
-  j["dt"] = s.dt();
-  j["critical_dt"] = s.critical_dt();
-  j["converged"] = run.converged;
-  j["stopped_by"] = run.converged ? "tolerance" : "max_steps";
-  j["unbalanced_ratio"] = s.unbalanced_ratio();
-  add_breakage_summary(m, s, j);
-  j["explicit"] = {{"damping", p.damping},
-                   {"safety", p.safety},
-                   {"tolerance", tol},
-                   {"max_steps", max_steps},
-                   {"velocity", v}};
+  add_rest_run_summary(m, s, p, run.converged, tol, max_steps, v, j);
   run.seconds = since(t_start);
   j["seconds"] = {{"total", run.seconds}};
   check_explicit_state(s);
