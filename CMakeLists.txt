@@ -129,17 +129,20 @@ bdem_folder(interactions USES model SOURCES
 bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
-  assembly/assemble_general.cpp)
+  assembly/assemble_general.cpp
+  assembly/MatrixFreeStiffness.cpp assembly/PairwiseBlockRows.cpp)
 bdem_folder(solvers USES linalg parallel SOURCES
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_system.cpp
   solvers/petsc_options.cpp solvers/petsc_block_matrix.cpp solvers/petsc_assembled_matrix.cpp
   solvers/petsc_mechanism_probe.cpp solvers/particle_multigrid.cpp solvers/pc_particle_mg.cpp
   solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/UmfpackSolver.cpp
+  solvers/petsc_operator.cpp
   LINKS petsc::petsc cholmod::cholmod umfpack::umfpack)
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp statics/instability.cpp
-  statics/nonsymmetric_solve.cpp)
+  statics/nonsymmetric_solve.cpp
+  statics/solve_checks.cpp statics/matrix_free_solve.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
   explicit/checkpoint_state.cpp)

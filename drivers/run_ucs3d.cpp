@@ -89,6 +89,7 @@ nlohmann::json run_ucs3d_static(const CaseConfig& c, const std::string& out_dir)
                   {"factor", r.stats.factor_seconds},
                   {"solve", r.stats.solve_seconds},
                   {"total", since(t_start)}};
+  if (r.matrix_free) j["seconds"]["checks"] = r.check_seconds; // the interactions' action
   check_static_solve(r, residual_bound(solver));
   if (c.loads.gravity == 0 && !(u.force > 0 && u.E > 0))
     throw ResultError(c.file + ": the pressed block does not push back (top-platen force " +

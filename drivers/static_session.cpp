@@ -1,5 +1,6 @@
 #include "drivers/static_session.hpp"
 
+#include "assembly/MatrixFreeStiffness.hpp"
 #include "drivers/packings/PackingStyle.hpp"
 #include "interactions/law_registry.hpp"
 #include "interactions/model_forces.hpp"
@@ -7,6 +8,7 @@
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "parallel/petsc_runtime.hpp"
+#include "statics/matrix_free_solve.hpp"
 #include "statics/nonsymmetric_solve.hpp"
 
 namespace bdem {
@@ -57,6 +59,18 @@ StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
       throw ModelError(std::string("the non-symmetric stiffness cannot be factored: ") + e.what());
     }
   }
+  if (c.solver.operator_ == "matrix-free") {
+    const std::string key = c.file + ": solver.operator = \"matrix-free\" ";
+    if (c.solver.type != "petsc")
+      throw CaseError(key + "needs solver.type = \"petsc\" (a Krylov solve on K's action; " +
+                      c.solver.type + " factors an assembled K)");
+    std::string why;
+    if (!matrix_free_law(m, &why)) throw CaseError(key + "cannot take this case: " + why);
+    if (c.bonds.floppy != "error")
+      throw CaseError(key + "takes bonds.floppy = \"error\" only (a mechanism's diagnosis "
+                            "needs the assembled K)");
+    return solve_static_matrix_free(m, dofs, solver);
+  }
   StaticOptions options;
   options.zero_mechanisms = c.bonds.floppy == "zero";
   return solve_static(m, dofs, solver, options);
@@ -72,6 +86,7 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
                           {"fy", r.reactions[w].fy},
                           {"normal_force", r.reactions[w].normal}});
   j["solver"] = r.solver.empty() ? solver.name() : r.solver;
+  if (r.matrix_free) j["operator"] = "matrix-free"; // the assembled path's summaries as they were
   j["ordering"] = r.stats.ordering;
   j["residual"] = r.residual;
   j["force_residual"] = r.force_residual;

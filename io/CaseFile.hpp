@@ -130,6 +130,9 @@ struct CompareConfig {
 struct SolverConfig {
   std::string type = "cholmod";
   std::string ordering = "geometric";
+  /// "assembled" (K assembled and handed to the backend) or "matrix-free" (the DLSM's K by its
+  /// action, PETSc's CG on it preconditioned on a pairwise stand-in; statics/matrix_free_solve).
+  std::string operator_ = "assembled";
   bool operator==(const SolverConfig&) const = default;
 };
 

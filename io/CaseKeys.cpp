@@ -346,6 +346,12 @@ std::vector<CaseKey> build_table() {
       text("solver.ordering", case_field<&C::solver, &SolverConfig::ordering>(),
            {"geometric", "nested_dissection", "amd", "cholmod"},
            "fill-reducing ordering of the particle graph (cholmod; petsc ignores it)"),
+      text("solver.operator", case_field<&C::solver, &SolverConfig::operator_>(),
+           {"assembled", "matrix-free"},
+           "petsc with bonds.law = \"dlsm\" (energy reading): K assembled, or applied by the law's "
+           "action with a preconditioner from the pairwise springs (docs/dlsm.md)")
+          .written_when(
+              [](const CaseConfig& c) { return c.solver.operator_ != SolverConfig{}.operator_; }),
 
       number("explicit.damping", case_field<&C::explicit_, &X::damping>(), {0, 1, false, true},
              "Cundall local damping"),

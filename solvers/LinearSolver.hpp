@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "linalg/LinearOperator.hpp"
 #include "linalg/SymmetricMatrix.hpp"
 #include "solvers/BlockSystem.hpp"
 
@@ -95,6 +96,15 @@ public:
   /// Throws SingularSystem naming the blocks when the operator has a null space.
   virtual bool factor_blocks(BlockSystem) {
     throw std::logic_error(name() + " does not build its matrix from block rows");
+  }
+  /// Backends that solve with an operator known by its action only (PETSc: a Krylov method on
+  /// it, preconditioned from an assembled stand-in) say so.
+  virtual bool takes_operator() const { return false; }
+  /// Set up for A (held on to: it must outlive the solves), the preconditioner built from the
+  /// block rows of `preconditioner` (their unknowns must be A's, numbered as A's vectors). Throws
+  /// SingularSystem naming the blocks when A has a null space.
+  virtual void factor_operator(const LinearOperator&, BlockSystem) {
+    throw std::logic_error(name() + " does not solve with an operator");
   }
   /// True when the last factorisation hints at a (numerically) singular matrix that did not
   /// stop it: a pivot at round-off level. The caller then looks for a mechanism.

@@ -64,7 +64,7 @@ std::vector<double> PetscSolver::solve(const std::vector<double>& rhs) {
     petsc_check(KSPGetConvergedReason(S.ksp, &reason), "KSPGetConvergedReason");
     petsc_check(KSPGetIterationNumber(S.ksp, &its), "KSPGetIterationNumber");
     all_its += its;
-    petsc_check(MatMult(S.M, S.x, S.r), "MatMult");
+    petsc_check(MatMult(S.op_mat(), S.x, S.r), "MatMult");
     petsc_check(VecAYPX(S.r, -1.0, S.b), "VecAYPX");
     petsc_check(VecNorm(S.r, NORM_2, &rn), "VecNorm");
     const bool claimed = reason == KSP_CONVERGED_RTOL || reason == KSP_CONVERGED_ATOL;

@@ -37,6 +37,11 @@ public:
   std::vector<double> solve(const std::vector<double>& b) override;
   bool builds_from_blocks() const override { return true; }
   bool factor_blocks(BlockSystem system) override;
+  /// CG (the KSP the options say) on a PETSc shell matrix that applies A, on one process, the
+  /// preconditioner (bdempmg, or what -bdem_pc_type names) set up on the matrix filled from the
+  /// rows of `preconditioner` (petsc_operator.cpp).
+  bool takes_operator() const override { return true; }
+  void factor_operator(const LinearOperator& A, BlockSystem preconditioner) override;
 
   struct System; ///< the PETSc objects and the numbering (petsc_system.hpp)
 

@@ -197,7 +197,7 @@ bool PetscSolver::factor_blocks(BlockSystem system) {
   const UnprefixedOptions options;
   auto t0 = Clock::now();
   System& S = *sys_;
-  int same = S.M && S.from_blocks && S.structure_key == system.structure_key;
+  int same = S.M && !S.A && S.from_blocks && S.structure_key == system.structure_key;
   // Every rank must take the same branch (the structure is built collectively).
   petsc_check(MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD),
               "MPI_Allreduce");

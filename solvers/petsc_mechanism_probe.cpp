@@ -126,7 +126,7 @@ public:
   /// y^T K y / y^T D y below null_rayleigh); none otherwise.
   std::vector<long> moved() {
     PetscReal yky = 0, ydy = 0;
-    petsc_check(MatMult(S.M, y, w), "MatMult");
+    petsc_check(MatMult(S.op_mat(), y, w), "MatMult");
     petsc_check(VecDot(w, y, &yky), "VecDot");
     ydy = d_norm(y);
     ydy *= ydy;

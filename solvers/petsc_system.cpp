@@ -12,6 +12,7 @@ void PetscSolver::System::release() {
   if (petsc_alive()) { // else PETSc finished first (at exit): its memory went with it
     if (ksp) KSPDestroy(&ksp);
     if (M) MatDestroy(&M);
+    if (A) MatDestroy(&A);
     if (x) VecDestroy(&x);
     if (b) VecDestroy(&b);
     if (r) VecDestroy(&r);
@@ -20,8 +21,9 @@ void PetscSolver::System::release() {
     if (to_ghosts) VecScatterDestroy(&to_ghosts);
     if (x_ghost) VecDestroy(&x_ghost);
   }
-  ksp = nullptr, M = nullptr, x = b = r = x_all = x_ghost = nullptr;
+  ksp = nullptr, M = nullptr, A = nullptr, x = b = r = x_all = x_ghost = nullptr;
   to_all = to_ghosts = nullptr;
+  op = nullptr;
   part = false;
   from_blocks = false;
 }
@@ -108,7 +110,7 @@ void PetscSolver::System::set_up(double shift) {
   petsc_check(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
   // The preconditioner is set up again for the new values (the particle multigrid builds its
   // levels afresh).
-  petsc_check(KSPSetOperators(ksp, M, M), "KSPSetOperators");
+  petsc_check(KSPSetOperators(ksp, op_mat(), M), "KSPSetOperators");
   petsc_check(KSPSetUp(ksp), "KSPSetUp");
   PC pc = nullptr;
   petsc_check(KSPGetPC(ksp, &pc), "KSPGetPC");

@@ -29,6 +29,11 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 struct PetscSolver::System {
   Mat M = nullptr;
+  /// factor_operator: the shell that applies the caller's operator (M is then the
+  /// preconditioner's matrix only); null otherwise.
+  Mat A = nullptr;
+  const LinearOperator* op = nullptr;
+  std::vector<double> op_x, op_y; ///< the operator's vectors, in the caller's unknowns
   KSP ksp = nullptr;
   Vec x = nullptr, b = nullptr, r = nullptr;
   Vec x_all = nullptr;         ///< the whole solution, on every rank (a whole problem on P ranks)
@@ -56,6 +61,8 @@ struct PetscSolver::System {
 
   ~System() { release(); }
   void release();
+  /// The operator the KSP solves with: the shell, or M.
+  Mat op_mat() const { return A ? A : M; }
   bool owns(PetscInt row) const { return row >= row0 && row < row1; }
   /// Whole blocks per rank: rank r of P owns block rows [blocks r / P, blocks (r + 1) / P).
   void split_rows(long blocks);

@@ -11,6 +11,7 @@
 #include "parallel/petsc_runtime.hpp"
 #include "solvers/diagnose_mechanism.hpp"
 #include "statics/instability.hpp"
+#include "statics/solve_checks.hpp"
 #include "statics/solver_input.hpp"
 
 namespace bdem {
@@ -76,51 +77,6 @@ std::vector<double> solve_orthogonal_to_mechanisms(const SymmetricMatrix& K,
 }
 } // namespace
 
-namespace {
-// The checks and measures after a solve, whichever way it went.
-void finish(const Model& model, const DofMap& dofs, const std::vector<double>& f,
-            const std::vector<double>& x, StaticResult& r) {
-  double bad = 0;
-  for (double v : x)
-    if (!std::isfinite(v)) bad = 1;
-  if (model.part.active()) mpi_max(&bad, 1); // every rank stops, or none
-  if (bad) throw ModelError("the solve produced non-finite displacements");
-  r.u = dofs.expand(x);
-  // Independent check from the bond law itself: net force on every unknown should vanish. A
-  // rank's part holds every bond of its owned particles, so their net forces are complete (the
-  // ghosts' are not, and are another rank's to check); the wall contacts are the owned ones.
-  const auto net = residual_forces(model, r.u);
-  double most[2] = {0, 0}; // max |f|, max |net|
-  for (double v : f)
-    most[0] = std::max(most[0], std::abs(v));
-  const int nc = dofs.components();
-  for (std::size_t p = 0; p < model.owned(); ++p)
-    for (int c = 0; c < nc; ++c)
-      if (dofs.active(p, c)) most[1] = std::max(most[1], std::abs(net[nc * p + c]));
-  r.reactions = wall_reactions(model.walls, model.wall_contacts, r.u, model.layout);
-  if (model.part.active()) {
-    mpi_max(most, 2);
-    for (auto& w : r.reactions) {
-      double v[3] = {w.fx, w.fy, w.normal};
-      mpi_sum(v, 3);
-      w = {v[0], v[1], v[2]};
-    }
-  }
-  r.force_residual = most[0] > 0 ? most[1] / most[0] : 0;
-}
-
-std::vector<double> load_of(const Model& model, const DofMap& dofs) {
-  auto f = wall_load(model, dofs);
-  // A rank's part may touch no loaded wall: the whole model's load decides.
-  double f2 = norm(f) * norm(f);
-  if (model.part.active()) mpi_sum(&f2, 1);
-  if (f2 == 0)
-    throw ModelError("nothing loads the model: every prescribed wall displacement is zero and "
-                     "there is no gravity");
-  return f;
-}
-} // namespace
-
 StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& solver,
                           const StaticOptions& options) {
   StaticResult r;
@@ -138,7 +94,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   // at all. Should it meet a mechanism, the assembled path below diagnoses it.
   bool flagged = false;
   if (solver.builds_from_blocks() && !options.zero_mechanisms) {
-    const std::vector<double> f = load_of(model, dofs);
+    const std::vector<double> f = static_load(model, dofs);
     try {
       r.analysis_reused = solver.factor_blocks(block_system(model, dofs));
       const std::vector<double> x = solver.solve(f);
@@ -146,7 +102,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
       if (r.analysis_reused) r.stats.analyse_seconds = 0;
       r.assemble_seconds = r.stats.assemble_seconds;
       r.residual = r.stats.residual; // ||b - K x|| / ||b|| on the backend's own matrix
-      finish(model, dofs, f, x, r);
+      finish_static(model, dofs, f, x, r);
       return r;
     } catch (const SingularSystem& e) {
       // The backend found the blocks on its own (distributed) operator: they are the particles,
@@ -165,7 +121,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   StiffnessAssembler assembler(model, dofs);
   assembler.assemble();
   const SymmetricMatrix& K = assembler.matrix();
-  const std::vector<double> f = load_of(model, dofs);
+  const std::vector<double> f = static_load(model, dofs);
   r.assemble_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // A sweep over values (stiffness, wall load) keeps the pattern: one analysis serves it all.
   r.analysis_reused = solver.analysed_for(K);
@@ -208,7 +164,7 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
   for (long k = 0; k < K.n; ++k)
     res += (Kx[k] - f[k]) * (Kx[k] - f[k]);
   r.residual = std::sqrt(res) / norm(f);
-  finish(model, dofs, f, x, r);
+  finish_static(model, dofs, f, x, r);
   return r;
 }
 

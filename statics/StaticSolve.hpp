@@ -27,6 +27,9 @@ struct StaticResult {
   /// The backend that solved it when it is not the one the caller handed in (a non-symmetric
   /// law's solve: "umfpack"); empty otherwise.
   std::string solver;
+  /// K was applied by its action, never assembled (statics/matrix_free_solve).
+  bool matrix_free = false;
+  double check_seconds = 0; ///< the force residual from the interactions' action, the reactions
   SolverStats stats;
 };
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "assembly/BlockRows.hpp"
 #include "model/DofLayout.hpp"
@@ -52,8 +53,13 @@ std::vector<std::vector<double>> rigid_modes(const Model& model, const DofMap& d
 } // namespace
 
 BlockSystem block_system(const Model& model, const DofMap& dofs) {
+  return block_system(model, dofs, std::make_unique<BlockRowAssembler>(model, dofs));
+}
+
+BlockSystem block_system(const Model& model, const DofMap& dofs,
+                         std::unique_ptr<const BlockRowSource> rows) {
   BlockSystem s;
-  s.rows = std::make_unique<BlockRowAssembler>(model, dofs);
+  s.rows = std::move(rows);
   s.distribution = model.part.active()
                        ? BlockDistribution::parts(model.part.owned, model.part.global_id)
                        : BlockDistribution::whole(hilbert_order(model.particles));

@@ -5,6 +5,7 @@
 // solvers know nothing of particles: the ordering, the modes and what a block is are decided
 // here.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ namespace bdem {
 /// The near-null space is the rigid-body modes about the centroid of all particles. The model and
 /// the DOFs must outlive the solver's call.
 BlockSystem block_system(const Model& model, const DofMap& dofs);
+/// The same with other rows than the model's stiffness (a preconditioner's stand-in for it, over
+/// the same particles and unknowns): their numbering, the rigid-body modes and the key.
+BlockSystem block_system(const Model& model, const DofMap& dofs,
+                         std::unique_ptr<const BlockRowSource> rows);
 
 /// What the structure built from block_system() depends on: the particles (their order along the
 /// curve and the rigid-body modes), the bond graph, the unknowns and the wall contacts.

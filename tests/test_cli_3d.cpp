@@ -320,3 +320,44 @@ TEST_F(Cli3d, PairReadingIsSolvedByUmfpack) {
   EXPECT_NE(petsc.output.find("bonds.dlsm_shear"), std::string::npos) << petsc.output;
 }
 } // namespace
+
+// solver.operator = "matrix-free" (PETSc CG on the law's action, preconditioned on the pairwise
+// stand-in): the readings of CHOLMOD's solve of the assembled K, both signs of ks, its residuals
+// by the operator and by the interactions' action; refused by key with CHOLMOD, the pair reading
+// and a 2D law.
+TEST_F(Cli3d, MatrixFreeGivesTheCholmodReadings) {
+  for (const double r : {0.2, -0.2}) {
+    const fs::path c = write_case("mf" + std::to_string(r > 0), block_case(6, 8, 6, r));
+    const nlohmann::json direct = run_static(c);
+    const nlohmann::json mf =
+        run_static(c, "--set solver.type=petsc --set solver.operator=matrix-free");
+    ASSERT_FALSE(direct.is_null());
+    ASSERT_FALSE(mf.is_null());
+    EXPECT_EQ(mf["solver"], "petsc");
+    EXPECT_EQ(mf["operator"], "matrix-free");
+    EXPECT_FALSE(direct.contains("operator"));
+    EXPECT_GT(mf["iterations"].get<int>(), 0);
+    EXPECT_LT(mf["residual"].get<double>(), 1e-10);
+    EXPECT_LT(mf["force_residual"].get<double>(), 1e-9);
+    for (const char* k : {"nu", "nu_fit", "nu_fit_z", "E", "E_fit", "top_wall_force"})
+      EXPECT_NEAR(mf[k].get<double>() / direct[k].get<double>(), 1, 1e-8) << k << " r " << r;
+  }
+  const fs::path c = write_case("mf_refused", block_case(4, 6, 4, 0.2));
+  for (const std::string sets :
+       {"--set solver.operator=matrix-free",
+        "--set solver.type=petsc --set solver.operator=matrix-free --set bonds.dlsm_shear=pair"}) {
+    const bdem_test::CliRun run = bdem_test::run_bdem("static " + c.string() + " " + sets +
+                                                      " --out " + (base_ / "mf_refused").string());
+    EXPECT_EQ(run.status, 2) << sets << "\n" << run.output;
+    EXPECT_NE(run.output.find(sets.find("pair") != std::string::npos ? "bonds.dlsm_shear"
+                                                                     : "solver.operator"),
+              std::string::npos)
+        << run.output;
+  }
+  const std::string disks = std::string(BDEM_SOURCE_DIR) + "/cases/ucs_t20.toml";
+  const bdem_test::CliRun two_d = bdem_test::run_bdem(
+      "static " + disks + " --set solver.type=petsc --set solver.operator=matrix-free --out " +
+      (base_ / "mf_2d").string());
+  EXPECT_EQ(two_d.status, 2) << two_d.output;
+  EXPECT_NE(two_d.output.find("solver.operator"), std::string::npos) << two_d.output;
+}

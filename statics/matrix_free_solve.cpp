@@ -1,0 +1,73 @@
+#include "statics/matrix_free_solve.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "assembly/MatrixFreeStiffness.hpp"
+#include "assembly/PairwiseBlockRows.hpp"
+#include "statics/solve_checks.hpp"
+#include "statics/solver_input.hpp"
+
+namespace bdem {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+} // namespace
+
+double pairwise_shear_stiffness(const Model& model, const MatrixFreeOptions& o) {
+  return o.shear_fraction * std::max(model.law.ks, 0.0);
+}
+
+StaticResult solve_static_matrix_free(const Model& model, const DofMap& dofs, LinearSolver& solver,
+                                      const MatrixFreeOptions& options) {
+  std::string why;
+  if (!matrix_free_law(model, &why))
+    throw ModelError("the matrix-free static solve cannot take this model: " + why);
+  if (!solver.takes_operator())
+    throw ModelError("the matrix-free static solve needs an iterative backend (PETSc); " +
+                     solver.name() + " factors an assembled matrix");
+  if (!(options.shear_fraction >= 0))
+    throw ModelError("the matrix-free preconditioner's shear fraction must be >= 0");
+  StaticResult r;
+  r.unknowns = dofs.size();
+  r.matrix_free = true;
+  const std::vector<double> f = static_load(model, dofs);
+  auto t0 = Clock::now();
+  const MatrixFreeStiffness K(model, dofs);
+  BlockSystem stand_in = block_system(
+      model, dofs,
+      std::make_unique<PairwiseBlockRows>(model, dofs, pairwise_shear_stiffness(model, options)));
+  r.assemble_seconds = since(t0); // the operator's clouds and the stand-in's structure
+  std::vector<double> x;
+  try {
+    solver.factor_operator(K, std::move(stand_in));
+    x = solver.solve(f);
+  } catch (const SingularSystem& e) {
+    if (!e.blocks.empty())
+      throw ModelError("the model has a mechanism: " + describe_mechanism(e.blocks));
+    throw ModelError(std::string("the matrix-free solve broke down (") + e.what() +
+                     "): the stiffness is singular or not positive definite (a negative "
+                     "bonds.ks_ratio too far down?); solver.operator = \"assembled\" finds and "
+                     "locates an unstable mode");
+  }
+  r.stats = solver.stats();
+  r.assemble_seconds += r.stats.assemble_seconds;
+  // ||K x - f|| / ||f|| by the operator itself (what the backend checked on its own rows).
+  std::vector<double> Kx(x.size());
+  K.apply(x.data(), Kx.data());
+  double res = 0, fn = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    res += (Kx[i] - f[i]) * (Kx[i] - f[i]), fn += f[i] * f[i];
+  r.residual = std::sqrt(res / fn);
+  t0 = Clock::now();
+  finish_static(model, dofs, f, x, r);
+  r.check_seconds = since(t0);
+  return r;
+}
+
+} // namespace bdem
