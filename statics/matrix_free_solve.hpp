@@ -11,10 +11,13 @@
 namespace bdem {
 
 struct MatrixFreeOptions {
-  /// The stand-in's pairwise shear stiffness kt = shear_fraction * max(ks, 0) (0 for ks <= 0:
-  /// a negative pair shear spring is not positive definite, the normal springs alone are on the
-  /// cubic lattice). Measured in docs/dlsm.md.
-  double shear_fraction = 1.0;
+  /// The stand-in's pairwise shear stiffness kt = shear_fraction * max(ks, 0) (a negative pair
+  /// shear spring would not be positive definite). 0, the normal springs alone (rigid on the
+  /// cubic lattice, whose diagonals brace it; and like the DLSM they leave rigid rotations free),
+  /// is the best measured: at ks/kn = 0.2, 17 CG iterations on 40 x 42 x 8 against 34 with
+  /// fraction 0.5 and 43 with 1 (a pair shear spring resists rotations, which the DLSM's does
+  /// not), and as good at ks <= 0 (docs/dlsm.md).
+  double shear_fraction = 0.0;
 };
 
 /// The stand-in's shear stiffness for the model's law under `o`.
