@@ -48,8 +48,13 @@ StaticResult solve_static_matrix_free(const Model& model, const DofMap& dofs, Li
     solver.factor_operator(K, std::move(stand_in));
     x = solver.solve(f);
   } catch (const SingularSystem& e) {
+    // The backend's check finds a vector of no (or negative) energy: a mechanism, or on a DLSM
+    // with negative ks an unstable mode, which the probe cannot tell apart from the former.
     if (!e.blocks.empty())
-      throw ModelError("the model has a mechanism: " + describe_mechanism(e.blocks));
+      throw ModelError("the model has a mechanism or an unstable mode (K is singular or not "
+                       "positive definite): " +
+                       describe_mechanism(e.blocks) +
+                       "; solver.type = \"cholmod\" locates an unstable mode");
     throw ModelError(std::string("the matrix-free solve broke down (") + e.what() +
                      "): the stiffness is singular or not positive definite (a negative "
                      "bonds.ks_ratio too far down?); solver.operator = \"assembled\" finds and "

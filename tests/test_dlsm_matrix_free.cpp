@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "assembly/MatrixFreeStiffness.hpp"
@@ -124,7 +125,8 @@ namespace {
 struct Solved {
   StaticResult direct, iterative;
 };
-Solved both(int nx, int ny, int nz, double r, double shear_fraction = 1.0) {
+Solved both(int nx, int ny, int nz, double r,
+            double shear_fraction = MatrixFreeOptions{}.shear_fraction) {
   Model m = test::cubic_dlsm_model(nx, ny, nz, r);
   test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
   const DofMap dofs = test::pressed_cubic_dofs(m, nx, ny, nz);
@@ -140,12 +142,16 @@ Solved both(int nx, int ny, int nz, double r, double shear_fraction = 1.0) {
 // the 6 rigid modes) gives CHOLMOD's answer on the assembled K, and its answer passes the check
 // against the interactions' own action.
 TEST(DlsmMatrixFree, SolveGivesTheCholmodAnswer) {
-  for (const double r : {0.2, 0.0, -0.2}) {
-    const Solved s = both(6, 8, 6, r);
+  // The default stand-in (normal springs) at three ks, and one with a pair shear spring.
+  for (const auto& [r, fraction] : {std::pair{0.2, MatrixFreeOptions{}.shear_fraction},
+                                    {0.0, MatrixFreeOptions{}.shear_fraction},
+                                    {-0.2, MatrixFreeOptions{}.shear_fraction},
+                                    {0.2, 1.0}}) {
+    const Solved s = both(6, 8, 6, r, fraction);
     const double rel = distance(s.iterative.u, s.direct.u) / norm(s.direct.u);
-    std::printf("ks/kn %+.1f, 6 x 8 x 6: %d iterations, u relative L2 %.2e, residual %.2e, force "
-                "residual %.2e\n",
-                r, s.iterative.stats.iterations, rel, s.iterative.residual,
+    std::printf("ks/kn %+.1f, 6 x 8 x 6, stand-in shear %.1f ks: %d iterations, u relative L2 "
+                "%.2e, residual %.2e, force residual %.2e\n",
+                r, fraction, s.iterative.stats.iterations, rel, s.iterative.residual,
                 s.iterative.force_residual);
     EXPECT_TRUE(s.iterative.matrix_free);
     EXPECT_LT(rel, 1e-8) << "r " << r;
@@ -176,4 +182,19 @@ TEST(DlsmMatrixFree, RefusesLawsWithoutALinearAction) {
   EXPECT_FALSE(matrix_free_law(disks, &why));
   EXPECT_NE(why.find("bonded_disk"), std::string::npos) << why;
   EXPECT_THROW(solve_static_matrix_free(disks, d2, petsc), ModelError);
+}
+
+// A block past its stability limit (4 x 6 x 4 between the platens at ks/kn = -0.6; the assembled
+// diagnosis puts its limit at -0.530, test_instability.cpp) is refused, never solved.
+TEST(DlsmMatrixFree, RefusesABlockThatIsNotPositiveDefinite) {
+  Model m = test::cubic_dlsm_model(4, 6, 4, -0.6);
+  test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
+  const DofMap dofs = test::pressed_cubic_dofs(m, 4, 6, 4);
+  PetscSolver petsc;
+  try {
+    solve_static_matrix_free(m, dofs, petsc);
+    ADD_FAILURE() << "an unstable block was solved";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+  }
 }
