@@ -141,7 +141,7 @@ bdem_folder(solvers USES linalg parallel SOURCES
   LINKS petsc::petsc cholmod::cholmod umfpack::umfpack)
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp statics/instability.cpp
-  statics/nonsymmetric_solve.cpp
+  statics/nonsymmetric_solve.cpp statics/nonsymmetric_stability.cpp
   statics/solve_checks.cpp statics/matrix_free_solve.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
@@ -162,6 +162,7 @@ bdem_folder(drivers USES io statics explicit reference partition SOURCES
   drivers/run_compare.cpp drivers/CuttingTest.cpp drivers/run_cutting.cpp drivers/StrengthTest.cpp
   drivers/run_strength.cpp drivers/ExplicitOutputs.cpp drivers/static_start.cpp
   drivers/registry.cpp
+  drivers/calibrate_dlsm.cpp
   drivers/loading/LoadingTest.cpp drivers/loading/report.cpp drivers/loading/ucs.cpp
   drivers/loading/punch.cpp drivers/loading/cutting.cpp drivers/loading/strength.cpp
   drivers/packings/PackingStyle.cpp drivers/packings/triangle.cpp drivers/packings/random.cpp

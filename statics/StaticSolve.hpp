@@ -30,6 +30,9 @@ struct StaticResult {
   /// K was applied by its action, never assembled (statics/matrix_free_solve).
   bool matrix_free = false;
   double check_seconds = 0; ///< the force residual from the interactions' action, the reactions
+  /// How a non-symmetric K's stability was established (statics/nonsymmetric_stability); empty
+  /// for a symmetric one, whose factorisation is the test.
+  std::string stability;
   SolverStats stats;
 };
 

@@ -15,7 +15,8 @@ add_executable(bdem_tests
   test_cubic_packing.cpp test_dlsm.cpp test_dlsm_static.cpp test_dlsm_stability.cpp
   test_instability.cpp
   test_dlsm_explicit.cpp
-  test_dlsm_pair.cpp)
+  test_dlsm_pair.cpp
+  test_dlsm_pair_stability.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
@@ -124,4 +125,14 @@ add_dependencies(bdem_cli3d_tests bdem)
 # Some of its runs take the PETSc path, whose Open MPI start-up leaves allocations LeakSanitizer
 # reports at exit (as for bdem_petsc_tests): leaks are not checked in these runs.
 gtest_discover_tests(bdem_cli3d_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+
+# The 3D DLSM's studies through the command line: calibrate (closed form and check solve), the
+# plane-strain punch and its comparison with the plane-strain FEM.
+add_executable(bdem_cli3d_studies_tests test_cli_3d_studies.cpp)
+target_link_libraries(bdem_cli3d_studies_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_cli3d_studies_tests PRIVATE BDEM_EXE="$<TARGET_FILE:bdem>"
+  BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bdem_cli3d_studies_tests bdem)
+gtest_discover_tests(bdem_cli3d_studies_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")

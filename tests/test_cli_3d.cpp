@@ -5,7 +5,6 @@
 // block's bond counts; and every command that does not run in 3D refusing it (exit 2).
 #include <gtest/gtest.h>
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +16,7 @@
 #include "statics/StaticSolve.hpp"
 #include "tests/builders.hpp"
 #include "tests/hdf5_read.hpp"
+#include "tests/interior_fit.hpp"
 #include "tests/run_bdem.hpp"
 
 using namespace bdem;
@@ -66,25 +66,9 @@ LibraryReading library_ucs(int nx, int ny, int nz, double r) {
   const DofMap dofs = test::pressed_cubic_dofs(m, nx, ny, nz);
   CholmodSolver solver("amd");
   const StaticResult s = solve_static(m, dofs, solver);
-  const Particles& P = m.particles;
   const double L[3] = {nx * kD, ny * kD, nz * kD};
-  std::vector<Eigen::Vector4d> rows;
-  std::vector<Eigen::Vector3d> us;
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    const double x[3] = {P.x[p], P.y[p], P.z[p]};
-    bool inside = true;
-    for (int a = 0; a < 3; ++a)
-      inside = inside && x[a] >= L[a] / 4 && x[a] <= 3 * L[a] / 4;
-    if (!inside) continue;
-    rows.emplace_back(1, x[0] - L[0] / 2, x[1] - L[1] / 2, x[2] - L[2] / 2);
-    us.emplace_back(s.u[3 * p], s.u[3 * p + 1], s.u[3 * p + 2]);
-  }
-  Eigen::MatrixXd A(rows.size(), 4), U(rows.size(), 3);
-  for (std::size_t k = 0; k < rows.size(); ++k)
-    A.row(k) = rows[k].transpose(), U.row(k) = us[k].transpose();
-  const Eigen::MatrixXd G = A.colPivHouseholderQr().solve(U);
-  const double F = s.reactions[1].normal;
-  return {-G(1, 0) / G(2, 1), -G(3, 2) / G(2, 1), F / (L[0] * L[2]) / std::abs(G(2, 1))};
+  const test::InteriorFit f = test::interior_fit(m.particles, s.u, L, s.reactions[1].normal);
+  return {f.nu_x, f.nu_z, f.E_fit};
 }
 
 } // namespace
@@ -230,10 +214,12 @@ TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
       {"explicit " + c.string(), "bdem explicit does not run on one yet"},
       {"crosscheck " + c.string(), "bdem crosscheck does not run on one yet"},
       {"sweep " + c.string() + " --vary bonds.kn=1e9,2e9 --no-plot", "bdem sweep does not run"},
-      {"calibrate " + c.string() + " --E 1e9 --nu 0.2", "bdem calibrate does not run"},
-      {"compare " + c.string() + " --set test.type=punch --no-plot", "bdem compare does not run"},
+      {"compare " + c.string() + " --no-plot", "bdem compare needs a boundary value problem"},
+      {"compare " + c.string() + " --set test.type=punch --no-plot",
+       "the punch of a 3D model runs in plane strain only"},
       {"strength " + c.string() + " --set bonds.tensile_strength=1e6", "bdem strength does not"},
-      {"static " + c.string() + " --set test.type=punch", "test.type = \"punch\" does not run"},
+      {"static " + c.string() + " --set test.type=punch", "test.plane = \"stress\": the punch"},
+      {"static " + c.string() + " --set test.type=brazilian", "test.type = \"brazilian\" does not"},
       {"explicit " + c.string() + " --set test.type=cutting", "bdem explicit does not run"},
       {"static " + c.string() + " --set bonds.law=bonded_disk",
        "bonds.law = \"bonded_disk\" is a law of 2D particles, and packing.type = \"cubic\""},
@@ -243,7 +229,7 @@ TEST_F(Cli3d, WhatDoesNotRunIn3dRefusesIt) {
       {"static " + c.string() + " --set bonds.gap=1", "bonds.gap is only for packing.type other"},
       {"static " + tri.string() + " --set packing.nx=5", "packing.nx is only for packing.type = "},
       {"static " + tri.string() + " --set bonds.law=bonded_disk --set test.plane=strain",
-       "test.plane = \"strain\" is for the UCS of a 3D model"},
+       "test.plane = \"strain\" is for the UCS or the punch of a 3D model"},
       {"static " + c.string() + " --set bonds.floppy=zero", "bonds.floppy = \"zero\" is for 2D"},
       {"static " + tri.string() + " --set bonds.law=bonded_disk --set bonds.ks_ratio=-0.1",
        "bonds.ks_ratio: must be >= 0 for bonds.law = \"bonded_disk\""},
