@@ -118,6 +118,7 @@ Ucs3dStaticRun run_ucs3d_static_solve(const CaseConfig& c, const std::string& ou
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
                   {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},
                   {"total", since(t_start)}};
+  if (r.matrix_free) j["seconds"]["checks"] = r.check_seconds; // the interactions' action
   check_static_solve(r, residual_bound(solver));
   check_ucs3d_reading(c, u);
   require_finite(j);
