@@ -15,15 +15,6 @@
 #include "statics/solver_input.hpp"
 
 namespace bdem {
-namespace {
-double norm(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v)
-    s += x * x;
-  return std::sqrt(s);
-}
-} // namespace
-
 DofMap model_unknowns(const Model& m) {
   return DofMap(m.particles.size(), m.layout, bond_law_style(m.law.name).stiff_components(m.law));
 }

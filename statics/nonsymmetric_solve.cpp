@@ -12,17 +12,12 @@
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/diagnose_mechanism.hpp"
 #include "statics/nonsymmetric_stability.hpp"
+#include "statics/solve_checks.hpp"
 #include "statics/solver_input.hpp"
 
 namespace bdem {
 
 namespace {
-double norm(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v)
-    s += x * x;
-  return std::sqrt(s);
-}
 
 // A singular non-symmetric K, located: the DLSM's two readings of Eq. 28 have the same
 // zero-energy motions (those that leave every bond's u_n and u_s zero: unpinned rigid motions,

@@ -9,14 +9,12 @@
 #include "parallel/petsc_runtime.hpp"
 
 namespace bdem {
-namespace {
 double norm(const std::vector<double>& v) {
   double s = 0;
   for (double x : v)
     s += x * x;
   return std::sqrt(s);
 }
-} // namespace
 
 // The checks and measures after a solve, whichever way it went.
 void finish_static(const Model& model, const DofMap& dofs, const std::vector<double>& f,

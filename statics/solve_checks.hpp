@@ -9,6 +9,9 @@
 
 namespace bdem {
 
+/// ||v||_2.
+double norm(const std::vector<double>& v);
+
 /// The load of the prescribed wall displacements (and gravity) on the unknowns; a ModelError
 /// when nothing loads the model.
 std::vector<double> static_load(const Model& model, const DofMap& dofs);
