@@ -21,8 +21,14 @@
 #include "interactions/law_registry.hpp"
 #include "statics/StaticSolve.hpp"
 #include "tests/builders.hpp"
+#include "tests/dlsm_fixtures.hpp"
 
 using namespace bdem;
+using test::dense;
+using test::internal_force;
+using test::kRotation;
+using test::kShift;
+using test::kStrain;
 
 namespace {
 struct Block {
@@ -38,37 +44,15 @@ struct Block {
   }
   /// u = t + H x at every particle.
   std::vector<double> affine(const double H[9], const double t[3]) const {
-    const Particles& P = m.particles;
-    std::vector<double> u(3 * P.size());
-    for (std::size_t p = 0; p < P.size(); ++p) {
-      const double x[3] = {P.x[p], P.y[p], P.z[p]};
-      for (int a = 0; a < 3; ++a)
-        u[3 * p + a] = t[a] + H[3 * a] * x[0] + H[3 * a + 1] * x[1] + H[3 * a + 2] * x[2];
-    }
-    return u;
+    return test::affine_field(m.particles, H, t);
   }
 };
-
-std::vector<double> internal_force(const Interaction& in, const std::vector<double>& u) {
-  std::vector<double> r(u.size(), 0.0);
-  for (std::size_t k = 0; k < in.size(); ++k)
-    in.add_internal_force(k, u.data(), r.data());
-  return r;
-}
 
 double max_abs(const std::vector<double>& v) {
   double s = 0;
   for (double a : v)
     s = std::max(s, std::abs(a));
   return s;
-}
-
-Eigen::MatrixXd dense(const SymmetricMatrix& K) {
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(K.n, K.n);
-  for (long col = 0; col < K.n; ++col)
-    for (long k = K.colptr[col]; k < K.colptr[col + 1]; ++k)
-      D(K.rowind[k], col) = D(col, K.rowind[k]) = K.values[k];
-  return D;
 }
 
 Eigen::MatrixXd assembled(const Model& m) {
@@ -78,11 +62,6 @@ Eigen::MatrixXd assembled(const Model& m) {
   return dense(a.matrix());
 }
 
-// An arbitrary symmetric strain and an arbitrary skew rotation, of size 1e-3.
-const double kStrain[9] = {1.0e-3,  0.4e-3,  -0.7e-3, 0.4e-3, -0.6e-3,
-                           0.25e-3, -0.7e-3, 0.25e-3, 0.8e-3};
-const double kRotation[9] = {0, -0.9e-3, 0.3e-3, 0.9e-3, 0, -0.5e-3, -0.3e-3, 0.5e-3, 0};
-const double kShift[3] = {0.3, -0.2, 0.1};
 } // namespace
 
 // (a) A uniform strain u = E x + t: every particle's local strain is E, faces, edges and corners

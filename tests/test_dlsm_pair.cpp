@@ -26,9 +26,15 @@
 #include "statics/StaticSolve.hpp"
 #include "statics/nonsymmetric_solve.hpp"
 #include "tests/builders.hpp"
+#include "tests/dlsm_fixtures.hpp"
 #include "tests/interior_fit.hpp"
 
 using namespace bdem;
+using test::dense;
+using test::internal_force;
+using test::kRotation;
+using test::kShift;
+using test::kStrain;
 
 namespace {
 Model block(int nx, int ny, int nz, double r, DlsmShear reading) {
@@ -44,40 +50,10 @@ int depth(std::size_t p, int nx, int ny, int nz) {
   return std::min({ix, nx - 1 - ix, iy, ny - 1 - iy, iz, nz - 1 - iz});
 }
 
-std::vector<double> affine(const Model& m, const double H[9], const double t[3]) {
-  const Particles& P = m.particles;
-  std::vector<double> u(3 * P.size());
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    const double x[3] = {P.x[p], P.y[p], P.z[p]};
-    for (int a = 0; a < 3; ++a)
-      u[3 * p + a] = t[a] + H[3 * a] * x[0] + H[3 * a + 1] * x[1] + H[3 * a + 2] * x[2];
-  }
-  return u;
-}
-
-std::vector<double> internal_force(const Interaction& in, const std::vector<double>& u) {
-  std::vector<double> r(u.size(), 0.0);
-  for (std::size_t k = 0; k < in.size(); ++k)
-    in.add_internal_force(k, u.data(), r.data());
-  return r;
-}
-
-Eigen::MatrixXd dense(const SparseMatrix& K) {
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(K.n, K.n);
-  for (long col = 0; col < K.n; ++col)
-    for (long k = K.colptr[col]; k < K.colptr[col + 1]; ++k)
-      D(K.rowind[k], col) = K.values[k];
-  return D;
-}
-
 Eigen::MatrixXd general(const Model& m) {
   return dense(assemble_general(m, model_unknowns(m)));
 }
 
-const double kStrain[9] = {1.0e-3,  0.4e-3,  -0.7e-3, 0.4e-3, -0.6e-3,
-                           0.25e-3, -0.7e-3, 0.25e-3, 0.8e-3};
-const double kRotation[9] = {0, -0.9e-3, 0.3e-3, 0.9e-3, 0, -0.5e-3, -0.3e-3, 0.5e-3, 0};
-const double kShift[3] = {0.3, -0.2, 0.1};
 const double kBondForce = 1e9 * 1e-3 * 20; // kn |E| d
 } // namespace
 
@@ -168,7 +144,7 @@ TEST(DlsmPair, ItsStiffnessIsNotSymmetricAndAtZeroShearIsTheEnergyReadings) {
 TEST(DlsmPair, RigidMotionsMoveNoForce) {
   const Model m = block(5, 4, 3, 0.3, DlsmShear::Pair);
   const DlsmBonds law(m);
-  const auto f = internal_force(law, affine(m, kRotation, kShift));
+  const auto f = internal_force(law, test::affine_field(m.particles, kRotation, kShift));
   EXPECT_LT(Eigen::Map<const Eigen::VectorXd>(f.data(), f.size()).cwiseAbs().maxCoeff(),
             1e-10 * kBondForce);
   for (const double r : {0.3, -0.3}) {
@@ -204,7 +180,7 @@ TEST(DlsmPair, AUniformStrainBalancesOneLayerBelowTheSurface) {
   for (const double r : {0.3, -0.3}) {
     const Model p = block(nx, ny, nz, r, DlsmShear::Pair),
                 e = block(nx, ny, nz, r, DlsmShear::Energy);
-    const auto u = affine(p, kStrain, kShift);
+    const auto u = test::affine_field(p.particles, kStrain, kShift);
     const auto fp = internal_force(DlsmBonds(p), u), fe = internal_force(DlsmBonds(e), u);
     double one_layer[2] = {0, 0}, surface[2] = {0, 0}, surface_diff = 0;
     for (std::size_t q = 0; q < p.particles.size(); ++q) {

@@ -13,8 +13,10 @@
 #include "statics/nonsymmetric_solve.hpp"
 #include "statics/nonsymmetric_stability.hpp"
 #include "tests/builders.hpp"
+#include "tests/dlsm_fixtures.hpp"
 
 using namespace bdem;
+using test::dense;
 
 namespace {
 constexpr int kNx = 4, kNy = 6, kNz = 4;
@@ -25,14 +27,6 @@ Model pressed(double r) {
   m.law.dlsm_shear = DlsmShear::Pair;
   test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
   return m;
-}
-
-Eigen::MatrixXd dense(const SparseMatrix& K) {
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(K.n, K.n);
-  for (long col = 0; col < K.n; ++col)
-    for (long k = K.colptr[col]; k < K.colptr[col + 1]; ++k)
-      D(K.rowind[k], col) = K.values[k];
-  return D;
 }
 
 struct Spectra {
