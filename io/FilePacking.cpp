@@ -43,6 +43,17 @@ std::string centre_text(double x, double y) {
   return s;
 }
 
+/// "(x, y)" or "(x, y, z)" of the `cols` coordinates at c.
+std::string position_text(const double* c, std::size_t cols) {
+  std::string s(1, '(');
+  for (std::size_t k = 0; k < cols; ++k) {
+    if (k) s += ", ";
+    s += format_double(c[k]);
+  }
+  s += ')';
+  return s;
+}
+
 /// Two disks on one centre give a zero-length bond direction, which no later stage can recover
 /// from; catching it here lets the message point at the file. A sort keeps it O(n log n).
 struct Duplicates {
@@ -363,32 +374,46 @@ Particles read_hdf5_particles(const std::string& path, double density) {
                           path + ": cannot open as HDF5");
   require_link(file.get(), path, "/particles", "group");
 
-  const std::vector<double> position =
-      read_doubles(file.get(), path, "/particles/position", "n x 2 doubles",
-                   [](const std::vector<hsize_t>& d) { return d.size() == 2 && d[1] == 2; });
-  const std::size_t n = position.size() / 2;
+  // n x 2: disks; n x 3: spheres (a 3D model's result.h5), bonded like the CSV's x, y, z, r rows.
+  std::size_t cols = 0;
+  const std::vector<double> position = read_doubles(
+      file.get(), path, "/particles/position", "n x 2 (disks) or n x 3 (spheres) doubles",
+      [&cols](const std::vector<hsize_t>& d) {
+        cols = d.size() == 2 ? static_cast<std::size_t>(d[1]) : 0;
+        return cols == 2 || cols == 3;
+      });
+  const std::size_t n = position.size() / cols;
   const std::vector<double> radius =
       read_doubles(file.get(), path, "/particles/radius",
                    std::to_string(n) + " doubles (n, as in /particles/position)",
                    [n](const std::vector<hsize_t>& d) { return d.size() == 1 && d[0] == n; });
-  if (n == 0) throw PackingFileError(path + ": no disks (/particles/position is empty)");
+  if (n == 0)
+    throw PackingFileError(path + (cols == 3 ? ": no spheres" : ": no disks") +
+                           " (/particles/position is empty)");
 
   Particles p;
   p.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const double x = position[2 * k], y = position[2 * k + 1], r = radius[k];
+    const double* c = &position[cols * k];
+    const double r = radius[k];
     const std::string particle = path + ": particle " + std::to_string(k) + " (0-based)";
-    if (!std::isfinite(x) || !std::isfinite(y))
-      throw PackingFileError(particle + ": position " + centre_text(x, y) + " is not finite");
+    const bool finite =
+        std::isfinite(c[0]) && std::isfinite(c[1]) && (cols == 2 || std::isfinite(c[2]));
+    if (!finite)
+      throw PackingFileError(particle + ": position " + position_text(c, cols) + " is not finite");
     if (!(std::isfinite(r) && r > 0))
       throw PackingFileError(particle + ": radius must be finite and > 0, got " + format_double(r));
-    p.add(x, y, r, density);
+    if (cols == 3)
+      p.add_sphere(c[0], c[1], c[2], r, density);
+    else
+      p.add(c[0], c[1], r, density);
   }
 
   if (const Duplicates d = find_duplicates(p); d.count > 0) {
+    const double second[3] = {p.x[d.second], p.y[d.second], p.is_3d() ? p.z[d.second] : 0.0};
     std::string what = path + ": particles " + std::to_string(d.first) + " and " +
                        std::to_string(d.second) + " (0-based) have the same centre " +
-                       centre_text(p.x[d.second], p.y[d.second]);
+                       position_text(second, cols);
     if (d.count > 1)
       what += "; " + std::to_string(d.count) + " particles in all repeat an earlier centre";
     throw PackingFileError(what);

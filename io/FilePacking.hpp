@@ -16,8 +16,8 @@ struct PackingFileError : std::runtime_error {
 
 /// CSV: one disk per line "x, y, r" (comma separated, optional spaces); an optional header line
 /// whose fields are not numbers (e.g. "x,y,r"); blank lines and lines starting with '#' skipped.
-/// HDF5 (file name ending in .h5 or .hdf5): /particles/position (n x 2) and /particles/radius (n),
-/// as bdem writes them (see io/ResultWriter.hpp).
+/// HDF5 (file name ending in .h5 or .hdf5): /particles/position (n x 2 disks, n x 3 spheres) and
+/// /particles/radius (n), as bdem writes them (see io/ResultWriter.hpp).
 ///
 /// Every coordinate must be finite, every radius > 0, and no two disks may share a centre. CSV
 /// errors read "PATH:LINE: what", with the count and the first lines of all malformed rows when

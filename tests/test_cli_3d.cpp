@@ -314,10 +314,11 @@ TEST_F(Cli3d, PairReadingIsSolvedByUmfpack) {
 }
 } // namespace
 
-// packing.type = "file" with x, y, z, r rows: the 6 x 8 x 6 lattice written to a CSV and read
-// back, bonded by Eq. 12 at bonds.gap = d / 2 (between the edge diagonal's (sqrt 2 - 1) d and
-// the body diagonal's (sqrt 3 - 1) d), is the cubic packing's model: the same bonds and readings.
-// A file of the other dimension than the law's, and bonds.target_cn, are refused by key.
+// packing.type = "file" with x, y, z, r rows: the 6 x 8 x 6 lattice written to a CSV (and the
+// cubic run's result.h5) and read back, bonded by Eq. 12 at bonds.gap = d / 2 (between the edge
+// diagonal's (sqrt 2 - 1) d and the body diagonal's (sqrt 3 - 1) d), is the cubic packing's model:
+// the same bonds and readings. A file of the other dimension than the law's, and bonds.target_cn,
+// are refused by key.
 TEST_F(Cli3d, FilePackingOfSpheresReadsTheLatticeBack) {
   const CubicPacking lattice{6, 8, 6};
   const Particles p = lattice.build();
@@ -335,14 +336,22 @@ TEST_F(Cli3d, FilePackingOfSpheresReadsTheLatticeBack) {
       "\"ucs\"\ndisplacement = 0.01\n";
   const nlohmann::json f = run_static(write_case("from_file", from_file));
   const nlohmann::json c = run_static(write_case("cubic", block_case(6, 8, 6, 0.2)));
+  // The cubic run's own result.h5 (/particles/position n x 3) as the packing file.
+  std::string from_h5 = from_file;
+  from_h5.replace(from_h5.find(csv.string()), csv.string().size(),
+                  (last_out_ / "result.h5").string());
+  const nlohmann::json h = run_static(write_case("from_h5", from_h5));
   ASSERT_FALSE(f.is_null());
   ASSERT_FALSE(c.is_null());
-  EXPECT_EQ(f["dimension"], 3);
-  EXPECT_EQ(f["bonds"], c["bonds"]);
-  EXPECT_EQ(f["measuring_points"], c["measuring_points"]);
-  for (const char* k : {"nu", "E", "nu_fit", "nu_fit_z", "E_fit", "top_wall_force"})
-    EXPECT_NEAR(f[k].get<double>() / c[k].get<double>(), 1, 1e-9) << k;
-  EXPECT_FALSE(f.contains("affine_theory")); // the lattice's theory is the cubic packing's
+  ASSERT_FALSE(h.is_null());
+  for (const nlohmann::json* read : {&f, &h}) {
+    EXPECT_EQ((*read)["dimension"], 3);
+    EXPECT_EQ((*read)["bonds"], c["bonds"]);
+    EXPECT_EQ((*read)["measuring_points"], c["measuring_points"]);
+    for (const char* k : {"nu", "E", "nu_fit", "nu_fit_z", "E_fit", "top_wall_force"})
+      EXPECT_NEAR((*read)[k].get<double>() / c[k].get<double>(), 1, 1e-9) << k;
+    EXPECT_FALSE(read->contains("affine_theory")); // the lattice's theory is the cubic packing's
+  }
   const std::string out = " --out " + (base_ / "refused").string();
   std::string by_cn = from_file;
   by_cn.replace(by_cn.find("gap = 10"), 8, "target_cn = 14");

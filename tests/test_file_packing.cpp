@@ -277,11 +277,13 @@ TEST_F(FilePacking, ResultH5RoundTripsExactly) {
 
 TEST_F(FilePacking, WrongShapesAreReportedQuietly) {
   testing::internal::CaptureStderr();
-  const std::string three_cols = write_h5("cols.h5", {2, 3}, {0, 0, 0, 1, 1, 1}, {2}, {0.5, 0.5});
-  EXPECT_EQ(error_of(three_cols),
-            three_cols + ": /particles/position: expected n x 2 doubles, got 2 x 3");
+  const std::string four_cols =
+      write_h5("cols.h5", {2, 4}, {0, 0, 0, 0, 1, 1, 1, 1}, {2}, {0.5, 0.5});
+  EXPECT_EQ(error_of(four_cols), four_cols + ": /particles/position: expected n x 2 (disks) or "
+                                             "n x 3 (spheres) doubles, got 2 x 4");
   const std::string flat = write_h5("flat.h5", {4}, {0, 0, 1, 1}, {2}, {0.5, 0.5});
-  EXPECT_EQ(error_of(flat), flat + ": /particles/position: expected n x 2 doubles, got 4");
+  EXPECT_EQ(error_of(flat), flat + ": /particles/position: expected n x 2 (disks) or n x 3 "
+                                   "(spheres) doubles, got 4");
   const std::string short_radius = write_h5("short.h5", {2, 2}, {0, 0, 1, 1}, {1}, {0.5});
   EXPECT_EQ(error_of(short_radius),
             short_radius +
@@ -291,6 +293,8 @@ TEST_F(FilePacking, WrongShapesAreReportedQuietly) {
   EXPECT_HAS(error_of(column_radius), "got 2 x 1");
   const std::string empty = write_h5("empty.h5", {0, 2}, {}, {0}, {});
   EXPECT_EQ(error_of(empty), empty + ": no disks (/particles/position is empty)");
+  const std::string no_spheres = write_h5("empty3.h5", {0, 3}, {}, {0}, {});
+  EXPECT_EQ(error_of(no_spheres), no_spheres + ": no spheres (/particles/position is empty)");
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
 }
 
@@ -324,8 +328,9 @@ TEST_F(FilePacking, MissingDatasetsAndForeignFilesAreReportedQuietly) {
     hdf5::write_dataset(file.get(), "/particles/position", type.get(), type.get(), {2, 2},
                         chars.data());
   }
-  EXPECT_EQ(error_of(text.string()),
-            text.string() + ": /particles/position: expected n x 2 doubles, got non-numeric data");
+  EXPECT_EQ(error_of(text.string()), text.string() + ": /particles/position: expected n x 2 "
+                                                     "(disks) or n x 3 (spheres) doubles, got "
+                                                     "non-numeric data");
 
   const std::string not_hdf5 = write("not.h5", "x,y,r\n0,0,1\n");
   EXPECT_HAS(error_of(not_hdf5), not_hdf5 + ": cannot open as HDF5");
@@ -350,6 +355,31 @@ TEST_F(FilePacking, BadValuesInHdf5AreNamedByParticle) {
   EXPECT_HAS(error_of(nan_pos), nan_pos + ": particle 1 (0-based): position (1, nan)");
   const std::string dup = write_h5("dup.h5", {3, 2}, {0, 0, 1, 1, 0, 0}, {3}, {0.5, 0.5, 0.5});
   EXPECT_EQ(error_of(dup), dup + ": particles 0 and 2 (0-based) have the same centre (0, 0)");
+  // Spheres (n x 3) are named by their three coordinates.
+  const std::string nan_z = write_h5("nan3.h5", {2, 3}, {0, 0, 0, 1, 1, std::nan("")}, {2}, {1, 1});
+  EXPECT_HAS(error_of(nan_z), nan_z + ": particle 1 (0-based): position (1, 1, nan)");
+  const std::string dup3 =
+      write_h5("dup3.h5", {3, 3}, {0, 0, 1, 0, 0, 2, 0, 0, 1}, {3}, {0.5, 0.5, 0.5});
+  EXPECT_EQ(error_of(dup3), dup3 + ": particles 0 and 2 (0-based) have the same centre (0, 0, 1)");
+}
+
+// n x 3 positions are spheres: the values exactly, the sphere's mass and inertia
+// (4/3 pi r^3 rho, 2/5 m r^2), and a 3D model (z filled) where n x 2 gives disks.
+TEST_F(FilePacking, SpheresFromHdf5ReadExactly) {
+  const std::string path =
+      write_h5("spheres.h5", {2, 3}, {0, 0, 0, 1, 0.5, 0.25}, {2}, {0.5, 0.125});
+  const Particles p = read_packing_file(path, 2000);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_TRUE(p.is_3d());
+  EXPECT_EQ(p.x[1], 1);
+  EXPECT_EQ(p.y[1], 0.5);
+  EXPECT_EQ(p.z[1], 0.25);
+  EXPECT_EQ(p.radius[1], 0.125);
+  const double r = 0.125, m = 2000 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  EXPECT_DOUBLE_EQ(p.mass[1], m);
+  EXPECT_DOUBLE_EQ(p.inertia[1], 0.4 * m * r * r);
+  EXPECT_FALSE(
+      read_packing_file(write_h5("disks.h5", {2, 2}, {0, 0, 1, 0}, {2}, {0.5, 0.5}), 2000).is_3d());
 }
 
 } // namespace
