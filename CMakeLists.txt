@@ -115,7 +115,8 @@ function(bdem_folder folder)
 endfunction()
 
 bdem_folder(parallel SOURCES parallel/petsc_runtime.cpp LINKS petsc::petsc)
-bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp linalg/SparseMatrix.cpp)
+bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp linalg/SparseMatrix.cpp
+  linalg/lowest_eigenpair.cpp)
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
   model/Bonds.cpp model/Walls.cpp model/spatial_order.cpp
@@ -142,7 +143,8 @@ bdem_folder(solvers USES linalg parallel SOURCES
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp statics/instability.cpp
   statics/nonsymmetric_solve.cpp statics/nonsymmetric_stability.cpp
-  statics/solve_checks.cpp statics/matrix_free_solve.cpp)
+  statics/solve_checks.cpp statics/matrix_free_solve.cpp
+  statics/matrix_free_instability.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
   explicit/checkpoint_state.cpp)

@@ -106,6 +106,12 @@ public:
   virtual void factor_operator(const LinearOperator&, BlockSystem) {
     throw std::logic_error(name() + " does not solve with an operator");
   }
+  /// z = M^-1 r by the preconditioner of the last factor_operator() (an approximate inverse of
+  /// the operator, symmetric positive definite): what an eigensolver on the operator uses to
+  /// find its lowest mode (statics/matrix_free_instability). Backends without one throw.
+  virtual std::vector<double> precondition(const std::vector<double>&) {
+    throw std::logic_error(name() + " has no preconditioner to apply");
+  }
   /// True when the last factorisation hints at a (numerically) singular matrix that did not
   /// stop it: a pivot at round-off level. The caller then looks for a mechanism.
   virtual bool suspect_singular() const { return false; }

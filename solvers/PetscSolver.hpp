@@ -42,6 +42,9 @@ public:
   /// rows of `preconditioner` (petsc_operator.cpp).
   bool takes_operator() const override { return true; }
   void factor_operator(const LinearOperator& A, BlockSystem preconditioner) override;
+  /// The KSP's preconditioner type, set up on the stand-in alone (symmetric positive definite),
+  /// applied; on one process (petsc_operator.cpp).
+  std::vector<double> precondition(const std::vector<double>& r) override;
 
   struct System; ///< the PETSc objects and the numbering (petsc_system.hpp)
 

@@ -82,4 +82,39 @@ void PetscSolver::factor_operator(const LinearOperator& A, BlockSystem precondit
   stats_.probe_seconds = seconds_since(t0);
 }
 
+std::vector<double> PetscSolver::precondition(const std::vector<double>& r) {
+  System& S = *sys_;
+  if (!S.ksp || !S.op) throw std::logic_error("PetscSolver::precondition before factor_operator");
+  if (static_cast<long>(r.size()) != S.n)
+    throw std::invalid_argument("PetscSolver::precondition: a vector of the wrong size");
+  if (!S.stand_in_pc) {
+    PC main = nullptr;
+    PCType type = nullptr;
+    const char* prefix = nullptr;
+    petsc_check(KSPGetPC(S.ksp, &main), "KSPGetPC");
+    petsc_check(PCGetType(main, &type), "PCGetType");
+    petsc_check(PCGetOptionsPrefix(main, &prefix), "PCGetOptionsPrefix");
+    petsc_check(PCCreate(PETSC_COMM_WORLD, &S.stand_in_pc), "PCCreate");
+    petsc_check(PCSetOptionsPrefix(S.stand_in_pc, prefix), "PCSetOptionsPrefix");
+    petsc_check(PCSetType(S.stand_in_pc, type), "PCSetType");
+    petsc_check(PCSetOperators(S.stand_in_pc, S.M, S.M), "PCSetOperators");
+    petsc_check(PCSetUp(S.stand_in_pc), "PCSetUp");
+  }
+  PC pc = S.stand_in_pc;
+  PetscScalar* a = nullptr;
+  petsc_check(VecSet(S.b, 0.0), "VecSet"); // the padding rows: no load
+  petsc_check(VecGetArray(S.b, &a), "VecGetArray");
+  for (long i = 0; i < S.n; ++i)
+    a[S.pad[i]] = r[i];
+  petsc_check(VecRestoreArray(S.b, &a), "VecRestoreArray");
+  petsc_check(PCApply(pc, S.b, S.r), "PCApply");
+  std::vector<double> z(r.size());
+  const PetscScalar* za = nullptr;
+  petsc_check(VecGetArrayRead(S.r, &za), "VecGetArrayRead");
+  for (long i = 0; i < S.n; ++i)
+    z[i] = za[S.pad[i]];
+  petsc_check(VecRestoreArrayRead(S.r, &za), "VecRestoreArrayRead");
+  return z;
+}
+
 } // namespace bdem

@@ -11,6 +11,7 @@ namespace bdem {
 void PetscSolver::System::release() {
   if (petsc_alive()) { // else PETSc finished first (at exit): its memory went with it
     if (ksp) KSPDestroy(&ksp);
+    if (stand_in_pc) PCDestroy(&stand_in_pc);
     if (M) MatDestroy(&M);
     if (A) MatDestroy(&A);
     if (x) VecDestroy(&x);
@@ -21,7 +22,7 @@ void PetscSolver::System::release() {
     if (to_ghosts) VecScatterDestroy(&to_ghosts);
     if (x_ghost) VecDestroy(&x_ghost);
   }
-  ksp = nullptr, M = nullptr, A = nullptr, x = b = r = x_all = x_ghost = nullptr;
+  ksp = nullptr, stand_in_pc = nullptr, M = nullptr, A = nullptr, x = b = r = x_all = x_ghost = nullptr;
   to_all = to_ghosts = nullptr;
   op = nullptr;
   part = false;

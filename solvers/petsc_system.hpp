@@ -35,6 +35,10 @@ struct PetscSolver::System {
   const LinearOperator* op = nullptr;
   std::vector<double> op_x, op_y; ///< the operator's vectors, in the caller's unknowns
   KSP ksp = nullptr;
+  /// precondition(): the KSP's preconditioner type set up on (M, M), the stand-in alone (the
+  /// KSP's own smooths with the operator on the finest level, which an eigensolver looking for
+  /// a negative mode must not), made on first use.
+  PC stand_in_pc = nullptr;
   Vec x = nullptr, b = nullptr, r = nullptr;
   Vec x_all = nullptr;         ///< the whole solution, on every rank (a whole problem on P ranks)
   VecScatter to_all = nullptr; ///< x -> x_all

@@ -66,9 +66,7 @@ double stability_limit(const Model& m, const DofMap& dofs, LinearSolver& solver)
   return works;
 }
 
-std::string describe_instability(const Model& m, const DofMap& dofs, const SymmetricMatrix& K,
-                                 const Mechanism& mech, LinearSolver& solver) {
-  const ModePlaces w = mode_places(m, K, mech.mode);
+std::string instability_text(const Model& m, const ModePlaces& w, double limit) {
   const bool three = m.particles.is_3d();
   char buf[512];
   std::string s = "the stiffness matrix is not positive definite: the model is unstable, a mode "
@@ -93,12 +91,10 @@ std::string describe_instability(const Model& m, const DofMap& dofs, const Symme
     s += buf;
   }
   if (m.law.ks < 0 && m.law.kn > 0) {
-    // A bisection reassembles K a dozen times: for the models whose K fits a direct solver.
-    const double r = dofs.size() <= 300000 ? stability_limit(m, dofs, solver) : NAN;
-    if (std::isfinite(r))
+    if (std::isfinite(limit))
       std::snprintf(buf, sizeof buf,
-                    ". This model is stable for ks/kn above %.4f (bonds.ks_ratio; it has %.4f)", r,
-                    m.law.ks / m.law.kn);
+                    ". This model is stable for ks/kn above %.4f (bonds.ks_ratio; it has %.4f)",
+                    limit, m.law.ks / m.law.kn);
     else
       std::snprintf(buf, sizeof buf,
                     ". Its shear stiffness is negative (ks/kn = %.4f, bonds.ks_ratio): raise it",
@@ -106,6 +102,14 @@ std::string describe_instability(const Model& m, const DofMap& dofs, const Symme
     s += buf;
   }
   return s;
+}
+
+std::string describe_instability(const Model& m, const DofMap& dofs, const SymmetricMatrix& K,
+                                 const Mechanism& mech, LinearSolver& solver) {
+  // A bisection reassembles K a dozen times: for the models whose K fits a direct solver.
+  const bool bisect = m.law.ks < 0 && m.law.kn > 0 && dofs.size() <= 300000;
+  return instability_text(m, mode_places(m, K, mech.mode),
+                          bisect ? stability_limit(m, dofs, solver) : NAN);
 }
 
 } // namespace bdem

@@ -34,6 +34,10 @@ ModePlaces mode_places(const Model& m, const std::vector<long>& node_ptr,
 /// `solver` is left holding another factor.
 double stability_limit(const Model& m, const DofMap& dofs, LinearSolver& solver);
 
+/// The words of both diagnoses (assembled, matrix-free): where the mode lives, the particle it
+/// moves most and, for a negative ks, the limit (NaN: not found).
+std::string instability_text(const Model& m, const ModePlaces& w, double limit);
+
 /// The static solve's error message for an indefinite K (mech.indefinite).
 std::string describe_instability(const Model& m, const DofMap& dofs, const SymmetricMatrix& K,
                                  const Mechanism& mech, LinearSolver& solver);

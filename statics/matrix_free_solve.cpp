@@ -8,6 +8,7 @@
 
 #include "assembly/MatrixFreeStiffness.hpp"
 #include "assembly/PairwiseBlockRows.hpp"
+#include "statics/matrix_free_instability.hpp"
 #include "statics/solve_checks.hpp"
 #include "statics/solver_input.hpp"
 
@@ -16,6 +17,20 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Below -1e-9 kn an eigenvalue is negative, not a mechanism's zero carried by round-off (the
+// eigenpair's residual tolerance is 1e-6 kn, its value's error about that squared over kn).
+constexpr double kNegative = 1e-9;
+
+// The diagnosis, or nothing found (converged false) when it cannot run (no preconditioner left
+// by a set-up that failed).
+MatrixFreeInstability unstable_mode(const Model& model, const DofMap& dofs, LinearSolver& solver) {
+  try {
+    return find_matrix_free_instability(model, dofs, solver);
+  } catch (const std::exception&) {
+    return {};
+  }
 }
 } // namespace
 
@@ -49,7 +64,14 @@ StaticResult solve_static_matrix_free(const Model& model, const DofMap& dofs, Li
     x = solver.solve(f);
   } catch (const SingularSystem& e) {
     // The backend's check finds a vector of no (or negative) energy: a mechanism, or on a DLSM
-    // with negative ks an unstable mode, which the probe cannot tell apart from the former.
+    // with negative ks an unstable mode, which the probe cannot tell apart from the former. K's
+    // lowest eigenpair can (statics/matrix_free_instability), and says where the mode lives and
+    // from which ks/kn on this block is stable.
+    if (model.law.ks < 0) {
+      const MatrixFreeInstability found = unstable_mode(model, dofs, solver);
+      if (found.lowest < -kNegative * found.scale)
+        throw ModelError(describe_matrix_free_instability(model, dofs, found));
+    }
     if (!e.blocks.empty())
       throw ModelError("the model has a mechanism or an unstable mode (K is singular or not "
                        "positive definite): " +

@@ -6,13 +6,21 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <memory>
 #include <string>
 
+#include "assembly/MatrixFreeStiffness.hpp"
+#include "assembly/PairwiseBlockRows.hpp"
 #include "assembly/assemble_stiffness.hpp"
+#include "linalg/lowest_eigenpair.hpp"
 #include "model/CubicPacking.hpp"
 #include "solvers/CholmodSolver.hpp"
+#include "solvers/PetscSolver.hpp"
 #include "statics/StaticSolve.hpp"
 #include "statics/instability.hpp"
+#include "statics/matrix_free_instability.hpp"
+#include "statics/matrix_free_solve.hpp"
+#include "statics/solver_input.hpp"
 #include "tests/builders.hpp"
 
 using namespace bdem;
@@ -94,6 +102,130 @@ TEST(Instability, TheUnstableModeIsTheLowestEigenvectorOnTheSurface) {
   const ModePlaces w = mode_places(b.m, K, std::vector<double>(v.data(), v.data() + v.size()));
   EXPECT_NEAR(w.interior + w.faces + w.edges + w.corners, 1.0, 1e-12);
   EXPECT_GT(w.faces + w.edges + w.corners, 0.9);
+}
+
+// The matrix-free solve (no K assembled: the paper's block does not fit a direct solver) says
+// the same: LOBPCG on the operator, preconditioned on the solve's stand-in, finds the dense
+// lowest eigenpair, the message places it on the surface, and its Newton limit is where the
+// dense spectrum changes sign.
+TEST(Instability, TheMatrixFreeSolveSaysWhereAndFromWhichKsItIsUnstable) {
+  const PressedBlock b(-0.6);
+  PetscSolver petsc;
+  std::string what;
+  try {
+    solve_static_matrix_free(b.m, b.dofs, petsc);
+    ADD_FAILURE() << "an unstable model was solved";
+  } catch (const ModelError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("not positive definite: the model is unstable"), std::string::npos) << what;
+  EXPECT_NE(what.find("faces"), std::string::npos) << what;
+  EXPECT_NE(what.find("moves particle"), std::string::npos) << what;
+  const auto at = what.find("stable for ks/kn above ");
+  ASSERT_NE(at, std::string::npos) << what;
+  const double limit = std::stod(what.substr(at + 23));
+  const auto lowest = [](double r) {
+    const PressedBlock p(r);
+    const auto es = PressedBlock::eigen(p.K());
+    return es.eigenvalues()[0] / es.eigenvalues().maxCoeff();
+  };
+  EXPECT_GT(lowest(limit + 2e-4), 0.0) << limit;
+  EXPECT_LT(lowest(limit - 2e-4), 0.0) << limit;
+
+  // The eigenpair itself, from the preconditioner a set-up on the block leaves (its probe
+  // refuses the block; the operator must outlive the preconditioner, whose finest smoother
+  // applies it).
+  const MatrixFreeStiffness K(b.m, b.dofs);
+  PetscSolver fresh;
+  EXPECT_THROW(
+      fresh.factor_operator(
+          K, block_system(b.m, b.dofs, std::make_unique<PairwiseBlockRows>(b.m, b.dofs, 0))),
+      SingularSystem);
+  const MatrixFreeInstability found = find_matrix_free_instability(b.m, b.dofs, fresh);
+  ASSERT_TRUE(found.converged);
+  const auto es = PressedBlock::eigen(b.K());
+  EXPECT_NEAR(found.lowest, es.eigenvalues()[0], 1e-9 * es.eigenvalues().maxCoeff());
+  const Eigen::VectorXd v = es.eigenvectors().col(0);
+  const Eigen::Map<const Eigen::VectorXd> mode(found.mode.data(), v.size());
+  EXPECT_GT(std::abs(mode.dot(v)), 0.9999);
+  EXPECT_LT(found.iterations, 300) << "a preconditioned eigensolver needs tens of iterations";
+}
+
+// On a larger block the surface's unstable modes cluster and one vector does not settle on the
+// lowest in the iterations allowed: the refusal still says unstable (a vector of negative
+// energy proves it), places it on the surface (the assembled diagnosis of 12 x 14 x 6 at -0.6:
+// faces 72%, edges 18%, interior 10%) and says why it gives no limit, rather than a wrong one.
+TEST(Instability, TheMatrixFreeSolveOfALargerBlockSaysUnstableWithoutAGuessedLimit) {
+  Model m = test::cubic_dlsm_model(12, 14, 6, -0.6);
+  test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
+  const DofMap dofs = test::pressed_cubic_dofs(m, 12, 14, 6);
+  PetscSolver petsc;
+  std::string what;
+  try {
+    solve_static_matrix_free(m, dofs, petsc);
+    ADD_FAILURE() << "an unstable model was solved";
+  } catch (const ModelError& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("the model is unstable, a mode of negative energy lives on the faces"),
+            std::string::npos)
+      << what;
+  const auto at = what.find("interior ");
+  ASSERT_NE(at, std::string::npos) << what;
+  EXPECT_LT(std::stod(what.substr(at + 9)), 20) << what; // per cent: on the surface
+  if (what.find("stable for ks/kn above") == std::string::npos)
+    EXPECT_NE(what.find("no ks/kn limit is given"), std::string::npos) << what;
+}
+
+// LOBPCG against an analytic spectrum: the 1D Laplacian tridiag(-1, 2, -1) shifted by -0.5 has
+// eigenvalues 2 - 2 cos(k pi / (n + 1)) - 0.5, the lowest negative. With the unshifted
+// Laplacian's inverse as preconditioner it takes a few iterations, with none (T = I) hundreds,
+// to the same pair.
+TEST(LowestEigenpair, FindsTheLowestOfAShiftedLaplacian) {
+  const long n = 120;
+  struct Laplacian final : LinearOperator {
+    Laplacian(long size, double s) : n(size), shift(s) {}
+    long n;
+    double shift;
+    long size() const override { return n; }
+    void apply(const double* x, double* y) const override {
+      for (long i = 0; i < n; ++i)
+        y[i] = (2 + shift) * x[i] - (i > 0 ? x[i - 1] : 0) - (i + 1 < n ? x[i + 1] : 0);
+    }
+  };
+  const Laplacian A(n, -0.5);
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
+  for (long i = 0; i < n; ++i) {
+    L(i, i) = 2;
+    if (i > 0) L(i, i - 1) = L(i - 1, i) = -1;
+  }
+  const Eigen::LLT<Eigen::MatrixXd> inverse(L);
+  const Preconditioner exact = [&](const std::vector<double>& r) {
+    const Eigen::VectorXd z = inverse.solve(Eigen::Map<const Eigen::VectorXd>(r.data(), n));
+    return std::vector<double>(z.data(), z.data() + n);
+  };
+  const Preconditioner none = [](const std::vector<double>& r) { return r; };
+  std::vector<double> start(n);
+  for (long i = 0; i < n; ++i)
+    start[i] = std::sin(0.37 * static_cast<double>(i * i)) + 0.1; // any start with a share of it
+  const double expected = 2 - 2 * std::cos(M_PI / static_cast<double>(n + 1)) - 0.5;
+  const LowestEigenpair fast = lowest_eigenpair(A, exact, start, 1e-10, 0, 100);
+  ASSERT_TRUE(fast.converged);
+  EXPECT_NEAR(fast.value, expected, 1e-12);
+  EXPECT_LT(fast.iterations, 30);
+  const LowestEigenpair slow = lowest_eigenpair(A, none, start, 1e-10, 0, 5000);
+  ASSERT_TRUE(slow.converged);
+  EXPECT_NEAR(slow.value, expected, 1e-12);
+  EXPECT_GT(slow.iterations, fast.iterations);
+  // The eigenvector is sin(pi i / (n + 1)), up to sign.
+  double dot = 0, norm = 0;
+  for (long i = 0; i < n; ++i) {
+    const double s = std::sin(M_PI * static_cast<double>(i + 1) / static_cast<double>(n + 1));
+    dot += s * fast.vector[i], norm += s * s;
+  }
+  EXPECT_NEAR(std::abs(dot) / std::sqrt(norm), 1.0, 1e-10);
+  EXPECT_THROW(lowest_eigenpair(A, none, std::vector<double>(n, 0.0), 1e-10, 0, 10),
+               std::invalid_argument);
 }
 
 // A stable model is not touched by any of this: the same block at ks/kn = -0.3 solves.
