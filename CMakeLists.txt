@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# Position-independent code everywhere: the folder libraries are static and the Python module
+# (python/) is a shared object that links them.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(BDEM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 add_compile_options(-Wall -Wextra)
@@ -187,3 +190,6 @@ set_target_properties(bdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(bench)
+
+# Python module (python/: `import bdem`), when pybind11 and Python headers are there.
+add_subdirectory(python)
