@@ -20,10 +20,10 @@ from ._bdem import (Case, CaseError, CheckpointError, Error, ExplicitProgress, S
 from .packing import case_from_arrays, write_packing
 from .results import Result
 
-__all__ = ["Case", "CaseError", "CheckpointError", "Error", "ExplicitProgress", "SolveError",
-           "SolverOptionError", "UnstableTimeStep", "Result", "analyze", "calibrate", "case",
-           "case_from_arrays", "case_keys", "compare", "crosscheck", "explicit", "load_case",
-           "resume", "static", "strength", "sweep", "write_packing"]
+__all__ = ["Calibration", "Case", "CaseError", "CheckpointError", "Error", "ExplicitProgress",
+           "SolveError", "SolverOptionError", "UnstableTimeStep", "Result", "analyze",
+           "calibrate", "case", "case_from_arrays", "case_keys", "compare", "crosscheck",
+           "explicit", "load_case", "resume", "static", "strength", "sweep", "write_packing"]
 
 
 def load_case(path, set=None):

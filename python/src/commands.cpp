@@ -3,8 +3,10 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <limits>
+#include <sstream>
 
 #include "case.hpp"
 #include "drivers/build_model.hpp"
@@ -63,13 +65,40 @@ ExplicitRunOptions explicit_options(const ExplicitControls& a, const std::string
   return o;
 }
 
+// The CLI's --petsc options live as long as its process, one run; here they are for one call,
+// taken out of PETSc's global database again however the call ends.
+class PetscOptionsForOneCall {
+public:
+  explicit PetscOptionsForOneCall(const std::string& options) {
+    if (options.empty()) return;
+    std::istringstream words(options);
+    for (std::string w; words >> w;)
+      if (w.size() > 1 && w[0] == '-' && std::isalpha(static_cast<unsigned char>(w[1])))
+        names_.push_back(w);
+    petsc_insert_options(options);
+  }
+  ~PetscOptionsForOneCall() {
+    for (const auto& n : names_)
+      try {
+        petsc_clear_option(n);
+      } catch (const std::exception&) {
+        // Nothing to undo if PETSc refuses: the next call's check names what is left.
+      }
+  }
+  PetscOptionsForOneCall(const PetscOptionsForOneCall&) = delete;
+  PetscOptionsForOneCall& operator=(const PetscOptionsForOneCall&) = delete;
+
+private:
+  std::vector<std::string> names_;
+};
+
 py::object static_solve(const CaseConfig& c, const std::string& out, const std::string& petsc) {
   const nlohmann::json j = released(c.file, [&] {
     if (!petsc.empty() && c.solver.type != "petsc")
       throw CaseError("--petsc is for solver.type = \"petsc\", and " + c.file +
                       " solves with solver.type = \"" + c.solver.type +
                       "\" (add --set solver.type=petsc)");
-    if (!petsc.empty()) petsc_insert_options(petsc);
+    const PetscOptionsForOneCall options(petsc);
     return test_for(c, Command::static_solve).solve_static(c, out, nullptr);
   });
   return to_python(j);

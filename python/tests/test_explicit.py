@@ -109,3 +109,22 @@ def test_resume_without_a_checkpoint_raises_checkpoint_error():
     os.makedirs("empty")
     with pytest.raises(bdem.CheckpointError, match="empty/checkpoint.h5"):
         bdem.resume("empty")
+
+
+def test_frames_at_set_times(case_dir):
+    r = bdem.explicit(small(case_dir), frame_times=(5.0, 1.0), out="py")
+    times = r.dataset("/frames/time")
+    steps = r.dataset("/frames/step")
+    assert r.frames == [0, 1, 2, 3] and len(times) == 4
+    dt = r.summary["dt"]
+    # Each set time's frame is the first step reaching it.
+    for t, k in ((1.0, 1), (5.0, 2)):
+        assert times[k] >= t > times[k] - dt * (1 + 1e-12)
+    assert steps[-1] == r.summary["steps"]
+
+
+def test_history_as_a_dataframe(case_dir):
+    pandas = pytest.importorskip("pandas")
+    r = bdem.explicit(small(case_dir), out="py")
+    df = r.dataframe()
+    assert isinstance(df, pandas.DataFrame) and list(df["step"]) == list(r.history["step"])

@@ -64,3 +64,46 @@ def test_a_floating_cluster_raises_solve_error_naming_its_particles(case_dir):
 def test_a_petsc_option_without_petsc_is_a_case_error(case_dir):
     with pytest.raises(bdem.CaseError, match="--petsc is for solver.type"):
         bdem.static(case_dir / "ucs_t20.toml", petsc="-ksp_monitor", out="py")
+
+
+def test_petsc_from_python_and_its_option_errors(case_dir):
+    t20 = case_dir / "ucs_t20.toml"
+    status, text = cli("static", t20, "--set", "solver.type=petsc", "--out", "cli")
+    assert status == 0, text
+    r = bdem.static(t20, set={"solver.type": "petsc"}, out="py")
+    assert differences(read_json("cli/summary.json"), r.summary) == []
+    with pytest.raises(bdem.SolverOptionError) as e:
+        bdem.static(t20, set={"solver.type": "petsc"}, petsc="-ksp_rtoll 1e-12", out="bad")
+    status, text = cli("static", t20, "--set", "solver.type=petsc", "--petsc", "-ksp_rtoll 1e-12",
+                       "--out", "bad")
+    assert status == 2 and text.strip() == "bdem: " + str(e.value)
+    # The options were for that call only: the next solve has none of them.
+    again = bdem.static(t20, set={"solver.type": "petsc"}, out="again")
+    assert again.summary["nu"] == r.summary["nu"]
+    tight = bdem.static(t20, set={"solver.type": "petsc"}, petsc="-ksp_rtol 1e-13", out="tight")
+    assert tight.summary["nu"] == pytest.approx(r.summary["nu"], rel=1e-9)
+
+
+def test_a_solve_lets_other_python_threads_run(case_dir):
+    # Were the GIL held through the solve, this thread would stand still for all of it.
+    import threading
+    import time
+    done = {}
+
+    def solve():
+        t0 = time.perf_counter()
+        done["r"] = bdem.static(case_dir / "ucs_t20.toml", set={"packing.N": 120}, out="big")
+        done["seconds"] = time.perf_counter() - t0
+
+    worker = threading.Thread(target=solve)
+    last = time.perf_counter()
+    worker.start()
+    longest = 0.0
+    while worker.is_alive():
+        now = time.perf_counter()
+        longest = max(longest, now - last)
+        last = now
+    worker.join()
+    assert done["r"].summary["particles"] > 10000
+    assert done["seconds"] > 0.2
+    assert longest < 0.5 * done["seconds"], (longest, done["seconds"])

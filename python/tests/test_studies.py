@@ -47,14 +47,14 @@ def test_analyze_gives_the_closed_form_on_the_triangle_lattice(case_dir):
 def test_calibrate_reaches_its_target_as_a_new_static_solve_reads_it(case_dir):
     c = bdem.load_case(case_dir / "ucs_t20.toml", set={"packing.N": 10})
     cal = bdem.calibrate(c, E=2e9, nu=0.2)
-    assert cal.reached, cal.message
+    assert isinstance(cal, bdem.Calibration) and cal.reached, cal.message
     check = bdem.static(cal.calibrated, out="check")
     assert abs(check.summary["nu"] - 0.2) <= 1e-3
     assert abs(check.summary["E"] / 2e9 - 1) <= 1e-3
     assert check.summary["nu"] == cal.nu and check.summary["E"] == cal.E
     assert cal.solves == len(cal.log) > 0
-    assert "ks_ratio = %s" % repr(cal.ks_ratio) in cal.calibrated.to_toml() or cal.ks_ratio == \
-        cal.calibrated.get("bonds.ks_ratio")
+    assert cal.ks_ratio == cal.calibrated.get("bonds.ks_ratio")
+    assert cal.kn == cal.calibrated.get("bonds.kn")
 
 
 def test_crosscheck_agrees_on_the_t20(case_dir):
