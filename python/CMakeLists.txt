@@ -6,6 +6,12 @@
 # Debian's python3-numpy and python3-pytest are for /usr/bin/python3; an interpreter found first on
 # PATH (pyenv, a virtual environment) may not have them, so the system one is preferred unless
 # -DPython3_EXECUTABLE=... names another.
+# Under BDEM_SANITIZE (the debug preset) the extension would need the sanitizers' runtime loaded
+# before Python itself (LD_PRELOAD): not built there.
+if(BDEM_SANITIZE)
+  message(STATUS "bdem: Python module not built with BDEM_SANITIZE (build the release preset)")
+  return()
+endif()
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
@@ -31,11 +37,14 @@ foreach(f IN LISTS _py_sources)
   configure_file(${f} ${BDEM_PYTHON_DIR}/${f} COPYONLY)
 endforeach()
 
-# cmake --install: into the interpreter's site folder, relative to the install prefix when it
-# lies under /usr/local (Debian: /usr/local/lib/python3.11/dist-packages, on sys.path).
-file(RELATIVE_PATH _site_rel /usr/local ${Python3_SITEARCH})
-if(_site_rel MATCHES "^\\.\\.")
-  set(_site_rel ${Python3_SITEARCH})
+# cmake --install: into the interpreter's site folder for the install prefix, relative to it:
+# its default scheme's platlib with the prefix taken off (Debian's scheme puts "local/" before
+# it for a prefix of /usr: /usr/local/lib/python3.11/dist-packages, which is on sys.path).
+execute_process(COMMAND ${Python3_EXECUTABLE} -c
+  "import sysconfig; p = sysconfig.get_path('platlib', vars={'base': '@P@', 'platbase': '@P@'}); p = p[len('@P@/'):]; print(p[len('local/'):] if p.startswith('local/') else p, end='')"
+  OUTPUT_VARIABLE _site_rel RESULT_VARIABLE _site_status)
+if(NOT _site_status EQUAL 0 OR _site_rel STREQUAL "" OR IS_ABSOLUTE "${_site_rel}")
+  set(_site_rel lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages)
 endif()
 set(BDEM_PYTHON_INSTALL_DIR ${_site_rel} CACHE STRING
   "Where `cmake --install` puts the bdem package (relative: under CMAKE_INSTALL_PREFIX)")
