@@ -7,7 +7,7 @@ from conftest import cli
 
 def test_load_case_with_overrides(case_dir):
     c = bdem.load_case(case_dir / "ucs_t20.toml", set={"bonds.ks_ratio": 0.2, "packing.N": 10})
-    assert c.name == "ucs_t20"
+    assert c.name == "ucs_t20" and c.file == str(case_dir / "ucs_t20.toml")
     assert c.get("bonds.ks_ratio") == 0.2
     assert c.get("packing.N") == 10
     assert c.get("bonds.kn") == 1e9
@@ -26,7 +26,7 @@ def test_a_case_from_a_dict_nested_or_dotted_is_the_file(case_dir):
             "walls.kn": 1e9, "test.type": "ucs", "test.displacement": 0.01,
             "solver.type": "cholmod"}
     c = bdem.case(keys, name="ucs_t20")
-    assert c.name == "ucs_t20"
+    assert c.name == "ucs_t20" and c.file == "<ucs_t20>"
     assert c.to_toml() == f.to_toml()
     # to_toml reads back to the same case.
     path = "again.toml"
