@@ -153,6 +153,7 @@ bdem_folder(io USES explicit interactions partition model parallel SOURCES
   io/CaseKeys.cpp io/CaseKeyText.cpp io/CaseReader.cpp io/case_checks.cpp io/case_paths.cpp
   io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp
   io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp
+  io/XdmfGrids.cpp io/GridDatasets.cpp
   io/FilePacking.cpp io/FilePackingPiece.cpp
   LINKS OpenSSL::Crypto)
 bdem_folder(drivers USES io statics explicit reference partition SOURCES

@@ -96,8 +96,14 @@ void ExplicitOutputs::record() {
 
 void ExplicitOutputs::frame() {
   last_frame_ = s_.steps();
+  // The fragments as fragments.csv numbers them (0 the largest), so ParaView colours each piece.
+  std::vector<int> fragment;
+  if (m_.law.breakable()) fragment = find_fragments(m_.particles, m_.bonds, s_.broken()).of_disk;
+  FrameScene scene;
+  scene.fragment = m_.law.breakable() ? &fragment : nullptr;
+  scene.walls = &s_.walls();
   frames_->write_frame(s_.steps(), s_.time(), s_.displacement(), s_.velocity(), s_.bond_forces(),
-                       m_.law.breakable() ? &s_.broken() : nullptr);
+                       m_.law.breakable() ? &s_.broken() : nullptr, &scene);
 }
 
 void ExplicitOutputs::checkpoint() {
@@ -148,7 +154,8 @@ void ExplicitOutputs::finish(const std::string& name, const std::string& end, nl
   if (m_.law.breakable()) {
     // Every fragment, largest first: the whole size distribution (summary.json has the 20
     // largest).
-    const FragmentStats f = find_fragments(m_.particles, m_.bonds, s_.broken(), s_.displacement(), m_.layout);
+    const FragmentStats f =
+        find_fragments(m_.particles, m_.bonds, s_.broken(), s_.displacement(), m_.layout);
     HistoryCsv csv(*set_, prefix_ + "fragments.csv", {"disks", "area", "cx", "cy", "aspect_ratio"});
     for (const Fragment& g : f.fragments)
       csv.row({static_cast<double>(g.disks), g.area, g.cx, g.cy, g.aspect_ratio});

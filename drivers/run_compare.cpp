@@ -14,6 +14,7 @@
 #include "drivers/run_punch.hpp"
 #include "drivers/run_ucs3d.hpp"
 #include "io/OutputSet.hpp"
+#include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
 #include "reference/fem/FemProblem.hpp"
 #include "reference/fem/Field.hpp"
@@ -30,6 +31,26 @@ struct FemRun {
   fem::Solution solution;
   double punch_force = 0;
 };
+
+/// The FEM's mesh and displacements for result.xdmf, in the plane z = `z` (a 3D block's measured
+/// layer). Its ux is the FEM's own: the two differ by summary.json's rigid_shift_x.
+FemField fem_for_paraview(const FemRun& fe, double z) {
+  FemField f;
+  const fem::Mesh& mesh = fe.mesh;
+  for (long node = 0; node < mesh.nodes(); ++node) {
+    f.points.insert(f.points.end(), {mesh.x(node), mesh.y(node), z});
+    f.displacement.insert(f.displacement.end(),
+                          {fe.solution.u[2 * node], fe.solution.u[2 * node + 1], 0.0});
+  }
+  f.cells.assign(mesh.connectivity.begin(), mesh.connectivity.end());
+  f.nodes_per_element = mesh.element_nodes();
+  // Element.hpp's node order (corners counter-clockwise, then the mid-sides, then the centre) is
+  // XDMF's (and VTK's) for these three.
+  f.topology = mesh.type == fem::ElementType::Q4   ? "Quadrilateral"
+               : mesh.type == fem::ElementType::Q8 ? "Quadrilateral_8"
+                                                   : "Quadrilateral_9";
+  return f;
+}
 
 // The case's boundary value problem on the specimen rectangle: rollers where the particle model
 // has frictionless walls, the punch as a prescribed uy on the top nodes under it, and ux pinned
@@ -250,7 +271,8 @@ Comparison run_compare(const CaseConfig& c, const std::string& out_dir) {
   std::unique_ptr<OutputSet> set;
   if (!out_dir.empty()) {
     set = std::make_unique<OutputSet>(out_dir);
-    stage_static_result(c, dem.model, dem.result, *set, dem.summary);
+    const FemField fem_field = fem_for_paraview(fe, three_d ? layer_z : 0.0);
+    stage_static_result(c, dem.model, dem.result, *set, dem.summary, &fem_field);
   }
   nlohmann::json j;
   j["case"] = c.name;

@@ -110,8 +110,9 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
 }
 
 void stage_static_result(const CaseConfig& c, const Model& m, const StaticResult& r, OutputSet& set,
-                         nlohmann::json& j) {
+                         nlohmann::json& j, const FemField* fem) {
   StaticOutput out;
+  out.fem = fem;
   out.model = &m;
   out.displacement = r.u;
   out.bond_forces = bond_forces(m, r.u);

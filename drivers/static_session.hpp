@@ -15,6 +15,8 @@
 
 namespace bdem {
 
+struct FemField;
+
 class OutputSet;
 
 /// What consecutive static solves share: the geometry and the solver with its symbolic analysis
@@ -43,8 +45,9 @@ void describe_solve(const Model& m, const StaticResult& r, const LinearSolver& s
 void write_static_outputs(const CaseConfig& c, const Model& m, const StaticResult& r,
                           const std::string& out_dir, nlohmann::json& j);
 /// result.h5 and result.xdmf of the solve staged in `set` (j gets its `outputs`), for a command
-/// that commits them with outputs of its own (`bdem compare`).
+/// that commits them with outputs of its own (`bdem compare`, whose FEM field `fem` goes into the
+/// same files).
 void stage_static_result(const CaseConfig& c, const Model& m, const StaticResult& r, OutputSet& set,
-                         nlohmann::json& j);
+                         nlohmann::json& j, const FemField* fem = nullptr);
 
 } // namespace bdem

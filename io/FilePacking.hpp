@@ -3,9 +3,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "parallel/Exchange.hpp"
 #include "model/Particles.hpp"
 #include "model/Partition.hpp"
+#include "parallel/Exchange.hpp"
 
 namespace bdem {
 

@@ -16,6 +16,7 @@
 
 #include "io/Hdf5File.hpp"
 #include "io/OutputSet.hpp"
+#include "io/XdmfGrids.hpp"
 
 namespace bdem {
 namespace {
@@ -33,42 +34,72 @@ std::string exact(double v) {
   return std::string(buf, res.ptr);
 }
 
+bool has_rotation(const DofLayout& L) {
+  for (int c = 0; c < L.components; ++c)
+    if (L.is_rotation(c)) return true;
+  return false;
+}
+
+/// What frame f's grids reference, from the sizes and what the frame held.
+struct FrameContents {
+  bool broken = false, fragments = false;
+};
+
 /// The same constraints as ResultWriter's xdmf_text (ParaView 5.11's XDMF 3 reader evaluates only
-/// direct HDF references, and makes Polyvertex cells only from explicit connectivity), applied to a
-/// Temporal collection. The n connectivity integers are the bulk of the text, so only the first
-/// frame spells them out; the others pull that Topology element in by XInclude, which both of
-/// ParaView's XDMF readers resolve (the XDMF 3 one also reuses the item it already built).
-std::string xdmf_text(std::size_t n, const DofLayout& layout, const std::vector<double>& times) {
+/// direct HDF references, and makes Polyvertex cells only from explicit connectivity), applied to
+/// Temporal collections, one each for the particles, the bonds and the walls (ParaView plays them
+/// together as the blocks of one data set; meshio's TimeSeriesReader reads one collection). The
+/// n connectivity integers are the bulk of the text, so only the particles' first frame spells
+/// them out; the others pull that Topology element in by XInclude, which both of ParaView's XDMF
+/// readers resolve (the XDMF 3 one also reuses the item it already built).
+std::string xdmf_text(const Model& model, std::size_t n, std::size_t m,
+                      const std::vector<double>& times,
+                      const std::vector<FrameContents>& contents) {
   std::ostringstream x;
   // A locale with digit grouping would turn 1000 into "1,000" in Dimensions.
   x.imbue(std::locale::classic());
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
-    << "  <Domain>\n"
-    << "    <Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  const std::string indent = "        ";
-  for (std::size_t f = 0; f < times.size(); ++f) {
-    const std::string frame = "/frames/" + std::to_string(f);
-    x << "      <Grid Name=\"frame_" << f << "\" GridType=\"Uniform\">\n"
-      << indent << "<Time Value=\"" << exact(times[f]) << "\"/>\n";
-    if (f > 0) {
-      // element() counts child elements from 1: Xdmf, Domain, the collection, its first Grid, and
-      // in it Time then Topology.
-      x << indent << "<xi:include xpointer=\"element(/1/1/1/1/2)\"/>\n";
-    } else {
-      xdmf::write_polyvertex_topology(x, indent, n);
-    }
-    xdmf::write_particle_geometry(x, indent, n, layout.dim);
-    xdmf::write_node_attribute(x, indent, "displacement", "Vector", n, frame + "/displacement_xyz");
-    xdmf::write_node_attribute(x, indent, "velocity", "Matrix", n, frame + "/velocity",
-                               layout.components);
-    // Matrix, not Vector: theta is no z displacement, so this must not become the active vector.
-    xdmf::write_node_attribute(x, indent, xdmf::component_names(layout), "Matrix", n,
-                               frame + "/displacement", layout.components);
-    x << "      </Grid>\n";
-  }
-  x << "    </Grid>\n"
-    << "  </Domain>\n"
+    << "  <Domain>\n";
+  const auto arrays = [&](std::size_t f) {
+    xdmf::GridArrays a;
+    a.group = "/frames/" + std::to_string(f);
+    a.particles = n;
+    a.bonds = m;
+    a.walls = wall_count(model);
+    a.wall_corners = wall_corners(model);
+    a.dim = model.layout.dim;
+    a.geometry = a.group + "/position";
+    a.geometry_columns = 3;
+    a.components = xdmf::component_names(model.layout);
+    a.columns = model.layout.components;
+    a.rotation = a.moment = has_rotation(model.layout);
+    a.velocities = true;
+    a.fragments = contents[f].fragments;
+    a.broken = contents[f].broken;
+    a.time = exact(times[f]);
+    return a;
+  };
+  const auto collection = [&](const char* name, auto&& grid) {
+    x << "    <Grid Name=\"" << name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t f = 0; f < times.size(); ++f)
+      grid(arrays(f), f);
+    x << "    </Grid>\n";
+  };
+  const std::string indent = "      ";
+  collection("particles", [&](xdmf::GridArrays a, std::size_t f) {
+    a.include_topology = f > 0;
+    xdmf::write_particles_grid(x, indent, "frame_" + std::to_string(f), a);
+  });
+  if (m > 0)
+    collection("bonds", [&](const xdmf::GridArrays& a, std::size_t f) {
+      xdmf::write_bonds_grid(x, indent, "frame_" + std::to_string(f), a);
+    });
+  if (wall_count(model) > 0)
+    collection("walls", [&](const xdmf::GridArrays& a, std::size_t f) {
+      xdmf::write_walls_grid(x, indent, "frame_" + std::to_string(f), a);
+    });
+  x << "  </Domain>\n"
     << "</Xdmf>\n";
   return x.str();
 }
@@ -85,6 +116,8 @@ struct FrameWriter::Impl {
   fs::path h5_final, xdmf_final;
   std::size_t n = 0, m = 0; ///< the sizes /particles and /bonds were written with
   DofLayout layout;         ///< of the model: the columns of displacement and velocity
+  const Model* model = nullptr;
+  ParticleBox box; ///< of the reference places: the planar walls are drawn across it
   // Declared before `file`, so the file is closed before a set of its own removes its temporary.
   std::unique_ptr<OutputSet> own;
   OutputSet* set = nullptr;
@@ -93,13 +126,14 @@ struct FrameWriter::Impl {
   std::optional<Handle> file;
   std::vector<std::int64_t> steps;
   std::vector<double> times;
+  std::vector<FrameContents> contents;
   std::vector<double> buffer; ///< reused by every frame for the arrays that need rearranging
   State state = State::open;
 
   Impl(std::unique_ptr<OutputSet> own_set, OutputSet* set, std::string prefix, const Model& model);
   void write_frame(long step, double time, const std::vector<double>& displacement,
                    const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces,
-                   const std::vector<BondBreak>* broken);
+                   const std::vector<BondBreak>* broken, const FrameScene* scene);
   void finish_hdf5(const std::map<std::string, double>& numeric,
                    const std::map<std::string, std::string>& text);
 
@@ -129,6 +163,8 @@ FrameWriter::Impl::Impl(std::unique_ptr<OutputSet> own_set, OutputSet* shared, s
   n = model.particles.size();
   m = model.bonds.size();
   layout = model.layout;
+  this->model = &model;
+  box = particle_box(model.particles);
   try {
     const hdf5::QuietErrors quiet;
     h5_tmp = set->stage(prefix + "result.h5");
@@ -149,7 +185,7 @@ FrameWriter::Impl::Impl(std::unique_ptr<OutputSet> own_set, OutputSet* shared, s
 void FrameWriter::Impl::write_frame(long step, double time, const std::vector<double>& displacement,
                                     const std::vector<double>& velocity,
                                     const std::vector<BondForce>& bond_forces,
-                                    const std::vector<BondBreak>* broken) {
+                                    const std::vector<BondBreak>* broken, const FrameScene* scene) {
   const hid_t f = file->get();
   const std::string name = "/frames/" + std::to_string(steps.size());
   Handle group(H5Gcreate2(f, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
@@ -159,15 +195,31 @@ void FrameWriter::Impl::write_frame(long step, double time, const std::vector<do
   const auto nc = static_cast<std::size_t>(layout.components);
   hdf5::write_dataset(g, "displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, nc},
                       displacement.data());
+  hdf5::write_dataset(g, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, nc}, velocity.data());
   // Only for result.xdmf: an XDMF vector has three components, and ParaView's XDMF 3 reader cannot
   // cut (ux, uy, 0) out of displacement with any DataItem it evaluates.
+  hdf5::write_particle_arrays(g, "", layout, n, displacement.data(), velocity.data());
+  // Where the particles are now: the geometry of this frame's grids.
+  const Particles& p = model->particles;
   buffer.assign(3 * n, 0.0);
-  for (std::size_t k = 0; k < n; ++k)
-    for (int a = 0; a < layout.dim; ++a)
-      buffer[3 * k + a] = displacement[nc * k + layout.translation(a)];
-  hdf5::write_dataset(g, "displacement_xyz", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3},
-                      buffer.data());
-  hdf5::write_dataset(g, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, nc}, velocity.data());
+  for (std::size_t k = 0; k < n; ++k) {
+    const double place[3] = {p.x[k], p.y[k], p.is_3d() ? p.z[k] : 0.0};
+    for (int a = 0; a < 3; ++a) {
+      const int t = a < layout.dim ? layout.translation(a) : -1;
+      buffer[3 * k + static_cast<std::size_t>(a)] =
+          place[a] + (t >= 0 ? displacement[nc * k + static_cast<std::size_t>(t)] : 0.0);
+    }
+  }
+  hdf5::write_dataset(g, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, buffer.data());
+  hdf5::write_bond_arrays(g, "", bond_forces, has_rotation(layout));
+  if (wall_count(*model) > 0)
+    hdf5::write_wall_arrays(
+        g, "",
+        wall_shapes(*model, scene && scene->walls ? *scene->walls : model->walls, time, box));
+  if (scene && scene->fragment) {
+    const std::vector<std::int32_t> ids(scene->fragment->begin(), scene->fragment->end());
+    hdf5::write_dataset(g, "fragment", H5T_STD_I32LE, H5T_NATIVE_INT32, {n}, ids.data());
+  }
   buffer.resize(3 * m);
   for (std::size_t k = 0; k < m; ++k) {
     buffer[3 * k] = bond_forces[k].normal;
@@ -192,6 +244,7 @@ void FrameWriter::Impl::write_frame(long step, double time, const std::vector<do
 
   steps.push_back(step64);
   times.push_back(time);
+  contents.push_back({broken != nullptr, scene && scene->fragment});
 }
 
 void FrameWriter::Impl::finish_hdf5(const std::map<std::string, double>& numeric,
@@ -235,7 +288,7 @@ FrameWriter::~FrameWriter() {
 void FrameWriter::write_frame(long step, double time, const std::vector<double>& displacement,
                               const std::vector<double>& velocity,
                               const std::vector<BondForce>& bond_forces,
-                              const std::vector<BondBreak>* broken) {
+                              const std::vector<BondBreak>* broken, const FrameScene* scene) {
   Impl& w = *impl_;
   w.require_open();
   // Checked before anything is written, so a bad frame costs neither the file nor the writer.
@@ -255,13 +308,19 @@ void FrameWriter::write_frame(long step, double time, const std::vector<double>&
   if (bond_forces.size() != w.m)
     throw failed(w.h5_final, frame + "bond_forces has " + std::to_string(bond_forces.size()) +
                                  " entries, expected one per bond = " + std::to_string(w.m));
+  if (scene && scene->fragment && scene->fragment->size() != w.n)
+    throw failed(w.h5_final, frame + "fragment has " + std::to_string(scene->fragment->size()) +
+                                 " ids, expected one per particle = " + std::to_string(w.n));
+  if (scene && scene->walls && scene->walls->size() != w.model->walls.size())
+    throw failed(w.h5_final, frame + std::to_string(scene->walls->size()) +
+                                 " walls, the model has " + std::to_string(w.model->walls.size()));
   // A NaN or infinite Time would make the XDMF collection unplayable.
   if (!std::isfinite(time))
     throw failed(w.h5_final, frame + "time is " + exact(time) + ", not a finite number");
 
   try {
     const hdf5::QuietErrors quiet;
-    w.write_frame(step, time, displacement, velocity, bond_forces, broken);
+    w.write_frame(step, time, displacement, velocity, bond_forces, broken, scene);
   } catch (const std::exception& e) {
     w.abandon();
     throw failed(w.h5_final, e.what());
@@ -288,8 +347,9 @@ void FrameWriter::finish(const std::map<std::string, double>& numeric_parameters
     const hdf5::QuietErrors quiet;
     w.finish_hdf5(numeric_parameters, text_parameters);
   });
-  attempt(w.xdmf_final,
-          [&] { w.set->write_text(w.prefix + "result.xdmf", xdmf_text(w.n, w.layout, w.times)); });
+  attempt(w.xdmf_final, [&] {
+    w.set->write_text(w.prefix + "result.xdmf", xdmf_text(*w.model, w.n, w.m, w.times, w.contents));
+  });
   if (w.own) attempt(w.h5_final, [&] { w.own->commit(); });
   w.state = Impl::State::finished;
 }

@@ -14,6 +14,14 @@ namespace bdem {
 
 class OutputSet;
 
+/// What a frame shows besides the particles' and bonds' own arrays.
+struct FrameScene {
+  /// One fragment id per particle (model/Fragments: 0 the largest), written as `fragment`.
+  const std::vector<int>* fragment = nullptr;
+  /// The planar walls where they are now (an explicit solver's walls()); null: the model's.
+  const std::vector<Wall>* walls = nullptr;
+};
+
 class FrameWriter {
 public:
   /// Opens DIR/.result.h5.tmp-<pid> (creating DIR) and writes the model's fixed data:
@@ -27,20 +35,24 @@ public:
   FrameWriter& operator=(const FrameWriter&) = delete;
 
   /// Appends frame k (k = 0, 1, ...) as group /frames/<k> with datasets
-  ///   displacement n x c (the model's layout: ux, uy, theta for disks, c = 3), displacement_xyz
-  ///   n x 3 (ux, uy, 0), velocity n x c (vx, vy, omega), bond_force m x 3 (normal, shear, moment)
-  /// and attributes step (int64) and time (double) on the group.
+  ///   displacement n x c (the model's layout: ux, uy, theta for disks, c = 3), velocity n x c
+  ///   (vx, vy, omega), bond_force m x 3 (normal, shear, moment)
+  /// and attributes step (int64) and time (double) on the group; for result.xdmf (docs/output.md)
+  /// also position n x 3 (x + ux, y + uy, 0: where the particles are now), displacement_xyz and
+  /// velocity_xyz n x 3, rotation and angular_velocity n (disks), bond_normal_force,
+  /// bond_shear_force and bond_moment (disks) m, and with walls wall_points, wall_displacement.
   /// With `broken` (one flag per bond, BondBreak as an int: 0 intact, 1 tension, 2 shear) the
-  /// frame also holds bond_broken m (int8).
+  /// frame also holds bond_broken m (int8); with scene->fragment, fragment n (int32).
   void write_frame(long step, double time, const std::vector<double>& displacement,
                    const std::vector<double>& velocity, const std::vector<BondForce>& bond_forces,
-                   const std::vector<BondBreak>* broken = nullptr);
+                   const std::vector<BondBreak>* broken = nullptr,
+                   const FrameScene* scene = nullptr);
 
   /// Writes /frames/step (int64) and /frames/time (double) arrays over all frames, the parameters
-  /// as attributes of "/", then the XDMF (a Temporal collection, one Grid per frame with its Time,
-  /// geometry = reference position, attributes radius, displacement (Vector from
-  /// displacement_xyz), velocity and ux_uy_theta); a writer of its own folder then renames both
-  /// files to DIR/result.h5 and DIR/result.xdmf.
+  /// as attributes of "/", then the XDMF: Temporal collections "particles", "bonds" (m > 0) and
+  /// "walls" (with walls), one Uniform grid per frame with its Time, on the particles' current
+  /// positions; a writer of its own folder then renames both files to DIR/result.h5 and
+  /// DIR/result.xdmf.
   void finish(const std::map<std::string, double>& numeric_parameters,
               const std::map<std::string, std::string>& text_parameters);
 

@@ -143,8 +143,8 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
 
 struct StaticOutput;
 /// result.h5 of a rank's part (cut_part), written by all ranks together into one file with
-/// MPI-IO: collective, every rank calls it with its part.
-void write_part_hdf5(const std::filesystem::path& path, const StaticOutput& out);
+/// MPI-IO: collective, every rank calls it with its part. Returns the whole model's bond count.
+std::size_t write_part_hdf5(const std::filesystem::path& path, const StaticOutput& out);
 /// True on every rank when `ok` is true on every rank (collective).
 bool all_ranks_ok(bool ok);
 /// Rank 0's `value`, on every rank (collective).

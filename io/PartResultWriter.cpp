@@ -13,6 +13,7 @@
 
 #include "io/Hdf5File.hpp"
 #include "io/ResultWriter.hpp"
+#include "io/XdmfGrids.hpp"
 
 namespace bdem {
 namespace {
@@ -74,8 +75,9 @@ bool is_rank0() {
   return rank == 0;
 }
 
-void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
+std::size_t write_part_hdf5(const fs::path& path, const StaticOutput& out) {
   const Model& m = *out.model;
+  if (out.fem) throw std::runtime_error("a distributed run writes no FEM field");
   const Partition& P = m.part;
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -111,6 +113,10 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
   if (static_cast<long long>(rbuf.size()) != rec * rows)
     throw std::runtime_error("the ranks' parts do not cover every particle once");
   std::vector<double> position(2 * rows), radius(rows), disp(nc * rows), xyz(3 * rows, 0.0);
+  int rotation = -1; // the layout's rotation column (disks: theta)
+  for (int c = 0; c < nc; ++c)
+    if (L.is_rotation(c)) rotation = c;
+  std::vector<double> theta(rotation >= 0 ? rows : 0);
   for (std::size_t q = 0; q < rbuf.size(); q += rec) {
     const long long k = static_cast<long long>(rbuf[q]) - row0;
     position[2 * k] = rbuf[q + 1], position[2 * k + 1] = rbuf[q + 2];
@@ -119,12 +125,13 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
       disp[nc * k + c] = rbuf[q + 4 + c];
     for (int a = 0; a < L.dim; ++a)
       xyz[3 * k + a] = rbuf[q + 4 + L.translation(a)];
+    if (rotation >= 0) theta[k] = rbuf[q + 4 + rotation];
   }
   rbuf = {};
 
   // The bonds this rank writes: those whose end i it owns, after the lower ranks' ones.
   std::vector<std::int64_t> pairs;
-  std::vector<double> force;
+  std::vector<double> force, normal, shear, moment;
   for (std::size_t b = 0; b < m.bonds.size(); ++b) {
     if (static_cast<std::size_t>(m.bonds.i[b]) >= P.owned) continue;
     pairs.push_back(P.global_id[m.bonds.i[b]]);
@@ -132,6 +139,9 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
     force.push_back(out.bond_forces[b].normal);
     force.push_back(out.bond_forces[b].shear);
     force.push_back(out.bond_forces[b].moment);
+    normal.push_back(out.bond_forces[b].normal);
+    shear.push_back(out.bond_forces[b].shear);
+    moment.push_back(out.bond_forces[b].moment);
   }
   long long mine = static_cast<long long>(pairs.size() / 2), b0 = 0, nb = 0;
   MPI_Exscan(&mine, &b0, 1, MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
@@ -161,9 +171,38 @@ void write_part_hdf5(const fs::path& path, const StaticOutput& out) {
   write_rows(file.get(), "/solution/displacement_xyz", f64, d, N, 3, R0, R, xyz.data(), xfer.get());
   write_rows(file.get(), "/solution/bond_force", f64, d, static_cast<hsize_t>(nb), 3,
              static_cast<hsize_t>(b0), static_cast<hsize_t>(mine), force.data(), xfer.get());
+  // The arrays result.xdmf shows, as a serial run writes them (io/GridDatasets.cpp).
+  if (rotation >= 0)
+    write_rows(file.get(), "/solution/rotation", f64, d, N, 0, R0, R, theta.data(), xfer.get());
+  const auto NB = static_cast<hsize_t>(nb), B0 = static_cast<hsize_t>(b0),
+             MINE = static_cast<hsize_t>(mine);
+  write_rows(file.get(), "/solution/bond_normal_force", f64, d, NB, 0, B0, MINE, normal.data(),
+             xfer.get());
+  write_rows(file.get(), "/solution/bond_shear_force", f64, d, NB, 0, B0, MINE, shear.data(),
+             xfer.get());
+  if (rotation >= 0)
+    write_rows(file.get(), "/solution/bond_moment", f64, d, NB, 0, B0, MINE, moment.data(),
+               xfer.get());
+  if (wall_count(m) > 0) {
+    // Drawn across the whole model's box, as a serial run draws them; rank 0 writes the rows.
+    ParticleBox box = particle_box(m.particles);
+    if (m.particles.size() == 0) // a rank without particles widens nothing
+      for (int a = 0; a < 3; ++a)
+        box.lo[a] = 1e300, box.hi[a] = -1e300;
+    MPI_Allreduce(MPI_IN_PLACE, box.lo, 3, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, box.hi, 3, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    const WallShapes w = reference_walls(m, box);
+    const auto points = static_cast<hsize_t>(w.points.size() / 3);
+    const hsize_t mine_points = rank == 0 ? points : 0;
+    write_rows(file.get(), "/solution/wall_points", f64, d, points, 3, 0, mine_points,
+               w.points.data(), xfer.get());
+    write_rows(file.get(), "/solution/wall_displacement", f64, d, points, 3, 0, mine_points,
+               w.displacement.data(), xfer.get());
+  }
   // Attributes are metadata: every rank writes the same ones.
   hdf5::write_parameters(file.get(), out.numeric_parameters, out.text_parameters, "parameter");
   file.close("cannot close " + path.string());
+  return static_cast<std::size_t>(nb);
 }
 
 } // namespace bdem

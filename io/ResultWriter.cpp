@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <locale>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -15,13 +16,49 @@
 #include "io/Hdf5File.hpp"
 #include "io/OutputSet.hpp"
 #include "io/Summary.hpp"
+#include "io/XdmfGrids.hpp"
 
 namespace bdem {
 namespace {
 
 namespace fs = std::filesystem;
 
+bool has_moment(const DofLayout& L) {
+  for (int c = 0; c < L.components; ++c)
+    if (L.is_rotation(c)) return true;
+  return false;
+}
+
+/// The datasets of a static result behind its grids.
+xdmf::GridArrays static_arrays(const Model& model, std::size_t n, std::size_t m) {
+  xdmf::GridArrays a;
+  a.group = "/solution";
+  a.particles = n;
+  a.bonds = m;
+  a.dim = model.layout.dim;
+  a.geometry = "/particles/position";
+  a.geometry_columns = model.particles.is_3d() ? 3 : 2;
+  a.components = xdmf::component_names(model.layout);
+  a.columns = model.layout.components;
+  a.rotation = a.moment = has_moment(model.layout);
+  a.walls = wall_count(model);
+  a.wall_corners = wall_corners(model);
+  return a;
+}
+
 // --- HDF5 ----------------------------------------------------------------------------------------
+
+void write_fem(hid_t file, const FemField& fem) {
+  const hsize_t nodes = fem.points.size() / 3;
+  const auto per = static_cast<hsize_t>(fem.nodes_per_element);
+  hdf5::create_group(file, "/fem");
+  hdf5::write_dataset(file, "/fem/points", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nodes, 3},
+                      fem.points.data());
+  hdf5::write_dataset(file, "/fem/cells", H5T_STD_I64LE, H5T_NATIVE_INT64,
+                      {fem.cells.size() / per, per}, fem.cells.data());
+  hdf5::write_dataset(file, "/fem/displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nodes, 3},
+                      fem.displacement.data());
+}
 
 void write_hdf5(const fs::path& path, const StaticOutput& out) {
   const hsize_t n = out.model->particles.size();
@@ -39,14 +76,7 @@ void write_hdf5(const fs::path& path, const StaticOutput& out) {
 
   hdf5::write_dataset(file.get(), "/solution/displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                       {n, nc}, out.displacement.data());
-  // Only for result.xdmf: an XDMF vector has three components, and the (ux, uy, 0) it needs cannot
-  // be cut out of /solution/displacement by any DataItem that ParaView's XDMF 3 reader evaluates.
-  std::vector<double> xyz(3 * n, 0.0);
-  for (std::size_t k = 0; k < n; ++k)
-    for (int a = 0; a < L.dim; ++a)
-      xyz[3 * k + a] = out.displacement[nc * k + L.translation(a)];
-  hdf5::write_dataset(file.get(), "/solution/displacement_xyz", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
-                      {n, 3}, xyz.data());
+  hdf5::write_particle_arrays(file.get(), "/solution/", L, n, out.displacement.data(), nullptr);
   std::vector<double> forces(3 * m);
   for (std::size_t k = 0; k < m; ++k) {
     forces[3 * k] = out.bond_forces[k].normal;
@@ -55,6 +85,11 @@ void write_hdf5(const fs::path& path, const StaticOutput& out) {
   }
   hdf5::write_dataset(file.get(), "/solution/bond_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {m, 3},
                       forces.data());
+  hdf5::write_bond_arrays(file.get(), "/solution/", out.bond_forces, has_moment(L));
+  if (wall_count(*out.model) > 0)
+    hdf5::write_wall_arrays(file.get(), "/solution/",
+                            reference_walls(*out.model, particle_box(out.model->particles)));
+  if (out.fem) write_fem(file.get(), *out.fem);
 
   // A file id stands for its root group, which is where the parameters live.
   hdf5::write_parameters(file.get(), out.numeric_parameters, out.text_parameters, "parameter");
@@ -67,24 +102,25 @@ void write_hdf5(const fs::path& path, const StaticOutput& out) {
 /// Written against what ParaView's XDMF 3 reader (5.11) really does, which is narrower than the
 /// XDMF 2 format it inherits: it skips HyperSlab and Function DataItems ("unrecognized array type")
 /// and gives a Polyvertex without connectivity no cells at all. So every array is a direct
-/// reference into result.h5, the vector comes from /solution/displacement_xyz, and the connectivity
-/// 0..n-1 is written inline. Heavy data is referenced by bare file name: readers resolve it against
-/// the .xdmf's own folder, so a result folder can be moved or copied whole.
-std::string xdmf_text(std::size_t n, const DofLayout& layout) {
+/// reference into result.h5 and the particles' connectivity 0..n-1 is written inline. Each of
+/// particles, bonds, walls and the FEM is a Uniform grid of its own in the Domain: ParaView reads
+/// them as the blocks of one data set; a reader of one grid (meshio) takes each alone.
+std::string xdmf_text(const Model& model, std::size_t n, std::size_t m, const FemField* fem) {
   std::ostringstream x;
+  x.imbue(std::locale::classic()); // no digit grouping in Dimensions
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
     << "<Xdmf Version=\"3.0\">\n"
-    << "  <Domain>\n"
-    << "    <Grid Name=\"particles\" GridType=\"Uniform\">\n";
-  const std::string indent = "      ";
-  xdmf::write_polyvertex_topology(x, indent, n);
-  xdmf::write_particle_geometry(x, indent, n, layout.dim);
-  xdmf::write_node_attribute(x, indent, "displacement", "Vector", n, "/solution/displacement_xyz");
-  // Matrix, not Vector: theta is no z displacement, so this must not become the active vector.
-  xdmf::write_node_attribute(x, indent, xdmf::component_names(layout), "Matrix", n,
-                             "/solution/displacement", layout.components);
-  x << "    </Grid>\n"
-    << "  </Domain>\n"
+    << "  <Domain>\n";
+  const std::string indent = "    ";
+  xdmf::GridArrays a = static_arrays(model, n, m);
+  xdmf::write_particles_grid(x, indent, "particles", a);
+  if (m > 0) xdmf::write_bonds_grid(x, indent, "bonds", a);
+  if (a.walls > 0) xdmf::write_walls_grid(x, indent, "walls", a);
+  if (fem)
+    xdmf::write_fem_grid(x, indent, fem->points.size() / 3,
+                         fem->cells.size() / static_cast<std::size_t>(fem->nodes_per_element),
+                         fem->nodes_per_element, fem->topology);
+  x << "  </Domain>\n"
     << "</Xdmf>\n";
   return x.str();
 }
@@ -104,6 +140,18 @@ std::string check(const StaticOutput& out) {
   if (out.bond_forces.size() != m)
     return "bond_forces has " + std::to_string(out.bond_forces.size()) +
            " entries, expected one per bond = " + std::to_string(m);
+  if (const FemField* f = out.fem) {
+    const std::size_t nodes = f->points.size() / 3;
+    if (f->points.size() % 3 != 0 || f->displacement.size() != f->points.size())
+      return "the FEM field has " + std::to_string(f->points.size()) + " coordinates and " +
+             std::to_string(f->displacement.size()) + " displacements, expected 3 per node of each";
+    if (f->nodes_per_element <= 0 ||
+        f->cells.size() % static_cast<std::size_t>(f->nodes_per_element) != 0)
+      return "the FEM's cells are not " + std::to_string(f->nodes_per_element) + " nodes each";
+    for (const std::int64_t id : f->cells)
+      if (id < 0 || static_cast<std::size_t>(id) >= nodes)
+        return "an FEM element names node " + std::to_string(id) + " of " + std::to_string(nodes);
+  }
   return validate_parameters(out.numeric_parameters, out.text_parameters);
 }
 
@@ -121,9 +169,10 @@ std::runtime_error failed(const fs::path& target, const std::string& what) {
   return std::runtime_error("cannot write " + target.string() + ": " + what);
 }
 
-void stage_xdmf(OutputSet& set, const std::string& prefix, std::size_t n, const DofLayout& layout) {
+void stage_xdmf(OutputSet& set, const std::string& prefix, const Model& model, std::size_t n,
+                std::size_t m, const FemField* fem) {
   try {
-    set.write_text(prefix + "result.xdmf", xdmf_text(n, layout));
+    set.write_text(prefix + "result.xdmf", xdmf_text(model, n, m, fem));
   } catch (const std::exception& e) {
     throw failed(set.folder() / (prefix + "result.xdmf"), e.what());
   }
@@ -143,18 +192,20 @@ void write_part_result(OutputSet& set, const StaticOutput& out, const std::strin
     throw failed(h5_final, "cannot create output folder " + h5_final.parent_path().string());
   const long long pid = rank0_value(::getpid());
   std::string error;
+  std::size_t bonds = 0;
   try {
     const fs::path tmp = set.writes() ? set.stage(prefix + "result.h5")
                                       : temp_name(h5_final.parent_path(), "result.h5", pid);
     const hdf5::QuietErrors quiet;
-    write_part_hdf5(tmp, out);
+    bonds = write_part_hdf5(tmp, out);
   } catch (const std::exception& e) {
     error = e.what();
   }
   if (!all_ranks_ok(error.empty()))
     throw failed(h5_final, error.empty() ? "another rank failed to write its part" : error);
   if (set.writes())
-    stage_xdmf(set, prefix, static_cast<std::size_t>(out.model->part.particles), out.model->layout);
+    stage_xdmf(set, prefix, *out.model, static_cast<std::size_t>(out.model->part.particles), bonds,
+               out.fem);
 }
 } // namespace
 
@@ -174,7 +225,8 @@ void write_static_result(OutputSet& set, const StaticOutput& out, const std::str
   } catch (const std::exception& e) {
     throw failed(h5_final, e.what());
   }
-  stage_xdmf(set, prefix, out.model->particles.size(), out.model->layout);
+  stage_xdmf(set, prefix, *out.model, out.model->particles.size(), out.model->bonds.size(),
+             out.fem);
 }
 
 void write_static_result(const std::string& dir, const StaticOutput& out) {

@@ -138,3 +138,17 @@ target_compile_definitions(bdem_cli3d_studies_tests PRIVATE BDEM_EXE="$<TARGET_F
 add_dependencies(bdem_cli3d_studies_tests bdem)
 gtest_discover_tests(bdem_cli3d_studies_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+
+# result.xdmf read by meshio (not bdem's reader) against result.h5 and the runs' physics, and
+# after its folder is moved (docs/output.md). Skipped, saying so, without python3-meshio.
+add_test(NAME xdmf_readback
+  COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/xdmf_readback.py" "$<TARGET_FILE:bdem>"
+          "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/xdmf_readback")
+set_tests_properties(xdmf_readback PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# scripts/paraview_view.py under ParaView's own Python (pvpython or pvbatch): a static and an
+# explicit run give a picture. Skipped, saying so, where ParaView is not installed.
+add_test(NAME paraview_view
+  COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/paraview_view.sh" "$<TARGET_FILE:bdem>"
+          "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/paraview_view")
+set_tests_properties(paraview_view PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -147,6 +147,36 @@ void expect_file_holds(const fs::path& h5, const Model& m, const std::vector<Fra
       EXPECT_EQ(bf[3 * b + 1], fr.forces[b].shear);
       EXPECT_EQ(bf[3 * b + 2], fr.forces[b].moment);
     }
+    // What result.xdmf shows: the places now, the vectors and the scalars apart.
+    const auto position = read_all<double>(f, g + "/position", H5T_NATIVE_DOUBLE);
+    const auto vxyz = read_all<double>(f, g + "/velocity_xyz", H5T_NATIVE_DOUBLE);
+    const auto theta = read_all<double>(f, g + "/rotation", H5T_NATIVE_DOUBLE);
+    const auto omega = read_all<double>(f, g + "/angular_velocity", H5T_NATIVE_DOUBLE);
+    ASSERT_EQ(position.size(), 3 * n);
+    ASSERT_EQ(vxyz.size(), 3 * n);
+    ASSERT_EQ(theta.size(), n);
+    ASSERT_EQ(omega.size(), n);
+    for (std::size_t p = 0; p < n; ++p) {
+      EXPECT_EQ(position[3 * p], m.particles.x[p] + fr.displacement[3 * p]);
+      EXPECT_EQ(position[3 * p + 1], m.particles.y[p] + fr.displacement[3 * p + 1]);
+      EXPECT_EQ(position[3 * p + 2], 0.0);
+      EXPECT_EQ(vxyz[3 * p], fr.velocity[3 * p]);
+      EXPECT_EQ(vxyz[3 * p + 1], fr.velocity[3 * p + 1]);
+      EXPECT_EQ(vxyz[3 * p + 2], 0.0);
+      EXPECT_EQ(theta[p], fr.displacement[3 * p + 2]);
+      EXPECT_EQ(omega[p], fr.velocity[3 * p + 2]);
+    }
+    const auto normal = read_all<double>(f, g + "/bond_normal_force", H5T_NATIVE_DOUBLE);
+    const auto shear = read_all<double>(f, g + "/bond_shear_force", H5T_NATIVE_DOUBLE);
+    const auto moment = read_all<double>(f, g + "/bond_moment", H5T_NATIVE_DOUBLE);
+    ASSERT_EQ(normal.size(), mb);
+    ASSERT_EQ(shear.size(), mb);
+    ASSERT_EQ(moment.size(), mb);
+    for (std::size_t b = 0; b < mb; ++b) {
+      EXPECT_EQ(normal[b], fr.forces[b].normal);
+      EXPECT_EQ(shear[b], fr.forces[b].shear);
+      EXPECT_EQ(moment[b], fr.forces[b].moment);
+    }
     H5 group(H5Gopen2(f, g.c_str(), H5P_DEFAULT), H5Gclose);
     ASSERT_TRUE(group.ok());
     EXPECT_EQ(scalar_attr<std::int64_t>(group.get(), "step", H5T_NATIVE_INT64, H5T_INTEGER),
@@ -241,35 +271,65 @@ TEST_F(FrameWriterTest, ThreeFramesReadBackExactly) {
   const std::string x = slurp(dir / "result.xdmf");
   EXPECT_EQ(x.find("<?xml version=\"1.0\""), 0u);
   EXPECT_HAS(x, "<Xdmf Version=\"3.0\"");
-  EXPECT_HAS(x, "<Grid Name=\"frames\" GridType=\"Collection\" CollectionType=\"Temporal\">");
-  EXPECT_EQ(count_of(x, "<Time Value="), 3u);
-  EXPECT_HAS(x, "<Time Value=\"0\"/>");
-  EXPECT_HAS(x, "<Time Value=\"0.3333333333333333\"/>"); // every digit a double needs
-  EXPECT_HAS(x, "<Time Value=\"0.00025\"/>");
-  EXPECT_EQ(count_of(x, "GridType=\"Uniform\""), 3u);
+  // One Temporal collection for the particles and one for the bonds (tiny_model has no walls).
+  EXPECT_HAS(x, "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">");
+  EXPECT_HAS(x, "<Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">");
+  EXPECT_EQ(count_of(x, "CollectionType=\"Temporal\""), 2u);
+  EXPECT_EQ(count_of(x, "<Time Value="), 6u);
+  EXPECT_EQ(count_of(x, "<Time Value=\"0\"/>"), 2u);
+  EXPECT_EQ(count_of(x, "<Time Value=\"0.3333333333333333\"/>"), 2u); // every digit a double needs
+  EXPECT_EQ(count_of(x, "<Time Value=\"0.00025\"/>"), 2u);
+  EXPECT_EQ(count_of(x, "GridType=\"Uniform\""), 6u);
   EXPECT_HAS(x, "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"3\" "
                 "NodesPerElement=\"1\">");
-  // The connectivity is spelled out once; the other frames include that Topology.
-  EXPECT_EQ(count_of(x, "NumberType=\"Int\""), 1u);
+  // The particles' connectivity is spelled out once; their other frames include that Topology.
+  EXPECT_EQ(count_of(x, "NodesPerElement=\"1\""), 1u);
+  EXPECT_EQ(count_of(x, "Format=\"XML\""), 1u);
   EXPECT_EQ(count_of(x, "<xi:include xpointer=\"element(/1/1/1/1/2)\"/>"), 2u);
-  EXPECT_EQ(count_of(x, "GeometryType=\"XY\""), 3u);
-  EXPECT_EQ(count_of(x, "Dimensions=\"3 2\" NumberType=\"Float\" Precision=\"8\" "
-                        "Format=\"HDF\">result.h5:/particles/position</DataItem>"),
-            3u);
+  // Every frame's particles and bonds on the places of that frame.
+  EXPECT_EQ(count_of(x, "GeometryType=\"XYZ\""), 6u);
   EXPECT_EQ(count_of(x, ">result.h5:/particles/radius<"), 3u);
+  // The bonds: pairs as 2-node lines, their forces as cell data.
+  EXPECT_EQ(count_of(x, "<Topology TopologyType=\"Polyline\" NumberOfElements=\"2\" "
+                        "NodesPerElement=\"2\">"),
+            3u);
+  EXPECT_EQ(count_of(x, "Dimensions=\"2 2\" NumberType=\"Int\" Precision=\"8\" "
+                        "Format=\"HDF\">result.h5:/bonds/pairs</DataItem>"),
+            3u);
   for (int k = 0; k < 3; ++k) {
     const std::string g = "result.h5:/frames/" + std::to_string(k);
+    EXPECT_EQ(count_of(x, "Dimensions=\"3 3\" NumberType=\"Float\" Precision=\"8\" "
+                          "Format=\"HDF\">" +
+                              g + "/position</DataItem>"),
+              2u);
     EXPECT_HAS(x, "Dimensions=\"3 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + g +
                       "/displacement_xyz</DataItem>");
-    EXPECT_HAS(x, ">" + g + "/velocity<");
+    EXPECT_HAS(x, ">" + g + "/velocity_xyz<");
     EXPECT_HAS(x, ">" + g + "/displacement<");
+    EXPECT_HAS(x, ">" + g + "/rotation<");
+    EXPECT_HAS(x, ">" + g + "/angular_velocity<");
+    for (const char* set : {"/bond_normal_force<", "/bond_shear_force<", "/bond_moment<"})
+      EXPECT_HAS(x,
+                 "Dimensions=\"2\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + g + set);
   }
-  EXPECT_HAS(x, ">result.h5:/frames/2/displacement_xyz<");
+  // No broken flags or fragments were given.
+  EXPECT_EQ(x.find("broken"), std::string::npos);
+  EXPECT_EQ(x.find("fragment"), std::string::npos);
+  // Particles and bonds each have the displacement vector (Warp By Vector moves both).
   EXPECT_EQ(count_of(x, "<Attribute Name=\"displacement\" AttributeType=\"Vector\" "
                         "Center=\"Node\">"),
+            6u);
+  // The velocity a vector of m/s, omega apart.
+  EXPECT_EQ(count_of(x, "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">"),
             3u);
-  EXPECT_EQ(count_of(x, "<Attribute Name=\"velocity\" AttributeType=\"Matrix\" Center=\"Node\">"),
+  EXPECT_EQ(count_of(x, "<Attribute Name=\"angular_velocity\" AttributeType=\"Scalar\" "
+                        "Center=\"Node\">"),
             3u);
+  for (const char* force : {"normal_force", "shear_force", "moment"})
+    EXPECT_EQ(count_of(x, std::string("<Attribute Name=\"") + force +
+                              "\" AttributeType=\"Scalar\" Center=\"Cell\">"),
+              3u)
+        << force;
   EXPECT_EQ(count_of(x, "<Attribute Name=\"ux_uy_theta\" AttributeType=\"Matrix\" "
                         "Center=\"Node\">"),
             3u);
@@ -435,5 +495,68 @@ TEST_F(FrameWriterTest, ZeroParticles) {
   expect_file_holds(base_ / "result.h5", m, {{0, 0.0, {}, {}, {}}, {10, 1e-3, {}, {}, {}}}, {}, {});
   const std::string x = slurp(base_ / "result.xdmf");
   EXPECT_HAS(x, "NumberOfElements=\"0\" NodesPerElement=\"1\"/>");
+  expect_balanced(x);
+}
+
+// A planar wall moved by the solver and a segment wall moving at its velocity, drawn as lines
+// where they are at each frame; the broken flags and fragment ids as the bonds' and particles'
+// arrays.
+TEST_F(FrameWriterTest, WallsBrokenFlagsAndFragmentsPerFrame) {
+  Model m = tiny_model();
+  m.walls = {bdem::Wall{"bottom", 0, 1, -0.8, 1e9, 0, 0}};
+  m.segments = {bdem::SegmentWall{"cutter", 0, 2, 1, 3, 0.5, -1.0}};
+  const Frame fr = tiny_frame(1); // time 1/3
+  std::vector<bdem::Wall> moved = m.walls;
+  moved[0].ux = 0.01, moved[0].uy = 0.02;
+  const std::vector<bdem::BondBreak> broken{bdem::BondBreak::none, bdem::BondBreak::tension};
+  const std::vector<int> fragment{0, 0, 1};
+  bdem::FrameScene scene;
+  scene.walls = &moved;
+  scene.fragment = &fragment;
+  {
+    bdem::FrameWriter w(base_.string(), m);
+    // A scene that does not fit the model is refused before anything is written.
+    const std::vector<int> short_ids{0, 1};
+    bdem::FrameScene bad = scene;
+    bad.fragment = &short_ids;
+    EXPECT_HAS(error_of([&] {
+                 w.write_frame(fr.step, fr.time, fr.displacement, fr.velocity, fr.forces, &broken,
+                               &bad);
+               }),
+               "fragment has 2 ids, expected one per particle = 3");
+    w.write_frame(fr.step, fr.time, fr.displacement, fr.velocity, fr.forces, &broken, &scene);
+    w.finish({}, {});
+  }
+  H5 file(H5Fopen((base_ / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  // The particles span x -0.5 .. 2.625 (radii included): the bottom wall y = -0.8 across that,
+  // moved by (0.01, 0.02); the cutter's ends moved by v t = (0.5, -1) / 3.
+  const double t = 1.0 / 3.0;
+  const std::vector<double> points{0.01 + 2.625, -0.8 + 0.02, 0, 0.01 - 0.5,  -0.8 + 0.02, 0,
+                                   0.5 * t,      2 - t,       0, 1 + 0.5 * t, 3 - t,       0};
+  const auto got = read_all<double>(file.get(), "/frames/0/wall_points", H5T_NATIVE_DOUBLE);
+  ASSERT_EQ(got.size(), points.size());
+  for (std::size_t k = 0; k < points.size(); ++k)
+    EXPECT_DOUBLE_EQ(got[k], points[k]) << k;
+  EXPECT_EQ(read_all<double>(file.get(), "/frames/0/wall_displacement", H5T_NATIVE_DOUBLE),
+            (std::vector<double>{0.01, 0.02, 0, 0.01, 0.02, 0, 0.5 * t, -1.0 * t, 0, 0.5 * t,
+                                 -1.0 * t, 0}));
+  EXPECT_EQ(read_all<std::int32_t>(file.get(), "/frames/0/fragment", H5T_NATIVE_INT32),
+            (std::vector<std::int32_t>{0, 0, 1}));
+  EXPECT_EQ(read_all<std::int8_t>(file.get(), "/frames/0/bond_broken", H5T_NATIVE_INT8),
+            (std::vector<std::int8_t>{0, 1}));
+  const std::string x = slurp(base_ / "result.xdmf");
+  EXPECT_HAS(x, "<Grid Name=\"walls\" GridType=\"Collection\" CollectionType=\"Temporal\">");
+  EXPECT_HAS(x, "<Topology TopologyType=\"Polyline\" NumberOfElements=\"2\" "
+                "NodesPerElement=\"2\">\n          <DataItem Dimensions=\"2 2\" NumberType=\"Int\" "
+                "Precision=\"8\" Format=\"XML\">0 1 2 3</DataItem>");
+  EXPECT_HAS(x, "Dimensions=\"4 3\" NumberType=\"Float\" Precision=\"8\" "
+                "Format=\"HDF\">result.h5:/frames/0/wall_points</DataItem>");
+  EXPECT_HAS(x, "<Attribute Name=\"broken\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+                "          <DataItem Dimensions=\"2\" NumberType=\"Int\" Precision=\"1\" "
+                "Format=\"HDF\">result.h5:/frames/0/bond_broken</DataItem>");
+  EXPECT_HAS(x, "<Attribute Name=\"fragment\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+                "          <DataItem Dimensions=\"3\" NumberType=\"Int\" Precision=\"4\" "
+                "Format=\"HDF\">result.h5:/frames/0/fragment</DataItem>");
   expect_balanced(x);
 }

@@ -334,3 +334,63 @@ TEST(CommitFile, NamesBothFilesOnFailure) {
     EXPECT_HAS(msg, missing.string() + ".final");
   }
 }
+
+// The bonds' forces as named arrays, the walls at their reference places with their prescribed
+// displacement, and an FEM field as a grid of its own.
+TEST_F(ResultWriter, BondArraysWallsAndTheFemField) {
+  Model m = tiny_model();
+  m.walls = {Wall{"top", 0, -1, -0.75, 1e9, 0, -1e-3}};
+  StaticOutput out = tiny_output(m);
+  FemField fem;
+  fem.points = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  fem.cells = {0, 1, 2, 3};
+  fem.displacement = {0, 0, 0, 1e-4, 0, 0, 1e-4, -2e-4, 0, 0, -2e-4, 0};
+  out.fem = &fem;
+  write_static_result(base_.string(), out);
+  expect_file_holds(base_ / "result.h5", out);
+  H5 file(H5Fopen((base_ / "result.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  ASSERT_TRUE(file.ok());
+  const auto column = [&](auto member) {
+    std::vector<double> v;
+    for (const BondForce& f : out.bond_forces)
+      v.push_back(f.*member);
+    return v;
+  };
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/bond_normal_force", H5T_NATIVE_DOUBLE),
+            column(&BondForce::normal));
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/bond_shear_force", H5T_NATIVE_DOUBLE),
+            column(&BondForce::shear));
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/bond_moment", H5T_NATIVE_DOUBLE),
+            column(&BondForce::moment));
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/rotation", H5T_NATIVE_DOUBLE),
+            (std::vector<double>{out.displacement[2], out.displacement[5], out.displacement[8]}));
+  // The plane y = 0.75 across the particles' x range -0.5 .. 2.625, not yet moved.
+  const auto walls = read_all<double>(file.get(), "/solution/wall_points", H5T_NATIVE_DOUBLE);
+  const std::vector<double> expected{-0.5, 0.75, 0, 2.625, 0.75, 0};
+  ASSERT_EQ(walls.size(), expected.size());
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    EXPECT_DOUBLE_EQ(walls[k], expected[k]) << k;
+  EXPECT_EQ(read_all<double>(file.get(), "/solution/wall_displacement", H5T_NATIVE_DOUBLE),
+            (std::vector<double>{0, -1e-3, 0, 0, -1e-3, 0}));
+  EXPECT_EQ(read_all<double>(file.get(), "/fem/points", H5T_NATIVE_DOUBLE), fem.points);
+  EXPECT_EQ(read_all<std::int64_t>(file.get(), "/fem/cells", H5T_NATIVE_INT64), fem.cells);
+  EXPECT_EQ(read_all<double>(file.get(), "/fem/displacement", H5T_NATIVE_DOUBLE), fem.displacement);
+
+  const std::string x = slurp(base_ / "result.xdmf");
+  for (const char* grid : {"particles", "bonds", "walls", "fem"})
+    EXPECT_HAS(x, std::string("<Grid Name=\"") + grid + "\" GridType=\"Uniform\">");
+  EXPECT_HAS(x,
+             "<Topology TopologyType=\"Polyline\" NumberOfElements=\"2\" NodesPerElement=\"2\">");
+  EXPECT_HAS(x, "<Topology TopologyType=\"Quadrilateral\" NumberOfElements=\"1\" "
+                "NodesPerElement=\"4\">");
+  EXPECT_HAS(x, ">result.h5:/fem/cells<");
+  for (const char* a : {"normal_force", "shear_force", "moment"})
+    EXPECT_HAS(x, std::string("<Attribute Name=\"") + a +
+                      "\" AttributeType=\"Scalar\" Center=\"Cell\">");
+  EXPECT_EQ(x.find("broken"), std::string::npos); // a static solve breaks nothing
+
+  // An element naming a node the field does not have is refused, the result above kept.
+  fem.cells[3] = 4;
+  EXPECT_THROW(write_static_result(base_.string(), out), std::runtime_error);
+  EXPECT_EQ(slurp(base_ / "result.xdmf"), x);
+}
