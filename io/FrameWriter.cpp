@@ -34,12 +34,6 @@ std::string exact(double v) {
   return std::string(buf, res.ptr);
 }
 
-bool has_rotation(const DofLayout& L) {
-  for (int c = 0; c < L.components; ++c)
-    if (L.is_rotation(c)) return true;
-  return false;
-}
-
 /// What frame f's grids reference, from the sizes and what the frame held.
 struct FrameContents {
   bool broken = false, fragments = false;
@@ -198,7 +192,7 @@ void FrameWriter::Impl::write_frame(long step, double time, const std::vector<do
   hdf5::write_dataset(g, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, nc}, velocity.data());
   // Only for result.xdmf: an XDMF vector has three components, and ParaView's XDMF 3 reader cannot
   // cut (ux, uy, 0) out of displacement with any DataItem it evaluates.
-  hdf5::write_particle_arrays(g, "", layout, n, displacement.data(), velocity.data());
+  hdf5::write_particle_arrays(g, "", layout, n, displacement, &velocity);
   // Where the particles are now: the geometry of this frame's grids.
   const Particles& p = model->particles;
   buffer.assign(3 * n, 0.0);

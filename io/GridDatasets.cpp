@@ -48,9 +48,11 @@ void write_split(hid_t parent, const std::string& prefix, const DofLayout& L, st
 } // namespace
 
 void write_particle_arrays(hid_t parent, const std::string& prefix, const DofLayout& L,
-                           std::size_t n, const double* u, const double* velocity) {
-  write_split(parent, prefix, L, n, u, "displacement_xyz", "rotation");
-  if (velocity) write_split(parent, prefix, L, n, velocity, "velocity_xyz", "angular_velocity");
+                           std::size_t n, const std::vector<double>& u,
+                           const std::vector<double>* velocity) {
+  write_split(parent, prefix, L, n, u.data(), "displacement_xyz", "rotation");
+  if (velocity)
+    write_split(parent, prefix, L, n, velocity->data(), "velocity_xyz", "angular_velocity");
 }
 
 void write_bond_arrays(hid_t parent, const std::string& prefix,

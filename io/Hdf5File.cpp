@@ -167,18 +167,6 @@ void write_parameters(hid_t object, const std::map<std::string, double>& numeric
 // --- XDMF ----------------------------------------------------------------------------------------
 
 namespace xdmf {
-namespace {
-
-/// Heavy data is referenced by bare file name: readers resolve it against the .xdmf's own folder,
-/// so a result folder can be moved or copied whole.
-void write_hdf_item(std::ostream& x, std::size_t n, const char* dims_after_n,
-                    const std::string& dataset) {
-  x << "<DataItem Dimensions=\"" << n << dims_after_n
-    << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">result.h5:" << dataset
-    << "</DataItem>";
-}
-
-} // namespace
 
 void write_polyvertex_topology(std::ostream& x, const std::string& indent, std::size_t n) {
   x << indent << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
@@ -200,30 +188,6 @@ void write_polyvertex_topology(std::ostream& x, const std::string& indent, std::
     x << k;
   }
   x << "\n" << indent << "  </DataItem>\n" << indent << "</Topology>\n";
-}
-
-void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n, int dim) {
-  x << indent << "<Geometry GeometryType=\"" << (dim == 3 ? "XYZ" : "XY") << "\">\n"
-    << indent << "  ";
-  write_hdf_item(x, n, dim == 3 ? " 3" : " 2", "/particles/position");
-  x << "\n"
-    << indent << "</Geometry>\n"
-    << indent << "<Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-    << indent << "  ";
-  write_hdf_item(x, n, "", "/particles/radius");
-  x << "\n" << indent << "</Attribute>\n";
-}
-
-void write_node_attribute(std::ostream& x, const std::string& indent, const std::string& name,
-                          const std::string& type, std::size_t n, const std::string& dataset,
-                          int columns) {
-  x << indent << "<Attribute Name=\"" << name << "\" AttributeType=\"" << type
-    << "\" Center=\"Node\">\n"
-    << indent << "  ";
-  std::string dims(1, ' '); // " 3": the columns after n
-  dims += std::to_string(columns);
-  write_hdf_item(x, n, dims.c_str(), dataset);
-  x << "\n" << indent << "</Attribute>\n";
 }
 
 std::string component_names(const DofLayout& layout) {

@@ -84,19 +84,9 @@ void write_parameters(hid_t object, const std::map<std::string, double>& numeric
 /// own at `indent` and its children two spaces deeper, with the stream's locale.
 namespace xdmf {
 
-/// A Polyvertex topology of n cells, its connectivity 0..n-1 spelled out.
+/// A Polyvertex topology of n cells, its connectivity 0..n-1 spelled out. (The grids of
+/// result.xdmf are io/XdmfGrids.hpp.)
 void write_polyvertex_topology(std::ostream& x, const std::string& indent, std::size_t n);
-
-/// XY (dim 2) or XYZ (dim 3) geometry from /particles/position, then the scalar attribute radius
-/// from /particles/radius.
-void write_particle_geometry(std::ostream& x, const std::string& indent, std::size_t n,
-                             int dim = 2);
-
-/// A node attribute read from `dataset` of result.h5, an n x columns array of doubles. `type` is
-/// the XDMF AttributeType ("Vector", "Matrix").
-void write_node_attribute(std::ostream& x, const std::string& indent, const std::string& name,
-                          const std::string& type, std::size_t n, const std::string& dataset,
-                          int columns = 3);
 
 /// The attribute name of a full vector's columns: the layout's component names joined by "_"
 /// ("ux_uy_theta" for disks, "ux_uy" for points).

@@ -23,12 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool has_moment(const DofLayout& L) {
-  for (int c = 0; c < L.components; ++c)
-    if (L.is_rotation(c)) return true;
-  return false;
-}
-
 /// The datasets of a static result behind its grids.
 xdmf::GridArrays static_arrays(const Model& model, std::size_t n, std::size_t m) {
   xdmf::GridArrays a;
@@ -40,7 +34,7 @@ xdmf::GridArrays static_arrays(const Model& model, std::size_t n, std::size_t m)
   a.geometry_columns = model.particles.is_3d() ? 3 : 2;
   a.components = xdmf::component_names(model.layout);
   a.columns = model.layout.components;
-  a.rotation = a.moment = has_moment(model.layout);
+  a.rotation = a.moment = has_rotation(model.layout);
   a.walls = wall_count(model);
   a.wall_corners = wall_corners(model);
   return a;
@@ -76,7 +70,7 @@ void write_hdf5(const fs::path& path, const StaticOutput& out) {
 
   hdf5::write_dataset(file.get(), "/solution/displacement", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
                       {n, nc}, out.displacement.data());
-  hdf5::write_particle_arrays(file.get(), "/solution/", L, n, out.displacement.data(), nullptr);
+  hdf5::write_particle_arrays(file.get(), "/solution/", L, n, out.displacement, nullptr);
   std::vector<double> forces(3 * m);
   for (std::size_t k = 0; k < m; ++k) {
     forces[3 * k] = out.bond_forces[k].normal;
@@ -85,7 +79,7 @@ void write_hdf5(const fs::path& path, const StaticOutput& out) {
   }
   hdf5::write_dataset(file.get(), "/solution/bond_force", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {m, 3},
                       forces.data());
-  hdf5::write_bond_arrays(file.get(), "/solution/", out.bond_forces, has_moment(L));
+  hdf5::write_bond_arrays(file.get(), "/solution/", out.bond_forces, has_rotation(L));
   if (wall_count(*out.model) > 0)
     hdf5::write_wall_arrays(file.get(), "/solution/",
                             reference_walls(*out.model, particle_box(out.model->particles)));

@@ -9,6 +9,12 @@
 
 namespace bdem {
 
+bool has_rotation(const DofLayout& L) {
+  for (int c = 0; c < L.components; ++c)
+    if (L.is_rotation(c)) return true;
+  return false;
+}
+
 ParticleBox particle_box(const Particles& p) {
   ParticleBox b;
   if (p.size() == 0) return b;

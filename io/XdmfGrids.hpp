@@ -40,6 +40,9 @@ WallShapes wall_shapes(const Model& m, const std::vector<Wall>& walls, double ti
 /// The walls of a static result at their reference places, each with the displacement its load
 /// prescribes (the particles' geometry is their reference too: Warp By Vector moves both alike).
 WallShapes reference_walls(const Model& m, const ParticleBox& box);
+/// Whether particles of layout L carry a rotation (disks: theta), so the grids have rotation,
+/// angular_velocity and the bonds' moment.
+bool has_rotation(const DofLayout& L);
 /// How many walls wall_shapes draws, and with how many corners each.
 inline std::size_t wall_count(const Model& m) {
   return m.walls.size() + m.segments.size();
@@ -54,9 +57,10 @@ namespace hdf5 {
 /// e.g. "/solution/" under the file, "" under a frame's group), each a plain dataset because
 /// ParaView's XDMF 3 reader evaluates no HyperSlab: displacement_xyz n x 3 (ux, uy, 0), rotation
 /// n (a layout with one rotation: theta), and with `velocity` velocity_xyz n x 3 (vx, vy, 0) and
-/// angular_velocity n (omega). u and velocity are full vectors of layout L.
+/// angular_velocity n (omega). u and velocity are full vectors of layout L for n particles.
 void write_particle_arrays(hid_t parent, const std::string& prefix, const DofLayout& L,
-                           std::size_t n, const double* u, const double* velocity);
+                           std::size_t n, const std::vector<double>& u,
+                           const std::vector<double>* velocity);
 /// bond_normal_force m, bond_shear_force m and, with `moment`, bond_moment m.
 void write_bond_arrays(hid_t parent, const std::string& prefix,
                        const std::vector<BondForce>& forces, bool moment);

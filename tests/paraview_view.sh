@@ -1,7 +1,7 @@
 #!/bin/sh
 # Usage: paraview_view.sh BDEM SOURCE_DIR WORK_DIR
-# scripts/paraview_view.py in ParaView's Python on a static UCS (disks, bonds, walls), a small
-# rock-cutting run (frames, broken bonds, the cutter) and a `bdem compare` punch (the FEM grid):
+# scripts/paraview_view.py in ParaView's Python on a static UCS (disks, bonds, walls) and a small
+# rock-cutting run (frames, broken bonds, the cutter; xdmf_readback covers the FEM grid's data):
 # each gives a PNG of the view's size with more than the background in it; the cutting run's last
 # frame has more black in it (its broken bonds) than its first, where none has broken yet.
 # Exit 77 (skipped) without pvpython or pvbatch.
@@ -28,10 +28,9 @@ fi
 rm -rf "$work"
 mkdir -p "$work"
 cases=$src/cases
-"$bdem" static "$cases/ucs_t20.toml" --out "$work/static" > /dev/null
+"$bdem" static "$cases/ucs_t20.toml" --set packing.N=30 --out "$work/static" > /dev/null
 "$bdem" explicit "$cases/cutting_ks02.toml" --set packing.width=120 --set packing.height=60 \
   --set test.cut_depth=10 --set test.cut_length=20 --quiet --out "$work/cutting"
-"$bdem" compare "$cases/punch_t100.toml" --out "$work/compare" > /dev/null
 view() { # view RUN PNG [OPTIONS]
   run=$1 png=$2
   shift 2
@@ -39,7 +38,6 @@ view() { # view RUN PNG [OPTIONS]
   $x "$pv" "$src/scripts/paraview_view.py" "$work/$run" --png "$png" --size 800 600 "$@"
 }
 view static "$work/static.png"
-view compare "$work/compare.png"
 view cutting "$work/cutting_first.png" --time first
 view cutting "$work/cutting.png"
 /usr/bin/python3 - "$work" <<'PY'
@@ -48,7 +46,7 @@ import matplotlib.image as mpimg
 import numpy as np
 black = {}
 ok = True
-for run in ("static", "compare", "cutting_first", "cutting"):
+for run in ("static", "cutting_first", "cutting"):
     png = "%s/%s.png" % (sys.argv[1], run)
     img = mpimg.imread(png)[:, :, :3]
     drawn = np.mean(np.any(img < 0.99, axis=2))  # the background is white

@@ -2,7 +2,7 @@
 """Usage: xdmf_readback.py BDEM SOURCE_DIR WORK_DIR
 
 result.xdmf read by a reader that is not bdem's (meshio's XDMF readers): a static UCS, a 3D DLSM
-UCS, a small rock-cutting run (breakable bonds, a moving cutter) and a `bdem compare` punch. Every
+UCS (static and explicit), a small rock-cutting run (breakable bonds, a moving cutter) and a `bdem compare` punch. Every
 array of every grid (particles, bonds, walls, FEM) and every frame comes out of meshio equal to
 the dataset in result.h5 (h5py) it names, and the arrays hold what the run says: bond normal
 forces are kn times the pair's elongation, the broken flags add up to summary.json's broken
@@ -210,6 +210,22 @@ def dlsm_ucs():
     print("3D DLSM UCS: %d points, %d bonds" % (len(p.points), len(b.cells[0].data)))
 
 
+def dlsm_explicit():
+    """The 3D UCS explicitly: frames of points (ux, uy, uz) between moving platens (quads)."""
+    out = run("dlsm_explicit", "explicit", "dlsm_ucs.toml", every=500)
+    f, frames = read_frames(out, ["particles", "bonds", "walls"])
+    last = len(frames["particles"]) - 1
+    p, w = frames["particles"][last], frames["walls"][last]
+    same(p.points, f["particles/position"][()] + f["frames/%d/displacement" % last][()],
+         "3D frame: geometry = reference + (ux, uy, uz)")
+    same(p.point_data["velocity"], f["frames/%d/velocity" % last][()], "3D velocity = (vx, vy, vz)")
+    check("rotation" not in p.point_data and "angular_velocity" not in p.point_data, "3D points: no rotation")
+    check(w.cells[0].type == "quad" and len(w.cells[0].data) == 2, "3D: two platens as quads")
+    top = int(np.argmax(w.points[:, 1]))
+    check(w.point_data["displacement"][top, 1] < 0, "3D: the top platen has moved down")
+    print("3D DLSM explicit: %d frames, top platen uy %.6g m" % (last + 1, w.point_data["displacement"][top, 1]))
+
+
 def cutting():
     out = run("cutting", "explicit", "cutting_ks02.toml", "packing.width=120", "packing.height=60",
               "test.cut_depth=10", "test.cut_length=20", every=3000)
@@ -288,6 +304,7 @@ shutil.rmtree(WORK, ignore_errors=True)
 os.makedirs(WORK)
 static_out, _ = static_ucs()
 dlsm_ucs()
+dlsm_explicit()
 cutting()
 compare()
 moved(static_out)
