@@ -150,13 +150,14 @@ def main():
         walls.ColorArrayName = ["POINTS", ""]
         walls.AmbientColor = walls.DiffuseColor = [0.45, 0.45, 0.45]
         walls.LineWidth = 4
+        walls.Opacity = 0.35 if three_d else 1  # 3D platens are quads: see through them
 
     # Looking down z at the particles' centre (3D: from an oblique corner), then fitted to all.
     centre = [(bounds[0] + bounds[1]) / 2, (bounds[2] + bounds[3]) / 2, (bounds[4] + bounds[5]) / 2]
     view.CameraFocalPoint = centre
-    direction = [1, -1.5, 1] if three_d else [0, 0, 1]
+    direction = [1.2, 0.8, 1.6] if three_d else [0, 0, 1]  # y (the loading axis) up
     view.CameraPosition = [c + d for c, d in zip(centre, direction)]
-    view.CameraViewUp = [0, 0, 1] if three_d else [0, 1, 0]
+    view.CameraViewUp = [0, 1, 0]
     view.CameraParallelProjection = 0 if three_d else 1
     if not three_d:
         view.InteractionMode = "2D"
