@@ -34,8 +34,22 @@ cases=$src/cases
 view() { # view RUN PNG [OPTIONS]
   run=$1 png=$2
   shift 2
-  # shellcheck disable=SC2086
-  $x "$pv" "$src/scripts/paraview_view.py" "$work/$run" --png "$png" --size 800 600 "$@"
+  # A virtual X server that xvfb-run started but that is not yet answering (a loaded machine)
+  # makes ParaView abort with "bad X server connection": only that is tried again, twice.
+  for try in 1 2 3; do
+    # shellcheck disable=SC2086
+    if $x "$pv" "$src/scripts/paraview_view.py" "$work/$run" --png "$png" --size 800 600 "$@" \
+      > "$work/view.log" 2>&1; then
+      grep "^paraview_view.py" "$work/view.log"
+      return 0
+    fi
+    grep -q "bad X server connection" "$work/view.log" && [ -n "$x" ] && [ "$try" -lt 3 ] || {
+      cat "$work/view.log"
+      echo "FAIL: paraview_view.py on $run"
+      exit 1
+    }
+    echo "the virtual display was not ready (try $try); again"
+  done
 }
 view static "$work/static.png"
 view cutting "$work/cutting_first.png" --time first
