@@ -126,7 +126,8 @@ bdem_folder(interactions USES model SOURCES
   interactions/law_registry.cpp interactions/central.cpp interactions/bonded_disk_dynamics.cpp
   interactions/disk_contact.cpp interactions/segment_wall.cpp interactions/wall_spring_dynamics.cpp
   interactions/pair_bonds.cpp interactions/dlsm_dynamics.cpp interactions/dlsm.cpp)
-bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp)
+bdem_folder(partition USES model parallel SOURCES partition/cut_part.cpp partition/piece_part.cpp
+  partition/cut_layers.cpp)
 bdem_folder(assembly USES interactions model linalg SOURCES
   assembly/DofMap.cpp assembly/assemble_stiffness.cpp assembly/BlockRows.cpp
   assembly/assemble_general.cpp
@@ -169,7 +170,8 @@ bdem_folder(drivers USES io statics explicit reference partition SOURCES
   drivers/packings/file.cpp
   drivers/packings/cubic.cpp
   drivers/Ucs3dTest.cpp drivers/run_ucs3d.cpp
-  drivers/run_ucs3d_explicit.cpp)
+  drivers/run_ucs3d_explicit.cpp
+  drivers/ucs3d_parts.cpp)
 bdem_folder(app USES drivers SOURCES app/process.cpp)
 
 # Everything, for the command line, the tests and the benchmarks (which may include any folder).

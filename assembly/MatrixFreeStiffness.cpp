@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "interactions/dlsm.hpp"
 #include "interactions/law_registry.hpp"
 
 namespace bdem {
@@ -16,8 +17,9 @@ bool matrix_free_law(const Model& m, std::string* why) {
   else if (m.law.dlsm_shear != DlsmShear::Energy)
     reason = "the DLSM's pair reading (bonds.dlsm_shear = \"pair\") has a non-symmetric K and no "
              "dynamic part to apply it";
-  else if (m.part.active())
-    reason = "a rank's part of a model (the matrix-free operator runs on one process)";
+  else if (m.part.active() && m.part.halo_layers < dlsm_halo_layers)
+    reason = "a rank's part with fewer than " + std::to_string(dlsm_halo_layers) +
+             " bond layers of ghosts (the action on an owned particle reads that far)";
   if (why) *why = reason;
   return reason.empty();
 }

@@ -19,7 +19,9 @@
 namespace bdem {
 
 /// Whether `m`'s law gives its stiffness by its action (a linear law with a dynamic part that is
-/// the gradient of its energy): the DLSM's energy reading. The reason when not.
+/// the gradient of its energy): the DLSM's energy reading, on a whole model or on a rank's part
+/// with dlsm_halo_layers of ghosts (its action is then right on the owned particles; the ghosts'
+/// rows are another rank's). The reason when not.
 bool matrix_free_law(const Model& m, std::string* why = nullptr);
 
 class MatrixFreeStiffness final : public LinearOperator {

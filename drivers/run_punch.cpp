@@ -23,8 +23,10 @@ PunchTest make_punch_test(const CaseConfig& c, const Model& m) {
 
 void refuse_punch_3d(const CaseConfig& c) {
   if (mpi_world_size() > 1)
-    throw CaseError(c.file + ": packing.type = \"cubic\" is a 3D model, and a 3D model runs on "
-                             "one process (not under mpirun yet)");
+    throw CaseError(c.file + ": test.type = \"punch\" on a 3D model (packing.type = \"" +
+                    c.packing.type +
+                    "\") runs on one process; under mpirun a 3D case runs its UCS only "
+                    "(bdem static, calibrate)");
   if (c.bonds.floppy != "error")
     throw CaseError(c.file + ": bonds.floppy = \"" + c.bonds.floppy +
                     "\" is for 2D bond networks; the 3D lattice's DLSM bonds leave no floppy "

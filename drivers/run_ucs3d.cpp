@@ -6,6 +6,7 @@
 #include "drivers/network.hpp"
 #include "drivers/result_checks.hpp"
 #include "drivers/static_session.hpp"
+#include "drivers/ucs3d_parts.hpp"
 #include "drivers/wall_clock.hpp"
 #include "model/CubicPacking.hpp"
 #include "parallel/petsc_runtime.hpp"
@@ -15,10 +16,7 @@
 namespace bdem {
 
 PreparedUcs3d prepare_ucs3d(const CaseConfig& c) {
-  if (mpi_world_size() > 1)
-    throw CaseError(c.file + ": packing.type = \"" + c.packing.type +
-                    "\" is a 3D model, and a 3D model runs on "
-                    "one process (not under mpirun yet)");
+  refuse_ucs3d_under_mpirun(c);
   if (c.bonds.floppy != "error")
     throw CaseError(c.file + ": bonds.floppy = \"" + c.bonds.floppy +
                     "\" is for 2D bond networks; the 3D lattice's DLSM bonds leave no floppy "
@@ -110,7 +108,9 @@ Ucs3dStaticRun run_ucs3d_static_solve(const CaseConfig& c, const std::string& ou
   const Model& m = prep.model;
   StaticSession session;
   LinearSolver& solver = session_solver(c, session);
-  StaticResult r = solve_case(c, m, prep.dofs, solver);
+  // Under mpirun each rank solves its slab's part; the result is the whole model's.
+  StaticResult r = mpi_world_size() > 1 ? solve_ucs3d_by_parts(c, m, prep.dofs, solver)
+                                        : solve_case(c, m, prep.dofs, solver);
   const Ucs3dMeasures u = prep.test.measure(m, r.u, r.reactions);
   nlohmann::json j = describe_ucs3d(c, prep, u);
   describe_solve(m, r, solver, j);

@@ -14,7 +14,8 @@
 namespace bdem {
 
 /// What the static and explicit runs share: the lattice with the platens, the test, and its
-/// unknowns (the same pins in both). Refuses mpirun and bonds.floppy other than "error".
+/// unknowns (the same pins in both). Refuses bonds.floppy other than "error", and under mpirun
+/// what runs on one process only (refuse_ucs3d_under_mpirun).
 struct PreparedUcs3d {
   Model model;
   Ucs3dTest test;

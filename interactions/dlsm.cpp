@@ -44,6 +44,11 @@ DlsmBonds::DlsmBonds(const Model& m)
   if (!m.layout.same_as(layout_) || m.particles.z.size() != n || m.bonds.nz.size() != nb)
     throw std::invalid_argument("bonds.law = \"dlsm\" acts on 3D points (ux, uy, uz): the model "
                                 "needs particles with z, bonds with nz and the layout point3d");
+  if (m.part.active() && m.part.halo_layers < dlsm_halo_layers)
+    throw std::invalid_argument("bonds.law = \"dlsm\" on a rank's part needs " +
+                                std::to_string(dlsm_halo_layers) +
+                                " bond layers of ghosts (cut_part_layers), this part has " +
+                                std::to_string(m.part.halo_layers));
   // Each particle's bonded neighbours, with the reference offset x_q - x_p of each.
   std::vector<long> ptr(n + 1, 0);
   for (std::size_t b = 0; b < nb; ++b)

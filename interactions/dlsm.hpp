@@ -35,13 +35,26 @@
 
 namespace bdem {
 
+/// The bond layers of ghosts a rank's part of a DLSM model needs around its owned particles
+/// (partition/ cut_part_layers) for its rows and its action to be complete there. Bond (a, b)'s
+/// tuple is a's and b's clouds (each particle with its bonded neighbours), so an owned particle p
+/// is in it when a or b is p or bonded to p: those bonds' ends lie within 2 bonds of p, and their
+/// clouds' particles within 3. So K's row of p couples p to particles up to 3 bonds away (K_pq of
+/// p and q at distance 3 is B_p^T D B_q of the bond between p's neighbour a and q's neighbour b),
+/// and the action's force on p reads displacements up to 3 bonds away; the clouds of the
+/// particles within 2 bonds must be whole, which a part with 3 layers and every bond between its
+/// particles has. tests/test_dlsm_parts.cpp checks that 3 layers give the whole model's rows and
+/// action on the owned particles, and 2 do not.
+constexpr int dlsm_halo_layers = 3;
+
 /// The model's bonds under the DLSM, the reading of Eq. 28 the law's dlsm_shear names. Tuple k is
 /// bond k with the particles of both its ends' clouds: every particle bonded to i or to j, and i
 /// and j, in increasing id. The model is read, not copied: build it after the model's bonds.
 class DlsmBonds final : public BondInteraction {
 public:
   /// std::invalid_argument unless the model is 3D (layout point3d, particles with z, bonds with
-  /// nz) and every particle's bonded neighbours span 3D (the least squares need it).
+  /// nz) and every particle's bonded neighbours span 3D (the least squares need it), and, on a
+  /// rank's part, unless it holds dlsm_halo_layers layers of ghosts.
   explicit DlsmBonds(const Model& m);
 
   std::string style() const override { return "dlsm"; }

@@ -25,6 +25,10 @@ struct Partition {
   std::int64_t bonds = 0;              ///< (lattice_part: this rank's share until summed)
   Bounds bounds{};                     ///< the whole specimen's disk bounds
   int rank = 0, ranks = 1;
+  /// How many bond layers of ghosts surround the owned particles: 1 from cut_part and the parts
+  /// built without the whole model (a pair bond reads its two ends), more from cut_part_layers
+  /// for a law whose rows reach further (the DLSM's: 3, interactions/dlsm.hpp).
+  int halo_layers = 1;
 
   /// A whole model (serial runs) has no partition.
   bool active() const { return particles > 0; }

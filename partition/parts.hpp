@@ -16,6 +16,22 @@ namespace bdem {
 /// bond's i writes that bond (local i < j no longer holds).
 Model cut_part(const Model& whole, int rank, int ranks);
 
+/// Rank `rank` of `ranks`'s part of `whole` for a law whose tuples are more than a bond's two
+/// particles (the DLSM: a bond with its ends' clouds): it owns `owned_ids` (global ids, listed
+/// first in increasing id), and holds as ghosts every particle within `layers` bonds of them
+/// (in increasing id) and every bond between two particles it holds, so that the clouds of the
+/// particles within layers - 1 bonds are complete. The owned particles' wall contacts only.
+/// Partition::halo_layers = layers.
+Model cut_part_layers(const Model& whole, const std::vector<std::int32_t>& owned_ids, int layers,
+                      int rank, int ranks);
+
+/// The particles rank `rank` of `ranks` owns when a 3D lattice is cut into slabs of whole
+/// lattice planes across its longest axis of centres (the planes: the distinct centre
+/// coordinates along it, split into `ranks` runs of equal count), in increasing id. A slab and
+/// its halo are then a block of the lattice, whose every particle's bonds span 3D.
+/// std::invalid_argument when there are fewer planes than ranks.
+std::vector<std::int32_t> lattice_slab(const Particles& p, int rank, int ranks);
+
 struct TrianglePacking;
 /// The same for the triangle lattice with bonds where the gap is below `dgap`, built without
 /// the whole lattice: rank r of a px x py grid of blocks (rows in bands, x in equal ranges,

@@ -2,7 +2,8 @@
 // on an assembled stand-in filled from block rows as factor_blocks() fills its matrix. The KSP is
 // given (shell, stand-in), so PETSc's preconditioners (bdempmg, GAMG, Jacobi, ...) and their
 // smoothers see the stand-in only (PCSetUseAmat is off by default) and the shell is applied once
-// per Krylov iteration, for the residuals and in the mechanism check.
+// per Krylov iteration, for the residuals and in the mechanism check. Under mpirun each rank
+// applies its part's operator (owned rows, from its owned and ghost values).
 #include <chrono>
 #include <stdexcept>
 
@@ -27,13 +28,26 @@ PetscErrorCode shell_mult(Mat shell, Vec x, Vec y) {
   PetscCall(VecGetArrayRead(x, &xa));
   PetscCall(VecGetArray(y, &ya));
   const long n = S.n;
-  for (long i = 0; i < n; ++i)
-    S.op_x[i] = xa[S.pad[i]];
+  if (S.part) {
+    // A rank's part: its owned rows' values and its ghosts' (the scatter solve() uses; the part
+    // holds the layers of ghosts the operator's owned rows read); its owned rows of the result.
+    PetscCall(VecScatterBegin(S.to_ghosts, x, S.x_ghost, INSERT_VALUES, SCATTER_FORWARD));
+    PetscCall(VecScatterEnd(S.to_ghosts, x, S.x_ghost, INSERT_VALUES, SCATTER_FORWARD));
+    const PetscScalar* ga = nullptr;
+    PetscCall(VecGetArrayRead(S.x_ghost, &ga));
+    const PetscInt local = S.row1 - S.row0;
+    for (long i = 0; i < n; ++i)
+      S.op_x[i] = S.source[i] < local ? xa[S.source[i]] : ga[S.source[i] - local];
+    PetscCall(VecRestoreArrayRead(S.x_ghost, &ga));
+  } else {
+    for (long i = 0; i < n; ++i)
+      S.op_x[i] = xa[S.pad[i]];
+  }
   S.op->apply(S.op_x.data(), S.op_y.data());
   for (long i = 0; i < n; ++i)
-    ya[S.pad[i]] = S.op_y[i];
+    if (S.owns(S.pad[i])) ya[S.pad[i] - S.row0] = S.op_y[i];
   for (PetscInt e : S.extra)
-    ya[e] = S.padding_diagonal * xa[e];
+    ya[e - S.row0] = S.padding_diagonal * xa[e - S.row0];
   PetscCall(VecRestoreArray(y, &ya));
   PetscCall(VecRestoreArrayRead(x, &xa));
   PetscFunctionReturn(0);
@@ -46,8 +60,11 @@ void PetscSolver::factor_operator(const LinearOperator& A, BlockSystem precondit
     throw std::invalid_argument("PetscSolver::factor_operator: no preconditioner rows");
   PetscMPIInt size = 1;
   petsc_check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
-  if (size > 1 || preconditioner.distribution.distributed)
-    throw std::invalid_argument("PetscSolver::factor_operator runs on one process");
+  // On several ranks each applies its part's operator to its owned rows, the ghosts' values
+  // scattered to it (shell_mult): a whole problem held by every rank is not split.
+  if (size > 1 && !preconditioner.distribution.distributed)
+    throw std::invalid_argument("PetscSolver::factor_operator on several ranks takes a rank's "
+                                "part (BlockDistribution::parts), not a whole problem");
   const UnprefixedOptions options;
   auto t0 = Clock::now();
   System& S = *sys_;

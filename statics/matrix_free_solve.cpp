@@ -8,6 +8,7 @@
 
 #include "assembly/MatrixFreeStiffness.hpp"
 #include "assembly/PairwiseBlockRows.hpp"
+#include "parallel/petsc_runtime.hpp"
 #include "statics/solve_checks.hpp"
 #include "statics/solver_input.hpp"
 
@@ -36,6 +37,13 @@ StaticResult solve_static_matrix_free(const Model& model, const DofMap& dofs, Li
   StaticResult r;
   r.unknowns = dofs.size();
   r.matrix_free = true;
+  // A rank's part: its owned particles' unknowns come first, and add up to the whole model's.
+  const long owned_unknowns = dofs.first(model.owned());
+  if (model.part.active()) {
+    double all = static_cast<double>(owned_unknowns);
+    mpi_sum(&all, 1);
+    r.unknowns = static_cast<long>(all);
+  }
   const std::vector<double> f = static_load(model, dofs);
   auto t0 = Clock::now();
   const MatrixFreeStiffness K(model, dofs);
@@ -65,9 +73,11 @@ StaticResult solve_static_matrix_free(const Model& model, const DofMap& dofs, Li
   // ||K x - f|| / ||f|| by the operator itself (what the backend checked on its own rows).
   std::vector<double> Kx(x.size());
   K.apply(x.data(), Kx.data());
-  double res = 0, fn = 0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    res += (Kx[i] - f[i]) * (Kx[i] - f[i]), fn += f[i] * f[i];
+  double sums[2] = {0, 0}; // ||K x - f||^2, ||f||^2 over the owned rows (a ghost's is not whole)
+  for (long i = 0; i < owned_unknowns; ++i)
+    sums[0] += (Kx[i] - f[i]) * (Kx[i] - f[i]), sums[1] += f[i] * f[i];
+  if (model.part.active()) mpi_sum(sums, 2);
+  const double res = sums[0], fn = sums[1];
   r.residual = std::sqrt(res / fn);
   t0 = Clock::now();
   finish_static(model, dofs, f, x, r);

@@ -24,7 +24,8 @@ struct MatrixFreeOptions {
 double pairwise_shear_stiffness(const Model& model, const MatrixFreeOptions& o);
 
 /// K u = f by `solver`'s factor_operator() (it must take an operator: PETSc), K applied from the
-/// law. A ModelError for a model it cannot take (not the DLSM's energy reading, a rank's part)
+/// law (on a rank's part, its owned rows). A ModelError for a model it cannot take (not the
+/// DLSM's energy reading, a part with too few layers of ghosts)
 /// or cannot solve (a null space found by the backend's check; a Krylov breakdown, as a
 /// non-definite K gives, which the assembled path locates).
 StaticResult solve_static_matrix_free(const Model& model, const DofMap& dofs, LinearSolver& solver,

@@ -17,7 +17,7 @@ namespace {
 
 // The rigid-body modes (model/DofLayout: built there, in one place) in the unknowns. They turn
 // about the centroid of the particles given; a rank's part holds only some of the model's, so
-// its rotation is moved to the whole model's centroid (the owned particles summed over the
+// its rotations are moved to the whole model's centroid (the owned particles summed over the
 // ranks): a rotation about another point is the same rotation plus a translation, and every rank
 // must hand over the same modes.
 std::vector<std::vector<double>> rigid_modes(const Model& model, const DofMap& dofs) {
@@ -28,22 +28,44 @@ std::vector<std::vector<double>> rigid_modes(const Model& model, const DofMap& d
   // A 2D model's z is empty (and rigid_body_modes reads no z in 2D); a 3D one gets 6 modes.
   auto full = rigid_body_modes(L, {P.x.data(), P.y.data(), P.is_3d() ? P.z.data() : nullptr}, n);
   if (model.part.active()) {
-    if (L.dim != 2)
-      throw std::invalid_argument("rigid_modes: a rank's part of a 3D model is not supported yet");
-    double here[2] = {0, 0}, whole[3] = {0, 0, 0};
+    const int dim = L.dim;
+    const double* xyz[3] = {P.x.data(), P.y.data(), dim == 3 ? P.z.data() : nullptr};
+    double here[3] = {0, 0, 0}, whole[4] = {0, 0, 0, 0}; // whole: sums, then the count
     for (std::size_t p = 0; p < n; ++p)
-      here[0] += P.x[p], here[1] += P.y[p];
-    for (std::size_t p = 0; p < model.owned(); ++p)
-      whole[0] += P.x[p], whole[1] += P.y[p], whole[2] += 1;
-    mpi_sum(whole, 3);
-    // e_z x (c_here - c_whole), added along the translations (modes 0 and 1).
-    const double dx = (n ? here[0] / static_cast<double>(n) : 0) -
-                      (whole[2] > 0 ? whole[0] / whole[2] : 0),
-                 dy = (n ? here[1] / static_cast<double>(n) : 0) -
-                      (whole[2] > 0 ? whole[1] / whole[2] : 0);
+      for (int a = 0; a < dim; ++a)
+        here[a] += xyz[a][p];
+    for (std::size_t p = 0; p < model.owned(); ++p) {
+      for (int a = 0; a < dim; ++a)
+        whole[a] += xyz[a][p];
+      whole[dim] += 1;
+    }
+    mpi_sum(whole, dim + 1);
+    double d[3] = {0, 0, 0}; // c_here - c_whole
+    for (int a = 0; a < dim; ++a)
+      d[a] =
+          (n ? here[a] / static_cast<double>(n) : 0) - (whole[dim] > 0 ? whole[a] / whole[dim] : 0);
+    // A rotation about axis a (mode dim + a - first axis) gains e_a x (c_here - c_whole) along
+    // the translations (modes 0 .. dim - 1): about z only in 2D, about x, y, z in 3D.
     const std::size_t nc = static_cast<std::size_t>(L.components);
-    for (std::size_t i = 0; i < nc * n; ++i)
-      full[2][i] += -dy * full[0][i] + dx * full[1][i];
+    for (int a = dim == 2 ? 2 : 0; a < 3; ++a) {
+      const double w[3] = {a == 1   ? d[2]
+                           : a == 2 ? -d[1]
+                                    : 0.0,
+                           a == 0   ? -d[2]
+                           : a == 2 ? d[0]
+                                    : 0.0,
+                           a == 0   ? d[1]
+                           : a == 1 ? -d[0]
+                                    : 0.0};
+      std::vector<double>& rot = full[static_cast<std::size_t>(dim + a - (dim == 2 ? 2 : 0))];
+      if (dim == 2) {
+        for (std::size_t i = 0; i < nc * n; ++i)
+          rot[i] += w[0] * full[0][i] + w[1] * full[1][i];
+      } else {
+        for (std::size_t i = 0; i < nc * n; ++i)
+          rot[i] += w[0] * full[0][i] + w[1] * full[1][i] + w[2] * full[2][i];
+      }
+    }
   }
   std::vector<std::vector<double>> modes;
   for (const auto& m : full)

@@ -17,7 +17,8 @@ add_executable(bdem_tests
   test_dlsm_explicit.cpp
   test_dlsm_pair.cpp
   test_dlsm_pair_stability.cpp
-  test_dlsm_time_step.cpp)
+  test_dlsm_time_step.cpp
+  test_dlsm_parts.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
@@ -95,7 +96,12 @@ if(BDEM_MPIEXEC)
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mpi_faults.sh" "$<TARGET_FILE:bdem>"
             "${BDEM_MPIEXEC}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_faults")
   set_tests_properties(mpi_faults PROPERTIES LABELS faults)
-  set_tests_properties(mpi_same_answer mpi_studies mpi_faults PROPERTIES TIMEOUT 300 ENVIRONMENT
+  # The 3D DLSM UCS on 2 and 3 ranks (both operators) gives the 1-rank answer.
+  add_test(NAME mpi_3d_same_answer
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/mpi_3d_same_answer.sh" "$<TARGET_FILE:bdem>"
+            "${BDEM_MPIEXEC}" "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_3d_same_answer")
+  set_tests_properties(mpi_same_answer mpi_studies mpi_faults mpi_3d_same_answer
+    PROPERTIES TIMEOUT 300 ENVIRONMENT
     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;ASAN_OPTIONS=detect_leaks=0")
 endif()
 

@@ -4,7 +4,8 @@
 # hanging cluster is named (exit 3, ids in the whole model's numbering); options that stop
 # short of the tolerance exit 3 with the true residual and PETSc's reason; a misspelt option
 # exits 2 by name; both hold for options under bdem's prefix (-bdem_ksp_max_it) too; an error on one rank only ends the job with that rank's message, prefixed
-# with it, instead of leaving the other rank waiting; a 3D case is refused. Every run has a timeout.
+# with it, instead of leaving the other rank waiting; a 3D case's pair reading and punch are
+# refused. Every run has a timeout.
 set -eu
 bdem=$1 mpiexec=$2 src=$3 work=$4
 case_file=$src/cases/ucs_t20.toml
@@ -64,10 +65,20 @@ grep -q "never used 1 option: -bdem_ksp_rtoll 1e-12" "$work/misspelt_prefixed.lo
 run one_rank 1 --petsc "-ksp_monitor ascii:$work/no_such_folder/monitor.txt"
 grep -q "bdem: \[rank 0\] .*Cannot open PetscViewer file" "$work/one_rank.log" ||
   fail "the one-rank error is not reported by its rank" "$work/one_rank.log"
-# A 3D case (the cubic lattice) runs on one process only: refused by name, nothing written.
+# A 3D case runs under mpirun in the DLSM's energy reading only (tests/mpi_3d_same_answer.sh):
+# the pair reading (UMFPACK's LU) and the 3D punch run on one process, refused by key, nothing
+# written.
 case_file=$src/cases/dlsm_ucs.toml
-run three_d 2
-grep -q "is a 3D model, and a 3D model runs on one process" "$work/three_d.log" ||
-  fail "the 3D case under mpirun is not refused by name" "$work/three_d.log"
-[ ! -e "$work/three_d/summary.json" ] || fail "the refused 3D run wrote a summary" "$work/three_d.log"
+run three_d_pair 2 --set bonds.dlsm_shear=pair
+grep -q 'bonds.dlsm_shear = "pair" (a non-symmetric K, UMFPACK.s LU) runs on one process' \
+  "$work/three_d_pair.log" || fail "the 3D pair reading under mpirun is not refused by key" \
+  "$work/three_d_pair.log"
+[ ! -e "$work/three_d_pair/summary.json" ] ||
+  fail "the refused 3D run wrote a summary" "$work/three_d_pair.log"
+run three_d_punch 2 --set test.type=punch --set test.plane=strain
+grep -q 'test.type = "punch" on a 3D model (packing.type = "cubic") runs on one process' \
+  "$work/three_d_punch.log" || fail "the 3D punch under mpirun is not refused by key" \
+  "$work/three_d_punch.log"
+[ ! -e "$work/three_d_punch/summary.json" ] ||
+  fail "the refused 3D punch wrote a summary" "$work/three_d_punch.log"
 echo "PASS"

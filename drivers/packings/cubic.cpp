@@ -1,7 +1,8 @@
 // packing.type = "cubic": the paper's 3D lattice (Sec. 3.3.1, Cubic-II; model/CubicPacking),
 // nx x ny x nz spheres of diameter d at spacing d, bonded to their 6 face and 12 edge-diagonal
-// neighbours: the bonds are the lattice's own, not Eq. 12's at a gap. One process only: a
-// rank's piece of it is not there yet.
+// neighbours: the bonds are the lattice's own, not Eq. 12's at a gap. Built whole, also under
+// mpirun (each rank then solves its slab: drivers/ucs3d_parts): a rank's piece of it is not
+// there yet.
 #include <stdexcept>
 
 #include "drivers/packings/PackingStyle.hpp"
@@ -32,8 +33,8 @@ public:
     }
   }
   PackingPiece build_piece(const PackingConfig&, int, Exchange&) const override {
-    throw CaseError("packing.type = \"cubic\": the 3D lattice runs on one process (not under "
-                    "mpirun yet)");
+    throw CaseError("packing.type = \"cubic\": the 3D lattice is not built by pieces; under "
+                    "mpirun every rank builds it whole and solves its slab (drivers/ucs3d_parts)");
   }
   double particle_estimate(const PackingConfig& p, int) const override {
     return static_cast<double>(p.nx) * p.ny * p.nz;
