@@ -98,6 +98,13 @@ StaticResult solve_static(const Model& model, const DofMap& dofs, LinearSolver& 
     } catch (const SingularSystem& e) {
       // The backend found the blocks on its own (distributed) operator: they are the particles,
       // named by their ids in the whole model (block_system).
+      // A 3D law with a negative shear spring (the DLSM's ks < 0) may instead be unstable: the
+      // backend's check finds a vector of no or negative energy and cannot tell which.
+      if (!e.blocks.empty() && model.layout.dim == 3 && model.law.ks < 0)
+        throw ModelError("the model has a mechanism or an unstable mode (K is singular or not "
+                         "positive definite): " +
+                         describe_mechanism(e.blocks) +
+                         "; solver.type = \"cholmod\" locates an unstable mode");
       if (!e.blocks.empty())
         throw ModelError("the model has a mechanism: " + describe_mechanism(e.blocks));
       // A failed preconditioner or a breakdown, with no particles named: the assembled

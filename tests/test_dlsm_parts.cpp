@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -132,6 +133,8 @@ TEST(DlsmParts, ThreeLayersGiveTheWholeRowsActionAndForcesTwoDoNot) {
                 shallow, rows_times(short_rows, restrict_to(shallow, u), shallow.part.owned), Ku));
       }
     // Particles of the slab's face see the bonds whose clouds two layers leave short.
+    std::printf("ks/kn %.1f: largest owned-row error with 2 layers of ghosts %.3e (of max |K u|)\n",
+                r, worst_short);
     EXPECT_GT(worst_short, 1e-3) << "ks/kn " << r;
   }
 }
