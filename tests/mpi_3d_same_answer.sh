@@ -9,8 +9,9 @@
 # with the 1-rank file's particles, bonds and parameters and its displacements to 1e-8 (relative
 # L2 and largest difference). A block past its stability limit (4 x 6 x 4 at ks/kn = -0.6) is
 # refused on 2 ranks with the 1-rank exit status, never hung; what still runs on one process
-# under mpirun (the pair reading, a 3D packing file, CHOLMOD, the 3D punch, explicit) is
-# refused by key or command. Every run has a timeout.
+# under mpirun (the pair reading, a 3D packing file, CHOLMOD, the 3D punch, explicit) is refused by key or command,
+# and more ranks than the lattice has planes across its longest axis by the count. Every run has
+# a timeout.
 set -eu
 bdem=$1 mpiexec=$2 src=$3 work=$4
 case_file=$src/cases/dlsm_ucs.toml
@@ -128,4 +129,23 @@ refused cholmod 2 2 "solver.type=petsc" static
 refused punch 2 2 'test.type = "punch" on a 3D model' static --set solver.type=petsc \
   --set test.type=punch --set test.plane=strain
 refused explicit 2 2 "explicit runs on one process" explicit
+# A 3D packing file (spheres, bonded by Eq. 12 at bonds.gap) runs on one process (there it solves).
+"$py" - "$work" <<'PY'
+import sys
+with open(sys.argv[1] + "/spheres.csv", "w") as f:
+    f.write("x,y,z,r\n")
+    for k in range(6 * 8 * 6):
+        f.write("%g,%g,%g,10\n" % (10 + 20 * (k % 6), 10 + 20 * (k // 6 % 8), 10 + 20 * (k // 48)))
+with open(sys.argv[1] + "/spheres.toml", "w") as f:
+    f.write('[packing]\ntype = "file"\nfile = "spheres.csv"\n[bonds]\nlaw = "dlsm"\ngap = 10.0\n'
+            '[test]\ntype = "ucs"\n[solver]\ntype = "petsc"\n')
+PY
+case_file=$work/spheres.toml
+timeout 120 "$bdem" static "$case_file" --out "$work/sphere_file_np1" > "$work/sphere_file_np1.log" \
+  2>&1 || fail "the 3D packing file on one process" "$work/sphere_file_np1.log"
+refused sphere_file 2 2 'packing.type = "file" (a 3D packing file) runs on one process' static
+case_file=$src/cases/dlsm_ucs.toml
+# More ranks than lattice planes across the longest axis: refused with the count, exit 2.
+refused few_planes 3 2 "which has 2 planes: at most that many ranks" static --set solver.type=petsc \
+  --set packing.nx=2 --set packing.ny=2 --set packing.nz=2
 echo "PASS"
