@@ -136,6 +136,16 @@ std::string configure_solver(KSP ksp) {
   petsc_check(KSPSetTolerances(ksp, 1e-10, PETSC_DEFAULT, PETSC_DEFAULT, 10000),
               "KSPSetTolerances");
   petsc_check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
+  // PCMG (and so bdempmg and GAMG) smooths the finest level on the KSP's operator by default.
+  // With an operator that is not the preconditioner's matrix (factor_operator's shell) that is
+  // the expensive one: each cycle would apply it four times besides the Krylov iteration's once.
+  // The smoothers, their Jacobi diagonal and their eigenvalue bounds are the preconditioner
+  // matrix's, so they smooth it (-bdem_pc_use_amat 1 asks for the operator). An assembled
+  // solve has one matrix for both, and nothing changes there.
+  PetscBool use_amat_given = PETSC_FALSE;
+  petsc_check(PetscOptionsHasName(nullptr, kSolverPrefix, "-pc_use_amat", &use_amat_given),
+              "options");
+  if (!use_amat_given) petsc_check(PCSetUseAmat(pc, PETSC_FALSE), "PCSetUseAmat");
   // CG's default test is on the preconditioned residual, whose size depends on the
   // preconditioner; the true residual makes rtol mean ||b - A x|| <= rtol ||b||.
   PetscBool is_cg = PETSC_FALSE, norm_given = PETSC_FALSE;
