@@ -138,6 +138,7 @@ bdem_folder(solvers USES linalg parallel SOURCES
   solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/UmfpackSolver.cpp
   solvers/petsc_operator.cpp
+  solvers/petsc_threaded_mult.cpp
   LINKS petsc::petsc cholmod::cholmod umfpack::umfpack)
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp statics/instability.cpp

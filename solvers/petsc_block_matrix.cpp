@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "parallel/petsc_check.hpp"
 #include "solvers/petsc_mechanism_probe.hpp"
@@ -70,12 +72,81 @@ void number_blocks(PetscSolver::System& S, const BlockDistribution& d, long bloc
     S.pos[owned + g] = S.ghost_blocks[g];
 }
 
+// M as a sequential AIJ matrix on S.csr_* (one process, the whole problem): every block row's
+// point rows in block order, each row's blocks in column order; the values zero, filled in place
+// by fill_values. The structure is written on the threads, nothing is inserted.
+void create_csr_matrix(PetscSolver::System& S, const BlockRowSource& rows) {
+  const long nb = static_cast<long>(S.mine.size());
+  const int bs = S.bs;
+  S.csr_block_start.assign(nb + 1, 0);
+  for (long t = 0; t < nb; ++t)
+    S.csr_block_start[t + 1] = S.csr_block_start[t] + bs * bs * (1 + rows.degree(S.mine[t]));
+  const long nnz = S.csr_block_start[nb];
+  S.csr_i.assign(bs * nb + 1, 0);
+  S.csr_j.assign(nnz, 0);
+  S.csr_a.assign(nnz, 0.0);
+  S.csr_order.assign(nnz / (bs * bs), 0);
+#pragma omp parallel
+  {
+    std::vector<std::pair<PetscInt, int>> blocks;
+#pragma omp for schedule(static)
+    for (long t = 0; t < nb; ++t) {
+      const std::int32_t p = S.mine[t];
+      const int deg = rows.degree(p), width = bs * (1 + deg);
+      blocks.resize(1 + deg);
+      blocks[0] = {static_cast<PetscInt>(t), 0};
+      for (int k = 0; k < deg; ++k)
+        blocks[1 + k] = {S.pos[rows.neighbours(p)[k]], 1 + k};
+      std::sort(blocks.begin(), blocks.end());
+      const long start = S.csr_block_start[t], first = start / (bs * bs);
+      for (int k = 0; k <= deg; ++k)
+        S.csr_order[first + blocks[k].second] = static_cast<std::uint8_t>(k);
+      for (int r = 0; r < bs; ++r) {
+        S.csr_i[bs * t + r] = static_cast<PetscInt>(start + r * width);
+        for (int k = 0; k <= deg; ++k)
+          for (int c = 0; c < bs; ++c)
+            S.csr_j[start + r * width + k * bs + c] = bs * blocks[k].first + c;
+      }
+    }
+  }
+  S.csr_i[bs * nb] = static_cast<PetscInt>(nnz);
+  const PetscInt N = bs * static_cast<PetscInt>(nb);
+  petsc_check(MatCreateSeqAIJWithArrays(PETSC_COMM_SELF, N, N, S.csr_i.data(), S.csr_j.data(),
+                                        S.csr_a.data(), &S.M),
+              "MatCreateSeqAIJWithArrays");
+  petsc_check(MatSetOptionsPrefix(S.M, kSolverPrefix), "MatSetOptionsPrefix");
+  petsc_check(MatSetBlockSize(S.M, bs), "MatSetBlockSize");
+  petsc_check(MatSetFromOptions(S.M), "MatSetFromOptions");
+  petsc_check(MatSetOption(S.M, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+  petsc_check(MatSetOption(S.M, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
+  petsc_check(MatSetOption(S.M, MAT_SYMMETRY_ETERNAL, PETSC_TRUE), "MatSetOption");
+  S.own_csr = true;
+}
+
+// Whether the next structure may be M on arrays of its own: asked for (factor_operator), one
+// process and the whole problem, blocks of at most 254 neighbours (csr_order's bytes), and no
+// -bdem_mat_type (which the insertion path honours) and -bdem_stand_in_csr not 0.
+bool csr_possible(const PetscSolver::System& S, const BlockSystem& system) {
+  if (!S.want_csr || system.distribution.distributed) return false;
+  PetscMPIInt size = 1;
+  petsc_check(MPI_Comm_size(PETSC_COMM_WORLD, &size), "MPI_Comm_size");
+  PetscBool type_given = PETSC_FALSE;
+  petsc_check(PetscOptionsHasName(nullptr, kSolverPrefix, "-mat_type", &type_given), "options");
+  if (size > 1 || type_given || !solver_switch("stand_in_csr", true)) return false;
+  const BlockRowSource& rows = *system.rows;
+  for (std::size_t p = 0; p < rows.blocks(); ++p)
+    if (rows.degree(p) > 254) return false;
+  return true;
+}
+
 } // namespace
 
 void PetscSolver::build_structure(const BlockSystem& system) {
   System& S = *sys_;
   const BlockRowSource& rows = *system.rows;
   const long blocks = static_cast<long>(rows.blocks());
+  const bool csr = csr_possible(S, system);
+  S.want_csr = false;
   S.release();
   S.bs = rows.block_size();
   number_blocks(S, system.distribution, blocks);
@@ -111,7 +182,10 @@ void PetscSolver::build_structure(const BlockSystem& system) {
       if (tq > t0r + k) (here ? upper_d : upper_o)[k]++;
     }
   }
-  S.create_matrix(S.bs * S.global_blocks, full_d, full_o, upper_d, upper_o);
+  if (csr)
+    create_csr_matrix(S, rows);
+  else
+    S.create_matrix(S.bs * S.global_blocks, full_d, full_o, upper_d, upper_o);
   // This rank's rows of the near-null space (the padding rows stay zero).
   std::vector<std::vector<double>> local(system.near_null_space.size(),
                                          std::vector<double>(S.row1 - S.row0, 0.0));
@@ -140,7 +214,37 @@ void PetscSolver::fill_values(const BlockRowSource& rows) {
   std::vector<double> sorted;
   double diag_sum = 0, diag_count = 0;
   std::vector<long> unheld; // blocks with an unknown that nothing holds
-  for (long c0 = 0; c0 < mine; c0 += chunk) {
+  if (S.own_csr) {          // the values in place, on the threads; then the diagonal in order
+#pragma omp parallel
+    {
+      std::vector<double> row;
+#pragma omp for schedule(static)
+      for (long t = 0; t < mine; ++t) {
+        const std::int32_t p = S.mine[t];
+        const int deg = rows.degree(p), width = bs * (1 + deg);
+        row.resize(static_cast<std::size_t>(bs * width));
+        rows.row(p, row.data());
+        const long start = S.csr_block_start[t], first = start / (bs * bs);
+        for (int r = 0; r < bs; ++r)
+          for (int k = 0; k <= deg; ++k)
+            std::copy_n(&row[r * width + k * bs], bs,
+                        &S.csr_a[start + r * width + S.csr_order[first + k] * bs]);
+      }
+    }
+    for (long t = 0; t < mine; ++t) {
+      const std::int32_t p = S.mine[t];
+      const int width = bs * (1 + rows.degree(p));
+      const long start = S.csr_block_start[t], first = start / (bs * bs);
+      for (int c = 0; c < bs; ++c) {
+        if (!rows.unknown(p, c)) continue;
+        const double d = S.csr_a[start + c * width + S.csr_order[first] * bs + c];
+        diag_sum += std::abs(d), ++diag_count;
+        if (!(d > 0) && (unheld.empty() || unheld.back() != S.block_id[t]))
+          unheld.push_back(S.block_id[t]);
+      }
+    }
+  }
+  for (long c0 = 0; c0 < mine && !S.own_csr; c0 += chunk) {
     const long c1 = std::min(mine, c0 + chunk);
     off[0] = 0;
     for (long t = c0; t < c1; ++t)

@@ -1,8 +1,9 @@
 // factor_operator(): CG on an operator known by its action (a PETSc shell matrix), preconditioned
 // on an assembled stand-in filled from block rows as factor_blocks() fills its matrix. The KSP is
 // given (shell, stand-in), so PETSc's preconditioners (bdempmg, GAMG, Jacobi, ...) and their
-// smoothers see the stand-in only (PCSetUseAmat is off by default) and the shell is applied once
-// per Krylov iteration, for the residuals and in the mechanism check.
+// smoothers see the stand-in only (configure_solver turns PCMG's PCSetUseAmat off unless
+// -bdem_pc_use_amat is given) and the shell is applied once per Krylov iteration, for the
+// residuals and in the mechanism check.
 #include <chrono>
 #include <stdexcept>
 
@@ -51,6 +52,7 @@ void PetscSolver::factor_operator(const LinearOperator& A, BlockSystem precondit
   const UnprefixedOptions options;
   auto t0 = Clock::now();
   System& S = *sys_;
+  S.want_csr = true; // the stand-in's values in place (petsc_block_matrix.cpp)
   build_structure(preconditioner);
   if (A.size() != S.n)
     throw std::invalid_argument("PetscSolver::factor_operator: the operator's size is not the "
@@ -74,6 +76,8 @@ void PetscSolver::factor_operator(const LinearOperator& A, BlockSystem precondit
   petsc_check(MatSetOption(S.A, MAT_SYMMETRIC, PETSC_TRUE), "MatSetOption");
   stats_.assemble_seconds = seconds_since(t0);
   t0 = Clock::now();
+  // The stand-in is multiplied by the smoothers every cycle: on all threads, as the operator.
+  S.threaded_mult = solver_switch("threaded_mult", true);
   S.set_up(0.0);
   stats_.factor_seconds = seconds_since(t0);
   note_multigrid();

@@ -5,6 +5,7 @@
 #include "parallel/petsc_check.hpp"
 #include "solvers/particle_multigrid.hpp"
 #include "solvers/petsc_options.hpp"
+#include "solvers/petsc_threaded_mult.hpp"
 
 namespace bdem {
 
@@ -22,8 +23,12 @@ void PetscSolver::System::release() {
     if (x_ghost) VecDestroy(&x_ghost);
   }
   ksp = nullptr, M = nullptr, A = nullptr, x = b = r = x_all = x_ghost = nullptr;
+  own_csr = false; // M, which used them, is gone
+  csr_i.clear(), csr_j.clear(), csr_a.clear(), csr_order.clear(), csr_block_start.clear();
+  csr_i.shrink_to_fit(), csr_j.shrink_to_fit(), csr_a.shrink_to_fit();
   to_all = to_ghosts = nullptr;
   op = nullptr;
+  threaded_mult = false;
   part = false;
   from_blocks = false;
 }
@@ -108,6 +113,7 @@ void PetscSolver::System::set_up(double shift) {
     petsc_check(MatSetValue(M, e, e, padding_diagonal + shift, ADD_VALUES), "MatSetValue");
   petsc_check(MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
   petsc_check(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  if (threaded_mult) use_threaded_mult(M);
   // The preconditioner is set up again for the new values (the particle multigrid builds its
   // levels afresh).
   petsc_check(KSPSetOperators(ksp, op_mat(), M), "KSPSetOperators");

@@ -58,6 +58,18 @@ struct PetscSolver::System {
   std::uint64_t structure_key = 0;
   std::vector<long> block_id;   ///< factor_blocks: each owned block's name (BlockDistribution)
   bool options_checked = false; ///< the unused-option check ran (after the first solve)
+  /// factor_operator: M's MatMult on the OpenMP threads (solvers/petsc_threaded_mult), set
+  /// again after each assembly; -bdem_threaded_mult 0 keeps PETSc's.
+  bool threaded_mult = false;
+  /// factor_operator on one process: M is a sequential AIJ matrix on arrays of its own (csr_*),
+  /// its structure written at once and its values filled in place on the threads, rather than
+  /// inserted row by row (-bdem_stand_in_csr 0 inserts them; so does a -bdem_mat_type).
+  /// want_csr asks the next build_structure for it.
+  bool want_csr = false, own_csr = false;
+  std::vector<PetscInt> csr_i, csr_j;
+  std::vector<PetscScalar> csr_a;
+  std::vector<std::uint8_t> csr_order; ///< per block row: its blocks' rank in column order
+  std::vector<long> csr_block_start;   ///< per block row: its first value in csr_a
 
   ~System() { release(); }
   void release();
