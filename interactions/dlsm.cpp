@@ -113,15 +113,23 @@ DlsmBonds::DlsmBonds(const Model& m)
       cloud_w_[3 * self_at + r] = self[r];
     cloud_ptr_[p + 1] = static_cast<long>(cloud_id_.size());
   }
-  std::vector<std::int32_t> ids(2 * 64);
-  for (std::size_t k = 0; k < nb; ++k) {
-    const auto ci =
-        static_cast<std::size_t>(cloud_ptr_[m.bonds.i[k] + 1] - cloud_ptr_[m.bonds.i[k]]);
-    const auto cj =
-        static_cast<std::size_t>(cloud_ptr_[m.bonds.j[k] + 1] - cloud_ptr_[m.bonds.j[k]]);
-    if (ids.size() < ci + cj) ids.resize(ci + cj);
-    max_arity_ = std::max(max_arity_, particles(k, ids.data()));
+  // The largest tuple, over the bonds on all threads (a maximum: the same on any number).
+  int arity = 0;
+  const long bonds = static_cast<long>(nb);
+#pragma omp parallel reduction(max : arity) if (bonds > 32768)
+  {
+    std::vector<std::int32_t> ids(2 * 64);
+#pragma omp for schedule(static)
+    for (long k = 0; k < bonds; ++k) {
+      const auto ci =
+          static_cast<std::size_t>(cloud_ptr_[m.bonds.i[k] + 1] - cloud_ptr_[m.bonds.i[k]]);
+      const auto cj =
+          static_cast<std::size_t>(cloud_ptr_[m.bonds.j[k] + 1] - cloud_ptr_[m.bonds.j[k]]);
+      if (ids.size() < ci + cj) ids.resize(ci + cj);
+      arity = std::max(arity, particles(static_cast<std::size_t>(k), ids.data()));
+    }
   }
+  max_arity_ = arity;
 }
 
 int DlsmBonds::particles(std::size_t k, std::int32_t* ids) const {
@@ -165,7 +173,9 @@ void DlsmBonds::bond_map(std::size_t k, BondMap& b) const {
 }
 
 void DlsmBonds::tangent(std::size_t k, double* K) const {
-  BondMap b;
+  // One map per thread, reused: its vectors keep their capacity, so a bond allocates nothing
+  // (the per-bond allocations were most of the residual check's time at 10^5 particles).
+  thread_local BondMap b;
   bond_map(k, b);
   const std::size_t m = b.ids.size(), ld = 3 * m;
   const std::int32_t i = m_.bonds.i[k], j = m_.bonds.j[k];
@@ -186,7 +196,7 @@ void DlsmBonds::tangent(std::size_t k, double* K) const {
 }
 
 void DlsmBonds::add_internal_force(std::size_t k, const double* u, double* r) const {
-  BondMap b;
+  thread_local BondMap b; // as tangent's
   bond_map(k, b);
   double un = 0, us[3] = {0, 0, 0};
   for (std::size_t q = 0; q < b.ids.size(); ++q) {

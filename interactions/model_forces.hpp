@@ -8,8 +8,9 @@
 
 namespace bdem {
 
-/// Adds the internal forces of every tuple of `in` at displacements u into r (full vectors).
-void add_internal_forces(const Interaction& in, const double* u, double* r);
+/// Adds the internal forces of every tuple of `in` at displacements u into r (full vectors of
+/// n values); the DLSM's on the threads, in a fixed order of sums (the same on any number).
+void add_internal_forces(const Interaction& in, const double* u, double* r, std::size_t n);
 
 /// Bond forces (normal, shear, moment per bond) for displacements u (a full vector).
 std::vector<BondForce> bond_forces(const Model& m, const std::vector<double>& u);

@@ -3,7 +3,9 @@
 // assembled K, the pairwise stand-in (assembly/PairwiseBlockRows) against the DLSM's K where they
 // must agree (ks = 0), and the solve against CHOLMOD's, on blocks between the UCS platens.
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -13,8 +15,12 @@
 #include "assembly/MatrixFreeStiffness.hpp"
 #include "assembly/PairwiseBlockRows.hpp"
 #include "assembly/assemble_stiffness.hpp"
+#include "interactions/dlsm.hpp"
+#include "interactions/model_forces.hpp"
+#include "parallel/petsc_runtime.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
+#include "solvers/petsc_threaded_mult.hpp"
 #include "statics/matrix_free_solve.hpp"
 #include "tests/builders.hpp"
 
@@ -197,4 +203,99 @@ TEST(DlsmMatrixFree, RefusesABlockThatIsNotPositiveDefinite) {
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
   }
+}
+
+// The stand-in's threaded multiply (solvers/petsc_threaded_mult, which the matrix-free solve puts
+// on its preconditioner matrix) gives PETSc's own product, row by row, on a random sparse matrix
+// large enough to be split over the threads; a matrix of another type keeps PETSc's.
+TEST(DlsmMatrixFree, ThreadedMultiplyIsPetscs) {
+  petsc_ensure_initialized();
+  const PetscInt n = 20000, per_row = 40;
+  Mat A = nullptr;
+  ASSERT_EQ(MatCreateSeqAIJ(PETSC_COMM_SELF, n, n, per_row, nullptr, &A), 0);
+  std::mt19937 g(7);
+  std::uniform_int_distribution<PetscInt> col(0, n - 1);
+  std::uniform_real_distribution<double> val(-1, 1);
+  for (PetscInt r = 0; r < n; ++r)
+    for (int k = 0; k < per_row; ++k) {
+      const PetscInt c = col(g);
+      const PetscScalar v = val(g);
+      ASSERT_EQ(MatSetValue(A, r, c, v, ADD_VALUES), 0);
+    }
+  ASSERT_EQ(MatAssemblyBegin(A, MAT_FINAL_ASSEMBLY), 0);
+  ASSERT_EQ(MatAssemblyEnd(A, MAT_FINAL_ASSEMBLY), 0);
+  Vec x = nullptr, y0 = nullptr, y1 = nullptr;
+  ASSERT_EQ(MatCreateVecs(A, &x, &y0), 0);
+  ASSERT_EQ(VecDuplicate(y0, &y1), 0);
+  const std::vector<double> xv = random_vector(static_cast<std::size_t>(n), 11);
+  PetscScalar* xa = nullptr;
+  ASSERT_EQ(VecGetArray(x, &xa), 0);
+  std::copy(xv.begin(), xv.end(), xa);
+  ASSERT_EQ(VecRestoreArray(x, &xa), 0);
+  ASSERT_EQ(MatMult(A, x, y0), 0); // PETSc's kernel
+  EXPECT_TRUE(use_threaded_mult(A));
+  ASSERT_EQ(VecSet(y1, 7.0), 0); // overwritten, not added to
+  ASSERT_EQ(MatMult(A, x, y1), 0);
+  const PetscScalar *a0 = nullptr, *a1 = nullptr;
+  ASSERT_EQ(VecGetArrayRead(y0, &a0), 0);
+  ASSERT_EQ(VecGetArrayRead(y1, &a1), 0);
+  double worst = 0, scale = 0;
+  for (PetscInt i = 0; i < n; ++i)
+    worst = std::max(worst, std::abs(a0[i] - a1[i])), scale = std::max(scale, std::abs(a0[i]));
+  ASSERT_EQ(VecRestoreArrayRead(y1, &a1), 0);
+  ASSERT_EQ(VecRestoreArrayRead(y0, &a0), 0);
+  EXPECT_GT(scale, 1.0);
+  EXPECT_LE(worst, 1e-14 * scale);
+  Mat B = nullptr;
+  ASSERT_EQ(MatConvert(A, MATSEQBAIJ, MAT_INITIAL_MATRIX, &B), 0);
+  EXPECT_FALSE(use_threaded_mult(B));
+  MatDestroy(&B), MatDestroy(&A), VecDestroy(&x), VecDestroy(&y0), VecDestroy(&y1);
+}
+
+// The smoothers on the stand-in with its threaded multiply and its values written in place (the
+// defaults) and on the operator with PETSc's multiply and inserted values (-bdem_pc_use_amat 1
+// -bdem_threaded_mult 0 -bdem_stand_in_csr 0, as before) both give CHOLMOD's answer; the options
+// are read (an unread one is refused). The stand-in inserted or written in place is the same
+// matrix: with the rest alike the solve is the same to the bit.
+TEST(DlsmMatrixFree, SmoothingOnTheStandInOrOnTheOperatorGivesTheCholmodAnswer) {
+  const char* before = "-bdem_pc_use_amat 1 -bdem_threaded_mult 0 -bdem_stand_in_csr 0";
+  std::vector<std::vector<double>> u;
+  for (const char* options : {"", before, "-bdem_stand_in_csr 0"}) {
+    petsc_insert_options(options);
+    const Solved s = both(6, 8, 6, 0.2);
+    for (const char* name : {"-bdem_pc_use_amat", "-bdem_threaded_mult", "-bdem_stand_in_csr"})
+      petsc_clear_option(name);
+    const double rel = distance(s.iterative.u, s.direct.u) / norm(s.direct.u);
+    std::printf("options \"%s\": %d iterations (mechanism check %d), u relative L2 %.2e\n", options,
+                s.iterative.stats.iterations, s.iterative.stats.probe_iterations, rel);
+    EXPECT_LT(rel, 1e-8) << options;
+    EXPECT_LT(s.iterative.residual, 1e-10) << options;
+    EXPECT_LT(s.iterative.force_residual, 1e-9) << options;
+    u.push_back(s.iterative.u);
+  }
+  EXPECT_EQ(u[0], u[2]);
+}
+
+// The check's action summed on the threads (add_internal_forces over DlsmBonds, in four runs of
+// bonds) is the bonds' serial sum to round-off, and the same bits on one thread and on two.
+TEST(DlsmMatrixFree, ThreadedActionIsTheSerialSum) {
+  Model m = test::cubic_dlsm_model(30, 32, 8, 0.2); // 41,000-odd bonds: above the threaded size
+  const DlsmBonds bonds(m);
+  ASSERT_GT(bonds.size(), 32768u);
+  const std::vector<double> u = random_vector(3 * m.particles.size(), 5);
+  std::vector<double> serial(u.size(), 0.0);
+  for (std::size_t k = 0; k < bonds.size(); ++k)
+    bonds.add_internal_force(k, u.data(), serial.data());
+  const auto summed = [&](int threads) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    std::vector<double> r(u.size(), 0.0);
+    add_internal_forces(bonds, u.data(), r.data(), r.size());
+    omp_set_num_threads(before);
+    return r;
+  };
+  const std::vector<double> one = summed(1), two = summed(2);
+  EXPECT_EQ(one, two);
+  EXPECT_LT(distance(two, serial), 1e-13 * norm(serial));
+  EXPECT_GT(norm(serial), 0.0);
 }
