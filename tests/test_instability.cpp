@@ -173,8 +173,9 @@ TEST(Instability, TheMatrixFreeSolveOfALargerBlockSaysUnstableWithoutAGuessedLim
   const auto at = what.find("interior ");
   ASSERT_NE(at, std::string::npos) << what;
   EXPECT_LT(std::stod(what.substr(at + 9)), 20) << what; // per cent: on the surface
-  if (what.find("stable for ks/kn above") == std::string::npos)
+  if (what.find("stable for ks/kn above") == std::string::npos) {
     EXPECT_NE(what.find("no ks/kn limit is given"), std::string::npos) << what;
+  }
 }
 
 // LOBPCG against an analytic spectrum: the 1D Laplacian tridiag(-1, 2, -1) shifted by -0.5 has

@@ -92,7 +92,7 @@ def test_a_solve_lets_other_python_threads_run(case_dir):
 
     def solve():
         t0 = time.perf_counter()
-        done["r"] = bdem.static(case_dir / "ucs_t20.toml", set={"packing.N": 120}, out="big")
+        done["r"] = bdem.static(case_dir / "ucs_t20.toml", set={"packing.N": 200}, out="big")
         done["seconds"] = time.perf_counter() - t0
 
     worker = threading.Thread(target=solve)
@@ -105,5 +105,7 @@ def test_a_solve_lets_other_python_threads_run(case_dir):
         last = now
     worker.join()
     assert done["r"].summary["particles"] > 10000
-    assert done["seconds"] > 0.2
+    # Long enough against Python's thread switch interval (5 ms) for the gap to tell.
+    import sys
+    assert done["seconds"] > 20 * sys.getswitchinterval()
     assert longest < 0.5 * done["seconds"], (longest, done["seconds"])
