@@ -50,16 +50,29 @@ struct PressedBlock {
   }
 };
 
+// The ModelError's text of a solve that must refuse the model.
+template <class Solve>
+std::string refusal(Solve solve) {
+  try {
+    solve();
+    ADD_FAILURE() << "an unstable model was solved";
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The dense lowest eigenvalue of the pressed block at ks/kn = r, over the largest.
+double lowest_at(double r) {
+  const PressedBlock p(r);
+  const auto es = PressedBlock::eigen(p.K());
+  return es.eigenvalues()[0] / es.eigenvalues().maxCoeff();
+}
+
 TEST(Instability, TheStaticSolveSaysWhereAndFromWhichKsItIsUnstable) {
   const PressedBlock b(-0.6);
   CholmodSolver solver("amd");
-  std::string what;
-  try {
-    solve_static(b.m, b.dofs, solver);
-    ADD_FAILURE() << "an unstable model was solved";
-  } catch (const ModelError& e) {
-    what = e.what();
-  }
+  const std::string what = refusal([&] { solve_static(b.m, b.dofs, solver); });
   EXPECT_NE(what.find("not positive definite"), std::string::npos) << what;
   EXPECT_NE(what.find("faces"), std::string::npos) << what;
   const auto at = what.find("stable for ks/kn above ");
@@ -68,13 +81,8 @@ TEST(Instability, TheStaticSolveSaysWhereAndFromWhichKsItIsUnstable) {
   EXPECT_GT(limit, -0.6);
   EXPECT_LT(limit, 0.0);
   // The dense spectrum changes sign there: definite just above, not just below.
-  const auto lowest = [](double r) {
-    const PressedBlock p(r);
-    const auto es = PressedBlock::eigen(p.K());
-    return es.eigenvalues()[0] / es.eigenvalues().maxCoeff();
-  };
-  EXPECT_GT(lowest(limit + 2e-4), 0.0) << limit;
-  EXPECT_LT(lowest(limit - 2e-4), 0.0) << limit;
+  EXPECT_GT(lowest_at(limit + 2e-4), 0.0) << limit;
+  EXPECT_LT(lowest_at(limit - 2e-4), 0.0) << limit;
 }
 
 // The mode the diagnosis reports is the dense lowest eigenvector's, and it sits on the surface.
@@ -111,26 +119,15 @@ TEST(Instability, TheUnstableModeIsTheLowestEigenvectorOnTheSurface) {
 TEST(Instability, TheMatrixFreeSolveSaysWhereAndFromWhichKsItIsUnstable) {
   const PressedBlock b(-0.6);
   PetscSolver petsc;
-  std::string what;
-  try {
-    solve_static_matrix_free(b.m, b.dofs, petsc);
-    ADD_FAILURE() << "an unstable model was solved";
-  } catch (const ModelError& e) {
-    what = e.what();
-  }
+  const std::string what = refusal([&] { solve_static_matrix_free(b.m, b.dofs, petsc); });
   EXPECT_NE(what.find("not positive definite: the model is unstable"), std::string::npos) << what;
   EXPECT_NE(what.find("faces"), std::string::npos) << what;
   EXPECT_NE(what.find("moves particle"), std::string::npos) << what;
   const auto at = what.find("stable for ks/kn above ");
   ASSERT_NE(at, std::string::npos) << what;
   const double limit = std::stod(what.substr(at + 23));
-  const auto lowest = [](double r) {
-    const PressedBlock p(r);
-    const auto es = PressedBlock::eigen(p.K());
-    return es.eigenvalues()[0] / es.eigenvalues().maxCoeff();
-  };
-  EXPECT_GT(lowest(limit + 2e-4), 0.0) << limit;
-  EXPECT_LT(lowest(limit - 2e-4), 0.0) << limit;
+  EXPECT_GT(lowest_at(limit + 2e-4), 0.0) << limit;
+  EXPECT_LT(lowest_at(limit - 2e-4), 0.0) << limit;
 
   // The eigenpair itself, from the preconditioner a set-up on the block leaves (its probe
   // refuses the block; the operator must outlive the preconditioner, whose finest smoother
@@ -160,13 +157,7 @@ TEST(Instability, TheMatrixFreeSolveOfALargerBlockSaysUnstableWithoutAGuessedLim
   test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
   const DofMap dofs = test::pressed_cubic_dofs(m, 12, 14, 6);
   PetscSolver petsc;
-  std::string what;
-  try {
-    solve_static_matrix_free(m, dofs, petsc);
-    ADD_FAILURE() << "an unstable model was solved";
-  } catch (const ModelError& e) {
-    what = e.what();
-  }
+  const std::string what = refusal([&] { solve_static_matrix_free(m, dofs, petsc); });
   EXPECT_NE(what.find("the model is unstable, a mode of negative energy lives on the faces"),
             std::string::npos)
       << what;
