@@ -23,13 +23,8 @@ namespace {
 
 ExplicitRunOptions explicit_options(const ExplicitArgs& a, const std::string& out,
                                     Progress& progress) {
-  ExplicitRunOptions o;
-  o.out_dir = out;
-  o.every = a.every;
-  o.history_every = std::max(1L, a.history_every);
-  o.checkpoint_every = a.checkpoint_every;
-  o.frame_times = a.frame_times;
-  std::sort(o.frame_times.begin(), o.frame_times.end());
+  ExplicitRunOptions o = ExplicitRunOptions::controls(out, a.every, a.history_every,
+                                                      a.checkpoint_every, a.frame_times);
   // Loading is the first fifth of the bar; relaxing the rest, on a log scale of the unbalanced
   // ratio from where loading ended down to the tolerance, extrapolated for the time left.
   struct Track {

@@ -3,6 +3,7 @@
 // test.displacement, then holds, and the run stops at static equilibrium (unbalanced-force ratio
 // and kinetic energy over stored energy below explicit.tolerance) or at explicit.max_steps, which
 // the result says. And the cross-check of that against the static solve of the same model.
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -41,6 +42,20 @@ struct ExplicitRunOptions {
   /// tests into one set); null: the run commits a set of its own in out_dir.
   OutputSet* outputs = nullptr;
   std::string output_prefix; ///< with `outputs`: the outputs' folder inside it ("ucs_failure/")
+
+  /// A command's frame and history controls, as both front ends (the CLI, `import bdem`) take
+  /// them: history at least every step, frame times in order; no progress hook yet.
+  static ExplicitRunOptions controls(const std::string& out, long every, long history_every,
+                                     long checkpoint_every, std::vector<double> frame_times) {
+    ExplicitRunOptions o;
+    o.out_dir = out;
+    o.every = every;
+    o.history_every = history_every < 1 ? 1 : history_every;
+    o.checkpoint_every = checkpoint_every;
+    o.frame_times = std::move(frame_times);
+    std::sort(o.frame_times.begin(), o.frame_times.end());
+    return o;
+  }
 };
 
 struct ExplicitRun {

@@ -51,16 +51,11 @@ struct ExplicitControls {
   std::vector<double> frame_times;
 };
 
-// As app/commands_solve.cpp's explicit_options, without the bar.
+// The CLI's controls (ExplicitRunOptions::controls) with the Python progress hook.
 ExplicitRunOptions explicit_options(const ExplicitControls& a, const std::string& out,
                                     py::handle progress) {
-  ExplicitRunOptions o;
-  o.out_dir = out;
-  o.every = a.every;
-  o.history_every = std::max(1L, a.history_every);
-  o.checkpoint_every = a.checkpoint_every;
-  o.frame_times = a.frame_times;
-  std::sort(o.frame_times.begin(), o.frame_times.end());
+  ExplicitRunOptions o = ExplicitRunOptions::controls(out, a.every, a.history_every,
+                                                      a.checkpoint_every, a.frame_times);
   o.progress = explicit_hook(progress);
   return o;
 }
