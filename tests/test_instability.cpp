@@ -6,68 +6,23 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <memory>
 #include <string>
 
-#include "assembly/MatrixFreeStiffness.hpp"
-#include "assembly/PairwiseBlockRows.hpp"
 #include "assembly/assemble_stiffness.hpp"
 #include "linalg/lowest_eigenpair.hpp"
 #include "model/CubicPacking.hpp"
 #include "solvers/CholmodSolver.hpp"
-#include "solvers/PetscSolver.hpp"
 #include "statics/StaticSolve.hpp"
 #include "statics/instability.hpp"
-#include "statics/matrix_free_instability.hpp"
-#include "statics/matrix_free_solve.hpp"
-#include "statics/solver_input.hpp"
 #include "tests/builders.hpp"
+#include "tests/pressed_block.hpp"
 
 using namespace bdem;
 
 namespace {
-
-// A 4 x 6 x 4 block between UCS platens, pinned against the rigid modes the platens leave.
-struct PressedBlock {
-  Model m;
-  DofMap dofs;
-  explicit PressedBlock(double r) : m(test::cubic_dlsm_model(4, 6, 4, r)), dofs(0, m.layout, 0) {
-    test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
-    dofs = test::pressed_cubic_dofs(m, 4, 6, 4);
-  }
-  // Its K and that K's eigenvalues and vectors (dense).
-  SymmetricMatrix K() const {
-    StiffnessAssembler a(m, dofs);
-    a.assemble();
-    return a.matrix();
-  }
-  static Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(const SymmetricMatrix& K) {
-    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(K.n, K.n);
-    for (long c = 0; c < K.n; ++c)
-      for (long k = K.colptr[c]; k < K.colptr[c + 1]; ++k)
-        D(K.rowind[k], c) = D(c, K.rowind[k]) = K.values[k];
-    return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(D);
-  }
-};
-
-// The ModelError's text of a solve that must refuse the model.
-template <class Solve>
-std::string refusal(Solve solve) {
-  try {
-    solve();
-    ADD_FAILURE() << "an unstable model was solved";
-  } catch (const ModelError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-// The dense lowest eigenvalue of the pressed block at ks/kn = r, over the largest.
-double lowest_at(double r) {
-  const PressedBlock p(r);
-  const auto es = PressedBlock::eigen(p.K());
-  return es.eigenvalues()[0] / es.eigenvalues().maxCoeff();
-}
+using test::lowest_at;
+using test::PressedBlock;
+using test::refusal;
 
 TEST(Instability, TheStaticSolveSaysWhereAndFromWhichKsItIsUnstable) {
   const PressedBlock b(-0.6);
@@ -110,63 +65,6 @@ TEST(Instability, TheUnstableModeIsTheLowestEigenvectorOnTheSurface) {
   const ModePlaces w = mode_places(b.m, K, std::vector<double>(v.data(), v.data() + v.size()));
   EXPECT_NEAR(w.interior + w.faces + w.edges + w.corners, 1.0, 1e-12);
   EXPECT_GT(w.faces + w.edges + w.corners, 0.9);
-}
-
-// The matrix-free solve (no K assembled: the paper's block does not fit a direct solver) says
-// the same: LOBPCG on the operator, preconditioned on the solve's stand-in, finds the dense
-// lowest eigenpair, the message places it on the surface, and its Newton limit is where the
-// dense spectrum changes sign.
-TEST(Instability, TheMatrixFreeSolveSaysWhereAndFromWhichKsItIsUnstable) {
-  const PressedBlock b(-0.6);
-  PetscSolver petsc;
-  const std::string what = refusal([&] { solve_static_matrix_free(b.m, b.dofs, petsc); });
-  EXPECT_NE(what.find("not positive definite: the model is unstable"), std::string::npos) << what;
-  EXPECT_NE(what.find("faces"), std::string::npos) << what;
-  EXPECT_NE(what.find("moves particle"), std::string::npos) << what;
-  const auto at = what.find("stable for ks/kn above ");
-  ASSERT_NE(at, std::string::npos) << what;
-  const double limit = std::stod(what.substr(at + 23));
-  EXPECT_GT(lowest_at(limit + 2e-4), 0.0) << limit;
-  EXPECT_LT(lowest_at(limit - 2e-4), 0.0) << limit;
-
-  // The eigenpair itself, from the preconditioner a set-up on the block leaves (its probe
-  // refuses the block; the operator must outlive the preconditioner, whose finest smoother
-  // applies it).
-  const MatrixFreeStiffness K(b.m, b.dofs);
-  PetscSolver fresh;
-  EXPECT_THROW(
-      fresh.factor_operator(
-          K, block_system(b.m, b.dofs, std::make_unique<PairwiseBlockRows>(b.m, b.dofs, 0))),
-      SingularSystem);
-  const MatrixFreeInstability found = find_matrix_free_instability(b.m, b.dofs, fresh);
-  ASSERT_TRUE(found.converged);
-  const auto es = PressedBlock::eigen(b.K());
-  EXPECT_NEAR(found.lowest, es.eigenvalues()[0], 1e-9 * es.eigenvalues().maxCoeff());
-  const Eigen::VectorXd v = es.eigenvectors().col(0);
-  const Eigen::Map<const Eigen::VectorXd> mode(found.mode.data(), v.size());
-  EXPECT_GT(std::abs(mode.dot(v)), 0.9999);
-  EXPECT_LT(found.iterations, 300) << "a preconditioned eigensolver needs tens of iterations";
-}
-
-// On a larger block the surface's unstable modes cluster and one vector does not settle on the
-// lowest in the iterations allowed: the refusal still says unstable (a vector of negative
-// energy proves it), places it on the surface (the assembled diagnosis of 12 x 14 x 6 at -0.6:
-// faces 72%, edges 18%, interior 10%) and says why it gives no limit, rather than a wrong one.
-TEST(Instability, TheMatrixFreeSolveOfALargerBlockSaysUnstableWithoutAGuessedLimit) {
-  Model m = test::cubic_dlsm_model(12, 14, 6, -0.6);
-  test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
-  const DofMap dofs = test::pressed_cubic_dofs(m, 12, 14, 6);
-  PetscSolver petsc;
-  const std::string what = refusal([&] { solve_static_matrix_free(m, dofs, petsc); });
-  EXPECT_NE(what.find("the model is unstable, a mode of negative energy lives on the faces"),
-            std::string::npos)
-      << what;
-  const auto at = what.find("interior ");
-  ASSERT_NE(at, std::string::npos) << what;
-  EXPECT_LT(std::stod(what.substr(at + 9)), 20) << what; // per cent: on the surface
-  if (what.find("stable for ks/kn above") == std::string::npos) {
-    EXPECT_NE(what.find("no ks/kn limit is given"), std::string::npos) << what;
-  }
 }
 
 // LOBPCG against an analytic spectrum: the 1D Laplacian tridiag(-1, 2, -1) shifted by -0.5 has
