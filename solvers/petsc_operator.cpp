@@ -109,11 +109,15 @@ std::vector<double> PetscSolver::precondition(const std::vector<double>& r) {
   if (S.part) throw std::logic_error("PetscSolver::precondition runs on one process");
   if (static_cast<long>(r.size()) != S.n)
     throw std::invalid_argument("PetscSolver::precondition: a vector of the wrong size");
-  if (!S.stand_in_pc) {
-    PC main = nullptr;
+  PC main = nullptr;
+  petsc_check(KSPGetPC(S.ksp, &main), "KSPGetPC");
+  PetscBool smooths_operator = PETSC_FALSE;
+  petsc_check(PCGetUseAmat(main, &smooths_operator), "PCGetUseAmat");
+  // The solve's own preconditioner is the stand-in's alone unless -bdem_pc_use_amat 1 made its
+  // smoothers apply the operator: only then is a second one set up.
+  if (smooths_operator && !S.stand_in_pc) {
     PCType type = nullptr;
     const char* prefix = nullptr;
-    petsc_check(KSPGetPC(S.ksp, &main), "KSPGetPC");
     petsc_check(PCGetType(main, &type), "PCGetType");
     petsc_check(PCGetOptionsPrefix(main, &prefix), "PCGetOptionsPrefix");
     petsc_check(PCCreate(PETSC_COMM_WORLD, &S.stand_in_pc), "PCCreate");
@@ -122,7 +126,7 @@ std::vector<double> PetscSolver::precondition(const std::vector<double>& r) {
     petsc_check(PCSetOperators(S.stand_in_pc, S.M, S.M), "PCSetOperators");
     petsc_check(PCSetUp(S.stand_in_pc), "PCSetUp");
   }
-  PC pc = S.stand_in_pc;
+  PC pc = smooths_operator ? S.stand_in_pc : main;
   PetscScalar* a = nullptr;
   petsc_check(VecSet(S.b, 0.0), "VecSet"); // the padding rows: no load
   petsc_check(VecGetArray(S.b, &a), "VecGetArray");

@@ -35,9 +35,9 @@ struct PetscSolver::System {
   const LinearOperator* op = nullptr;
   std::vector<double> op_x, op_y; ///< the operator's vectors, in the caller's unknowns
   KSP ksp = nullptr;
-  /// precondition(): the KSP's preconditioner type set up on (M, M), the stand-in alone (the
-  /// KSP's own smooths with the operator on the finest level, which an eigensolver looking for
-  /// a negative mode must not), made on first use.
+  /// precondition() under -bdem_pc_use_amat 1: the KSP's preconditioner type set up on (M, M),
+  /// the stand-in alone (the KSP's own then smooths with the operator on the finest level,
+  /// which an eigensolver looking for a negative mode must not), made on first use.
   PC stand_in_pc = nullptr;
   Vec x = nullptr, b = nullptr, r = nullptr;
   Vec x_all = nullptr;         ///< the whole solution, on every rank (a whole problem on P ranks)
