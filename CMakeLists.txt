@@ -119,7 +119,7 @@ endfunction()
 
 bdem_folder(parallel SOURCES parallel/petsc_runtime.cpp LINKS petsc::petsc)
 bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp linalg/SparseMatrix.cpp
-  linalg/lowest_eigenpair.cpp)
+  linalg/lowest_eigenpair.cpp linalg/blas_threads.cpp)
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
   model/Bonds.cpp model/Walls.cpp model/spatial_order.cpp

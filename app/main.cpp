@@ -5,10 +5,12 @@
 #include "app/commands.hpp"
 #include "app/process.hpp"
 #include "io/CaseFile.hpp"
+#include "linalg/blas_threads.hpp"
 #include "solvers/PetscSolver.hpp"
 
 int main(int argc, char** argv) {
   bdem::use_huge_pages(argv);
+  bdem::blas_serial_by_default();
   // PETSc starts only when a case asks for it; then it sees the command line and PETSC_OPTIONS.
   bdem::petsc_remember_args(argc, argv);
   CLI::App app{

@@ -19,6 +19,7 @@
 #include "assembly/MatrixFreeStiffness.hpp"
 #include "bench/bench_args.hpp"
 #include "drivers/Ucs3dTest.hpp"
+#include "linalg/blas_threads.hpp"
 #include "model/CubicPacking.hpp"
 #include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
@@ -53,6 +54,7 @@ std::vector<Block> blocks_of(const char* s) {
 } // namespace
 
 int main(int argc, char** argv) {
+  blas_serial_by_default(); // as the CLI runs it (linalg/blas_threads.hpp)
   std::vector<Block> blocks = {{10, 12, 10}, {20, 22, 20}};
   std::vector<double> ratios = {0.2};
   double pc_shear = MatrixFreeOptions{}.shear_fraction;

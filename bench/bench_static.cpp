@@ -19,6 +19,7 @@
 #include "app/process.hpp"
 #include "bench/bench_args.hpp"
 #include "drivers/run_case.hpp"
+#include "linalg/blas_threads.hpp"
 #include "solvers/PetscSolver.hpp"
 
 using namespace bdem;
@@ -57,6 +58,7 @@ std::string case_text(const std::string& packing, double target, const std::stri
 
 int main(int argc, char** argv) {
   use_huge_pages(argv);
+  blas_serial_by_default();        // as the CLI runs it (linalg/blas_threads.hpp)
   petsc_remember_args(argc, argv); // keeps mpirun's arguments for PETSc's start
   std::vector<double> sizes = {1e4, 1e5, 1e6};
   std::string ordering = "geometric", solver = "cholmod", packing = "triangle", petsc_options;

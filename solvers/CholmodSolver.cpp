@@ -1,12 +1,12 @@
 #include "solvers/CholmodSolver.hpp"
 
+#include "linalg/blas_threads.hpp"
 #include "solvers/nested_dissection.hpp"
 
 #include <cholmod.h>
 
 #include <chrono>
 #include <cmath>
-#include <dlfcn.h>
 #include <omp.h>
 #include <sstream>
 
@@ -47,34 +47,6 @@ public:
 
 private:
   int saved_;
-};
-
-// OpenBLAS's threads help only on big dense blocks: below ~1e11 flops per factorisation (3e5
-// particles here) their wake-ups cost more than they save (T100: factor 0.05 s on one thread
-// against 0.12 s on two; 1e6 particles: 16 s on two against 25 s on one). Looked up at run time,
-// so any other BLAS behind libblas.so.3 still works, with its own threading.
-class BlasThreads {
-public:
-  explicit BlasThreads(double flops) {
-    using Get = int (*)();
-    using Set = void (*)(int);
-    get_ = reinterpret_cast<Get>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
-    set_ = reinterpret_cast<Set>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
-    if (get_ && set_ && flops < 1e11) {
-      saved_ = get_();
-      set_(1);
-    }
-  }
-  ~BlasThreads() {
-    if (saved_ > 0) set_(saved_);
-  }
-  BlasThreads(const BlasThreads&) = delete;
-  BlasThreads& operator=(const BlasThreads&) = delete;
-
-private:
-  int (*get_)() = nullptr;
-  void (*set_)(int) = nullptr;
-  int saved_ = 0;
 };
 
 } // namespace

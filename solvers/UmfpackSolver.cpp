@@ -2,6 +2,8 @@
 
 #include <umfpack.h>
 
+#include "linalg/blas_threads.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -54,6 +56,7 @@ void UmfpackSolver::analyse(const SparseMatrix& A) {
     throw std::runtime_error("UMFPACK could not analyse the " + std::to_string(A.n) + " x " +
                              std::to_string(A.n) + " matrix (" + status_text(info[0]) + ")");
   }
+  flops_estimate_ = info[UMFPACK_FLOPS_ESTIMATE];
   analysed_colptr_ = A.colptr;
   analysed_rowind_ = A.rowind;
   stats_.analyse_seconds += seconds_since(t0);
@@ -63,6 +66,7 @@ void UmfpackSolver::analyse(const SparseMatrix& A) {
 void UmfpackSolver::factor(const SparseMatrix& A) {
   if (!symbolic_ || A.colptr != analysed_colptr_ || A.rowind != analysed_rowind_) analyse(A);
   if (numeric_) umfpack_dl_free_numeric(&numeric_), numeric_ = nullptr;
+  const BlasThreads blas(flops_estimate_);
   const auto t0 = Clock::now();
   double info[UMFPACK_INFO];
   const long status = umfpack_dl_numeric(A.colptr.data(), A.rowind.data(), A.values.data(),

@@ -37,6 +37,7 @@ public:
 private:
   void release();
   double rcond_min_, tolerance_, rcond_ = 0;
+  double flops_estimate_ = 0; ///< the symbolic analysis's estimate of the factor's flops
   SparseMatrix A_;
   std::vector<long> analysed_colptr_, analysed_rowind_;
   void* symbolic_ = nullptr;

@@ -4,6 +4,7 @@
 #include "case.hpp"
 #include "commands.hpp"
 #include "errors.hpp"
+#include "linalg/blas_threads.hpp"
 #include "parallel/petsc_runtime.hpp"
 #include "results.hpp"
 
@@ -17,6 +18,7 @@ char* program_argv[] = {program_name, nullptr};
 PYBIND11_MODULE(_bdem, m) {
   m.doc() = "bdem's solver from Python (the extension; use the package `bdem`).";
   bdem::petsc_remember_args(1, program_argv);
+  bdem::blas_serial_by_default();
   bdem::python::register_errors(m);
   bdem::python::register_case(m);
   bdem::python::register_commands(m);
