@@ -140,7 +140,7 @@ bdem_folder(solvers USES linalg parallel SOURCES
   solvers/CholmodSolver.cpp solvers/PetscSolver.cpp solvers/petsc_system.cpp
   solvers/petsc_options.cpp solvers/petsc_block_matrix.cpp solvers/petsc_assembled_matrix.cpp
   solvers/petsc_mechanism_probe.cpp solvers/particle_multigrid.cpp solvers/pc_particle_mg.cpp
-  solvers/make_solver.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
+  solvers/make_solver.cpp solvers/block_galerkin.cpp solvers/diagnose_mechanism.cpp solvers/nested_dissection.cpp
   solvers/UmfpackSolver.cpp
   solvers/petsc_operator.cpp
   solvers/petsc_threaded_mult.cpp

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "parallel/petsc_check.hpp"
+#include "solvers/block_galerkin.hpp"
 
 namespace bdem {
 namespace {
@@ -168,11 +169,12 @@ std::vector<PetscInt> aggregate(const BlockGraph& g, PetscInt blocks, PetscInt& 
 struct Tentative {
   Mat P0 = nullptr;
   std::vector<double> coarse_modes; ///< mode m of coarse column c at [m * columns + c]
+  std::vector<PetscScalar> values;  ///< row r's nm entries at [r * nm]: P0 itself, by rows
   PetscInt columns = 0, first_column = 0;
   long dropped = 0; ///< mode columns left out
 };
 Tentative tentative_prolongator(Mat A, int bs, const std::vector<const PetscScalar*>& mode,
-                                const std::vector<PetscInt>& agg, PetscInt count) {
+                                const std::vector<PetscInt>& agg, PetscInt count, bool as_matrix) {
   const MPI_Comm comm = PetscObjectComm(reinterpret_cast<PetscObject>(A));
   const int nm = static_cast<int>(mode.size());
   const PetscInt blocks = static_cast<PetscInt>(agg.size());
@@ -248,6 +250,10 @@ Tentative tentative_prolongator(Mat A, int bs, const std::vector<const PetscScal
       for (int m = 0; m < nm; ++m)
         t.coarse_modes[static_cast<std::size_t>(m) * t.columns + nm * a + j] = R[j * nm + m];
   }
+  if (!as_matrix) {
+    t.values = std::move(va);
+    return t;
+  }
   for (PetscInt r = 0; r < rows; ++r)
     ia[r + 1] = ia[r] + nm;
   petsc_check(MatCreate(comm, &t.P0), "MatCreate");
@@ -310,40 +316,65 @@ ParticleHierarchy particle_hierarchy(Mat A, const std::string& esteig_prefix) {
   const std::vector<PetscInt> agg = aggregate(local_block_graph(A, bs, blocks), blocks, count);
   PetscLogEventEnd(ev.aggregate, 0, 0, 0, 0);
 
+  // One process: the products on the threads from the aggregates (block_galerkin.hpp); under
+  // MPI, PETSc's. -bdem_pmg_petsc_products 1 takes PETSc's on one process too.
+  PetscMPIInt ranks = 1;
+  petsc_check(MPI_Comm_size(comm, &ranks), "MPI_Comm_size");
+  PetscBool seqaij = PETSC_FALSE, petsc_products = PETSC_FALSE;
+  petsc_check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(A), MATSEQAIJ, &seqaij),
+              "MatGetType");
+  petsc_check(
+      PetscOptionsGetBool(nullptr, nullptr, "-bdem_pmg_petsc_products", &petsc_products, nullptr),
+      "PetscOptionsGetBool");
+  const bool threaded = ranks == 1 && seqaij && !petsc_products;
+
   PetscLogEventBegin(ev.prolongator, 0, 0, 0, 0);
   std::vector<const PetscScalar*> mode(nm);
   for (PetscInt m = 0; m < nm; ++m)
     petsc_check(VecGetArrayRead(modes[m], &mode[m]), "VecGetArrayRead");
-  Tentative t = tentative_prolongator(A, bs, mode, agg, count);
+  Tentative t = tentative_prolongator(A, bs, mode, agg, count, !threaded);
   for (PetscInt m = 0; m < nm; ++m)
     petsc_check(VecRestoreArrayRead(modes[m], &mode[m]), "VecRestoreArrayRead");
   PetscLogEventEnd(ev.prolongator, 0, 0, 0, 0);
 
-  // One damped-Jacobi smoothing of the prolongator, P = (I - 4/(3 emax) D^-1 A) P0.
+  // One damped-Jacobi smoothing of the prolongator, P = (I - 4/(3 emax) D^-1 A) P0, and the
+  // Galerkin coarse matrix P^T A P.
   PetscLogEventBegin(ev.smooth, 0, 0, 0, 0);
   info.emax = largest_eigenvalue(A, esteig_prefix);
   if (!(info.emax > 0) || !std::isfinite(info.emax)) // the same on every rank: a collective KSP
     throw std::runtime_error("particle multigrid: the largest eigenvalue of D^-1 A came out " +
                              std::to_string(info.emax) + " (a matrix with zero or NaN entries?)");
+  const double omega = 4.0 / (3.0 * info.emax);
   Vec dinv = nullptr;
   petsc_check(MatCreateVecs(A, nullptr, &dinv), "MatCreateVecs");
   petsc_check(MatGetDiagonal(A, dinv), "MatGetDiagonal");
   petsc_check(VecReciprocal(dinv), "VecReciprocal");
-  Mat P = nullptr;
-  petsc_check(MatMatMult(A, t.P0, MAT_INITIAL_MATRIX, PETSC_DEFAULT, &P), "MatMatMult");
-  // The products are made once: what PETSc keeps to redo them goes (as GAMG does), memory the
-  // set-up would otherwise hold at its peak.
-  petsc_check(MatProductClear(P), "MatProductClear");
-  petsc_check(MatDiagonalScale(P, dinv, nullptr), "MatDiagonalScale");
-  petsc_check(MatAYPX(P, -4.0 / (3.0 * info.emax), t.P0, SUBSET_NONZERO_PATTERN), "MatAYPX");
-  petsc_check(MatDestroy(&t.P0), "MatDestroy");
-  petsc_check(VecDestroy(&dinv), "VecDestroy");
-  PetscLogEventEnd(ev.smooth, 0, 0, 0, 0);
-
-  PetscLogEventBegin(ev.coarse, 0, 0, 0, 0);
-  Mat Ac = nullptr;
-  petsc_check(MatPtAP(A, P, MAT_INITIAL_MATRIX, 2.0, &Ac), "MatPtAP");
-  petsc_check(MatProductClear(Ac), "MatProductClear");
+  Mat P = nullptr, Ac = nullptr;
+  if (threaded) {
+    PetscLogEventEnd(ev.smooth, 0, 0, 0, 0); // P and P^T A P come out together
+    PetscLogEventBegin(ev.coarse, 0, 0, 0, 0);
+    const PetscScalar* d = nullptr;
+    petsc_check(VecGetArrayRead(dinv, &d), "VecGetArrayRead");
+    SmoothedGalerkin g = smoothed_galerkin(A, bs, nm, agg, count, t.values, d, omega);
+    petsc_check(VecRestoreArrayRead(dinv, &d), "VecRestoreArrayRead");
+    std::vector<PetscScalar>().swap(t.values);
+    P = g.P;
+    Ac = g.Ac;
+    petsc_check(VecDestroy(&dinv), "VecDestroy");
+  } else {
+    petsc_check(MatMatMult(A, t.P0, MAT_INITIAL_MATRIX, PETSC_DEFAULT, &P), "MatMatMult");
+    // The products are made once: what PETSc keeps to redo them goes (as GAMG does), memory the
+    // set-up would otherwise hold at its peak.
+    petsc_check(MatProductClear(P), "MatProductClear");
+    petsc_check(MatDiagonalScale(P, dinv, nullptr), "MatDiagonalScale");
+    petsc_check(MatAYPX(P, -omega, t.P0, SUBSET_NONZERO_PATTERN), "MatAYPX");
+    petsc_check(MatDestroy(&t.P0), "MatDestroy");
+    petsc_check(VecDestroy(&dinv), "VecDestroy");
+    PetscLogEventEnd(ev.smooth, 0, 0, 0, 0);
+    PetscLogEventBegin(ev.coarse, 0, 0, 0, 0);
+    petsc_check(MatPtAP(A, P, MAT_INITIAL_MATRIX, 2.0, &Ac), "MatPtAP");
+    petsc_check(MatProductClear(Ac), "MatProductClear");
+  }
   petsc_check(MatSetBlockSize(Ac, nm), "MatSetBlockSize");
   long counts[2] = {count, t.dropped}; // every rank takes the same branch below
   petsc_check(MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_LONG, MPI_SUM, comm), "MPI_Allreduce");

@@ -28,7 +28,8 @@ gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES
 # address and undefined-behaviour checks stay on.
 add_executable(bdem_petsc_tests test_petsc.cpp test_particle_multigrid.cpp
   test_dlsm_matrix_free.cpp
-  test_matrix_free_instability.cpp)
+  test_matrix_free_instability.cpp
+  test_block_galerkin.cpp)
 target_link_libraries(bdem_petsc_tests PRIVATE bdem_core petsc::petsc GTest::gtest GTest::gtest_main)
 # (A parameterised suite's tests are named Prefix/Suite.Test/Param: PetscFaults/* is theirs.)
 gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
