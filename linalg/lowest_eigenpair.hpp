@@ -36,4 +36,16 @@ LowestEigenpair lowest_eigenpair(const LinearOperator& A, const Preconditioner& 
                                  std::vector<double> start, double tolerance,
                                  double value_tolerance, int max_iterations);
 
+/// The same with a block of vectors (LOBPCG proper): the columns span the lowest starts.size()
+/// eigenvectors together, Rayleigh-Ritz on [X, T R, P] made orthonormal by SVQB (Stathopoulos
+/// and Wu 2002). Where the lowest eigenvalues cluster, one vector wanders inside the cluster and
+/// converges at the rate of its tiny gaps; a block that holds the cluster converges at the rate
+/// of the gap above it. Each iteration costs starts.size() actions and preconditionings. The
+/// answer is the lowest pair, its tests as above; `block`, when given, receives the final
+/// columns (a warm start for a nearby operator).
+LowestEigenpair lowest_eigenpair_block(const LinearOperator& A, const Preconditioner& T,
+                                       std::vector<std::vector<double>> starts, double tolerance,
+                                       double value_tolerance, int max_iterations,
+                                       std::vector<std::vector<double>>* block = nullptr);
+
 } // namespace bdem

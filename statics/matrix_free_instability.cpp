@@ -16,6 +16,7 @@ constexpr double kResidual = 1e-6;
 constexpr double kSettled = 1e-7; // kn: the value's accuracy where the vector does not settle
 constexpr int kFirstIterations = 150, kStepIterations = 100, kNewtonSteps = 12;
 constexpr double kLimitTolerance = 1e-4; // in ks/kn, as the assembled bisection's
+constexpr int kBlock = 8; // vectors, where one does not settle: more than a surface cluster holds
 
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
@@ -48,17 +49,31 @@ MatrixFreeInstability find_matrix_free_instability(const Model& m, const DofMap&
     e = uniform(random);
   const MatrixFreeStiffness K(m, dofs);
   LowestEigenpair e =
-      lowest_eigenpair(K, T, std::move(start), kResidual * kn, kSettled * kn, kFirstIterations);
+      lowest_eigenpair(K, T, start, kResidual * kn, kSettled * kn, kFirstIterations);
+  // On blocks larger than a few thousand particles the surface's unstable modes come in clusters
+  // of close eigenvalues, among which one vector converges slowly (12 x 14 x 6 at -0.6: the
+  // value falls 2e-4 kn every 20 iterations after 400). A block of vectors that holds the
+  // cluster converges at the rate of the gap above it: it starts from the one vector's answer
+  // and goes on for the Newton steps too.
+  std::vector<std::vector<double>> block;
+  if (!(e.converged || e.settled)) {
+    block.push_back(e.vector);
+    for (int j = 1; j < kBlock; ++j) {
+      for (double& x : start)
+        x = uniform(random);
+      block.push_back(start);
+    }
+    const int before = e.iterations;
+    e = lowest_eigenpair_block(K, T, std::move(block), kResidual * kn, kSettled * kn,
+                               kFirstIterations, &block);
+    e.iterations += before;
+  }
   out.lowest = e.value;
   out.converged = e.converged || e.settled;
   out.iterations = e.iterations;
   out.mode = e.vector;
   // A vector of negative energy proves K indefinite (an unstable mode, not a mechanism) however
-  // far it is from the lowest eigenvector; the limit needs the eigenvalue itself. On blocks
-  // larger than a few thousand particles the surface's unstable modes come in clusters of
-  // close eigenvalues, among which one vector converges slowly (12 x 14 x 6 at -0.6: the value
-  // falls 2e-4 kn every 20 iterations after 400): there the limit is left to the assembled
-  // bisection.
+  // far it is from the lowest eigenvector; the limit needs the eigenvalue itself.
   if (!(m.law.ks < 0 && kn > 0 && out.converged && e.value < 0)) return out;
 
   // Newton on lambda_min(r) = 0 from r = ks/kn upwards. K(r) = K(0) + r kn K_s, so with the
@@ -77,7 +92,10 @@ MatrixFreeInstability find_matrix_free_instability(const Model& m, const DofMap&
     if (!(next < 0)) return out; // K(0) not definite either: no limit below it
     trial.law.ks = next * kn;
     const MatrixFreeStiffness Kr(trial, dofs);
-    LowestEigenpair f = lowest_eigenpair(Kr, T, v, kResidual * kn, kSettled * kn, kStepIterations);
+    LowestEigenpair f =
+        block.empty() ? lowest_eigenpair(Kr, T, v, kResidual * kn, kSettled * kn, kStepIterations)
+                      : lowest_eigenpair_block(Kr, T, block, kResidual * kn, kSettled * kn,
+                                               kStepIterations, &block);
     out.iterations += f.iterations;
     if (!(f.converged || f.settled)) return out;
     const bool done = std::abs(next - r) < kLimitTolerance;

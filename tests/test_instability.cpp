@@ -118,6 +118,50 @@ TEST(LowestEigenpair, FindsTheLowestOfAShiftedLaplacian) {
                std::invalid_argument);
 }
 
+// A cluster of close lowest eigenvalues (the larger blocks' surface modes): one vector wanders
+// inside it and converges at the rate of its tiny gaps; a block of vectors that holds the cluster
+// converges at the rate of the gap above it. Diagonal operator, eigenvalues 1 + 1e-4 i for
+// i < 6, then from 2 up: the lowest pair is (1, e_0).
+TEST(Instability, BlockLobpcgSettlesAClusterOneVectorDoesNot) {
+  const long n = 400;
+  struct Diagonal final : LinearOperator {
+    long n;
+    explicit Diagonal(long size) : n(size) {}
+    static double value(long i) { return i < 6 ? 1 + 1e-4 * i : 2 + static_cast<double>(i) / 100; }
+    long size() const override { return n; }
+    void apply(const double* x, double* y) const override {
+      for (long i = 0; i < n; ++i)
+        y[i] = value(i) * x[i];
+    }
+  };
+  const Diagonal A(n);
+  const Preconditioner none = [](const std::vector<double>& r) { return r; };
+  std::vector<std::vector<double>> starts(8, std::vector<double>(n));
+  for (std::size_t j = 0; j < starts.size(); ++j)
+    for (long i = 0; i < n; ++i)
+      starts[j][i] = std::sin(0.37 * static_cast<double>(i * i) * static_cast<double>(j + 1)) + 0.1;
+  const LowestEigenpair one = lowest_eigenpair(A, none, starts[0], 1e-10, 0, 200);
+  EXPECT_FALSE(one.converged) << one.iterations; // wanders in the cluster
+  std::vector<std::vector<double>> block;
+  const LowestEigenpair many = lowest_eigenpair_block(A, none, starts, 1e-10, 0, 200, &block);
+  ASSERT_TRUE(many.converged);
+  EXPECT_LT(many.iterations, 80);
+  EXPECT_NEAR(many.value, 1.0, 1e-12);
+  EXPECT_NEAR(std::abs(many.vector[0]), 1.0, 1e-9);
+  ASSERT_EQ(block.size(), 8u); // the block holds the cluster: its Ritz values are the six
+  for (long j = 0; j < 6; ++j) {
+    std::vector<double> Ax(n);
+    A.apply(block[j].data(), Ax.data());
+    double q = 0;
+    for (long i = 0; i < n; ++i)
+      q += block[j][i] * Ax[i];
+    EXPECT_NEAR(q, Diagonal::value(j), 1e-9) << j;
+  }
+  EXPECT_THROW(lowest_eigenpair_block(A, none, {}, 1e-10, 0, 10), std::invalid_argument);
+  EXPECT_THROW(lowest_eigenpair_block(A, none, {starts[0], starts[0]}, 1e-10, 0, 10),
+               std::invalid_argument); // dependent starts
+}
+
 // A stable model is not touched by any of this: the same block at ks/kn = -0.3 solves.
 TEST(Instability, AStableNegativeShearBlockSolves) {
   const PressedBlock b(-0.3);

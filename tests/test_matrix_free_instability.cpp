@@ -12,7 +12,9 @@
 
 #include "assembly/MatrixFreeStiffness.hpp"
 #include "assembly/PairwiseBlockRows.hpp"
+#include "solvers/CholmodSolver.hpp"
 #include "solvers/PetscSolver.hpp"
+#include "statics/instability.hpp"
 #include "statics/matrix_free_instability.hpp"
 #include "statics/matrix_free_solve.hpp"
 #include "statics/solver_input.hpp"
@@ -62,10 +64,11 @@ TEST(Instability, TheMatrixFreeSolveSaysWhereAndFromWhichKsItIsUnstable) {
 }
 
 // On a larger block the surface's unstable modes cluster and one vector does not settle on the
-// lowest in the iterations allowed: the refusal still says unstable (a vector of negative
-// energy proves it), places it on the surface (the assembled diagnosis of 12 x 14 x 6 at -0.6:
-// faces 72%, edges 18%, interior 10%) and says why it gives no limit, rather than a wrong one.
-TEST(Instability, TheMatrixFreeSolveOfALargerBlockSaysUnstableWithoutAGuessedLimit) {
+// lowest (12 x 14 x 6 at -0.6: the value still falls 2e-4 kn every 20 iterations after 400); a
+// block of vectors holds the cluster: the refusal places the mode on the surface (the assembled
+// diagnosis: faces 72%, edges 18%, interior 10%) and names the limit the assembled bisection
+// (CHOLMOD, statics/instability) finds for the same block.
+TEST(Instability, TheMatrixFreeSolveOfALargerBlockNamesTheAssembledLimit) {
   Model m = test::cubic_dlsm_model(12, 14, 6, -0.6);
   test::add_ucs_walls(m, m.law.kn, -0.01, 1e-6);
   const DofMap dofs = test::pressed_cubic_dofs(m, 12, 14, 6);
@@ -77,9 +80,13 @@ TEST(Instability, TheMatrixFreeSolveOfALargerBlockSaysUnstableWithoutAGuessedLim
   const auto at = what.find("interior ");
   ASSERT_NE(at, std::string::npos) << what;
   EXPECT_LT(std::stod(what.substr(at + 9)), 20) << what; // per cent: on the surface
-  if (what.find("stable for ks/kn above") == std::string::npos) {
-    EXPECT_NE(what.find("no ks/kn limit is given"), std::string::npos) << what;
-  }
+  const auto from = what.find("stable for ks/kn above ");
+  ASSERT_NE(from, std::string::npos) << what;
+  const double limit = std::stod(what.substr(from + 23));
+  CholmodSolver cholmod;
+  const double assembled = stability_limit(m, dofs, cholmod);
+  ASSERT_TRUE(std::isfinite(assembled));
+  EXPECT_NEAR(limit, assembled, 3e-4) << what;
 }
 
 } // namespace
