@@ -71,52 +71,76 @@ DlsmBonds::DlsmBonds(const Model& m)
     }
   }
   // The clouds: each neighbour's weight A_p^-1 (x_q - x_p), and the particle itself with minus
-  // their sum (the gradient sees u_q - u_p), merged in id order.
+  // their sum (the gradient sees u_q - u_p), merged in id order. Each particle's fit is its own:
+  // on the threads (a cloud is the particle and its neighbours, so where each starts is known);
+  // a failure is reported for the lowest particle that fails, as one pass in order would.
   cloud_ptr_.assign(n + 1, 0);
-  cloud_id_.reserve(static_cast<std::size_t>(ptr[n]) + n);
-  cloud_w_.reserve(3 * (static_cast<std::size_t>(ptr[n]) + n));
-  for (std::size_t p = 0; p < n; ++p) {
+  for (std::size_t p = 0; p < n; ++p)
+    cloud_ptr_[p + 1] = ptr[p + 1] + static_cast<long>(p + 1);
+  cloud_id_.resize(static_cast<std::size_t>(cloud_ptr_[n]));
+  cloud_w_.resize(3 * static_cast<std::size_t>(cloud_ptr_[n]));
+  enum Failure : int { kNone = 0, kTwice = 1, kFlat = 2 };
+  std::vector<char> failure(n, kNone);
+  long first_failure = static_cast<long>(n);
+  const long count = static_cast<long>(n);
+#pragma omp parallel for schedule(static) reduction(min : first_failure) if (count > 4096)
+  for (long pl = 0; pl < count; ++pl) {
+    const auto p = static_cast<std::size_t>(pl);
     const auto first = nbr.begin() + ptr[p], last = nbr.begin() + ptr[p + 1];
     std::sort(first, last, [](const Neighbour& a, const Neighbour& b) { return a.id < b.id; });
     // A tuple lists each particle once (the assembly couples every pair of it).
-    for (auto q = first; q != last; ++q)
+    for (auto q = first; q != last && !failure[p]; ++q)
       if ((q != first && q->id == (q - 1)->id) || q->id == static_cast<std::int32_t>(p))
-        throw std::invalid_argument("bonds.law = \"dlsm\": particle " + std::to_string(p) +
-                                    " is bonded twice to particle " + std::to_string(q->id) +
-                                    " (or to itself)");
+        failure[p] = kTwice;
     double A[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, Ainv[9];
     for (auto q = first; q != last; ++q)
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
           A[3 * r + c] += q->dx[r] * q->dx[c];
-    if (!invert_symmetric(A, Ainv))
-      throw std::invalid_argument(
-          "bonds.law = \"dlsm\": particle " + std::to_string(p) + " has " +
-          std::to_string(last - first) +
-          " bonded neighbours, not spanning three directions: its local strain (a least-squares "
-          "fit over them) is undefined");
+    if (!failure[p] && !invert_symmetric(A, Ainv)) failure[p] = kFlat;
+    if (failure[p]) {
+      first_failure = std::min(first_failure, pl);
+      continue;
+    }
     double self[3] = {0, 0, 0};
-    const std::size_t none = SIZE_MAX;
-    std::size_t self_at = none;
+    std::size_t at = static_cast<std::size_t>(cloud_ptr_[p]), self_at = SIZE_MAX;
     const auto put_self = [&] { // its weight is filled in below
-      self_at = cloud_id_.size();
-      cloud_id_.push_back(static_cast<std::int32_t>(p));
-      cloud_w_.insert(cloud_w_.end(), {0, 0, 0});
+      self_at = at;
+      cloud_id_[at++] = static_cast<std::int32_t>(p);
     };
     for (auto q = first; q != last; ++q) {
-      if (self_at == none && q->id > static_cast<std::int32_t>(p)) put_self();
-      double w[3];
+      if (self_at == SIZE_MAX && q->id > static_cast<std::int32_t>(p)) put_self();
       for (int r = 0; r < 3; ++r) {
-        w[r] = Ainv[3 * r] * q->dx[0] + Ainv[3 * r + 1] * q->dx[1] + Ainv[3 * r + 2] * q->dx[2];
-        self[r] -= w[r];
+        const double w =
+            Ainv[3 * r] * q->dx[0] + Ainv[3 * r + 1] * q->dx[1] + Ainv[3 * r + 2] * q->dx[2];
+        cloud_w_[3 * at + r] = w;
+        self[r] -= w;
       }
-      cloud_id_.push_back(q->id);
-      cloud_w_.insert(cloud_w_.end(), {w[0], w[1], w[2]});
+      cloud_id_[at++] = q->id;
     }
-    if (self_at == none) put_self();
+    if (self_at == SIZE_MAX) put_self();
     for (int r = 0; r < 3; ++r)
       cloud_w_[3 * self_at + r] = self[r];
-    cloud_ptr_[p + 1] = static_cast<long>(cloud_id_.size());
+  }
+  if (first_failure < count) {
+    const auto p = static_cast<std::size_t>(first_failure);
+    if (failure[p] == kTwice) {
+      const auto first = nbr.begin() + ptr[p], last = nbr.begin() + ptr[p + 1];
+      std::int32_t twice = static_cast<std::int32_t>(p);
+      for (auto q = first; q != last; ++q)
+        if ((q != first && q->id == (q - 1)->id) || q->id == static_cast<std::int32_t>(p)) {
+          twice = q->id;
+          break;
+        }
+      throw std::invalid_argument("bonds.law = \"dlsm\": particle " + std::to_string(p) +
+                                  " is bonded twice to particle " + std::to_string(twice) +
+                                  " (or to itself)");
+    }
+    throw std::invalid_argument(
+        "bonds.law = \"dlsm\": particle " + std::to_string(p) + " has " +
+        std::to_string(ptr[p + 1] - ptr[p]) +
+        " bonded neighbours, not spanning three directions: its local strain (a least-squares "
+        "fit over them) is undefined");
   }
   // The largest tuple, over the bonds on all threads (a maximum: the same on any number).
   int arity = 0;

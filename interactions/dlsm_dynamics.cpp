@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -47,32 +48,43 @@ DlsmDynamics::DlsmDynamics(const Model& m)
     normal_[3 * b + 2] = m.bonds.nz[b];
   }
   cloud_ptr_.assign(n_ + 1, 0);
-  std::vector<long> held_ptr(n_ + 1, 0); // the clouds holding p, checked to be p's own
-  for (std::size_t p = 0; p < n_; ++p) {
-    cloud_ptr_[p + 1] = law.cloud_end(p);
-    for (long e = law.cloud_begin(p); e < law.cloud_end(p); ++e)
-      ++held_ptr[static_cast<std::size_t>(law.cloud_id(e)) + 1];
-  }
   for (std::size_t p = 0; p < n_; ++p)
-    held_ptr[p + 1] += held_ptr[p];
+    cloud_ptr_[p + 1] = law.cloud_end(p);
   const auto entries = static_cast<std::size_t>(cloud_ptr_[n_]);
   cloud_id_.resize(entries), cloud_w_.resize(3 * entries), held_w_.resize(3 * entries);
-  std::vector<std::int32_t> held_id(entries);
-  std::vector<long> fill(held_ptr.begin(), held_ptr.end() - 1);
-  for (std::size_t p = 0; p < n_; ++p)
-    for (long e = law.cloud_begin(p); e < law.cloud_end(p); ++e) {
+  // A cloud is the particle and its bonded neighbours in id order, so the clouds holding q are
+  // q's own cloud's particles in the same order (the force pass reads the cloud's ids): entry t
+  // of q's cloud, particle p, holds q with the weight q has in p's cloud. Each particle's own:
+  // on the threads. A p whose cloud lacks q would be a bond one way only.
+  const long n = static_cast<long>(n_);
+  long asymmetric = n;
+#pragma omp parallel for schedule(static) reduction(min : asymmetric) if (n > 4096)
+  for (long q = 0; q < n; ++q) {
+    for (long e = law.cloud_begin(q); e < law.cloud_end(q); ++e) {
       const auto k = static_cast<std::size_t>(e);
-      const std::int32_t q = law.cloud_id(e);
-      const double* w = law.cloud_weight(e);
-      cloud_id_[k] = q;
-      const auto h = static_cast<std::size_t>(fill[static_cast<std::size_t>(q)]++);
-      held_id[h] = static_cast<std::int32_t>(p);
+      cloud_id_[k] = law.cloud_id(e);
       for (int r = 0; r < 3; ++r)
-        cloud_w_[3 * k + r] = w[r], held_w_[3 * h + r] = w[r];
+        cloud_w_[3 * k + r] = law.cloud_weight(e)[r];
     }
-  // A cloud is the particle and its bonded neighbours in id order, so the clouds holding p are
-  // p's own cloud's particles in the same order: the force pass reads the cloud's ids.
-  if (held_ptr != cloud_ptr_ || held_id != cloud_id_)
+    for (long e = law.cloud_begin(q); e < law.cloud_end(q); ++e) {
+      const std::int32_t p = law.cloud_id(e);
+      long lo = law.cloud_begin(p), hi = law.cloud_end(p); // q in p's cloud (ids ascending)
+      while (lo < hi) {
+        const long mid = (lo + hi) / 2;
+        if (law.cloud_id(mid) < q)
+          lo = mid + 1;
+        else
+          hi = mid;
+      }
+      if (lo == law.cloud_end(p) || law.cloud_id(lo) != q) {
+        asymmetric = std::min(asymmetric, q);
+        break;
+      }
+      for (int r = 0; r < 3; ++r)
+        held_w_[3 * static_cast<std::size_t>(e) + r] = law.cloud_weight(lo)[r];
+    }
+  }
+  if (asymmetric < n)
     throw std::logic_error("DlsmDynamics: the clouds are not symmetric (a bond one way only?)");
   eps_.assign(6 * n_, 0.0), sigma_.assign(6 * n_, 0.0), force_.assign(3 * n_, 0.0);
   fn_.assign(m_, 0.0), record_.assign(kRecord * m_, 0.0);

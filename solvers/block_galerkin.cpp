@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "linalg/NoInitVector.hpp"
 #include "parallel/petsc_check.hpp"
 
 namespace bdem {
@@ -68,7 +69,7 @@ Mat csr_matrix(MPI_Comm comm, PetscInt rows, PetscInt columns, int row_bs, int c
 // The arrays of a matrix made on them (MatCreateSeqAIJWithArrays), alive as long as it is.
 struct Csr {
   std::vector<PetscInt> ia, ja;
-  std::vector<PetscScalar> va;
+  NoInitVector<PetscScalar> va;
 };
 PetscErrorCode destroy_csr(void* p) {
   delete static_cast<Csr*>(p);
@@ -135,7 +136,7 @@ SmoothedGalerkin smoothed_galerkin(Mat A, int bs, int nm, const std::vector<Pets
   for (PetscInt k = 0; k < blocks; ++k)
     for (int c = 0; c < bs; ++c)
       p_start[bs * k + c + 1] = p_start[bs * k + c] + nm * S.size(k);
-  std::vector<PetscScalar> pv(p_start[rows]);
+  NoInitVector<PetscScalar> pv(p_start[rows]); // written whole on the threads below
 #pragma omp parallel
   {
     std::vector<PetscInt> slot(count, -1);
@@ -177,7 +178,7 @@ SmoothedGalerkin smoothed_galerkin(Mat A, int bs, int nm, const std::vector<Pets
   std::vector<std::size_t> ap_start(blocks + 1, 0); // block k's rows: bs x |T_k| x nm values
   for (PetscInt k = 0; k < blocks; ++k)
     ap_start[k + 1] = ap_start[k] + static_cast<std::size_t>(bs) * nm * T.size(k);
-  std::vector<PetscScalar> apv(ap_start[blocks]);
+  NoInitVector<PetscScalar> apv(ap_start[blocks]); // written whole on the threads below
 #pragma omp parallel
   {
     std::vector<PetscInt> slot(count, -1);
@@ -267,7 +268,7 @@ SmoothedGalerkin smoothed_galerkin(Mat A, int bs, int nm, const std::vector<Pets
         slot[b] = -1;
     }
   }
-  std::vector<PetscScalar>().swap(apv);
+  NoInitVector<PetscScalar>().swap(apv);
 
   SmoothedGalerkin g;
   Csr p_csr;

@@ -8,6 +8,7 @@
 
 #include "parallel/petsc_check.hpp"
 #include "solvers/block_galerkin.hpp"
+#include "solvers/petsc_threaded_mult.hpp"
 
 namespace bdem {
 namespace {
@@ -360,6 +361,7 @@ ParticleHierarchy particle_hierarchy(Mat A, const std::string& esteig_prefix) {
     std::vector<PetscScalar>().swap(t.values);
     P = g.P;
     Ac = g.Ac;
+    use_threaded_interpolation(P); // restriction and interpolation, every cycle
     petsc_check(VecDestroy(&dinv), "VecDestroy");
   } else {
     petsc_check(MatMatMult(A, t.P0, MAT_INITIAL_MATRIX, PETSC_DEFAULT, &P), "MatMatMult");

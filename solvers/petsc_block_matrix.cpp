@@ -83,8 +83,8 @@ void create_csr_matrix(PetscSolver::System& S, const BlockRowSource& rows) {
     S.csr_block_start[t + 1] = S.csr_block_start[t] + bs * bs * (1 + rows.degree(S.mine[t]));
   const long nnz = S.csr_block_start[nb];
   S.csr_i.assign(bs * nb + 1, 0);
-  S.csr_j.assign(nnz, 0);
-  S.csr_a.assign(nnz, 0.0);
+  S.csr_j.resize(nnz); // uninitialised: first touched by the threads below (and fill_values)
+  S.csr_a.resize(nnz);
   S.csr_order.assign(nnz / (bs * bs), 0);
 #pragma omp parallel
   {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "linalg/NoInitVector.hpp"
 #include "solvers/PetscSolver.hpp"
 
 namespace bdem {
@@ -70,8 +71,9 @@ struct PetscSolver::System {
   /// inserted row by row (-bdem_stand_in_csr 0 inserts them; so does a -bdem_mat_type).
   /// want_csr asks the next build_structure for it.
   bool want_csr = false, own_csr = false;
-  std::vector<PetscInt> csr_i, csr_j;
-  std::vector<PetscScalar> csr_a;
+  std::vector<PetscInt> csr_i;
+  NoInitVector<PetscInt> csr_j;        ///< written whole by create_csr_matrix's threads
+  NoInitVector<PetscScalar> csr_a;     ///< written whole by fill_values' threads
   std::vector<std::uint8_t> csr_order; ///< per block row: its blocks' rank in column order
   std::vector<long> csr_block_start;   ///< per block row: its first value in csr_a
 

@@ -12,4 +12,10 @@ namespace bdem {
 /// Call after every MatAssemblyEnd: PETSc's assembly sets its own multiply again.
 bool use_threaded_mult(Mat M);
 
+/// use_threaded_mult, and also MatMultAdd, MatMultTranspose and MatMultTransposeAdd on the
+/// threads: for the particle multigrid's prolongator P (interpolation y += P x, restriction
+/// P^T x). The transpose sums the rows in 16 fixed chunks, each into a coarse vector of its own,
+/// added in order: the same bits on any number of threads.
+bool use_threaded_interpolation(Mat P);
+
 } // namespace bdem

@@ -8,12 +8,14 @@
 #include <omp.h>
 #include <petscmat.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "parallel/petsc_runtime.hpp"
 #include "solvers/block_galerkin.hpp"
+#include "solvers/petsc_threaded_mult.hpp"
 
 using namespace bdem;
 
@@ -178,4 +180,82 @@ TEST(BlockGalerkin, SameBitsOnAnyThreadCount) {
   omp_set_num_threads(before);
   EXPECT_EQ(P[0], P[1]);
   EXPECT_EQ(Ac[0], Ac[1]);
+}
+
+// The prolongator's threaded interpolation and restriction (use_threaded_interpolation) against
+// PETSc's own kernels on a random 9000 x 300 matrix (threaded above 4096 rows), y += P x with a
+// separate and with the same vector, P^T x and z + P^T x; the transpose to the same bits on one
+// and on two threads (fixed chunks).
+TEST(BlockGalerkin, ThreadedInterpolationAndRestrictionArePetscs) {
+  petsc_ensure_initialized();
+  const PetscInt rows = 9000, cols = 300;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<PetscInt> col(0, cols - 1);
+  Mat P = nullptr;
+  MatCreateSeqAIJ(PETSC_COMM_SELF, rows, cols, 12, nullptr, &P);
+  for (PetscInt r = 0; r < rows; ++r)
+    for (int e = 0; e < 12; ++e)
+      MatSetValue(P, r, col(rng), u(rng), ADD_VALUES);
+  MatAssemblyBegin(P, MAT_FINAL_ASSEMBLY);
+  MatAssemblyEnd(P, MAT_FINAL_ASSEMBLY);
+  const auto vec = [&](PetscInt n) {
+    Vec v = nullptr;
+    VecCreateSeq(PETSC_COMM_SELF, n, &v);
+    PetscScalar* a = nullptr;
+    VecGetArray(v, &a);
+    for (PetscInt i = 0; i < n; ++i)
+      a[i] = u(rng);
+    VecRestoreArray(v, &a);
+    return v;
+  };
+  Vec xc = vec(cols), xf = vec(rows), zf = vec(rows), zc = vec(cols);
+  // What each operation gives with PETSc's kernels, then with ours.
+  const auto run = [&](std::vector<Vec>& out) {
+    Vec a = nullptr, b = nullptr, c = nullptr, d = nullptr, e = nullptr;
+    VecDuplicate(zf, &a), VecDuplicate(zf, &b), VecDuplicate(zc, &c), VecDuplicate(zc, &d);
+    VecDuplicate(zc, &e);
+    MatMultAdd(P, xc, zf, a); // a = zf + P xc
+    VecCopy(zf, b);
+    MatMultAdd(P, xc, b, b); // in place
+    VecSet(c, 5.0);
+    MatMultTranspose(P, xf, c); // overwritten
+    MatMultTransposeAdd(P, xf, zc, d);
+    VecCopy(zc, e);
+    MatMultTransposeAdd(P, xf, e, e);
+    out = {a, b, c, d, e};
+  };
+  std::vector<Vec> ref, ours, ours1;
+  run(ref);
+  ASSERT_TRUE(use_threaded_interpolation(P));
+  run(ours);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  run(ours1);
+  omp_set_num_threads(before);
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    PetscInt n = 0;
+    VecGetLocalSize(ref[k], &n);
+    const PetscScalar *r = nullptr, *o = nullptr, *o1 = nullptr;
+    VecGetArrayRead(ref[k], &r), VecGetArrayRead(ours[k], &o), VecGetArrayRead(ours1[k], &o1);
+    double worst = 0, scale = 0;
+    bool same_bits = true;
+    for (PetscInt i = 0; i < n; ++i) {
+      worst = std::max(worst, std::abs(r[i] - o[i])), scale = std::max(scale, std::abs(r[i]));
+      same_bits = same_bits && o[i] == o1[i];
+    }
+    EXPECT_GT(scale, 1.0) << k;
+    EXPECT_LE(worst, 1e-13 * scale) << k;
+    EXPECT_TRUE(same_bits) << k;
+    VecRestoreArrayRead(ref[k], &r), VecRestoreArrayRead(ours[k], &o);
+    VecRestoreArrayRead(ours1[k], &o1);
+  }
+  for (auto* set : {&ref, &ours, &ours1})
+    for (Vec& v : *set)
+      VecDestroy(&v);
+  VecDestroy(&xc), VecDestroy(&xf), VecDestroy(&zf), VecDestroy(&zc);
+  Mat B = nullptr;
+  MatConvert(P, MATSEQBAIJ, MAT_INITIAL_MATRIX, &B);
+  EXPECT_FALSE(use_threaded_interpolation(B)); // not AIJ: left to PETSc
+  MatDestroy(&B), MatDestroy(&P);
 }

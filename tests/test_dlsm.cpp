@@ -330,6 +330,32 @@ TEST(Dlsm, RefusesWhatItCannotTake) {
   }
 }
 
+// The clouds are fitted on the threads above 4096 particles; a bad bond is still reported for the
+// lowest particle it touches, as one pass in id order would: two bonds given twice, the first
+// from particle 3000, the other from 2500.
+TEST(Dlsm, ABondGivenTwiceIsNamedByItsLowestParticleOnAnyThreadCount) {
+  Model m = test::cubic_dlsm_model(17, 17, 17, 0.2); // 4913 particles
+  for (std::int32_t from : {3000, 2500}) {
+    std::size_t k = 0;
+    while (m.bonds.i[k] != from)
+      ++k;
+    m.bonds.i.push_back(m.bonds.i[k]), m.bonds.j.push_back(m.bonds.j[k]);
+    m.bonds.nx.push_back(m.bonds.nx[k]), m.bonds.ny.push_back(m.bonds.ny[k]);
+    m.bonds.nz.push_back(m.bonds.nz[k]), m.bonds.length.push_back(m.bonds.length[k]);
+    m.bonds.gap.push_back(m.bonds.gap[k]);
+  }
+  const std::int32_t j = m.bonds.j.back();
+  try {
+    DlsmBonds law(m);
+    ADD_FAILURE() << "a bond given twice was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 2500 is bonded twice to particle " +
+                                         std::to_string(j)),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // A case file can name the law (its choices are the registry's) but has no 3D packing yet: the
 // run is refused before anything is built, naming the law.
 TEST(Dlsm, ACaseFileIsRefusedUntilItHasA3DPacking) {
