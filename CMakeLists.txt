@@ -149,7 +149,8 @@ bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp statics/instability.cpp
   statics/nonsymmetric_solve.cpp statics/nonsymmetric_stability.cpp
   statics/solve_checks.cpp statics/matrix_free_solve.cpp
-  statics/matrix_free_instability.cpp)
+  statics/matrix_free_instability.cpp
+  statics/SequentiallyLinear.cpp)
 bdem_folder(explicit USES interactions assembly model SOURCES
   explicit/ExplicitSolver.cpp explicit/stable_time_step.cpp explicit/leapfrog_step.cpp
   explicit/checkpoint_state.cpp)
@@ -178,6 +179,7 @@ bdem_folder(drivers USES io statics explicit reference partition SOURCES
   drivers/packings/cubic.cpp
   drivers/Ucs3dTest.cpp drivers/run_ucs3d.cpp
   drivers/run_ucs3d_explicit.cpp
+  drivers/run_quasi_static.cpp
   drivers/ucs3d_parts.cpp)
 bdem_folder(app USES drivers SOURCES app/process.cpp)
 

@@ -73,6 +73,11 @@ FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nloh
   // fracture length.
   const FragmentStats f =
       find_fragments(m.particles, m.bonds, s.broken(), s.displacement(), m.layout);
+  add_fragment_summary(f, j);
+  return f;
+}
+
+void add_fragment_summary(const FragmentStats& f, nlohmann::json& j) {
   nlohmann::json sizes = nlohmann::json::array();
   for (std::size_t k = 0; k < std::min<std::size_t>(20, f.fragments.size()); ++k)
     sizes.push_back(f.fragments[k].disks);
@@ -83,7 +88,6 @@ FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nloh
       {"count", f.fragments.size()}, {"largest", describe(f.fragments.front())}, {"sizes", sizes}};
   if (f.fragments.size() > 1) j["fragments"]["largest_chip"] = describe(f.fragments[1]);
   j["fracture_length"] = f.fracture_length;
-  return f;
 }
 
 void finish_explicit_files(FrameWriter& frames, HistoryCsv& history, const std::string& name,

@@ -93,6 +93,9 @@ void add_run_summary(const ExplicitSolver& s, const nlohmann::json& start, nlohm
 /// and `fracture_length` at the solver's last step.
 /// Returns the fragments it read (none when the bonds cannot break).
 FragmentStats add_breakage_summary(const Model& m, const ExplicitSolver& s, nlohmann::json& j);
+/// summary.json's `fragments` (count, the largest, the largest chip, the 20 largest sizes) and
+/// `fracture_length` of `f`.
+void add_fragment_summary(const FragmentStats& f, nlohmann::json& j);
 
 /// summary.json's lines of an explicit run to rest (the UCS's, 2D and 3D): `solver`, `steps`,
 /// `time`, `dt`, `critical_dt`, `converged`, `stopped_by`, `unbalanced_ratio`, the breakage

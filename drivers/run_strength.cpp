@@ -8,6 +8,7 @@
 #include "drivers/StrengthTest.hpp"
 #include "drivers/build_model.hpp"
 #include "drivers/result_checks.hpp"
+#include "drivers/run_quasi_static.hpp"
 #include "drivers/static_start.hpp"
 #include "explicit/ExplicitSolver.hpp"
 #include "io/FrameWriter.hpp"
@@ -16,11 +17,8 @@
 #include "io/Summary.hpp"
 
 namespace bdem {
-namespace {
 
-// The packing, cut to a disk for the Brazilian test before the bonds are formed, so the bond
-// gap a contact number target asks for is the disk's own.
-Model build_specimen(const CaseConfig& c, double& t_packing, double& t_bonds) {
+Model build_strength_specimen(const CaseConfig& c, double& t_packing, double& t_bonds) {
   auto t = Clock::now();
   Model m;
   m.particles = build_packing(c.packing, c.rows());
@@ -39,6 +37,8 @@ Model build_specimen(const CaseConfig& c, double& t_packing, double& t_bonds) {
   m.gravity = c.loads.gravity;
   return m;
 }
+
+namespace {
 
 struct BreakCounts {
   std::size_t tension = 0, shear = 0;
@@ -63,7 +63,7 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
                     "\" needs bonds that can break (bonds.tensile_strength or bonds.cohesion): "
                     "unbreakable bonds have no peak");
   double t_packing = 0, t_bonds = 0;
-  Model m = build_specimen(c, t_packing, t_bonds);
+  Model m = build_strength_specimen(c, t_packing, t_bonds);
   const StrengthGeometry g = strength_geometry(c, m.particles);
   m.segments = strength_platens(c, g);
   const std::size_t bottom = 0, top = 1;
@@ -240,10 +240,16 @@ nlohmann::json run_strength_pair(const CaseConfig& c, const ExplicitRunOptions& 
     if (!o.out_dir.empty()) to.out_dir = (dir / tests[k]).string();
     to.outputs = set.get();
     to.output_prefix = std::string(tests[k]) + "/";
-    const StrengthRun r = run_strength_case(t, to);
-    strength[k] = r.peak_stress;
-    j[tests[k]] = r.summary;
-    const std::string reason = unfailed_reason(r.summary, t.explicit_.max_steps);
+    if (c.test.method == "quasi_static") {
+      const QuasiStaticRun r = run_quasi_static_case(t, to);
+      strength[k] = r.peak_stress;
+      j[tests[k]] = r.summary;
+    } else {
+      const StrengthRun r = run_strength_case(t, to);
+      strength[k] = r.peak_stress;
+      j[tests[k]] = r.summary;
+    }
+    const std::string reason = unfailed_reason(j[tests[k]], t.explicit_.max_steps);
     if (!reason.empty()) why += (why.empty() ? "" : "; ") + reason;
   }
   if (why.empty()) {

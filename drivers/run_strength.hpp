@@ -21,6 +21,11 @@ struct StrengthRun {
 
 StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o);
 
+/// The strength test's specimen: the packing, cut to a disk for the Brazilian test before the
+/// bonds are formed (so the bond gap a contact number target asks for is the disk's own), its
+/// bonds and law; the seconds spent on the packing and the bonds.
+Model build_strength_specimen(const CaseConfig& c, double& t_packing, double& t_bonds);
+
 /// The case as a UCS to failure and as a Brazilian test (test.type set to each, the rest as
 /// given; the Brazilian disk cut from the same packing box), into o.out_dir/ucs_failure and
 /// o.out_dir/brazilian, and o.out_dir/summary.json with both strengths and their ratio, all

@@ -8,6 +8,7 @@
 // the dynamic one are answers to the same model.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 
@@ -125,6 +126,37 @@ public:
       if (tau >= p_.cohesion - sigma * tan_phi_) return BondBreak::shear;
     }
     return BondBreak::none;
+  }
+
+  /// The smallest load factor lambda >= 0 at which the bond carrying lambda F meets breaks()'s
+  /// criterion, and how it breaks there (a tension cut-off met at the same lambda as the
+  /// Mohr-Coulomb line wins, as in breaks()); INFINITY and none when it never does. Each
+  /// sub-spring's sigma and tau grow in proportion to lambda, so the cut-off lambda sigma >=
+  /// sigma_t is met at sigma_t / sigma (sigma > 0) and the line lambda tau >= c - lambda sigma
+  /// tan(phi) at c / (tau + sigma tan(phi)) (when that is positive). The quasi-static strength
+  /// tests (statics/SequentiallyLinear.hpp) break their bonds where this says.
+  struct Critical {
+    double lambda = INFINITY;
+    BondBreak kind = BondBreak::none;
+  };
+  Critical critical_load_factor(const BondFrame& f, const BondForce& F, double width) const {
+    double plus, minus;
+    sub_spring_forces(f, F, plus, minus);
+    const double to_sigma = 2 / width, tau = std::abs(F.shear) / width;
+    Critical at;
+    for (const double sub : {plus, minus}) {
+      const double sigma = sub * to_sigma;
+      if (sigma > 0 && p_.tensile_strength < INFINITY) {
+        const double l = std::max(0.0, p_.tensile_strength) / sigma;
+        if (l < at.lambda) at = {l, BondBreak::tension};
+      }
+      const double grows = tau + sigma * tan_phi_;
+      if (grows > 0 && p_.cohesion < INFINITY) {
+        const double l = std::max(0.0, p_.cohesion) / grows;
+        if (l < at.lambda) at = {l, BondBreak::shear};
+      }
+    }
+    return at;
   }
 
 private:

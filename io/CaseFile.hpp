@@ -99,6 +99,13 @@ struct TestConfig {
   /// brazilian: flat jaws this wide (m), centred on the disk, instead of full-width platens, so
   /// the load goes in near the vertical diameter whatever disks form the rim
   std::optional<double> jaw_width;
+  /// ucs_failure, brazilian: "explicit" (the dynamic run, the default) or "quasi_static" (event
+  /// by event on the implicit solver: statics/SequentiallyLinear.hpp, bdem static)
+  std::string method = "explicit";
+  long max_events = 100000; ///< quasi_static: stop after this many events (bonds breaking)
+  /// quasi_static: an event whose change of the factor has more columns than this (3 per bond)
+  /// refactors afresh instead of updating the factor; 0: every event refactors
+  long refactor_rank = 48;
   bool operator==(const TestConfig&) const = default;
 };
 

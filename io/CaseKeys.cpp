@@ -323,6 +323,16 @@ std::vector<CaseKey> build_table() {
              "brazilian: flat jaws this wide (m), centred on the disk, instead of full-width "
              "platens")
           .by_default("full-width platens"),
+      text("test.method", case_field<&C::test, &T::method>(), {"explicit", "quasi_static"},
+           "ucs_failure, brazilian: the explicit run (bdem explicit) or quasi-static fracture "
+           "event by event on the implicit solver (bdem static; CHOLMOD only)"),
+      integer("test.max_events", case_field<&C::test, &T::max_events>(), 1, 1000000000,
+              "ucs_failure, brazilian with test.method = \"quasi_static\": the run stops after "
+              "this many events"),
+      integer("test.refactor_rank", case_field<&C::test, &T::refactor_rank>(), 0, 1000000,
+              "ucs_failure, brazilian with test.method = \"quasi_static\": an event whose change "
+              "of the factor has more columns than this (3 per bond) refactors afresh instead "
+              "of updating the factor (0: every event)"),
 
       number("fem.element_size", case_field<&C::fem, &FemConfig::element_size>(), kDiskLength,
              "compare: FEM element size (m)")

@@ -4,6 +4,7 @@
 
 #include <cholmod.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <dlfcn.h>
@@ -83,6 +84,7 @@ struct CholmodSolver::Impl {
   cholmod_common c{};
   cholmod_factor* L = nullptr;
   long n = -1, nnz = -1;
+  std::vector<double> diagonal; // of the factored matrix, kept through modify()
   Impl() {
     cholmod_l_start(&c);
     c.print = 0; // we report problems ourselves
@@ -214,6 +216,9 @@ void CholmodSolver::factor(const SymmetricMatrix& A, double shift) {
   double beta[2] = {shift, 0.0};
   cholmod_l_factorize_p(&As, beta, nullptr, 0, impl_->L, &c);
   stats_.factor_seconds = since(t0);
+  impl_->diagonal = A.diagonal();
+  for (double& d : impl_->diagonal)
+    d += shift;
   if (c.status == CHOLMOD_NOT_POSDEF) {
     const long at = static_cast<long>(impl_->L->minor);
     throw SingularSystem("stiffness matrix is not positive definite (CHOLMOD stopped at unknown " +
@@ -253,6 +258,71 @@ std::vector<double> CholmodSolver::solve(const std::vector<double>& b) {
   cholmod_l_free_dense(&X, &c);
   stats_.solve_seconds = since(t0);
   return x;
+}
+
+void LowRankColumns::add(const std::vector<long>& rows, const std::vector<double>& vals) {
+  rowind.insert(rowind.end(), rows.begin(), rows.end());
+  values.insert(values.end(), vals.begin(), vals.end());
+  colptr.push_back(static_cast<long>(rowind.size()));
+}
+
+bool CholmodSolver::modify(bool update, const LowRankColumns& C, double pivot_tolerance) {
+  auto& L = impl_->L;
+  if (!L || L->xtype == CHOLMOD_PATTERN)
+    throw std::logic_error("CholmodSolver::modify: factor a matrix first");
+  if (C.columns() == 0) return true;
+  const SerialOpenMP serial;
+  const long n = impl_->n;
+  auto& c = impl_->c;
+  // Rows of P C: the row of unknown r is its position in the ordering, where Perm[k] = r.
+  const long* perm = static_cast<const long*>(L->Perm);
+  std::vector<long> position(n);
+  for (long k = 0; k < n; ++k)
+    position[perm[k]] = k;
+  const double sign = update ? 1.0 : -1.0;
+  std::vector<long> rows;
+  std::vector<std::pair<long, double>> column;
+  std::vector<double> x;
+  rows.reserve(C.rowind.size());
+  x.reserve(C.values.size());
+  for (long j = 0; j < C.columns(); ++j) {
+    column.clear();
+    for (long k = C.colptr[j]; k < C.colptr[j + 1]; ++k) {
+      const long r = C.rowind[k];
+      if (r < 0 || r >= n) throw std::out_of_range("CholmodSolver::modify: row out of range");
+      column.emplace_back(position[r], C.values[k]);
+      impl_->diagonal[r] += sign * C.values[k] * C.values[k];
+    }
+    std::sort(column.begin(), column.end()); // updown takes sorted columns
+    for (const auto& [row, v] : column)
+      rows.push_back(row), x.push_back(v);
+  }
+  std::vector<long> colptr(C.colptr);
+  cholmod_sparse Cs{};
+  Cs.nrow = static_cast<size_t>(n);
+  Cs.ncol = static_cast<size_t>(C.columns());
+  Cs.nzmax = std::max<size_t>(1, rows.size());
+  Cs.p = colptr.data();
+  Cs.i = rows.data();
+  Cs.x = x.data();
+  Cs.stype = 0;
+  Cs.itype = CHOLMOD_LONG;
+  Cs.xtype = CHOLMOD_REAL;
+  Cs.dtype = CHOLMOD_DOUBLE;
+  Cs.sorted = 1;
+  Cs.packed = 1;
+  const auto t0 = Clock::now();
+  cholmod_l_updown(update ? 1 : 0, &Cs, L, &c);
+  stats_.factor_seconds = since(t0);
+  impl_->check(update ? "factor update" : "factor downdate");
+  if (c.status == CHOLMOD_NOT_POSDEF) return false;
+  // A simplicial LDL' factor now: column k starts with its pivot d_k, which a downdate to a
+  // singular matrix leaves at round-off (or below zero) against the matrix's diagonal entry.
+  const long* Lp = static_cast<const long*>(L->p);
+  const double* Lx = static_cast<const double*>(L->x);
+  for (long k = 0; k < n; ++k)
+    if (!(Lx[Lp[k]] > pivot_tolerance * impl_->diagonal[perm[k]])) return false;
+  return true;
 }
 
 } // namespace bdem

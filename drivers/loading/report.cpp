@@ -41,11 +41,21 @@ std::string strength_report(const nlohmann::json& j) {
       "case %s (%s): %zu particles, %zu bonds (CN %.4f)\n", j["case"].get<std::string>().c_str(),
       j["test"].get<std::string>().c_str(), j["particles"].get<std::size_t>(),
       j["bonds"].get<std::size_t>(), j["CN"].get<double>());
-  t += printf_string("  %ld steps of dt %.4g s, stopped by %s at strain %.4g\n",
-                     j["steps"].get<long>(), j["dt"].get<double>(),
-                     j["stopped_by"].get<std::string>().c_str(),
-                     st["velocity"].get<double>() * j["time"].get<double>() /
-                         (brazilian ? st["diameter"] : st["height"]).get<double>());
+  if (j.value("method", "") == "quasi_static") {
+    const auto& e = j["events"];
+    t += printf_string("  quasi-static: %zu events (%ld factor updates, %ld factorisations), "
+                       "stopped by %s%s%s\n",
+                       e["count"].get<std::size_t>(), e["updates"].get<long>(),
+                       e["refactors"].get<long>(), j["stopped_by"].get<std::string>().c_str(),
+                       j.contains("stop_reason") ? ": " : "",
+                       j.value("stop_reason", std::string()).c_str());
+  } else {
+    t += printf_string("  %ld steps of dt %.4g s, stopped by %s at strain %.4g\n",
+                       j["steps"].get<long>(), j["dt"].get<double>(),
+                       j["stopped_by"].get<std::string>().c_str(),
+                       st["velocity"].get<double>() * j["time"].get<double>() /
+                           (brazilian ? st["diameter"] : st["height"]).get<double>());
+  }
   t += printf_string("  %s %.6e Pa (%s) at strain %.4g\n",
                      brazilian ? "tensile strength" : "peak strength (UCS)",
                      st["peak_stress"].get<double>(), st["formula"].get<std::string>().c_str(),

@@ -3,6 +3,7 @@
 // runs both on a case's material.
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/loading/report.hpp"
+#include "drivers/run_quasi_static.hpp"
 #include "drivers/run_strength.hpp"
 
 namespace bdem {
@@ -14,13 +15,35 @@ public:
       : name_(std::move(name)), description_(std::move(description)) {}
   std::string name() const override { return name_; }
   std::string description() const override { return description_; }
-  std::vector<Command> commands() const override { return {Command::explicit_run}; }
+  std::vector<Command> commands() const override {
+    return {Command::static_solve, Command::explicit_run};
+  }
   std::string runs_where() const override {
     return "an explicit test (bonds breaking, walls that push only): run it with bdem explicit "
-           "or bdem strength";
+           "or bdem strength; with test.method = \"quasi_static\" (event by event on the "
+           "implicit solver) with bdem static";
+  }
+
+  nlohmann::json solve_static(const CaseConfig& c, const std::string& out_dir,
+                              StaticSession*) const override {
+    if (c.test.method != "quasi_static")
+      throw CaseError(c.file + ": test.type = \"" + name_ + "\" with test.method = \"" +
+                      c.test.method +
+                      "\" is an explicit run (bdem explicit or bdem strength); "
+                      "bdem static runs it with test.method = \"quasi_static\", event by event");
+    ExplicitRunOptions o;
+    o.out_dir = out_dir;
+    return run_quasi_static_case(c, o).summary;
+  }
+  std::string static_report(const CaseConfig&, const nlohmann::json& j) const override {
+    return strength_report(j);
   }
 
   nlohmann::json run_explicit(const CaseConfig& c, const ExplicitRunOptions& o) const override {
+    if (c.test.method == "quasi_static")
+      throw CaseError(c.file + ": test.method = \"quasi_static\" breaks the bonds event by "
+                               "event on the implicit solver: run it with bdem static (or bdem "
+                               "strength)");
     return run_strength_case(c, o).summary;
   }
 
