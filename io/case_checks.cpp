@@ -61,6 +61,12 @@ void check_case(CaseConfig& c, const std::string& origin) {
                     "\" is for the UCS or the punch of a 3D model (test.type = \"ucs\" or "
                     "\"punch\", packing.type = \"cubic\"); a 2D model reports its plane-strain "
                     "constants by Eq. 31-32");
+  // The quasi-static method breaks bonds; the other tests' static solves are linear already.
+  if (c.test.method != "explicit" && c.test.type != "ucs_failure" && c.test.type != "brazilian")
+    throw CaseError(origin + ": test.method = \"" + c.test.method +
+                    "\" is for the strength tests (test.type = \"ucs_failure\" or "
+                    "\"brazilian\"), not test.type = \"" +
+                    c.test.type + "\"");
   const auto& supports = c.test.supports;
   if (std::find(supports.begin(), supports.end(), "bottom") == supports.end())
     throw CaseError(origin + ": test.supports must include \"bottom\" (the punch pushes down)");

@@ -70,6 +70,8 @@ Sample sample(const CaseKey& k) {
 std::vector<std::string> context(const CaseKey& k) {
   if (k.path == "packing.file") return {"packing.type=file"};
   if (k.path == "packing.rmax") return {"packing.type=random", "packing.rmin=1e-6"};
+  // The quasi-static method is the strength tests'.
+  if (k.path == "test.method") return {"test.type=ucs_failure"};
   // The cubic lattice's counts are its own; plane strain is the 3D UCS's.
   for (const char* p : {"packing.nx", "packing.ny", "packing.nz", "test.plane"})
     if (k.path == p) return {"packing.type=cubic"};

@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <omp.h>
 #include <string>
+#include <unistd.h>
 
 #include "assembly/assemble_stiffness.hpp"
 #include "drivers/run_case.hpp"
@@ -147,8 +150,9 @@ TEST(QuasiStatic, FirstEventOfABondedPairIsItsClosedFormStrength) {
 }
 
 // After 20 events the factor changed by downdates solves the damaged network as a fresh
-// factorisation of it does, and as the static solver does on the model without those bonds;
-// refactoring every event gives the same events.
+// factorisation of it does, and as the static solver does on the model without those bonds
+// (and without the platen springs of the disks that came loose); refactoring every event gives
+// the same events.
 TEST(QuasiStatic, UpdatedFactorSolvesTheDamagedNetwork) {
   const CaseConfig c = parse_case(material("ucs_failure"), "ucs.toml");
   QuasiStaticSpecimen s;
@@ -176,12 +180,18 @@ TEST(QuasiStatic, UpdatedFactorSolvesTheDamagedNetwork) {
   solver.factor(K);
   const std::vector<double> u = s.dofs.expand(solver.solve(sla.unit_load()));
   EXPECT_LT(relative_difference(sla.unit_displacement(), u), 1e-10);
-  // The static solver on the model without the broken bonds (no fragment was grounded).
-  ASSERT_EQ(std::count(sla.grounded().begin(), sla.grounded().end(), 1), 0);
-  const Model damaged = without(s.model, sla.broken());
-  ASSERT_EQ(std::count(sla.released().begin(), sla.released().end(), 1), 0);
+  // The static solver on the model without the broken bonds and the released platen springs,
+  // the loose disks (no bond, no wall) given zero amplitude as mechanisms.
+  Model damaged = without(s.model, sla.broken());
+  damaged.wall_contacts.clear();
+  for (std::size_t k = 0; k < s.model.wall_contacts.size(); ++k)
+    if (!sla.released()[k]) damaged.wall_contacts.push_back(s.model.wall_contacts[k]);
   CholmodSolver other;
-  const StaticResult r = solve_static(damaged, s.dofs, other);
+  StaticOptions zero;
+  zero.zero_mechanisms = true;
+  const StaticResult r = solve_static(damaged, s.dofs, other, zero);
+  EXPECT_EQ(r.mechanism_particles,
+            static_cast<std::size_t>(std::count(sla.grounded().begin(), sla.grounded().end(), 1)));
   EXPECT_LT(relative_difference(sla.unit_displacement(), r.u), 1e-10);
 }
 
@@ -244,7 +254,7 @@ TEST(QuasiStatic, ModulusIsTheStaticSolversE) {
 
 // The same events on a rerun and on another thread count.
 TEST(QuasiStatic, RerunsRepeatTheEvents) {
-  const CaseConfig c = parse_case(material("brazilian", "jaw_width = 20.0\n"), "bz.toml");
+  const CaseConfig c = parse_case(material("ucs_failure"), "ucs.toml");
   const int threads = omp_get_max_threads();
   const QuasiStaticRun a = run_quasi_static_case(c, {});
   omp_set_num_threads(threads > 1 ? 1 : 2);
@@ -275,4 +285,30 @@ TEST(QuasiStatic, RefusesWhatItCannotRun) {
   const std::string unbreakable =
       test::rock_case(80, 160) + "[test]\ntype = \"ucs_failure\"\nmethod = \"quasi_static\"\n";
   EXPECT_NE(message(unbreakable).find("bonds that can break"), std::string::npos);
+}
+
+// The run writes what the explicit strength tests write: one history row per event, the frames,
+// the fragments and summary.json with the strength block; `bdem explicit`'s path refuses it.
+TEST(QuasiStatic, WritesTheStrengthTestsOutputs) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("bdem_quasi_static_" + std::to_string(getpid()));
+  const CaseConfig c = parse_case(material("ucs_failure"), "ucs.toml");
+  ExplicitRunOptions o;
+  o.out_dir = dir.string();
+  const QuasiStaticRun run = run_quasi_static_case(c, o);
+  std::ifstream history(dir / "history.csv");
+  std::string line;
+  std::size_t rows = 0;
+  std::getline(history, line);
+  EXPECT_EQ(line.rfind("event,platen_travel,strain,stress,force,stress_after", 0), 0u) << line;
+  while (std::getline(history, line))
+    ++rows;
+  EXPECT_EQ(rows, run.events.size());
+  for (const char* f : {"result.h5", "result.xdmf", "fragments.csv", "summary.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  const auto& j = run.summary;
+  EXPECT_EQ(j.at("method"), "quasi_static");
+  EXPECT_EQ(j.at("events").at("count").get<std::size_t>(), run.events.size());
+  EXPECT_EQ(j.at("strength").at("peak_stress").get<double>(), run.peak_stress);
+  std::filesystem::remove_all(dir);
 }
