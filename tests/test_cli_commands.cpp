@@ -19,9 +19,11 @@ namespace {
 
 const std::string kCases = std::string(BDEM_SOURCE_DIR) + "/cases/";
 
-// A small case of each test: a case file (written when `text` is given) and its overrides.
+// A small case of each test: a case file (written when `text` is given) and its overrides, and
+// those a command needs besides (the strength tests' static run is their quasi-static method).
 struct Sample {
   std::string text, file, sets;
+  std::map<std::string, std::string> command_sets = {};
 };
 const std::map<std::string, Sample>& samples() {
   static const std::map<std::string, Sample> s = {
@@ -38,9 +40,15 @@ const std::map<std::string, Sample>& samples() {
         "--set packing.width=120 --set packing.height=60 --set test.cut_depth=10 "
         "--set test.cut_length=20"}},
       {"ucs_failure",
-       {"", kCases + "ucs_failure.toml", "--set packing.width=60 --set packing.height=120"}},
+       {"",
+        kCases + "ucs_failure.toml",
+        "--set packing.width=60 --set packing.height=120",
+        {{"static", "--set test.method=quasi_static"}}}},
       {"brazilian",
-       {"", kCases + "brazilian.toml", "--set packing.width=60 --set packing.height=60"}},
+       {"",
+        kCases + "brazilian.toml",
+        "--set packing.width=60 --set packing.height=60",
+        {{"static", "--set test.method=quasi_static"}}}},
   };
   return s;
 }
@@ -94,8 +102,9 @@ TEST(CliCommands, HelpListsEveryCommandOfTheLoadingTests) {
   EXPECT_EQ(tests.at("ucs"),
             (std::set<std::string>{"static", "explicit", "crosscheck", "sweep", "calibrate"}));
   EXPECT_EQ(tests.at("punch"), (std::set<std::string>{"static", "compare"}));
-  for (const char* t : {"cutting", "ucs_failure", "brazilian"})
-    EXPECT_EQ(tests.at(t), (std::set<std::string>{"explicit"})) << t;
+  EXPECT_EQ(tests.at("cutting"), (std::set<std::string>{"explicit"}));
+  for (const char* t : {"ucs_failure", "brazilian"})
+    EXPECT_EQ(tests.at(t), (std::set<std::string>{"static", "explicit"})) << t;
 }
 
 TEST(CliCommands, EveryTestRunsWithItsCommandsAndIsRefusedByTheOthers) {
@@ -113,10 +122,13 @@ TEST(CliCommands, EveryTestRunsWithItsCommandsAndIsRefusedByTheOthers) {
     }
     const std::string refusal = "test.type = \"" + name + "\": ";
     for (const auto& [command, args] : command_args()) {
-      const bdem_test::CliRun r =
-          bdem_test::run_bdem(command + " " + file.string() + " " + sample->second.sets +
-                              " --set explicit.max_steps=50 " + args + " --out " +
-                              (dir / (name + "_" + command)).string());
+      const auto extra = sample->second.command_sets.find(command);
+      const std::string sets =
+          sample->second.sets +
+          (extra == sample->second.command_sets.end() ? "" : " " + extra->second);
+      const bdem_test::CliRun r = bdem_test::run_bdem(
+          command + " " + file.string() + " " + sets + " --set explicit.max_steps=50 " + args +
+          " --out " + (dir / (name + "_" + command)).string());
       if (declared.count(command)) {
         // It runs: to its end, or stopped by the step cap (4), or disagreeing there (5).
         EXPECT_NE(r.status, 2) << name << " with bdem " << command << ":\n" << r.output;
