@@ -312,3 +312,65 @@ TEST(QuasiStatic, WritesTheStrengthTestsOutputs) {
   EXPECT_EQ(j.at("strength").at("peak_stress").get<double>(), run.peak_stress);
   std::filesystem::remove_all(dir);
 }
+
+namespace {
+// Four bonded disks in a square between a bottom wall and a top wall displaced down by 1 m, the
+// bottom left disk pinned in x.
+struct Square {
+  Model m;
+  DofMap dofs{4, true};
+  std::size_t bond(int i, int j) const {
+    for (std::size_t b = 0; b < m.bonds.size(); ++b)
+      if (m.bonds.i[b] == i && m.bonds.j[b] == j) return b;
+    throw std::logic_error("no such bond");
+  }
+};
+void make_square(Square& s) {
+  for (const auto& [x, y] : {std::pair{0.0, 0.0}, {2.0, 0.0}, {0.0, 2.0}, {2.0, 2.0}})
+    s.m.particles.add(x, y, 1, 2700);
+  s.m.bonds = find_bonds(s.m.particles, 0.01);
+  s.m.law = test::lattice_law(0.5, 0.5);
+  s.m.law.tensile_strength = 1e6;
+  s.m.walls = {Wall{"bottom", 0, 1, -1, 1e9, 0, 0}, Wall{"top", 0, -1, -3, 1e9, 0, -1}};
+  s.m.wall_contacts = find_wall_contacts(s.m.particles, s.m.walls, 1e-6);
+  s.dofs = test::pinned_dofs(s.m, true, {{0, 0}});
+}
+BondEvent breaking(std::vector<std::size_t> bonds) {
+  BondEvent e;
+  e.lambda = 1;
+  e.bonds = std::move(bonds);
+  e.kinds.assign(e.bonds.size(), BondBreak::tension);
+  return e;
+}
+} // namespace
+
+// A column cut off from the pinned disk but held between both platens is a mechanism: the event
+// is refused with the reason and the state kept. A disk cut loose under one platen carries
+// nothing: its platen spring goes, it is grounded, and the rest solves as the static solver
+// solves the model without it.
+TEST(QuasiStatic, LooseFragmentsAreGroundedOrStopTheRun) {
+  Square s;
+  make_square(s);
+  ASSERT_EQ(s.m.bonds.size(), 4u);
+  ASSERT_EQ(s.m.wall_contacts.size(), 4u);
+  {
+    SequentiallyLinear sla(s.m, s.dofs, {0});
+    const std::vector<double> before = sla.unit_displacement();
+    const std::string why = sla.apply(breaking({s.bond(0, 1), s.bond(2, 3)}));
+    EXPECT_NE(why.find("mechanism"), std::string::npos) << why;
+    EXPECT_EQ(sla.broken_count(), 0u);
+    EXPECT_LT(relative_difference(sla.unit_displacement(), before), 1e-12);
+  }
+  SequentiallyLinear sla(s.m, s.dofs, {0});
+  ASSERT_EQ(sla.apply(breaking({s.bond(1, 3), s.bond(2, 3)})), "");
+  EXPECT_EQ(sla.grounded(), (std::vector<std::uint8_t>{0, 0, 0, 1}));
+  EXPECT_EQ(std::count(sla.released().begin(), sla.released().end(), 1), 1);
+  Model damaged = without(s.m, sla.broken());
+  std::erase_if(damaged.wall_contacts, [](const WallContact& c) { return c.particle == 3; });
+  // The loose disk held at zero (it has no spring left to solve for).
+  const DofMap held = test::pinned_dofs(s.m, true, {{0, 0}, {3, 0}, {3, 1}, {3, 2}});
+  CholmodSolver solver;
+  const StaticResult r = solve_static(damaged, held, solver);
+  EXPECT_LT(relative_difference(sla.unit_displacement(), r.u), 1e-10);
+  EXPECT_NEAR(sla.unit_reactions()[1].normal / r.reactions[1].normal, 1.0, 1e-10);
+}
