@@ -123,7 +123,8 @@ bdem_folder(linalg SOURCES linalg/SymmetricMatrix.cpp linalg/SparseMatrix.cpp
 bdem_folder(model USES parallel SOURCES
   model/Particles.cpp model/TrianglePacking.cpp model/RandomPacking.cpp model/PackingRelaxer.cpp
   model/Bonds.cpp model/Walls.cpp model/spatial_order.cpp
-  model/Fragments.cpp model/DofLayout.cpp model/CubicPacking.cpp)
+  model/Fragments.cpp model/DofLayout.cpp model/CubicPacking.cpp
+  model/BondPairs.cpp)
 # The force laws (interactions/Interaction.hpp): their kinematics, forces, tangents, energies.
 bdem_folder(interactions USES model SOURCES
   interactions/bonded_disk.cpp interactions/wall_spring.cpp interactions/model_forces.cpp
@@ -161,6 +162,7 @@ bdem_folder(io USES explicit interactions partition model parallel SOURCES
   io/CaseWriter.cpp io/ResultWriter.cpp io/Summary.cpp io/History.cpp
   io/FrameWriter.cpp io/Hdf5File.cpp io/PartResultWriter.cpp io/Checkpoint.cpp io/OutputSet.cpp
   io/XdmfGrids.cpp io/GridDatasets.cpp
+  io/BondPairsFile.cpp
   io/FilePacking.cpp io/FilePackingPiece.cpp
   LINKS OpenSSL::Crypto)
 bdem_folder(drivers USES io statics explicit reference partition SOURCES

@@ -12,6 +12,8 @@
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/packings/PackingStyle.hpp"
 #include "interactions/law_registry.hpp"
+#include "io/BondPairsFile.hpp"
+#include "model/BondPairs.hpp"
 
 namespace bdem {
 
@@ -185,6 +187,18 @@ void form_bonds(const CaseConfig& c, Model& m) {
     m.bonds = std::move(*own);
     return;
   }
+  if (!c.bonds.pairs.empty()) {
+    // The user's network: no gap (as a lattice's own bonds), rattlers as for Eq. 12's.
+    m.bond_gap = 0;
+    refuse_beyond_memory(c.file, estimate_memory(c, static_cast<double>(m.particles.size()), 0));
+    try {
+      m.bonds = bonds_of_pairs(m.particles, read_bond_pairs(c.bonds.pairs, m.particles.size()));
+    } catch (const std::invalid_argument& e) { // the packing file refuses shared centres first
+      throw CaseError(c.file + ": bonds.pairs = \"" + c.bonds.pairs + "\": " + e.what());
+    }
+    connect(c, m);
+    return;
+  }
   m.bond_gap = c.dgap();
   if (c.bonds.target_cn && m.particles.is_3d())
     throw CaseError(c.file + ": bonds.target_cn finds dGap among disks; a 3D packing file's "
@@ -218,15 +232,20 @@ Particles without(const Particles& p, const std::vector<Id>& drop) {
 } // namespace
 
 void remove_particles(const CaseConfig& c, Model& m, const std::vector<long>& ids) {
+  // Given pairs: those among the particles left, renumbered (connect keeps m.bonds).
+  std::vector<BondPair> left;
+  if (!c.bonds.pairs.empty()) left = pairs_without(pairs_of(m.bonds), m.particles.size(), ids);
   m.particles = without(m.particles, ids);
   if (m.particles.size() < 2) throw CaseError(c.file + ": fewer than 2 particles are left");
+  if (!c.bonds.pairs.empty()) m.bonds = bonds_of_pairs(m.particles, left);
   connect(c, m);
 }
 
 void connect(const CaseConfig& c, Model& m) {
+  const bool given = !c.bonds.pairs.empty(); // m.bonds are the given pairs' bonds
   refuse_beyond_memory(c.file,
                        estimate_memory(c, static_cast<double>(m.particles.size()), m.bond_gap));
-  m.bonds = find_bonds(m.particles, m.bond_gap);
+  if (!given) m.bonds = find_bonds(m.particles, m.bond_gap);
   // Rattlers: a disk on fewer than two bonds cannot be held (it swings about its one bond, or
   // floats). Removing one can leave a neighbour with too few, hence the repetition.
   for (;;) {
@@ -244,11 +263,16 @@ void connect(const CaseConfig& c, Model& m) {
     }
     Particles kept = without(m.particles, loose);
     if (kept.size() < 2)
-      throw CaseError(c.file + ": no particle keeps two bonds at this dGap (bonds.gap or "
-                               "bonds.target_cn)");
+      throw CaseError(c.file + (given ? ": no particle keeps two of the bonds.pairs"
+                                      : ": no particle keeps two bonds at this dGap (bonds.gap "
+                                        "or bonds.target_cn)"));
     m.rattlers_removed += loose.size();
+    std::vector<BondPair> left;
+    if (given)
+      left = pairs_without(pairs_of(m.bonds), m.particles.size(),
+                           std::vector<long>(loose.begin(), loose.end()));
     m.particles = std::move(kept);
-    m.bonds = find_bonds(m.particles, m.bond_gap);
+    m.bonds = given ? bonds_of_pairs(m.particles, left) : find_bonds(m.particles, m.bond_gap);
   }
 }
 

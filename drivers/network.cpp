@@ -29,7 +29,8 @@ Model build_network(const CaseConfig& c, GeometryCache* cache, double& t_packing
   }
   t_packing = since(t);
   t = Clock::now();
-  const auto network_key = std::make_tuple(c.dgap(), c.bonds.target_cn, c.bonds.rattlers);
+  const auto network_key =
+      std::make_tuple(c.dgap(), c.bonds.target_cn, c.bonds.rattlers, c.bonds.pairs);
   if (same_packing && cache->network_key == network_key) {
     model.particles = cache->network.particles;
     model.bonds = cache->network.bonds;
@@ -121,6 +122,9 @@ void remove_rattlers_by_parts(const CaseConfig& c, Model& m) {
 
 Model network_by_parts(const CaseConfig& c, GeometryCache* cache, double& t_packing,
                        double& t_bonds) {
+  if (!c.bonds.pairs.empty())
+    throw CaseError(c.file + ": bonds.pairs runs on one process (under mpirun the ranks form "
+                             "their parts' bonds by Eq. 12)");
   const int rank = mpi_world_rank(), ranks = mpi_world_size();
   auto t = Clock::now();
   Model m;

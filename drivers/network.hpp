@@ -19,7 +19,7 @@ struct GeometryCache {
   Particles packing; ///< as built, before rattlers are removed
   std::optional<PackingConfig> piece_key;
   PackingPiece piece; ///< under mpirun: this rank's share of the packing, as built
-  std::optional<std::tuple<double, std::optional<double>, std::string>> network_key;
+  std::optional<std::tuple<double, std::optional<double>, std::string, std::string>> network_key;
   Model network; ///< particles, bonds, bond_gap, rattlers_removed
   int packings_built = 0, networks_formed = 0;
   double seconds = 0; ///< spent building packings and forming networks

@@ -37,6 +37,7 @@ struct BondsConfig {
   std::string law = "bonded_disk"; ///< the force law (model/), by its registered name
   std::optional<double> gap;       ///< dGap (m); default 0.01 * diameter
   std::optional<double> target_cn; ///< instead of gap: the contact number wanted
+  std::string pairs; ///< instead of Eq. 12: a CSV file of bonded id pairs; empty: Eq. 12
   double kn = 1e9;
   double ks_ratio = 0;
   double dwr = 0;

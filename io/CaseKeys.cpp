@@ -131,6 +131,9 @@ bool random_packing(const CaseConfig& c) {
 bool file_packing(const CaseConfig& c) {
   return c.packing.type == "file";
 }
+bool given_pairs(const CaseConfig& c) {
+  return !c.bonds.pairs.empty();
+}
 bool cubic_packing(const CaseConfig& c) {
   return c.packing.type == "cubic";
 }
@@ -232,6 +235,12 @@ std::vector<CaseKey> build_table() {
           .by_default("none")
           .written_when(not_cubic_packing)
           .accepted_when(not_cubic_packing, kNotCubic),
+      text("bonds.pairs", case_field<&C::bonds, &B::pairs>(), {},
+           "file: instead of Eq. 12, the bonds as a CSV file of particle id pairs (i, j per "
+           "line, 0-based in the packing file's order), relative to the case file")
+          .by_default("none (bonds by Eq. 12)")
+          .written_when(given_pairs)
+          .accepted_when(file_packing, "packing.type = \"file\""),
       number("bonds.kn", case_field<&C::bonds, &B::kn>(), kStiffness, "normal stiffness kn (N/m)"),
       number("bonds.ks_ratio", case_field<&C::bonds, &B::ks_ratio>(), kBondStiffnessRatio,
              "shear stiffness ratio ks/kn (negative: dlsm only)"),

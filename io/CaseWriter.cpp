@@ -50,11 +50,12 @@ struct TomlValue {
 CaseConfig as_written(const CaseConfig& c) {
   CaseConfig w = c;
   w.packing.rows = c.rows();
-  if (c.bonds.target_cn)
-    w.bonds.gap.reset(); // the contact number sets the gap
+  if (c.bonds.target_cn || !c.bonds.pairs.empty())
+    w.bonds.gap.reset(); // the contact number sets the gap; given pairs need none
   else
     w.bonds.gap = c.dgap();
   if (c.packing.type == "file") w.packing.file = std::filesystem::absolute(c.packing.file).string();
+  if (!c.bonds.pairs.empty()) w.bonds.pairs = std::filesystem::absolute(c.bonds.pairs).string();
   return w;
 }
 } // namespace

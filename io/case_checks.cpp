@@ -44,6 +44,15 @@ void check_case(CaseConfig& c, const std::string& origin) {
   }
   if (c.bonds.gap && c.bonds.target_cn)
     throw CaseError(origin + ": bonds.gap and bonds.target_cn both given: the one sets the other");
+  if (!c.bonds.pairs.empty()) {
+    // The pairs are the network: neither Eq. 12's gap nor a contact number has a say.
+    if (c.bonds.gap || c.bonds.target_cn)
+      throw CaseError(origin + ": bonds.pairs and bonds." + (c.bonds.gap ? "gap" : "target_cn") +
+                      " both given: the pairs are the bonds, Eq. 12 forms none");
+    const std::filesystem::path f(c.bonds.pairs);
+    if (f.is_relative() && origin != "--set")
+      c.bonds.pairs = (std::filesystem::path(origin).parent_path() / f).string();
+  }
   check_wall_stiffness(c, origin);
   // bonds.ks_ratio's range reaches below 0 for the 3D DLSM (stable to ks/kn = -2/3); the 2D
   // laws' models and theory (Eq. 1-12) are for ks >= 0.

@@ -27,7 +27,8 @@ endif()
 
 set(BDEM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python)
 pybind11_add_module(bdem_python MODULE NO_EXTRAS
-  src/module.cpp src/errors.cpp src/case.cpp src/commands.cpp src/results.cpp)
+  src/module.cpp src/errors.cpp src/case.cpp src/commands.cpp src/results.cpp
+  src/packing.cpp)
 set_target_properties(bdem_python PROPERTIES OUTPUT_NAME _bdem
   LIBRARY_OUTPUT_DIRECTORY ${BDEM_PYTHON_DIR}/bdem)
 target_link_libraries(bdem_python PRIVATE bdem_core)

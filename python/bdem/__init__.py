@@ -17,13 +17,15 @@ import tempfile
 from . import _bdem
 from ._bdem import (Case, CaseError, CheckpointError, Error, ExplicitProgress, SolveError,
                     SolverOptionError, UnstableTimeStep, case_keys)
-from .packing import case_from_arrays, write_packing
+from .packing import (BondPairsError, PackingError, case_from_arrays, check_packing,
+                      check_pairs, write_pairs, write_packing)
 from .results import Result
 
-__all__ = ["Calibration", "Case", "CaseError", "CheckpointError", "Error", "ExplicitProgress",
-           "SolveError", "SolverOptionError", "UnstableTimeStep", "Result", "analyze",
-           "calibrate", "case", "case_from_arrays", "case_keys", "compare", "crosscheck",
-           "explicit", "load_case", "resume", "static", "strength", "sweep", "write_packing"]
+__all__ = ["BondPairsError", "Calibration", "Case", "CaseError", "CheckpointError", "Error",
+           "ExplicitProgress", "PackingError", "SolveError", "SolverOptionError",
+           "UnstableTimeStep", "Result", "analyze", "calibrate", "case", "case_from_arrays",
+           "case_keys", "check_packing", "check_pairs", "compare", "crosscheck", "explicit",
+           "load_case", "resume", "static", "strength", "sweep", "write_pairs", "write_packing"]
 
 
 def load_case(path, set=None):

@@ -2,8 +2,10 @@
 
 The summary is the dict the driver returned (the summary.json it wrote, number for number). The
 arrays are read from the run's own files when first asked for, through the extension's HDF5 and
-CSV readers (no h5py): they are copies out of result.h5 and history.csv, not views of the
-driver's memory.
+CSV readers (no h5py): HDF5 reads each dataset straight into the numpy array's buffer (the one
+copy, out of the file), and the Result keeps it, read-only, so that asking again copies nothing.
+They are not views of the driver's memory: the drivers hand back their summaries only, and a
+run's state is gone when its command returns.
 """
 import os
 
@@ -37,6 +39,7 @@ class Result:
         self.summary_file = summary_file
         incomplete = summary.get("complete") is False or summary.get("stopped_by") == "max_steps"
         self.folder = os.path.join(out, "partial") if incomplete else out
+        self._arrays = {}
 
     def __repr__(self):
         return "<bdem.Result %s in %s>" % (self.summary.get("case", ""), self.folder)
@@ -50,8 +53,14 @@ class Result:
 
     # --- result.h5 ----------------------------------------------------------------------------
     def dataset(self, name):
-        """Any dataset of result.h5 by its path ("/solution/displacement")."""
-        return _bdem._read_dataset(self.path("result.h5"), name)
+        """Any dataset of result.h5 by its path ("/solution/displacement"), read once and kept
+        (read-only: np.array(a) for a copy to change)."""
+        a = self._arrays.get(name)
+        if a is None:
+            a = _bdem._read_dataset(self.path("result.h5"), name)
+            a.flags.writeable = False
+            self._arrays[name] = a
+        return a
 
     @property
     def frames(self):
@@ -110,6 +119,13 @@ class Result:
         """One flag per bond at the end (0 intact, 1 tension, 2 shear); None where the run's
         bonds cannot break (the file holds no flags)."""
         return self._last("bond_broken")
+
+    @property
+    def fragment_ids(self):
+        """One id per particle at the end of a run whose bonds can break: the connected pieces
+        of the intact bonds, 0 the largest by area (fragments.csv's rows, in its order); None
+        where the bonds cannot break."""
+        return self._last("fragment")
 
     # --- tables -------------------------------------------------------------------------------
     def csv(self, name):

@@ -4,6 +4,7 @@
 #include "case.hpp"
 #include "commands.hpp"
 #include "errors.hpp"
+#include "packing.hpp"
 #include "parallel/petsc_runtime.hpp"
 #include "results.hpp"
 
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_bdem, m) {
   bdem::python::register_case(m);
   bdem::python::register_commands(m);
   bdem::python::register_results(m);
+  bdem::python::register_packing(m);
 }

@@ -18,10 +18,11 @@ def blocks():
 
 def test_the_doc_has_its_examples():
     titles = [t for t, _ in blocks()]
-    assert len(titles) == 5, titles
+    assert len(titles) == 6, titles
     assert any("calibration" in t for t in titles)
     assert any("plotted" in t for t in titles)
     assert any("numpy" in t for t in titles)
+    assert any("Bonds of your own" in t for t in titles)
 
 
 @pytest.mark.parametrize("title,code", blocks(), ids=[t for t, _ in blocks()])

@@ -46,7 +46,11 @@ def test_the_t20_lattice_from_numpy_solves_as_the_triangle_packing(case_dir):
 def test_a_bad_packing_says_so():
     with pytest.raises(bdem.CaseError, match="differ in length"):
         bdem.write_packing("p.csv", [0.0, 1.0], [0.0], [1.0, 1.0])
-    c = bdem.case_from_arrays([0.0, 0.0], [0.0, 0.0], [1.0, 1.0], file="same.csv",
+    with pytest.raises(bdem.PackingError, match=r"disks 0 and 1 share their centre \(0.0, 0.0\)"):
+        bdem.case_from_arrays([0.0, 0.0], [0.0, 0.0], [1.0, 1.0], file="same.csv",
                               keys=T20_KEYS)
+    # The same disks in a file written without the check: the packing reader refuses them.
+    path = bdem.write_packing("same.csv", [0.0, 0.0], [0.0, 0.0], [1.0, 1.0])
+    c = bdem.case(dict(T20_KEYS, packing={"type": "file", "file": path}))
     with pytest.raises(bdem.Error, match="same.csv"):
         bdem.static(c, out="py")

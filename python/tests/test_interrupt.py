@@ -1,0 +1,72 @@
+"""Ctrl-C: an explicit run stopped from Python (KeyboardInterrupt from the progress callback, or
+SIGINT sent to a Python process by another) leaves its last checkpoint, which `bdem resume` (the
+CLI) and bdem.resume finish as the uninterrupted run."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+
+import bdem
+from conftest import cli, differences, read_json
+
+
+def same_run(whole, resumed):
+    # A resumed run's summary says where it started from; everything else is the same.
+    return [d for d in differences(whole, resumed) if "start" not in d] == []
+
+
+def test_keyboard_interrupt_from_the_callback_and_the_cli_resumes(case_dir):
+    c = bdem.load_case(case_dir / "ucs_t20.toml",
+                       set={"packing.N": 8, "explicit.max_steps": 20000})
+    whole = bdem.explicit(c, out="whole", checkpoint_every=50)
+
+    def stop(p):
+        if p.step >= 300:
+            raise KeyboardInterrupt
+
+    try:
+        bdem.explicit(c, out="cut", checkpoint_every=50, progress=stop)
+        raise AssertionError("the run was not interrupted")
+    except KeyboardInterrupt:
+        pass
+    assert os.path.exists("cut/checkpoint.h5") and not os.path.exists("cut/summary.json")
+    status, text = cli("resume", "cut")
+    assert status == 0, text
+    assert same_run(whole.summary, read_json("cut/summary.json"))
+
+
+CHILD = textwrap.dedent("""
+    import sys
+    import bdem
+    case = bdem.load_case(sys.argv[1], set={"packing.N": 8, "test.velocity": 5e-6,
+                                            "explicit.max_steps": 10000000})
+    def tell(p):
+        if p.step >= 4000:
+            print("running", p.step, flush=True)
+    bdem.explicit(case, out="cut", checkpoint_every=1000, progress=tell)
+    print("finished", flush=True)
+""")
+
+
+def test_sigint_to_a_python_process_leaves_a_checkpoint_to_resume(case_dir):
+    path = case_dir / "ucs_t20.toml"
+    open("child.py", "w").write(CHILD)
+    env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(bdem.__file__)))
+    child = subprocess.Popen([sys.executable, "child.py", str(path)], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=env)
+    line = child.stdout.readline()
+    assert line.startswith("running"), (line, child.stderr.read())
+    child.send_signal(signal.SIGINT)  # as Ctrl-C in its terminal
+    out, err = child.communicate(timeout=120)
+    assert child.returncode != 0 and "finished" not in out
+    assert err.rstrip().endswith("KeyboardInterrupt"), err
+    assert os.path.exists("cut/checkpoint.h5") and not os.path.exists("cut/summary.json")
+    # The CLI finishes it as the run that was never interrupted.
+    status, text = cli("resume", "cut")
+    assert status == 0, text
+    whole = bdem.explicit(path, set={"packing.N": 8, "test.velocity": 5e-6,
+                                     "explicit.max_steps": 10000000},
+                          out="whole", checkpoint_every=1000)
+    assert whole.summary["steps"] > 4000
+    assert same_run(whole.summary, read_json("cut/summary.json"))
