@@ -25,6 +25,11 @@ Model build_specimen(const CaseConfig& c, double& t_packing, double& t_bonds) {
   Model m;
   m.particles = build_packing(c.packing, c.rows());
   if (c.test.type == "brazilian") {
+    if (!c.bonds.pairs.empty())
+      throw CaseError(c.file + ": bonds.pairs names particles of the packing file, and the "
+                               "Brazilian test cuts its disk out of the packing first (the ids "
+                               "are no longer the file's): the Brazilian test takes bonds by "
+                               "Eq. 12 (bonds.gap or bonds.target_cn)");
     double diameter = 0;
     m.particles = cut_disk_specimen(m.particles, diameter);
     if (m.particles.size() < 3)

@@ -18,7 +18,8 @@ add_executable(bdem_tests
   test_dlsm_pair.cpp
   test_dlsm_pair_stability.cpp
   test_dlsm_time_step.cpp
-  test_dlsm_parts.cpp)
+  test_dlsm_parts.cpp
+  test_bond_pairs.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)

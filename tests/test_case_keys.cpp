@@ -42,6 +42,7 @@ std::string toml_list(const std::vector<std::string>& v) {
 // keys whose values have a form of their own are named.
 Sample sample(const CaseKey& k) {
   if (k.path == "packing.file") return {"\"/data/packing.csv\"", std::string("/data/packing.csv")};
+  if (k.path == "bonds.pairs") return {"\"/data/pairs.csv\"", std::string("/data/pairs.csv")};
   if (k.path == "compare.lines") {
     const std::vector<std::string> lines = {"y=1.5", "x=-2"};
     return {toml_list(lines), lines};
@@ -69,6 +70,7 @@ Sample sample(const CaseKey& k) {
 // its type only, and the largest radius may not fall below the smallest.
 std::vector<std::string> context(const CaseKey& k) {
   if (k.path == "packing.file") return {"packing.type=file"};
+  if (k.path == "bonds.pairs") return {"packing.type=file", "packing.file=\"/data/packing.csv\""};
   if (k.path == "packing.rmax") return {"packing.type=random", "packing.rmin=1e-6"};
   // The cubic lattice's counts are its own; plane strain is the 3D UCS's.
   for (const char* p : {"packing.nx", "packing.ny", "packing.nz", "test.plane"})

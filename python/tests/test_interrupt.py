@@ -70,3 +70,31 @@ def test_sigint_to_a_python_process_leaves_a_checkpoint_to_resume(case_dir):
                           out="whole", checkpoint_every=1000)
     assert whole.summary["steps"] > 4000
     assert same_run(whole.summary, read_json("cut/summary.json"))
+
+
+def test_an_explicit_run_in_a_thread_lets_the_others_run(case_dir):
+    # Its progress hook takes the GIL back now and then, and gives it up again: the main thread
+    # is never held up for more than a small part of the run.
+    import threading
+    import time
+    done = {}
+    c = bdem.load_case(case_dir / "ucs_t20.toml",
+                       set={"packing.N": 8, "test.velocity": 5e-6, "explicit.max_steps": 10000000})
+
+    def run():
+        t0 = time.perf_counter()
+        done["r"] = bdem.explicit(c, out="thread", progress=lambda p: None)
+        done["seconds"] = time.perf_counter() - t0
+
+    worker = threading.Thread(target=run)
+    last = time.perf_counter()
+    worker.start()
+    longest, turns = 0.0, 0
+    while worker.is_alive():
+        now = time.perf_counter()
+        longest, last, turns = max(longest, now - last), now, turns + 1
+    worker.join()
+    assert done["r"].summary["converged"]
+    assert done["seconds"] > 20 * sys.getswitchinterval()
+    assert longest < 0.25 * done["seconds"], (longest, done["seconds"])
+    assert turns > 1000

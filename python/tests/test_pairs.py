@@ -218,3 +218,12 @@ def test_pairs_need_a_packing_file_and_no_gap(case_dir):
     open("again.toml", "w").write(c.to_toml())
     assert "\ngap =" not in c.to_toml() and "\npairs = " in c.to_toml()
     assert bdem.load_case("again.toml").to_toml() == c.to_toml()
+
+
+def test_the_brazilian_test_refuses_pairs():
+    # It cuts its disk out of the packing before bonding: the file's ids would name others.
+    x, y, r, known = lattice(6, 6)
+    c = bdem.case_from_arrays(x, y, r, file="a.csv", keys=STIFF, pairs=known,
+                              set={"test.type": "brazilian", "bonds.tensile_strength": 1e6})
+    with pytest.raises(bdem.CaseError, match="the Brazilian test cuts its disk out"):
+        bdem.explicit(c, out="py")
