@@ -144,6 +144,12 @@ class Result:
         return self.csv("sweep.csv")
 
     def dataframe(self, name="history.csv"):
-        """A CSV table as a pandas DataFrame (needs pandas)."""
-        import pandas
+        """A CSV table as a pandas DataFrame (needs pandas; without it ImportError says so, and
+        self.csv(name), self.history are the same table as a numpy structured array)."""
+        try:
+            import pandas
+        except ImportError as e:
+            raise ImportError("bdem.Result.dataframe needs pandas, which this Python cannot "
+                              "import (%s); r.csv(%r) is the same table as a numpy structured "
+                              "array" % (e, name)) from e
         return pandas.DataFrame(self.csv(name))

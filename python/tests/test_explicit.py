@@ -128,3 +128,21 @@ def test_history_as_a_dataframe(case_dir):
     r = bdem.explicit(small(case_dir), out="py")
     df = r.dataframe()
     assert isinstance(df, pandas.DataFrame) and list(df["step"]) == list(r.history["step"])
+
+
+def test_without_pandas_dataframe_says_what_to_use(case_dir, monkeypatch):
+    # As on a machine without pandas (this one may have it): its import fails.
+    import builtins
+    real_import = builtins.__import__
+
+    def no_pandas(name, *args, **kwargs):
+        if name == "pandas":
+            raise ImportError("No module named 'pandas'")
+        return real_import(name, *args, **kwargs)
+
+    r = bdem.explicit(small(case_dir), out="py")
+    monkeypatch.setattr(builtins, "__import__", no_pandas)
+    with pytest.raises(ImportError, match=r"needs pandas.*r.csv\('history.csv'\) is the same"):
+        r.dataframe()
+    monkeypatch.setattr(builtins, "__import__", real_import)
+    assert r.history.dtype.names[0] == "step"

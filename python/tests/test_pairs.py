@@ -227,3 +227,19 @@ def test_the_brazilian_test_refuses_pairs():
                               set={"test.type": "brazilian", "bonds.tensile_strength": 1e6})
     with pytest.raises(bdem.CaseError, match="the Brazilian test cuts its disk out"):
         bdem.explicit(c, out="py")
+
+
+def test_analyze_sweep_and_calibrate_take_given_pairs_as_eq12s():
+    x, y, r, known = lattice(9, 8)
+    given = bdem.case_from_arrays(x, y, r, file="g.csv", keys=STIFF, pairs=known, name="lat")
+    rule = bdem.case_from_arrays(x, y, r, file="e.csv", keys=dict(STIFF, **{"bonds.gap": 0.2}),
+                                 name="lat")
+    assert without_dgap(differences(bdem.analyze(rule, out="a_rule").summary,
+                                    bdem.analyze(given, out="a_given").summary)) == []
+    vary = {"bonds.ks_ratio": [0.1, 0.3]}
+    s_rule, s_given = bdem.sweep(rule, vary, out="s_rule"), bdem.sweep(given, vary, out="s_given")
+    assert s_given.failed == 0 and len(s_given.table) == 2
+    np.testing.assert_array_equal(s_given.table["nu"], s_rule.table["nu"])
+    np.testing.assert_array_equal(s_given.table["E"], s_rule.table["E"])
+    c_rule, c_given = bdem.calibrate(rule, E=1e9, nu=0.2), bdem.calibrate(given, E=1e9, nu=0.2)
+    assert c_given.reached and (c_given.ks_ratio, c_given.kn) == (c_rule.ks_ratio, c_rule.kn)
