@@ -243,3 +243,23 @@ def test_analyze_sweep_and_calibrate_take_given_pairs_as_eq12s():
     np.testing.assert_array_equal(s_given.table["E"], s_rule.table["E"])
     c_rule, c_given = bdem.calibrate(rule, E=1e9, nu=0.2), bdem.calibrate(given, E=1e9, nu=0.2)
     assert c_given.reached and (c_given.ks_ratio, c_given.kn) == (c_rule.ks_ratio, c_rule.kn)
+
+
+def test_floppy_particles_removed_from_given_pairs_as_from_eq12s():
+    # The lattice and, beside it, a bonded triangle touching no wall: a mechanism that
+    # bonds.floppy = "remove" takes out (the pairs of those left renumbered).
+    x, y, r, known = lattice(9, 8)
+    n = x.size
+    x = np.append(x, [300.0, 320.0, 310.0])
+    y = np.append(y, [40.0, 40.0, 40.0 + 10.0 * np.sqrt(3)])
+    r = np.append(r, [10.0] * 3)
+    pairs = np.vstack([known, [[n, n + 1], [n, n + 2], [n + 1, n + 2]]])
+    keys = dict(STIFF, **{"bonds.floppy": "remove"})
+    rule = bdem.static(bdem.case_from_arrays(x, y, r, file="e.csv", name="fl",
+                                             keys=dict(keys, **{"bonds.gap": 0.2})), out="rule")
+    given = bdem.static(bdem.case_from_arrays(x, y, r, file="g.csv", name="fl", keys=keys,
+                                              pairs=pairs), out="given")
+    assert given.summary["floppy_removed"] == 3 and given.summary["particles"] == n
+    np.testing.assert_array_equal(given.bond_pairs, known)
+    np.testing.assert_array_equal(given.displacement, rule.displacement)
+    assert without_dgap(differences(rule.summary, given.summary)) == []
