@@ -134,6 +134,17 @@ bool ExplicitOutputs::after_step() {
   return false;
 }
 
+void ExplicitOutputs::report(const std::function<void(const ExplicitProgress&)>& hook,
+                             const ExplicitProgress& p) {
+  try {
+    hook(p);
+  } catch (...) {
+    // The state after this step's after_step, as a periodic checkpoint holds it.
+    if (o_.checkpoint_every > 0 && s_.steps() % o_.checkpoint_every != 0) checkpoint();
+    throw;
+  }
+}
+
 std::unique_ptr<HistoryCsv> ExplicitOutputs::table(const std::string& name,
                                                    const std::vector<std::string>& columns) {
   if (!writes()) return nullptr;

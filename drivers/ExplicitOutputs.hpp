@@ -43,6 +43,11 @@ public:
   /// After each step: the history row, checkpoint and frame the options' cadences ask for.
   /// True when the run must stop here as if killed (ExplicitRunOptions::stop_after).
   bool after_step();
+  /// Calls the driver's progress hook with p. When the hook throws (Ctrl-C or a callback's error
+  /// in Python), the run is first checkpointed at this step (with checkpoint_every > 0, unless
+  /// after_step just did), so that `bdem resume` goes on from where it stopped rather than from
+  /// the last periodic checkpoint; then the exception goes on.
+  void report(const std::function<void(const ExplicitProgress&)>& hook, const ExplicitProgress& p);
   /// A table (cut_surface.csv) staged with the run's other outputs; null when the run writes none.
   std::unique_ptr<HistoryCsv> table(const std::string& name,
                                     const std::vector<std::string>& columns);

@@ -61,8 +61,8 @@ CuttingRun run_cutting_case(const CaseConfig& c, const ExplicitRunOptions& o) {
     sum_fx += fx;
     if (out.after_step()) return stopped_run<CuttingRun>(s); // as if killed
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
-      o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
-                  g.speed * g.duration(), 0});
+      out.report(o.progress, {s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(),
+                              true, g.speed * g.duration(), 0});
   }
   CuttingRun run;
   nlohmann::json j = summary_head(c, m);

@@ -148,8 +148,8 @@ ExplicitRun run_explicit_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     const bool loading = v * s.time() < U;
     if (out.after_step()) return stopped_run<ExplicitRun>(s); // as if killed
     if (o.progress && s.steps() % report == 0)
-      o.progress({s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(),
-                  loading, U, tol});
+      out.report(o.progress, {s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(),
+                              s.kinetic_energy(), loading, U, tol});
     if (!loading && s.unbalanced_ratio() < tol && s.kinetic_energy() < tol * s.elastic_energy()) {
       run.converged = true;
       break;

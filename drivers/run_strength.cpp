@@ -141,8 +141,8 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     }
     if (out.after_step()) return stopped_run<StrengthRun>(s); // as if killed
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
-      o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
-                  max_travel, 0});
+      out.report(o.progress, {s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(),
+                              true, max_travel, 0});
     // Past the peak: bonds have broken and the stress has dropped, not a dip of the first touch.
     if (c.test.post_peak > 0 && s.broken_count() > 0 && s.steps() > counts[0] &&
         stress < c.test.post_peak * peak) {

@@ -96,8 +96,8 @@ Ucs3dExplicitRun run_ucs3d_explicit(const CaseConfig& c, const ExplicitRunOption
     const bool loading = v * s.time() < U;
     if (out.after_step()) return stopped_run<Ucs3dExplicitRun>(s); // as if killed
     if (o.progress && s.steps() % report == 0)
-      o.progress({s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(), s.kinetic_energy(),
-                  loading, U, tol});
+      out.report(o.progress, {s.steps(), max_steps, s.time(), Ut, s.unbalanced_ratio(),
+                              s.kinetic_energy(), loading, U, tol});
     if (!loading && s.unbalanced_ratio() < tol && s.kinetic_energy() < tol * s.elastic_energy()) {
       run.converged = true;
       break;

@@ -98,3 +98,32 @@ def test_an_explicit_run_in_a_thread_lets_the_others_run(case_dir):
     assert done["seconds"] > 20 * sys.getswitchinterval()
     assert longest < 0.25 * done["seconds"], (longest, done["seconds"])
     assert turns > 1000
+
+
+def test_ctrl_c_checkpoints_the_step_it_stopped_at(case_dir):
+    # Progress (and so Ctrl-C) every 100 steps, periodic checkpoints every 70: stopped at step
+    # 300, the checkpoint is of step 300, not of the periodic one's 280.
+    import h5py
+    c = bdem.load_case(case_dir / "ucs_t20.toml",
+                       set={"packing.N": 8, "explicit.max_steps": 20000})
+    whole = bdem.explicit(c, out="whole", checkpoint_every=70)
+    seen = []
+
+    def stop(p):
+        seen.append(p.step)
+        if p.step >= 300:
+            raise KeyboardInterrupt
+
+    try:
+        bdem.explicit(c, out="cut", checkpoint_every=70, progress=stop)
+        raise AssertionError("the run was not interrupted")
+    except KeyboardInterrupt:
+        pass
+    assert seen[-1] == 300
+    with h5py.File("cut/checkpoint.h5") as f:
+        assert f["integer/run.steps"][...].ravel()[0] == 300
+    r = bdem.resume("cut")
+    assert same_run(whole.summary, r.summary)
+    assert len(r.history) == len(whole.history)
+    for name in r.history.dtype.names:
+        assert (r.history[name] == whole.history[name]).all(), name
