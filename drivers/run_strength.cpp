@@ -23,6 +23,11 @@ Model build_strength_specimen(const CaseConfig& c, double& t_packing, double& t_
   Model m;
   m.particles = build_packing(c.packing, c.rows());
   if (c.test.type == "brazilian") {
+    if (!c.bonds.pairs.empty())
+      throw CaseError(c.file + ": bonds.pairs names particles of the packing file, and the "
+                               "Brazilian test cuts its disk out of the packing first (the ids "
+                               "are no longer the file's): the Brazilian test takes bonds by "
+                               "Eq. 12 (bonds.gap or bonds.target_cn)");
     double diameter = 0;
     m.particles = cut_disk_specimen(m.particles, diameter);
     if (m.particles.size() < 3)
@@ -136,8 +141,8 @@ StrengthRun run_strength_case(const CaseConfig& c, const ExplicitRunOptions& o) 
     }
     if (out.after_step()) return stopped_run<StrengthRun>(s); // as if killed
     if (o.progress && s.steps() % std::max(1L, steps / 200) == 0)
-      o.progress({s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(), true,
-                  max_travel, 0});
+      out.report(o.progress, {s.steps(), steps, s.time(), g.speed * s.time(), 0, s.kinetic_energy(),
+                              true, max_travel, 0});
     // Past the peak: bonds have broken and the stress has dropped, not a dip of the first touch.
     if (c.test.post_peak > 0 && s.broken_count() > 0 && s.steps() > counts[0] &&
         stress < c.test.post_peak * peak) {

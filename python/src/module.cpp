@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "errors.hpp"
 #include "linalg/blas_threads.hpp"
+#include "packing.hpp"
 #include "parallel/petsc_runtime.hpp"
 #include "results.hpp"
 
@@ -23,4 +24,5 @@ PYBIND11_MODULE(_bdem, m) {
   bdem::python::register_case(m);
   bdem::python::register_commands(m);
   bdem::python::register_results(m);
+  bdem::python::register_packing(m);
 }
