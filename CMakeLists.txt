@@ -144,6 +144,7 @@ bdem_folder(solvers USES linalg parallel SOURCES
   solvers/UmfpackSolver.cpp
   solvers/petsc_operator.cpp
   solvers/petsc_threaded_mult.cpp
+  solvers/solver_choice.cpp
   LINKS petsc::petsc cholmod::cholmod umfpack::umfpack)
 bdem_folder(statics USES solvers assembly model parallel SOURCES
   statics/StaticSolve.cpp statics/solver_input.cpp statics/instability.cpp
@@ -178,7 +179,8 @@ bdem_folder(drivers USES io statics explicit reference partition SOURCES
   drivers/packings/cubic.cpp
   drivers/Ucs3dTest.cpp drivers/run_ucs3d.cpp
   drivers/run_ucs3d_explicit.cpp
-  drivers/ucs3d_parts.cpp)
+  drivers/ucs3d_parts.cpp
+  drivers/solver_pick.cpp)
 bdem_folder(app USES drivers SOURCES app/process.cpp)
 
 # Everything, for the command line, the tests and the benchmarks (which may include any folder).

@@ -50,7 +50,7 @@ int mpi_gate(const std::string& command) {
 }
 
 void require_distributed_solver(const CaseConfig& c) {
-  if (mpi_world_size() > 1 && c.solver.type != "petsc")
+  if (mpi_world_size() > 1 && c.solver.type != "petsc" && c.solver.type != "auto")
     throw CaseError(c.file + ": solver.type = \"" + c.solver.type + "\" runs on one process; " +
                     "under mpirun use --set solver.type=petsc");
 }

@@ -68,7 +68,8 @@ int guarded(const std::string& case_file, F&& body) {
 /// analyze) would only repeat it P times: they stop. Returns an exit status to stop with, or -1
 /// to go on. Nothing happens on one process.
 int mpi_gate(const std::string& command);
-/// A case solved under mpirun must use the distributed backend (solver.type = "petsc").
+/// A case solved under mpirun must use the distributed backend (solver.type = "petsc", or
+/// "auto", which takes it there).
 void require_distributed_solver(const CaseConfig& c);
 
 /// The registered loading tests, each with the commands that run it, and the packings (for

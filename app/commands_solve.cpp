@@ -243,8 +243,10 @@ int run_analyze(const StaticArgs& a) {
 
 int run_static(const StaticArgs& a) {
   return guarded(a.case_file, [&] {
-    const CaseConfig c = load_case(a.case_file, a.overrides);
-    // Options CHOLMOD would never read are refused, not ignored.
+    CaseConfig c = load_case(a.case_file, a.overrides);
+    // PETSc options ask for PETSc where the case leaves the choice open; options CHOLMOD would
+    // never read are refused, not ignored.
+    if (!a.petsc_options.empty() && c.solver.type == "auto") c.solver.type = "petsc";
     if (!a.petsc_options.empty() && c.solver.type != "petsc")
       throw CaseError("--petsc is for solver.type = \"petsc\", and " + c.file +
                       " solves with solver.type = \"" + c.solver.type +

@@ -12,6 +12,7 @@
 #include "drivers/loading/LoadingTest.hpp"
 #include "drivers/packings/PackingStyle.hpp"
 #include "interactions/law_registry.hpp"
+#include "solvers/solver_choice.hpp"
 
 namespace bdem {
 
@@ -98,11 +99,18 @@ MemoryEstimate estimate_memory(const CaseConfig& c, double particles, double bon
   // The static tests (those `bdem static` runs) and explicit runs that start from the static
   // equilibrium factor K with CHOLMOD: nested dissection of a planar graph leaves about
   // 3.3 dofs log2(dofs) entries in L (measured: 1.3e6 at 3e4 dofs, 1.6e7 at 2.7e5).
+  // solver.type = "auto" factors where the size alone picks CHOLMOD; beyond that it weighs the
+  // factor's predicted memory itself (drivers/solver_pick) and takes PETSc when it would not fit.
+  const double dofs = bond_law_style(c.bonds.law).layout.components * particles;
+  const int dim = bond_law_style(c.bonds.law).layout.dim;
+  // The explicit start and cases the PETSc path cannot take factor under auto at any size.
+  const bool auto_factors = direct_by_size(dofs, dim) || c.bonds.floppy == "zero" ||
+                            (c.bonds.law == "dlsm" && c.bonds.dlsm_shear == "pair");
+  const bool start = c.explicit_.start == "static";
   const bool factors =
-      c.solver.type == "cholmod" &&
-      (find_loading_test(c.test.type).runs(Command::static_solve) || c.explicit_.start == "static");
+      (c.solver.type == "cholmod" || (c.solver.type == "auto" && (start || auto_factors))) &&
+      (find_loading_test(c.test.type).runs(Command::static_solve) || start);
   if (factors) {
-    const double dofs = bond_law_style(c.bonds.law).layout.components * particles;
     e.factor_entries = std::min(3.3 * dofs * std::log2(std::max(2.0, dofs)) * (per / 3),
                                 dofs * (dofs + 1) / 2); // at most a dense triangle
   }

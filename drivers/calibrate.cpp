@@ -22,7 +22,11 @@ struct Reading {
 
 class Evaluator {
 public:
-  Evaluator(const CalibrationTarget& t, CalibrationResult& out) : t_(t), out_(out) {}
+  Evaluator(const CalibrationTarget& t, CalibrationResult& out) : t_(t), out_(out) {
+    // A calibration solves its specimen again and again (a value search: 10 and more solves),
+    // which solver.type = "auto" weighs.
+    session_.solves = 10;
+  }
 
   Reading operator()(const CaseConfig& c) {
     const StaticRun run = run_static_case(c, "", &session_);

@@ -94,14 +94,15 @@ StaticRun run_static_case(const CaseConfig& c, const std::string& out_dir, Stati
     prep.dofs = part_dofs(prep.dofs, part.part);
     prep.model = std::move(part);
   }
-  LinearSolver& solver = session_solver(c, s);
-  run.result = solve_case(c, prep.model, prep.dofs, solver);
+  run.result = solve_case(c, prep.model, prep.dofs, s);
+  const LinearSolver& solver = *s.solver;
   run.measures = prep.ucs.measure(frame, prep.model, run.result.u, run.result.reactions);
 
   const StaticResult& r = run.result;
   const Model& m = prep.model;
   add_measures(run.measures, j);
   describe_solve(m, r, solver, j);
+  describe_choice(s, j);
   j["seconds"] = {{"packing", prep.packing_seconds},  {"bonds", prep.bonds_seconds},
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
                   {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},

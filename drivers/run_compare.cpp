@@ -13,6 +13,7 @@
 #include "drivers/run_case.hpp"
 #include "drivers/run_punch.hpp"
 #include "drivers/run_ucs3d.hpp"
+#include "drivers/solver_pick.hpp"
 #include "io/OutputSet.hpp"
 #include "io/ResultWriter.hpp"
 #include "io/Summary.hpp"
@@ -68,7 +69,7 @@ FemRun solve_fem(const CaseConfig& c, const Bounds& b, double h, const fem::Mate
   }
   con.punch(f.mesh, fem::Side::Top, xa, xb, -c.test.displacement);
   if (pin_x) con.fix(fem::nearest_node(f.mesh, pin_x_at, b.ymin), 0, 0.0);
-  f.solution = fem::solve(f.mesh, mat, con, {}, {c.solver.type, c.solver.ordering});
+  f.solution = fem::solve(f.mesh, mat, con, {}, {solver_type_without_model(c), c.solver.ordering});
   const auto under = fem::nodes_in_segment(f.mesh, fem::Side::Top, xa, xb);
   f.punch_force = -fem::total_reaction(f.solution, under, 1);
   return f;

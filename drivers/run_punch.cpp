@@ -80,8 +80,8 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
     dofs = part_dofs(dofs, part.part);
     m = std::move(part);
   }
-  LinearSolver& solver = session_solver(c, s);
-  run.result = solve_case(c, m, dofs, solver);
+  run.result = solve_case(c, m, dofs, s);
+  const LinearSolver& solver = *s.solver;
   run.measures = punch.measure(m, run.result.u, run.result.reactions);
 
   j["punch_force"] = run.measures.force;
@@ -104,6 +104,7 @@ PunchRun run_punch_case(const CaseConfig& c, const std::string& out_dir, StaticS
   j["rattlers_removed"] = m.rattlers_removed;
   j["floppy_removed"] = m.floppy_removed;
   describe_solve(m, run.result, solver, j);
+  describe_choice(s, j);
   const StaticResult& r = run.result;
   j["seconds"] = {{"packing", t_packing},
                   {"bonds", t_bonds},

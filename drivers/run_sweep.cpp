@@ -217,6 +217,7 @@ SweepResult run_sweep(const SweepOptions& o) {
   }
   SweepResult r;
   StaticSession session;
+  session.solves = static_cast<long>(points.size()); // solver.type = "auto" weighs them all
   const std::filesystem::path dir(o.out_dir);
   nlohmann::json varied = nlohmann::json::array(); // in --vary order (objects sort their keys)
   for (const auto& a : o.axes)

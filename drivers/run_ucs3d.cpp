@@ -107,13 +107,16 @@ Ucs3dStaticRun run_ucs3d_static_solve(const CaseConfig& c, const std::string& ou
   const PreparedUcs3d prep = prepare_ucs3d(c);
   const Model& m = prep.model;
   StaticSession session;
-  LinearSolver& solver = session_solver(c, session);
   // Under mpirun each rank solves its slab's part; the result is the whole model's.
-  StaticResult r = mpi_world_size() > 1 ? solve_ucs3d_by_parts(c, m, prep.dofs, solver)
-                                        : solve_case(c, m, prep.dofs, solver);
+  const CaseConfig& rc = resolve_solver(c, m, prep.dofs, session);
+  StaticResult r = mpi_world_size() > 1
+                       ? solve_ucs3d_by_parts(rc, m, prep.dofs, session_solver(rc, session))
+                       : solve_case(c, m, prep.dofs, session);
+  const LinearSolver& solver = *session.solver;
   const Ucs3dMeasures u = prep.test.measure(m, r.u, r.reactions);
   nlohmann::json j = describe_ucs3d(c, prep, u);
   describe_solve(m, r, solver, j);
+  describe_choice(session, j);
   j["seconds"] = {{"packing", prep.packing_seconds},  {"bonds", prep.bonds_seconds},
                   {"assemble", r.assemble_seconds},   {"analyse", r.stats.analyse_seconds},
                   {"factor", r.stats.factor_seconds}, {"solve", r.stats.solve_seconds},

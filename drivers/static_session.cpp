@@ -28,7 +28,48 @@ nlohmann::json run_parameters(const CaseConfig& c, const Model& m) {
   return p;
 }
 
+const CaseConfig& resolve_solver(const CaseConfig& c, const Model& m, const DofMap& dofs,
+                                 StaticSession& s) {
+  if (c.solver.type != "auto") {
+    s.pick.reset();
+    return c;
+  }
+  const long unknowns = static_cast<long>(dofs.size());
+  if (!s.pick || s.pick_unknowns != unknowns || s.pick_bonds != m.bonds.size()) {
+    s.pick = std::make_unique<SolverPick>(pick_solver(c, m, dofs, s.solves));
+    s.pick_unknowns = unknowns;
+    s.pick_bonds = m.bonds.size();
+    if (s.pick->analysed) { // CHOLMOD analysed for this K: the solve goes on from there
+      s.solver = std::move(s.pick->analysed);
+      s.options = {"cholmod", c.solver.ordering};
+      s.pick_analysed = true;
+    }
+  }
+  s.resolved = c;
+  s.resolved.solver = s.pick->solver;
+  return s.resolved;
+}
+
+StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs, StaticSession& s) {
+  const CaseConfig& rc = resolve_solver(c, m, dofs, s);
+  LinearSolver& solver = session_solver(rc, s);
+  StaticResult r = solve_case(rc, m, dofs, solver);
+  if (s.pick_analysed && r.analysis_reused) { // the pick's analysis was this solve's own
+    r.analysis_reused = false;
+    r.stats.analyse_seconds = solver.stats().analyse_seconds;
+  }
+  s.pick_analysed = false;
+  return r;
+}
+
+void describe_choice(const StaticSession& s, nlohmann::json& j) {
+  if (s.pick) j["solver_choice"] = describe_pick(*s.pick);
+}
+
 LinearSolver& session_solver(const CaseConfig& c, StaticSession& session) {
+  if (c.solver.type == "auto")
+    throw std::logic_error("session_solver: solver.type = \"auto\" is chosen by resolve_solver "
+                           "first");
   const SolverOptions options{c.solver.type, c.solver.ordering};
   if (!session.solver || session.options.type != options.type ||
       session.options.ordering != options.ordering) {

@@ -8,6 +8,7 @@
 
 #include "assembly/DofMap.hpp"
 #include "drivers/network.hpp"
+#include "drivers/solver_pick.hpp"
 #include "io/CaseFile.hpp"
 #include "model/Model.hpp"
 #include "solvers/LinearSolver.hpp"
@@ -25,13 +26,36 @@ struct StaticSession {
   GeometryCache geometry;
   std::unique_ptr<LinearSolver> solver;
   SolverOptions options;
+  /// solver.type = "auto": the last choice, kept while the model keeps its unknowns and bonds
+  /// (a sweep's points), and the case it resolved (`resolved`: the chosen type).
+  std::unique_ptr<SolverPick> pick;
+  CaseConfig resolved;
+  long pick_unknowns = -1;
+  std::size_t pick_bonds = 0;
+  /// The pick analysed K with CHOLMOD for the next solve: that solve reports the analysis as
+  /// its own (not reused).
+  bool pick_analysed = false;
+  /// Solves expected to share the pattern (a sweep's points), weighed by the choice.
+  long solves = 1;
 };
 
-/// The session's solver, made anew when the case asks for another backend or ordering.
+/// The case as solved on m: solver.type = "auto" chosen for the model (pick_solver), any other
+/// as it is. The reference lives in the session until the next call.
+const CaseConfig& resolve_solver(const CaseConfig& c, const Model& m, const DofMap& dofs,
+                                 StaticSession& session);
+/// The session's solver, made anew when the case asks for another backend or ordering. The
+/// case's solver.type must be chosen already (resolve_solver).
 LinearSolver& session_solver(const CaseConfig& c, StaticSession& session);
-/// solve_static with the case's choice for mechanisms (bonds.floppy = "zero").
+/// solve_static with the case's choice for mechanisms (bonds.floppy = "zero"). The case's
+/// solver.type must be chosen already.
 StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
                         LinearSolver& solver);
+/// The solve of a case in a session: its solver chosen (resolve_solver), made (session_solver)
+/// and solved with (solve_case); the solver is then *session.solver.
+StaticResult solve_case(const CaseConfig& c, const Model& m, const DofMap& dofs,
+                        StaticSession& session);
+/// summary.json's `solver_choice` when solver.type = "auto" chose the session's solver.
+void describe_choice(const StaticSession& session, nlohmann::json& j);
 
 /// The `parameters` of every summary: the bond law, dGap, the walls and the load, and what
 /// makes the packing again (PackingStyle::describe).

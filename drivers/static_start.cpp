@@ -66,7 +66,10 @@ StaticStart static_start(const CaseConfig& c, const Model& m) {
   sm.law = m.law;
   sm.layout = m.layout;
   sm.gravity = m.gravity;
-  auto solver = make_solver({c.solver.type, c.solver.ordering});
+  // Mechanisms get zero amplitude here, by refining with a factor: solver.type = "auto" takes
+  // CHOLMOD (drivers/solver_pick: PETSc's path does not).
+  auto solver =
+      make_solver({c.solver.type == "auto" ? "cholmod" : c.solver.type, c.solver.ordering});
   StaticOptions opt;
   opt.zero_mechanisms = true;
   const DofMap dofs = model_unknowns(m);

@@ -22,7 +22,7 @@ void refuse_ucs3d_under_mpirun(const CaseConfig& c) {
   if (c.bonds.dlsm_shear != "energy")
     throw CaseError(head + "bonds.dlsm_shear = \"" + c.bonds.dlsm_shear +
                     "\" (a non-symmetric K, UMFPACK's LU) runs on one process");
-  if (c.solver.type != "petsc")
+  if (c.solver.type != "petsc" && c.solver.type != "auto") // auto takes PETSc under mpirun
     throw CaseError(head + "solver.type = \"" + c.solver.type +
                     "\" runs on one process; under mpirun use --set solver.type=petsc");
 }

@@ -128,7 +128,8 @@ struct CompareConfig {
 };
 
 struct SolverConfig {
-  std::string type = "cholmod";
+  /// "auto" (CHOLMOD or PETSc, chosen per model: drivers/solver_pick), "cholmod" or "petsc".
+  std::string type = "auto";
   std::string ordering = "geometric";
   /// "assembled" (K assembled and handed to the backend) or "matrix-free" (the DLSM's K by its
   /// action, PETSc's CG on it preconditioned on a pairwise stand-in; statics/matrix_free_solve).

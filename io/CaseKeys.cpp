@@ -341,9 +341,12 @@ std::vector<CaseKey> build_table() {
           .by_default("[\"y=H/2\", \"x=W/4\"] of the specimen")
           .written_when(has_lines),
 
-      text("solver.type", case_field<&C::solver, &SolverConfig::type>(), {"cholmod", "petsc"},
-           "linear solver backend: cholmod (direct) or petsc (CG + multigrid by default; PETSc "
-           "options through --petsc or PETSC_OPTIONS)"),
+      text("solver.type", case_field<&C::solver, &SolverConfig::type>(),
+           {"auto", "cholmod", "petsc"},
+           "linear solver backend: auto (CHOLMOD or PETSc, chosen from the model's size and "
+           "CHOLMOD's predicted factor; summary.json's solver_choice says which and why), "
+           "cholmod (direct) or petsc (CG + multigrid by default; PETSc options through --petsc "
+           "or PETSC_OPTIONS)"),
       text("solver.ordering", case_field<&C::solver, &SolverConfig::ordering>(),
            {"geometric", "nested_dissection", "amd", "cholmod"},
            "fill-reducing ordering of the particle graph (cholmod; petsc ignores it)"),

@@ -18,7 +18,8 @@ add_executable(bdem_tests
   test_dlsm_pair.cpp
   test_dlsm_pair_stability.cpp
   test_dlsm_time_step.cpp
-  test_dlsm_parts.cpp)
+  test_dlsm_parts.cpp
+  test_solver_choice.cpp)
 target_link_libraries(bdem_tests PRIVATE bdem_core GTest::gtest GTest::gtest_main)
 target_compile_definitions(bdem_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 600)
@@ -28,8 +29,10 @@ gtest_discover_tests(bdem_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES
 # address and undefined-behaviour checks stay on.
 add_executable(bdem_petsc_tests test_petsc.cpp test_particle_multigrid.cpp
   test_dlsm_matrix_free.cpp
-  test_matrix_free_instability.cpp)
+  test_matrix_free_instability.cpp
+  test_solver_auto.cpp)
 target_link_libraries(bdem_petsc_tests PRIVATE bdem_core petsc::petsc GTest::gtest GTest::gtest_main)
+target_compile_definitions(bdem_petsc_tests PRIVATE BDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # (A parameterised suite's tests are named Prefix/Suite.Test/Param: PetscFaults/* is theirs.)
 gtest_discover_tests(bdem_petsc_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
   TEST_FILTER "-PetscFaults.*:PetscFaults/*"

@@ -87,7 +87,10 @@ private:
   std::vector<std::string> names_;
 };
 
-py::object static_solve(const CaseConfig& c, const std::string& out, const std::string& petsc) {
+py::object static_solve(const CaseConfig& given, const std::string& out, const std::string& petsc) {
+  // PETSc options ask for PETSc where the case leaves the choice open (as `bdem static --petsc`).
+  CaseConfig c = given;
+  if (!petsc.empty() && c.solver.type == "auto") c.solver.type = "petsc";
   const nlohmann::json j = released(c.file, [&] {
     if (!petsc.empty() && c.solver.type != "petsc")
       throw CaseError("--petsc is for solver.type = \"petsc\", and " + c.file +

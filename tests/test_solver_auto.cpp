@@ -1,0 +1,101 @@
+// solver.type = "auto" on real runs: what it chose and why in summary.json, a named solver kept,
+// the answer equal to the chosen solver's named, what PETSc cannot take sent to CHOLMOD, and a
+// 3D block where the predicted factor sends it to PETSc's matrix-free path, checked against
+// CHOLMOD.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "drivers/run_case.hpp"
+#include "drivers/run_sweep.hpp"
+#include "drivers/run_ucs3d.hpp"
+#include "io/CaseFile.hpp"
+#include "tests/builders.hpp"
+
+using namespace bdem;
+
+namespace {
+
+const std::string kCases = std::string(BDEM_SOURCE_DIR) + "/cases/";
+// The 3D block (n x (n + 2) x n) whose predicted factor sends auto to PETSc.
+constexpr int kAutoPetscBlock = 16;
+
+StaticRun lattice(int N, std::vector<std::string> overrides) {
+  overrides.push_back("bonds.ks_ratio=0.2");
+  return run_static_case(parse_case(test::lattice_case(N), "auto.toml", overrides), "");
+}
+
+Ucs3dStaticRun block(int n, std::vector<std::string> overrides) {
+  overrides.push_back("packing.nx=" + std::to_string(n));
+  overrides.push_back("packing.ny=" + std::to_string(n + 2));
+  overrides.push_back("packing.nz=" + std::to_string(n));
+  return run_ucs3d_static_solve(load_case(kCases + "dlsm_ucs.toml", overrides), "");
+}
+
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0, n = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    d += (a[k] - b[k]) * (a[k] - b[k]), n += b[k] * b[k];
+  return std::sqrt(d / n);
+}
+
+} // namespace
+
+TEST(SolverAuto, TheDefaultIsAuto) {
+  EXPECT_EQ(CaseConfig{}.solver.type, "auto");
+}
+
+// A small lattice: CHOLMOD by size, recorded, and the same answer bit for bit as CHOLMOD named.
+TEST(SolverAuto, SmallModelsAreSolvedByCholmodAsBefore) {
+  const StaticRun chosen = lattice(20, {}), named = lattice(20, {"solver.type=cholmod"});
+  const auto& choice = chosen.summary["solver_choice"];
+  EXPECT_EQ(choice["chosen"], "cholmod");
+  EXPECT_NE(choice["why"].get<std::string>().find("below"), std::string::npos) << choice;
+  EXPECT_EQ(chosen.summary["solver"], "cholmod");
+  EXPECT_FALSE(chosen.summary["analysis_reused"].get<bool>());
+  EXPECT_EQ(chosen.result.u, named.result.u);
+  EXPECT_EQ(chosen.summary["nu"], named.summary["nu"]);
+  // A named solver is not chosen: its summary is what it was.
+  EXPECT_FALSE(named.summary.contains("solver_choice"));
+}
+
+TEST(SolverAuto, ANamedSolverIsKept) {
+  const StaticRun petsc = lattice(20, {"solver.type=petsc"});
+  EXPECT_EQ(petsc.summary["solver"], "petsc");
+  EXPECT_FALSE(petsc.summary.contains("solver_choice"));
+}
+
+// The pair reading's K is not symmetric: PETSc's CG cannot take it, UMFPACK solves it.
+TEST(SolverAuto, WhatPetscCannotTakeGoesToCholmodsSide) {
+  const Ucs3dStaticRun pair = block(4, {"solver.type=auto", "bonds.dlsm_shear=pair"});
+  const auto& choice = pair.summary["solver_choice"];
+  EXPECT_EQ(choice["chosen"], "cholmod");
+  EXPECT_NE(choice["why"].get<std::string>().find("non-symmetric"), std::string::npos) << choice;
+  EXPECT_EQ(pair.summary["solver"], "umfpack");
+  // bonds.floppy = "zero" refines with a factor.
+  const StaticRun zero = lattice(20, {"bonds.floppy=zero"});
+  EXPECT_NE(zero.summary["solver_choice"]["why"].get<std::string>().find("bonds.floppy"),
+            std::string::npos);
+  EXPECT_EQ(zero.summary["solver"], "cholmod");
+}
+
+// A 3D block past the analysis bound: CHOLMOD's predicted factor sends it to the matrix-free
+// PETSc path, whose answer (checked: residual, mechanism check) is CHOLMOD's to the tolerance.
+TEST(SolverAuto, ABlockWithADearFactorGoesToMatrixFreePetsc) {
+  const Ucs3dStaticRun chosen = block(kAutoPetscBlock, {"solver.type=auto"});
+  const Ucs3dStaticRun direct = block(kAutoPetscBlock, {"solver.type=cholmod"});
+  const auto& s = chosen.summary;
+  EXPECT_EQ(s["solver_choice"]["chosen"], "petsc") << s["solver_choice"];
+  EXPECT_NE(s["solver_choice"]["why"].get<std::string>().find("predicted factor"),
+            std::string::npos);
+  EXPECT_EQ(s["solver"], "petsc");
+  EXPECT_EQ(s["operator"], "matrix-free");
+  EXPECT_GT(s["mechanism_check"]["iterations"].get<int>(), 0);
+  EXPECT_LT(s["residual"].get<double>(), 1e-8);
+  EXPECT_LT(relative_difference(chosen.u, direct.u), 1e-8);
+  EXPECT_NEAR(s["nu"].get<double>(), direct.summary["nu"].get<double>(), 1e-7);
+  // The prediction came from CHOLMOD's analysis of this very K.
+  EXPECT_EQ(s["solver_choice"]["predicted_seconds"].size(), 2u);
+}
