@@ -57,9 +57,8 @@ SolverPick pick_solver(const CaseConfig& c, const Model& m, const DofMap& dofs, 
   p.solver.type = p.choice.chosen;
   // The DLSM's energy reading takes the matrix-free operator where its law allows it (a
   // mechanism's diagnosis needs the assembled K, so bonds.floppy = "error" only).
-  std::string why_not;
   if (p.solver.type == "petsc" && m.layout.dim == 3 && c.bonds.floppy == "error" &&
-      matrix_free_law(m, &why_not) && !in.distributed)
+      matrix_free_law(m))
     p.solver.operator_ = "matrix-free";
   const bool big_factor = in.factor_flops >= 1e11; // CholmodSolver's BlasThreads
   p.threads = p.solver.type == "petsc" || big_factor ? omp_get_max_threads() : 1;

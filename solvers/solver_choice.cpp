@@ -43,7 +43,9 @@ SolverChoice choose_solver(const SolverChoiceInput& in, const SolverCostModel& m
   const bool analysed = in.factor_flops >= 0 && in.factor_nnz >= 0;
   const double iterative_from =
       in.dim == 3 ? m.iterative_from_unknowns_3d : m.iterative_from_unknowns_2d;
-  if (!analysed && in.solves <= 1 && in.unknowns >= iterative_from)
+  // A sweep's many solves make its analysis worth while in 2D; in 3D the assembly it needs
+  // costs more than the matrix-free solves (SolverCostModel).
+  if (!analysed && (in.solves <= 1 || in.dim == 3) && in.unknowns >= iterative_from)
     return pick("petsc", n + ", from " + num(iterative_from) +
                              " on PETSc's multigrid solves one system faster than CHOLMOD "
                              "factors it");

@@ -25,22 +25,29 @@ struct SolverChoiceInput {
 /// The measured costs the choice weighs.
 struct SolverCostModel {
   /// Below this many unknowns CHOLMOD is chosen without an analysis (its factor is cheap there
-  /// and the analysis is its own first step anyway), in 2D and in 3D. 2D: 1e5 particles, where
-  /// CHOLMOD took 1.3-2.4 s on the lattice and 2.1 s on a random packing against PETSc's
-  /// 2.8-3.3 s and 5.9 s.
-  double direct_below_unknowns_2d = 3e5, direct_below_unknowns_3d = 5e3;
+  /// and the analysis is its own first step anyway), in 2D and in 3D. 2D: 1e5 particles with
+  /// rotations, where CHOLMOD took 2.1 s on a random packing (3e5 unknowns) against PETSc's 5.9 s
+  /// (the lattice without rotations, 2e5 unknowns: 1.3-2.4 s against 2.8-3.3 s).
+  /// 3D: the DLSM's block of 640 particles (1,917 unknowns), where both took 0.9 s.
+  double direct_below_unknowns_2d = 3e5, direct_below_unknowns_3d = 3e3;
   /// From this many unknowns on, a single solve goes to PETSc without an analysis (the
   /// analysis and the assembly it needs would only delay the PETSc solve); a sweep of many
   /// solves analyses anyway, as the analysis is then a small part of the run. 2D: 4e5
-  /// particles, past the measured crossing at about 3e5 on the lattice and on random packings.
-  double iterative_from_unknowns_2d = 1.2e6, iterative_from_unknowns_3d = 1e5;
+  /// particles with rotations (6e5 without), past the measured crossings (about even at 3e5
+  /// particles on the lattice without rotations, 6e5 unknowns, and on a random packing, 9e5).
+  /// 3D: the bounds meet and nothing is analysed, sweeps included: assembling the DLSM's K
+  /// (hundreds of entries a row) alone takes longer than PETSc's matrix-free solve (2,016
+  /// particles: 2.6 s against 3.6 s in all; 4,608: 6.4 s against 5.0 s, CHOLMOD 19 s).
+  double iterative_from_unknowns_2d = 1.2e6, iterative_from_unknowns_3d = 3e3;
   /// CHOLMOD's time for one factorisation and solve: flops / rate + entries * per_entry
   /// (measured from 1e5 to 1e6 particles, lattice and random: 2-4 GFLOP/s on the loaded
   /// 2-core machine, its BLAS on one thread below 1e11 flops; the solve about 5e-9 s an entry).
   double cholmod_flop_rate = 3.5e9, cholmod_seconds_per_entry = 5e-9;
   /// PETSc's time for one set-up, mechanism check and solve, per unknown, on the same loaded
-  /// machine (2D lattice 4e-6 to 1e-5 from 1e5 to 1e6 particles; random packings 2-2.4e-5).
-  double petsc_seconds_per_unknown_2d = 8.5e-6, petsc_seconds_per_unknown_3d = 1e-5;
+  /// machine (2D: 1.2-1.5e-5 on the lattice at 2e5 and 6e5 unknowns, 0.6-1.3e-5 at 2e6; 2-2.2e-5
+  /// on random packings at 3e5 and 9e5).
+  /// 3D, matrix-free with PETSc's start-up: 3e-4 to 6e-4 from 6e3 to 2.6e4 unknowns.
+  double petsc_seconds_per_unknown_2d = 1.5e-5, petsc_seconds_per_unknown_3d = 3e-4;
   /// CHOLMOD's factor in memory: bytes per entry (supernodal L with its indices), and the part
   /// of the available memory it may take.
   double factor_bytes_per_entry = 16, factor_memory_fraction = 0.5;

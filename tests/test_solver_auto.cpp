@@ -12,6 +12,7 @@
 #include "drivers/run_sweep.hpp"
 #include "drivers/run_ucs3d.hpp"
 #include "io/CaseFile.hpp"
+#include "solvers/solver_choice.hpp"
 #include "tests/builders.hpp"
 
 using namespace bdem;
@@ -19,11 +20,12 @@ using namespace bdem;
 namespace {
 
 const std::string kCases = std::string(BDEM_SOURCE_DIR) + "/cases/";
-// The 3D block (n x (n + 2) x n) whose predicted factor sends auto to PETSc.
-constexpr int kAutoPetscBlock = 16;
+// The smallest 3D block (n x (n + 2) x n, 3 unknowns a particle) that auto sends to PETSc: 3,600
+// unknowns, past SolverCostModel's 3e3.
+constexpr int kAutoPetscBlock = 10;
 
-StaticRun lattice(int N, std::vector<std::string> overrides) {
-  overrides.push_back("bonds.ks_ratio=0.2");
+StaticRun lattice(int N, std::vector<std::string> overrides, double ks_ratio = 0.2) {
+  overrides.push_back("bonds.ks_ratio=" + std::to_string(ks_ratio));
   return run_static_case(parse_case(test::lattice_case(N), "auto.toml", overrides), "");
 }
 
@@ -81,21 +83,41 @@ TEST(SolverAuto, WhatPetscCannotTakeGoesToCholmodsSide) {
   EXPECT_EQ(zero.summary["solver"], "cholmod");
 }
 
-// A 3D block past the analysis bound: CHOLMOD's predicted factor sends it to the matrix-free
-// PETSc path, whose answer (checked: residual, mechanism check) is CHOLMOD's to the tolerance.
-TEST(SolverAuto, ABlockWithADearFactorGoesToMatrixFreePetsc) {
+// A 3D block past the bound goes to the matrix-free PETSc path, whose answer (checked: residual,
+// mechanism check) is CHOLMOD's to the tolerance; the block below it goes to CHOLMOD.
+TEST(SolverAuto, LargerBlocksGoToMatrixFreePetscSmallerToCholmod) {
+  const Ucs3dStaticRun small = block(kAutoPetscBlock - 1, {"solver.type=auto"});
+  EXPECT_EQ(small.summary["solver_choice"]["chosen"], "cholmod");
+  EXPECT_EQ(small.summary["solver"], "cholmod");
   const Ucs3dStaticRun chosen = block(kAutoPetscBlock, {"solver.type=auto"});
   const Ucs3dStaticRun direct = block(kAutoPetscBlock, {"solver.type=cholmod"});
   const auto& s = chosen.summary;
   EXPECT_EQ(s["solver_choice"]["chosen"], "petsc") << s["solver_choice"];
-  EXPECT_NE(s["solver_choice"]["why"].get<std::string>().find("predicted factor"),
-            std::string::npos);
+  EXPECT_NE(s["solver_choice"]["why"].get<std::string>().find("unknowns, from"), std::string::npos)
+      << s["solver_choice"];
   EXPECT_EQ(s["solver"], "petsc");
   EXPECT_EQ(s["operator"], "matrix-free");
   EXPECT_GT(s["mechanism_check"]["iterations"].get<int>(), 0);
   EXPECT_LT(s["residual"].get<double>(), 1e-8);
   EXPECT_LT(relative_difference(chosen.u, direct.u), 1e-8);
   EXPECT_NEAR(s["nu"].get<double>(), direct.summary["nu"].get<double>(), 1e-7);
-  // The prediction came from CHOLMOD's analysis of this very K.
-  EXPECT_EQ(s["solver_choice"]["predicted_seconds"].size(), 2u);
+  EXPECT_EQ(s["solver_choice"]["operator"], "matrix-free");
+}
+
+// A 2D lattice between the bounds (152,000 particles without rotations, 3.04e5 unknowns):
+// CHOLMOD's analysis of its K predicts about half PETSc's time, and the CHOLMOD it then keeps
+// solves with that analysis (reported as the solve's own), the answer bit for bit that of
+// CHOLMOD named.
+TEST(SolverAuto, BetweenTheBoundsCholmodsAnalysisDecidesAndIsKept) {
+  const StaticRun chosen = lattice(390, {}, 0.0),
+                  named = lattice(390, {"solver.type=cholmod"}, 0.0);
+  const auto& choice = chosen.summary["solver_choice"];
+  ASSERT_GT(chosen.summary["dofs"].get<double>(), SolverCostModel{}.direct_below_unknowns_2d);
+  EXPECT_NE(choice["why"].get<std::string>().find("predicted factor"), std::string::npos) << choice;
+  EXPECT_EQ(choice["predicted_seconds"].size(), 2u);
+  EXPECT_EQ(choice["chosen"], "cholmod") << choice;
+  EXPECT_EQ(chosen.summary["factor_flops"], named.summary["factor_flops"]);
+  EXPECT_FALSE(chosen.summary["analysis_reused"].get<bool>());
+  EXPECT_GT(chosen.summary["seconds"]["analyse"].get<double>(), 0);
+  EXPECT_EQ(chosen.result.u, named.result.u);
 }

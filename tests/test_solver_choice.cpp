@@ -19,12 +19,13 @@ SolverChoiceInput sized(double unknowns, int dim = 2) {
   return in;
 }
 
-// 2D nested dissection on a lattice: about 3.3 n log2 n entries, and flops that reach 5.25e11
-// at 3e6 unknowns (the 1e6-particle lattice's analysis) growing as n^1.5.
+// 2D nested dissection on a lattice: entries growing as n log n and flops as n^1.5 from the
+// 1e6-particle lattice's analysis (2e6 unknowns without rotations: 2.32e8 entries, 1.55e11
+// flops; at 2e5 and 6e5 unknowns CHOLMOD gave 4.8e9 and 2.5e10, as n^1.5 says).
 SolverChoiceInput analysed_2d(double unknowns) {
   SolverChoiceInput in = sized(unknowns);
-  in.factor_nnz = 3.3 * unknowns * std::log2(unknowns);
-  in.factor_flops = 5.25e11 * std::pow(unknowns / 3e6, 1.5);
+  in.factor_nnz = 2.32e8 * (unknowns / 2e6) * std::log(unknowns) / std::log(2e6);
+  in.factor_flops = 1.55e11 * std::pow(unknowns / 2e6, 1.5);
   return in;
 }
 
@@ -38,9 +39,10 @@ TEST(SolverChoice, SmallModelsGetCholmodWithoutAnAnalysis) {
     EXPECT_NE(c.why.find("below"), std::string::npos) << c.why;
     EXPECT_TRUE(direct_by_size(n, 2));
   }
-  // 3D: the DLSM's factor grows faster; the bound is lower.
+  // 3D: the DLSM's factor grows faster; the bound is lower, and PETSc takes all above it.
   EXPECT_EQ(choose_solver(sized(0.99 * m.direct_below_unknowns_3d, 3)).chosen, "cholmod");
-  EXPECT_TRUE(choose_solver(sized(m.direct_below_unknowns_3d, 3)).chosen.empty());
+  EXPECT_EQ(choose_solver(sized(m.direct_below_unknowns_3d, 3)).chosen, "petsc");
+  EXPECT_LT(m.direct_below_unknowns_3d, m.direct_below_unknowns_2d);
   EXPECT_FALSE(direct_by_size(m.direct_below_unknowns_2d, 2));
 }
 
@@ -88,14 +90,18 @@ TEST(SolverChoice, LargeSingleSolvesGetPetscWithoutAnAnalysis) {
 
 TEST(SolverChoice, ManySolvesSharingThePatternAnalyseFirst) {
   // A sweep's analysis is a small part of its many solves: it is made, and decides.
-  SolverChoiceInput in = sized(3e6);
+  SolverChoiceInput in = sized(2e6);
   in.solves = 16;
   EXPECT_TRUE(choose_solver(in).chosen.empty());
-  in.factor_nnz = 5.2e8;
-  in.factor_flops = 5.25e11;
+  in.factor_nnz = 2.3e8;
+  in.factor_flops = 1.55e11;
   const SolverChoice c = choose_solver(in);
   EXPECT_FALSE(c.chosen.empty());
   EXPECT_NE(c.why.find("16 solves"), std::string::npos) << c.why;
+  // In 3D the assembly an analysis needs costs more than the matrix-free solves: none is made.
+  SolverChoiceInput block = sized(1e5, 3);
+  block.solves = 16;
+  EXPECT_EQ(choose_solver(block).chosen, "petsc");
   // All the solves are weighed: the prediction is 16 times one solve's.
   in.solves = 1;
   EXPECT_NEAR(c.cholmod_seconds, 16 * choose_solver(in).cholmod_seconds, 1e-9 * c.cholmod_seconds);
