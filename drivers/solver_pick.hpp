@@ -35,7 +35,8 @@ SolverPick pick_solver(const CaseConfig& c, const Model& m, const DofMap& dofs, 
 /// case's, or for "auto", PETSc under mpirun and CHOLMOD otherwise.
 std::string solver_type_without_model(const CaseConfig& c);
 
-/// summary.json's `solver_choice`: {"chosen", "why", "threads", "seconds"}.
+/// summary.json's `solver_choice`: {"chosen", "why", "threads",
+/// "operator", "predicted_seconds", "seconds"} (those that apply).
 nlohmann::json describe_pick(const SolverPick& p);
 
 } // namespace bdem

@@ -34,11 +34,13 @@ const CaseConfig& resolve_solver(const CaseConfig& c, const Model& m, const DofM
     s.pick.reset();
     return c;
   }
-  const long unknowns = static_cast<long>(dofs.size());
-  if (!s.pick || s.pick_unknowns != unknowns || s.pick_bonds != m.bonds.size()) {
+  // What the choice depends on besides the values: the model's size and the keys it reads.
+  const std::string key = std::to_string(dofs.size()) + " " + std::to_string(m.bonds.size()) + " " +
+                          c.bonds.law + " " + c.bonds.dlsm_shear + " " + c.bonds.floppy + " " +
+                          c.solver.ordering + " " + c.solver.operator_;
+  if (!s.pick || s.pick_key != key) {
     s.pick = std::make_unique<SolverPick>(pick_solver(c, m, dofs, s.solves));
-    s.pick_unknowns = unknowns;
-    s.pick_bonds = m.bonds.size();
+    s.pick_key = key;
     if (s.pick->analysed) { // CHOLMOD analysed for this K: the solve goes on from there
       s.solver = std::move(s.pick->analysed);
       s.options = {"cholmod", c.solver.ordering};

@@ -27,11 +27,11 @@ struct StaticSession {
   std::unique_ptr<LinearSolver> solver;
   SolverOptions options;
   /// solver.type = "auto": the last choice, kept while the model keeps its unknowns and bonds
-  /// (a sweep's points), and the case it resolved (`resolved`: the chosen type).
+  /// and the case the keys the choice reads (`pick_key`; a sweep's points), and the case it
+  /// resolved (`resolved`: the chosen type).
   std::unique_ptr<SolverPick> pick;
   CaseConfig resolved;
-  long pick_unknowns = -1;
-  std::size_t pick_bonds = 0;
+  std::string pick_key;
   /// The pick analysed K with CHOLMOD for the next solve: that solve reports the analysis as
   /// its own (not reused).
   bool pick_analysed = false;

@@ -40,9 +40,10 @@ struct SolverCostModel {
   /// particles: 2.6 s against 3.6 s in all; 4,608: 6.4 s against 5.0 s, CHOLMOD 19 s).
   double iterative_from_unknowns_2d = 1.2e6, iterative_from_unknowns_3d = 3e3;
   /// CHOLMOD's time for one factorisation and solve: flops / rate + entries * per_entry
-  /// (measured from 1e5 to 1e6 particles, lattice and random: 2-4 GFLOP/s on the loaded
-  /// 2-core machine, its BLAS on one thread below 1e11 flops; the solve about 5e-9 s an entry).
-  double cholmod_flop_rate = 3.5e9, cholmod_seconds_per_entry = 5e-9;
+  /// (measured from 1e5 to 1e6 particles, lattice and random: 3-6 GFLOP/s in the fastest of
+  /// each size's rounds on the loaded 2-core machine, its BLAS on one thread below 1e11 flops;
+  /// the solve about 5e-9 s an entry).
+  double cholmod_flop_rate = 4e9, cholmod_seconds_per_entry = 5e-9;
   /// PETSc's time for one set-up, mechanism check and solve, per unknown, on the same loaded
   /// machine (2D: 1.2-1.5e-5 on the lattice at 2e5 and 6e5 unknowns, 0.6-1.3e-5 at 2e6; 2-2.2e-5
   /// on random packings at 3e5 and 9e5).

@@ -440,3 +440,21 @@ TEST(Cli, StrengthOfSpecimensThatNeverBrokeGivesNoRatio) {
   EXPECT_FALSE(
       nlohmann::json::parse(slurp(d / "o" / "partial" / "summary.json")).contains("ratio"));
 }
+
+// With solver.type = "auto" (the default), --petsc asks for PETSc; with CHOLMOD named (the
+// shipped case) it is refused as before.
+TEST(Cli, PetscOptionsUnderAutoMeanPetsc) {
+  const fs::path d = bdem_test::scratch_dir("cli", "auto_petsc");
+  const std::string t20 = std::string(BDEM_SOURCE_DIR) + "/cases/ucs_t20.toml";
+  const CliRun chosen = bdem("static " + t20 + " --set solver.type=auto --petsc \"-ksp_rtol " +
+                             "1e-10\" --out " + (d / "p").string());
+  ASSERT_EQ(chosen.status, 0) << chosen.output;
+  const auto j = nlohmann::json::parse(slurp(d / "p" / "summary.json"));
+  EXPECT_EQ(j["solver"], "petsc");
+  EXPECT_FALSE(j.contains("solver_choice")); // asked for, not chosen
+  const CliRun named =
+      bdem("static " + t20 + " --petsc \"-ksp_rtol 1e-10\" --out " + (d / "c").string());
+  EXPECT_EQ(named.status, 2);
+  EXPECT_HAS(named.output, "--petsc is for solver.type");
+  fs::remove_all(d);
+}
