@@ -37,6 +37,20 @@ SolverPick pick_solver(const CaseConfig& c, const Model& m, const DofMap& dofs, 
   in.solves = solves;
   in.distributed = mpi_world_size() > 1;
   in.petsc_refusal = petsc_refusal(c, m);
+  // 3D: PETSc's way is the matrix-free operator, measured on the UCS's blocks; its assembled
+  // path on the DLSM's K (GAMG, 47 iterations against the matrix-free 17 on 40 x 42 x 8,
+  // docs/dlsm.md) and the 3D punch (dlsm_punch: 674 s matrix-free against 10.6 s by CHOLMOD,
+  // one run each beside other work) are not measured faster than CHOLMOD, which takes them.
+  const bool matrix_free = c.bonds.floppy == "error" && matrix_free_law(m);
+  if (in.petsc_refusal.empty() && m.layout.dim == 3 && !in.distributed) {
+    if (!matrix_free)
+      in.petsc_refusal = "in 3D only the matrix-free operator is measured faster than CHOLMOD, "
+                         "and it cannot take this case";
+    else if (c.test.type != "ucs")
+      in.petsc_refusal = "in 3D the matrix-free operator is measured faster than CHOLMOD on "
+                         "the UCS only, and this is test.type = \"" +
+                         c.test.type + "\"";
+  }
   in.memory_bytes = machine_memory_bytes();
   if (c.solver.operator_ == "matrix-free") {
     p.choice.chosen = "petsc";
@@ -57,8 +71,7 @@ SolverPick pick_solver(const CaseConfig& c, const Model& m, const DofMap& dofs, 
   p.solver.type = p.choice.chosen;
   // The DLSM's energy reading takes the matrix-free operator where its law allows it (a
   // mechanism's diagnosis needs the assembled K, so bonds.floppy = "error" only).
-  if (p.solver.type == "petsc" && m.layout.dim == 3 && c.bonds.floppy == "error" &&
-      matrix_free_law(m))
+  if (p.solver.type == "petsc" && m.layout.dim == 3 && matrix_free)
     p.solver.operator_ = "matrix-free";
   const bool big_factor = in.factor_flops >= 1e11; // CholmodSolver's BlasThreads
   p.threads = p.solver.type == "petsc" || big_factor ? omp_get_max_threads() : 1;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "drivers/run_case.hpp"
+#include "drivers/run_punch.hpp"
 #include "drivers/run_sweep.hpp"
 #include "drivers/run_ucs3d.hpp"
 #include "io/CaseFile.hpp"
@@ -120,4 +121,16 @@ TEST(SolverAuto, BetweenTheBoundsCholmodsAnalysisDecidesAndIsKept) {
   EXPECT_FALSE(chosen.summary["analysis_reused"].get<bool>());
   EXPECT_GT(chosen.summary["seconds"]["analyse"].get<double>(), 0);
   EXPECT_EQ(chosen.result.u, named.result.u);
+}
+
+// The 3D punch (6,400 unknowns, past the 3D bound): its matrix-free solve is not measured faster
+// than CHOLMOD (docs/performance.md), which takes it, and says why.
+TEST(SolverAuto, TheThreeDPunchGoesToCholmod) {
+  const PunchRun punch =
+      run_punch_case(load_case(kCases + "dlsm_punch.toml", {"packing.nx=40", "packing.ny=40"}), "");
+  const auto& choice = punch.summary["solver_choice"];
+  ASSERT_GT(punch.summary["dofs"].get<double>(), SolverCostModel{}.direct_below_unknowns_3d);
+  EXPECT_EQ(choice["chosen"], "cholmod");
+  EXPECT_NE(choice["why"].get<std::string>().find("UCS only"), std::string::npos) << choice;
+  EXPECT_EQ(punch.summary["solver"], "cholmod");
 }
