@@ -52,12 +52,11 @@ SolverPick pick_solver(const CaseConfig& c, const Model& m, const DofMap& dofs, 
                          c.test.type + "\"";
   }
   in.memory_bytes = machine_memory_bytes();
-  if (c.solver.operator_ == "matrix-free") {
-    p.choice.chosen = "petsc";
-    p.choice.why = "solver.operator = \"matrix-free\" is a Krylov solve on K's action (PETSc)";
-  } else {
-    p.choice = choose_solver(in);
-  }
+  // The operator is chosen with the solver: one named alone is refused as it always was.
+  if (c.solver.operator_ == "matrix-free")
+    throw CaseError(c.file + ": solver.operator = \"matrix-free\" needs solver.type = \"petsc\" " +
+                    "(with solver.type = \"auto\" the operator is chosen with the solver)");
+  p.choice = choose_solver(in);
   if (p.choice.chosen.empty()) { // the size leaves it open: CHOLMOD's analysis of K decides
     StiffnessAssembler assembler(m, dofs);
     assembler.assemble();
