@@ -25,7 +25,8 @@ void check_quasi_static_case(const CaseConfig& c) {
                     " is for the strength tests (test.type = \"ucs_failure\" or "
                     "\"brazilian\"), not test.type = \"" +
                     c.test.type + "\"");
-  if (c.solver.type != "cholmod")
+  // The default, "auto", means CHOLMOD here: the method is the factor's updates.
+  if (c.solver.type != "cholmod" && c.solver.type != "auto")
     throw CaseError(where + " updates a CHOLMOD factor event by event: solver.type = \"" +
                     c.solver.type + "\" is not supported yet (set solver.type = \"cholmod\")");
   if (c.loads.gravity != 0)
