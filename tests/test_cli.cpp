@@ -1,6 +1,8 @@
 // The `bdem` command line as a user meets it: exit status, messages, outputs on disk.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -444,6 +446,16 @@ TEST(Cli, StrengthOfSpecimensThatNeverBrokeGivesNoRatio) {
 // With solver.type = "auto" (the default), --petsc asks for PETSc; with CHOLMOD named (the
 // shipped case) it is refused as before.
 TEST(Cli, PetscOptionsUnderAutoMeanPetsc) {
+  // PETSc starts MPI, and OpenMPI's plugins leak past MPI_Finalize: the debug preset's leak
+  // check would fail the run for them (the PETSc test executables run with it off too).
+  const char* saved = std::getenv("ASAN_OPTIONS");
+  const std::string before = saved ? saved : "";
+  setenv("ASAN_OPTIONS", "detect_leaks=0:abort_on_error=0", 1);
+  struct Restore {
+    bool had;
+    std::string value;
+    ~Restore() { had ? setenv("ASAN_OPTIONS", value.c_str(), 1) : unsetenv("ASAN_OPTIONS"); }
+  } restore{saved != nullptr, before};
   const fs::path d = bdem_test::scratch_dir("cli", "auto_petsc");
   const std::string t20 = std::string(BDEM_SOURCE_DIR) + "/cases/ucs_t20.toml";
   const CliRun chosen = bdem("static " + t20 + " --set solver.type=auto --petsc \"-ksp_rtol " +
