@@ -111,13 +111,28 @@ void SequentiallyLinear::refactor() {
   if (solver_.suspect_singular())
     throw SingularSystem("the damaged network's stiffness matrix is singular", -1);
   ++refactors_;
-  solve();
+  // A fresh factor's solve is checked against the matrix it came from (the downdated ones are
+  // equal to a fresh factorisation to round-off: tests/test_quasi_static.cpp).
+  const std::vector<double> x = solve();
+  const std::vector<double> Kx = K.multiply(x);
+  double r = 0, n = 0;
+  for (std::size_t i = 0; i < Kx.size(); ++i)
+    r += (Kx[i] - f_[i]) * (Kx[i] - f_[i]), n += f_[i] * f_[i];
+  if (!(std::sqrt(r) <= 1e-8 * std::sqrt(n)))
+    throw SingularSystem("the damaged network's solve misses its load (relative residual " +
+                             std::to_string(n > 0 ? std::sqrt(r / n) : r) + ")",
+                         -1);
 }
 
-void SequentiallyLinear::solve() {
+std::vector<double> SequentiallyLinear::solve() {
   const auto t0 = Clock::now();
-  u_ = dofs_.expand(solver_.solve(f_));
+  const std::vector<double> x = solver_.solve(f_);
+  for (double v : x) // every event's answer finite, or the run stops here
+    if (!std::isfinite(v))
+      throw SingularSystem("the damaged network's solve gave a non-finite displacement", -1);
+  u_ = dofs_.expand(x);
   solve_seconds_ += since(t0);
+  return x;
 }
 
 std::vector<double> SequentiallyLinear::active_load() const {

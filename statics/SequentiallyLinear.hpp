@@ -91,7 +91,7 @@ public:
 
 private:
   void refactor();
-  void solve();
+  std::vector<double> solve(); ///< and the reduced unknowns it found
   /// The particles of the fragments that breaking `bonds` cuts off from every anchor; sets
   /// `mechanism` when such a fragment touches two walls.
   std::vector<int> detached_by(const std::vector<std::size_t>& bonds, std::string& mechanism) const;

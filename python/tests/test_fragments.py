@@ -18,14 +18,14 @@ def pieces(n, pairs, intact):
     for start in range(n):
         if start in seen:
             continue
-        piece, todo = {start}, [start]
+        piece, frontier = {start}, [start]
         seen.add(start)
-        while todo:
-            for q in near[todo.pop()]:
+        while frontier:
+            for q in near[frontier.pop()]:
                 if q not in seen:
                     seen.add(q)
                     piece.add(q)
-                    todo.append(q)
+                    frontier.append(q)
         found.append(piece)
     return found
 
